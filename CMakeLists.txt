@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+project(stepbench VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---- build settings ---------------------------------------------------------
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the core is linked into plugin modules
+
+# -ffp-contract=off: no fused multiply-add unless written, so results are
+# the same whatever the compiler decides to fuse.
+add_compile_options(-Wall -Wextra -pedantic -ffp-contract=off)
+# Messages are cut to their buffers on purpose.
+add_compile_options($<$<COMPILE_LANGUAGE:C>:-Wno-format-truncation>)
+
+option(STEPBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(STEPBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where things land: bin/stepbench, plugins/*.so (found as ../plugins).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(STEPBENCH_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+add_compile_definitions(STEPBENCH_VERSION="${PROJECT_VERSION}")
+
+# ---- dependencies (Debian packages; see setup.sh) ---------------------------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+
+# Each engine adapter is an option that defaults to ON when its library is
+# found; a missing library leaves the adapter out with a status line.
+pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet-float64)  # double precision
+pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+find_package(box2d CONFIG QUIET)
+set(STEPBENCH_HAVE_BULLET ${BULLET_FOUND})
+set(STEPBENCH_HAVE_ODE ${ODE_FOUND})
+set(STEPBENCH_HAVE_BOX2D ${box2d_FOUND})
+option(STEPBENCH_ADAPTER_BULLET "Build the Bullet adapter" ${STEPBENCH_HAVE_BULLET})
+option(STEPBENCH_ADAPTER_ODE "Build the ODE adapter" ${STEPBENCH_HAVE_ODE})
+option(STEPBENCH_ADAPTER_BOX2D "Build the Box2D adapter" ${STEPBENCH_HAVE_BOX2D})
+
+find_package(benchmark QUIET)
+option(STEPBENCH_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${benchmark_FOUND})
+
+# ---- the project ------------------------------------------------------------
+add_subdirectory(core)
+add_subdirectory(adapters)
+add_subdirectory(benchmarks)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,28 @@
+# The harness library, the stepbench command and the micro-benchmarks.
+add_library(stepbench_harness STATIC
+  harness/plugin_host.c
+  harness/simulate.c
+  harness/fit.c
+  harness/convergence.c
+  harness/json_writer.c
+  harness/run_json.c
+  harness/atomic_file.c)
+target_include_directories(stepbench_harness PUBLIC harness)
+target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS})
+
+add_executable(stepbench
+  cli/main.c
+  cli/cli.c
+  cli/cmd_list.c
+  cli/cmd_simulate.c
+  cli/cmd_convergence.c)
+target_compile_definitions(stepbench PRIVATE
+  _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(stepbench PRIVATE stepbench_harness)
+# The command finds plugins in ../plugins; build the core engine with it.
+add_dependencies(stepbench stepbench_engine_core)
+
+if(STEPBENCH_BENCHMARKS)
+  add_subdirectory(micro)
+endif()

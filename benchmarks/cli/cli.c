@@ -1,0 +1,120 @@
+/* Helpers shared by the stepbench subcommands. */
+#define _POSIX_C_SOURCE 200809L
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int sb_cli_fail(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("stepbench: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+    return SB_EXIT_FAIL;
+}
+
+int sb_cli_usage(const char *command, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "stepbench %s: ", command);
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, " (see stepbench %s --help)\n", command);
+    va_end(ap);
+    return SB_EXIT_USAGE;
+}
+
+int sb_cli_positive(const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const double x = strtod(text, &end);
+    if (!*text || *end || errno == ERANGE || !isfinite(x) || !(x > 0.0))
+        return -1;
+    *out = x;
+    return 0;
+}
+
+int sb_cli_integer(const char *text, long long lo, long long hi, long long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const long long x = strtoll(text, &end, 10);
+    if (!*text || *end || errno == ERANGE || x < lo || x > hi)
+        return -1;
+    *out = x;
+    return 0;
+}
+
+int sb_cli_plugin_arg(const char *command, int argc, char **argv, int *i, sb_cli_plugins *p)
+{
+    const char *a = argv[*i];
+    const int is_dir = strcmp(a, "--plugin-dir") == 0, is_file = strcmp(a, "--plugin") == 0;
+    if (!is_dir && !is_file)
+        return 0;
+    if (*i + 1 >= argc) {
+        sb_cli_usage(command, "%s needs a value", a);
+        return -1;
+    }
+    const char *value = argv[++*i];
+    if (is_dir) {
+        p->plugin_dir = value;
+    } else if (p->path_count < 16) {
+        p->paths[p->path_count++] = value;
+    }
+    return 1;
+}
+
+void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host)
+{
+    char dir[1024];
+    sb_host_load_dir(host, p->plugin_dir ? p->plugin_dir : sb_host_default_dir(dir, sizeof dir));
+    const char *extra = getenv("STEPBENCH_PLUGINS"); /* colon-separated extra plugin files */
+    if (extra && *extra) {
+        char *copy = strdup(extra), *save = NULL;
+        for (char *tok = copy ? strtok_r(copy, ":", &save) : NULL; tok; tok = strtok_r(NULL, ":", &save))
+            sb_host_load_file(host, tok);
+        free(copy);
+    }
+    for (size_t i = 0; i < p->path_count; ++i)
+        sb_host_load_file(host, p->paths[i]);
+}
+
+const sb_loaded_engine *sb_cli_engine(const sb_host *host, const char *name)
+{
+    const sb_loaded_engine *e = sb_host_find(host, name);
+    if (e)
+        return e;
+    char names[512] = "";
+    for (size_t i = 0; i < host->count; ++i) {
+        if (!host->engines[i].ok)
+            continue;
+        if (names[0])
+            strncat(names, ", ", sizeof names - strlen(names) - 1);
+        strncat(names, host->engines[i].engine.name, sizeof names - strlen(names) - 1);
+    }
+    /* A broken plugin of that name explains itself. */
+    for (size_t i = 0; i < host->count; ++i) {
+        const char *base = strrchr(host->engines[i].path, '/');
+        base = base ? base + 1 : host->engines[i].path;
+        if (!host->engines[i].ok && strstr(base, name)) {
+            sb_cli_fail("no engine \"%s\": %s", name, host->engines[i].error);
+            return NULL;
+        }
+    }
+    sb_cli_fail("no engine \"%s\" (available: %s)", name, names[0] ? names : "none");
+    return NULL;
+}
+
+const char *sb_cli_scenes_dir(void)
+{
+    const char *env = getenv("STEPBENCH_SCENES_DIR");
+    return env && *env ? env : STEPBENCH_SOURCE_DIR "/benchmarks/scenes";
+}

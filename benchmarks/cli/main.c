@@ -1,0 +1,45 @@
+/* stepbench — the command. One binary, subcommands, --help on each. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+#ifndef STEPBENCH_VERSION
+#define STEPBENCH_VERSION "0.0.0"
+#endif
+
+static const char usage[] =
+    "usage: stepbench COMMAND [ARGS]\n"
+    "\n"
+    "Physics-benchmark harness: the same scenes on the core's steppers and on\n"
+    "engine plugins, measured side by side.\n"
+    "\n"
+    "commands:\n"
+    "  list engines|methods|scenes [--json]   what is available\n"
+    "  simulate SCENE --engine E --method M --dt H [--out FILE]\n"
+    "                                         one run: samples, timing, error\n"
+    "  convergence SCENE [--engine E] [--methods a,b]\n"
+    "                                         measured convergence order per method\n"
+    "\n"
+    "Run 'stepbench COMMAND --help' for a command's options.\n";
+
+int main(int argc, char **argv)
+{
+    if (argc < 2 || strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        fputs(usage, argc < 2 ? stderr : stdout);
+        return argc < 2 ? SB_EXIT_USAGE : SB_EXIT_OK;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("stepbench %s\n", STEPBENCH_VERSION);
+        return SB_EXIT_OK;
+    }
+    if (strcmp(argv[1], "list") == 0)
+        return sb_cmd_list(argc - 1, argv + 1);
+    if (strcmp(argv[1], "simulate") == 0)
+        return sb_cmd_simulate(argc - 1, argv + 1);
+    if (strcmp(argv[1], "convergence") == 0)
+        return sb_cmd_convergence(argc - 1, argv + 1);
+    fprintf(stderr, "stepbench: unknown command \"%s\" (see stepbench --help)\n", argv[1]);
+    return SB_EXIT_USAGE;
+}

@@ -1,0 +1,62 @@
+/* Temporary-file-and-rename output. */
+#define _POSIX_C_SOURCE 200809L
+#include "atomic_file.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+int sb_atomic_open(sb_atomic_file *af, const char *path, char *err, size_t err_size)
+{
+    memset(af, 0, sizeof *af);
+    snprintf(af->final_path, sizeof af->final_path, "%s", path);
+    snprintf(af->temp_path, sizeof af->temp_path, "%s.tmp.XXXXXX", path);
+    const int fd = mkstemp(af->temp_path);
+    if (fd < 0) {
+        snprintf(err, err_size, "%s: cannot create: %s", path, strerror(errno));
+        return -1;
+    }
+    /* mkstemp makes the file 0600; give it the mode a plain fopen would. */
+    const mode_t mask = umask(0);
+    umask(mask);
+    fchmod(fd, 0666 & ~mask);
+    af->f = fdopen(fd, "w");
+    if (!af->f) {
+        snprintf(err, err_size, "%s: cannot open: %s", path, strerror(errno));
+        close(fd);
+        unlink(af->temp_path);
+        return -1;
+    }
+    return 0;
+}
+
+int sb_atomic_commit(sb_atomic_file *af, char *err, size_t err_size)
+{
+    int failed = fflush(af->f) != 0 || ferror(af->f);
+    const int saved = errno;
+    if (fclose(af->f) != 0)
+        failed = 1;
+    af->f = NULL;
+    if (failed) {
+        snprintf(err, err_size, "%s: write failed: %s", af->final_path, strerror(saved));
+        unlink(af->temp_path);
+        return -1;
+    }
+    if (rename(af->temp_path, af->final_path) != 0) {
+        snprintf(err, err_size, "%s: cannot rename into place: %s", af->final_path, strerror(errno));
+        unlink(af->temp_path);
+        return -1;
+    }
+    return 0;
+}
+
+void sb_atomic_abort(sb_atomic_file *af)
+{
+    if (af->f)
+        fclose(af->f);
+    af->f = NULL;
+    if (af->temp_path[0])
+        unlink(af->temp_path);
+}

@@ -1,0 +1,29 @@
+/* stepbench harness — output files that appear whole or not at all:
+ * written to a temporary name in the same directory, then renamed. */
+#ifndef STEPBENCH_ATOMIC_FILE_H
+#define STEPBENCH_ATOMIC_FILE_H
+
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct sb_atomic_file {
+    FILE *f;
+    char final_path[1024];
+    char temp_path[1100];
+} sb_atomic_file;
+
+/// 0 and an open stream, or non-zero with a one-line message.
+int sb_atomic_open(sb_atomic_file *af, const char *path, char *err, size_t err_size);
+/// Flushes, closes and renames; on any failure removes the temporary file.
+int sb_atomic_commit(sb_atomic_file *af, char *err, size_t err_size);
+/// Closes and removes the temporary file.
+void sb_atomic_abort(sb_atomic_file *af);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,60 @@
+/* A dt sweep on a scene with a reference, and its fitted order. */
+#include "convergence.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "simulate.h"
+
+/* Round-off floor of a run of n steps: each step rounds at relative
+ * DBL_EPSILON and the errors add up at worst linearly in n; the factor 100
+ * covers the few operations per step and the size of the state relative to
+ * the scene. Errors below it say nothing about the method's order. */
+static double roundoff_floor(double steps, double size) { return 100.0 * DBL_EPSILON * steps * size; }
+
+/* Errors above this fraction of the scene size are not small, so the
+ * method is not yet in its asymptotic range. */
+#define ASYMPTOTIC_CEILING 0.1
+
+int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene *scene,
+                         long long base_steps, size_t levels, sb_sweep *out, char *err,
+                         size_t err_size)
+{
+    memset(out, 0, sizeof *out);
+    if (levels < 2 || levels > SB_SWEEP_MAX || base_steps < 1) {
+        snprintf(err, err_size, "a sweep needs 2 to %d levels and base_steps >= 1", SB_SWEEP_MAX);
+        return -1;
+    }
+    sb_reference ref;
+    char why[256];
+    if (sb_reference_detect(scene, &ref, why, sizeof why) == SB_FORM_NONE) {
+        snprintf(err, err_size, "scene %s has no closed-form reference (%s)", scene->name, why);
+        return -1;
+    }
+    for (size_t k = 0; k < levels; ++k) {
+        const double steps = (double)base_steps * ldexp(1.0, (int)k);
+        sb_run_config cfg = sb_run_config_default();
+        cfg.dt = scene->duration / steps;
+        cfg.samples = scene->samples;
+        sb_run_result r;
+        if (sb_simulate(e, method, scene, &cfg, &r, err, err_size) != 0)
+            return -1;
+        if (r.status == SB_RUN_SKIPPED || r.status == SB_RUN_FAILED) {
+            snprintf(err, err_size, "%s", r.detail);
+            sb_run_result_free(&r);
+            return -1;
+        }
+        out->dt[k] = cfg.dt;
+        out->max_pos[k] = r.status == SB_RUN_OK ? r.max_pos : NAN;
+        out->floor[k] = roundoff_floor(steps, r.scene_size);
+        out->wall_ns[k] = (double)r.wall_ns;
+        out->scene_size = r.scene_size;
+        out->count = k + 1;
+        sb_run_result_free(&r);
+    }
+    out->fit = sb_fit_order(out->dt, out->max_pos, out->floor, out->count,
+                            ASYMPTOTIC_CEILING * out->scene_size, 4);
+    return 0;
+}

@@ -1,0 +1,37 @@
+/* stepbench harness — a dt sweep and its fitted convergence order. */
+#ifndef STEPBENCH_CONVERGENCE_H
+#define STEPBENCH_CONVERGENCE_H
+
+#include <stddef.h>
+
+#include "fit.h"
+#include "stepbench/plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SB_SWEEP_MAX 32
+
+typedef struct sb_sweep {
+    size_t count;
+    double dt[SB_SWEEP_MAX];
+    double max_pos[SB_SWEEP_MAX];   ///< m; NaN when the run diverged
+    double floor[SB_SWEEP_MAX];     ///< round-off floor of that run, m
+    double wall_ns[SB_SWEEP_MAX];
+    double scene_size;              ///< m
+    sb_order_fit fit;
+} sb_sweep;
+
+/// Runs `levels` dt values duration / (base_steps 2^k), k = 0 .. levels-1,
+/// and fits the order (at least 4 points). Returns 0, or non-zero with a
+/// message (no reference, bad arguments, a run that could not start).
+int sb_convergence_sweep(const sb_engine *engine, const char *method, const sb_scene *scene,
+                         long long base_steps, size_t levels, sb_sweep *out, char *err,
+                         size_t err_size);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,176 @@
+/* Loading engine plugins with dlopen and checking their descriptors. */
+#include "plugin_host.h"
+
+#include <dirent.h>
+#include <dlfcn.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* The fields of ABI 1.0 end with `counters`; a descriptor shorter than
+ * that is truncated. */
+#define SB_ENGINE_MIN_SIZE (offsetof(sb_engine, counters) + sizeof(((sb_engine *)0)->counters))
+
+int sb_host_accept(const sb_engine *desc, const char *label, sb_engine *out, char *err,
+                   size_t err_size)
+{
+    memset(out, 0, sizeof *out);
+    if (!desc) {
+        snprintf(err, err_size, "plugin %s: entry returned no descriptor", label);
+        return -1;
+    }
+    if (desc->abi_major != SB_ABI_MAJOR) {
+        snprintf(err, err_size, "plugin %s: built for ABI %u.%u, this host speaks ABI %u.%u; not loaded",
+                 label, desc->abi_major, desc->abi_minor, (unsigned)SB_ABI_MAJOR,
+                 (unsigned)SB_ABI_MINOR);
+        return -1;
+    }
+    if (desc->struct_size < SB_ENGINE_MIN_SIZE) {
+        snprintf(err, err_size,
+                 "plugin %s: truncated descriptor (%u bytes, ABI %u.0 needs at least %zu); not loaded",
+                 label, desc->struct_size, (unsigned)SB_ABI_MAJOR, SB_ENGINE_MIN_SIZE);
+        return -1;
+    }
+    /* Read no further than the plugin's struct: fields the plugin does not
+     * have (it is older) stay zero; fields we do not know (it is newer)
+     * are ignored. */
+    const size_t n = desc->struct_size < sizeof *out ? desc->struct_size : sizeof *out;
+    memcpy(out, desc, n);
+    if (!out->name || !*out->name || !out->version || !out->create || !out->step ||
+        !out->read_state || !out->destroy || (out->method_count > 0 && !out->methods)) {
+        snprintf(err, err_size, "plugin %s: descriptor lacks a name, version or required function; not loaded",
+                 label);
+        return -1;
+    }
+    if (out->precision != SB_PRECISION_FLOAT && out->precision != SB_PRECISION_DOUBLE) {
+        snprintf(err, err_size, "plugin %s: unknown precision %d; not loaded", label, (int)out->precision);
+        return -1;
+    }
+    return 0;
+}
+
+static sb_loaded_engine *append(sb_host *host)
+{
+    if (host->count == host->capacity) {
+        const size_t cap = host->capacity ? 2 * host->capacity : 8;
+        sb_loaded_engine *e = realloc(host->engines, cap * sizeof *e);
+        if (!e)
+            return NULL;
+        host->engines = e;
+        host->capacity = cap;
+    }
+    sb_loaded_engine *e = &host->engines[host->count++];
+    memset(e, 0, sizeof *e);
+    return e;
+}
+
+void sb_host_load_file(sb_host *host, const char *path)
+{
+    sb_loaded_engine *e = append(host);
+    if (!e)
+        return;
+    snprintf(e->path, sizeof e->path, "%s", path);
+    e->handle = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!e->handle) {
+        snprintf(e->error, sizeof e->error, "plugin %s: cannot load: %s", path, dlerror());
+        return;
+    }
+    void *sym = dlsym(e->handle, SB_PLUGIN_ENTRY_NAME);
+    if (!sym) {
+        snprintf(e->error, sizeof e->error, "plugin %s: no entry symbol %s; not loaded", path,
+                 SB_PLUGIN_ENTRY_NAME);
+        return;
+    }
+    sb_plugin_entry_fn entry;
+    memcpy(&entry, &sym, sizeof entry); /* object pointer -> function pointer, POSIX-sanctioned */
+    const sb_engine *desc = entry(SB_ABI_MAJOR, SB_ABI_MINOR);
+    if (sb_host_accept(desc, path, &e->engine, e->error, sizeof e->error) == 0) {
+        for (size_t i = 0; i + 1 < host->count; ++i) {
+            if (host->engines[i].ok && strcmp(host->engines[i].engine.name, e->engine.name) == 0) {
+                snprintf(e->error, sizeof e->error,
+                         "plugin %s: engine \"%s\" already loaded from %s; not loaded", path,
+                         e->engine.name, host->engines[i].path);
+                return;
+            }
+        }
+        e->ok = 1;
+    }
+}
+
+static int compare_names(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+void sb_host_load_dir(sb_host *host, const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return;
+    char *names[256];
+    size_t count = 0;
+    struct dirent *ent;
+    while ((ent = readdir(d)) != NULL && count < 256) {
+        const size_t len = strlen(ent->d_name);
+        if (len > 3 && strcmp(ent->d_name + len - 3, ".so") == 0)
+            names[count++] = strdup(ent->d_name);
+    }
+    closedir(d);
+    qsort(names, count, sizeof names[0], compare_names);
+    for (size_t i = 0; i < count; ++i) {
+        if (!names[i])
+            continue;
+        char path[1024];
+        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        sb_host_load_file(host, path);
+        free(names[i]);
+    }
+}
+
+const char *sb_host_default_dir(char *buf, size_t size)
+{
+    const char *env = getenv("STEPBENCH_PLUGIN_DIR");
+    if (env && *env) {
+        snprintf(buf, size, "%s", env);
+        return buf;
+    }
+    char exe[PATH_MAX];
+    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) {
+        snprintf(buf, size, "plugins");
+        return buf;
+    }
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (slash)
+        *slash = '\0';
+    snprintf(buf, size, "%s/../plugins", exe);
+    return buf;
+}
+
+const sb_loaded_engine *sb_host_find(const sb_host *host, const char *name)
+{
+    for (size_t i = 0; i < host->count; ++i)
+        if (host->engines[i].ok && strcmp(host->engines[i].engine.name, name) == 0)
+            return &host->engines[i];
+    return NULL;
+}
+
+const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name)
+{
+    for (uint32_t i = 0; i < engine->method_count; ++i)
+        if (strcmp(engine->methods[i].name, name) == 0)
+            return &engine->methods[i];
+    return NULL;
+}
+
+void sb_host_close(sb_host *host)
+{
+    for (size_t i = 0; i < host->count; ++i)
+        if (host->engines[i].handle)
+            dlclose(host->engines[i].handle);
+    free(host->engines);
+    memset(host, 0, sizeof *host);
+}

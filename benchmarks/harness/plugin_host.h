@@ -1,0 +1,57 @@
+/* stepbench harness — finding, loading and checking engine plugins.
+ *
+ * Plugins are shared modules exporting SB_PLUGIN_ENTRY_NAME. The host loads
+ * every *.so in the plugin directory (the build's plugins/ next to bin/, or
+ * $STEPBENCH_PLUGIN_DIR) plus any given with --plugin PATH, checks each
+ * descriptor's ABI major, minor and size, and keeps a copy of the fields it
+ * knows. A plugin that fails is kept with its reason; the others still run.
+ */
+#ifndef STEPBENCH_PLUGIN_HOST_H
+#define STEPBENCH_PLUGIN_HOST_H
+
+#include <stddef.h>
+
+#include "stepbench/plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct sb_loaded_engine {
+    char path[1024];
+    void *handle;        ///< dlopen handle, NULL when loading failed
+    int ok;              ///< descriptor accepted
+    char error[512];     ///< why not, when !ok
+    sb_engine engine;    ///< the descriptor's fields the host knows (zero beyond struct_size)
+} sb_loaded_engine;
+
+typedef struct sb_host {
+    sb_loaded_engine *engines;
+    size_t count, capacity;
+} sb_host;
+
+/// Checks a descriptor against this host (abi major, minor, struct_size) and
+/// copies the known fields into *out. 0 if accepted; else a one-line reason
+/// naming `label` and both versions.
+int sb_host_accept(const sb_engine *desc, const char *label, sb_engine *out, char *err,
+                   size_t err_size);
+
+/// Loads one plugin file; its entry (ok or not) is appended to the host.
+void sb_host_load_file(sb_host *host, const char *path);
+/// Loads every *.so in a directory, sorted by name. Missing directory: no-op.
+void sb_host_load_dir(sb_host *host, const char *dir);
+/// The default plugin directory: $STEPBENCH_PLUGIN_DIR, else ../plugins next
+/// to the running executable. Written into buf.
+const char *sb_host_default_dir(char *buf, size_t size);
+
+/// The accepted engine of that name, or NULL.
+const sb_loaded_engine *sb_host_find(const sb_host *host, const char *name);
+const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name);
+
+void sb_host_close(sb_host *host);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

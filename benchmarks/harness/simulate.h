@@ -1,0 +1,89 @@
+/* stepbench harness — running one scene on one engine.
+ *
+ * sb_simulate() steps an engine through the plugin ABI for round(duration/dt)
+ * steps, times the stepping loop alone, keeps the samples, and measures the
+ * error against the scene's closed-form reference when it has one. It ends
+ * a run early and cleanly when the state becomes non-finite ("diverged") or
+ * when the position error breaks the stability criterion of DESIGN.md §6
+ * ("unstable": error above 10 x the scene size); a deterministic replay then
+ * finds the exact first step at which it happened, so the timed loop never
+ * pays for per-step checks.
+ */
+#ifndef STEPBENCH_SIMULATE_H
+#define STEPBENCH_SIMULATE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "stepbench/plugin.h"
+#include "stepbench/reference.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct sb_run_config {
+    double dt;                 ///< step, s, > 0
+    double duration;           ///< s; <= 0: the scene's
+    int64_t samples;           ///< < 0: the scene's; 0: none
+    const sb_option *options;
+    size_t option_count;
+    int64_t check_interval;    ///< steps between finiteness/bound checks; default 256
+} sb_run_config;
+
+sb_run_config sb_run_config_default(void);
+
+typedef enum sb_run_status {
+    SB_RUN_OK = 0,
+    SB_RUN_DIVERGED = 1,   ///< state became NaN/Inf
+    SB_RUN_UNSTABLE = 2,   ///< error exceeded the stability bound
+    SB_RUN_SKIPPED = 3,    ///< the engine/method cannot express the scene
+    SB_RUN_FAILED = 4      ///< create or step returned an error
+} sb_run_status;
+
+const char *sb_run_status_name(sb_run_status status);
+
+typedef struct sb_run_result {
+    sb_run_status status;
+    char detail[512];          ///< reason or where it happened; "" when ok
+    int64_t steps;             ///< round(duration / dt)
+    int64_t steps_taken;
+    double duration, dt;
+    uint64_t setup_ns, wall_ns;
+    /* samples: count, times, positions and velocities (count * dof each) */
+    size_t dof;
+    size_t sample_count;
+    double *t, *x, *v;
+    /* reference */
+    int has_reference;
+    char reference[96];
+    double scene_size;         ///< m, for the stability bound
+    double max_pos, rms_pos;   ///< m, over samples (and the final state)
+    int has_energy;
+    double energy_drift;       ///< max |E - E0| / |E0| over samples
+    /* counters the engine reports */
+    size_t counter_count;
+    sb_counter counters[16];
+} sb_run_result;
+
+/// Runs; returns 0 when a result (any status) was produced, non-zero with a
+/// one-line message in err for invalid requests (bad dt, duration not a
+/// whole number of steps, out of memory).
+int sb_simulate(const sb_engine *engine, const char *method, const sb_scene *scene,
+                const sb_run_config *config, sb_run_result *result, char *err, size_t err_size);
+
+void sb_run_result_free(sb_run_result *result);
+
+/// The larger of the reference trajectory's extent over [0, duration] and
+/// the longest spring rest length (at least 1e-3 m, so a resting scene
+/// still has a bound).
+double sb_scene_size(const sb_scene *scene, const sb_reference *ref, double duration);
+
+/// Largest particle position error |x_i - xref_i| (dof-long arrays).
+double sb_max_particle_error(const double *x, const double *xref, size_t particles, int dim);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,25 @@
+# The C core: particle system, forces, steppers, scenes, references.
+find_library(MATH_LIBRARY m REQUIRED)
+
+add_library(stepbench_core STATIC
+  src/system.c
+  src/spring.c
+  src/steppers_explicit.c
+  src/stepper_table.c
+  src/scene.c
+  src/scene_load.c
+  src/generators.c
+  src/reference.c)
+target_include_directories(stepbench_core PUBLIC include PRIVATE src)
+target_compile_definitions(stepbench_core PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(stepbench_core PUBLIC PkgConfig::JANSSON ${MATH_LIBRARY})
+# Keep the core's symbols out of the plugin modules' dynamic symbol tables.
+set_target_properties(stepbench_core PROPERTIES C_VISIBILITY_PRESET hidden)
+
+# The core registered as the engine "core" through the plugin ABI.
+add_library(stepbench_engine_core MODULE src/core_plugin.c)
+target_link_libraries(stepbench_engine_core PRIVATE stepbench_core)
+set_target_properties(stepbench_engine_core PROPERTIES
+  PREFIX "" OUTPUT_NAME "sb_engine_core"
+  LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_PLUGIN_DIR}
+  C_VISIBILITY_PRESET hidden)

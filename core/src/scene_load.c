@@ -1,0 +1,713 @@
+/* Reading and validating scene JSON (jansson).
+ *
+ * Every field is checked for presence, type and range; an error is one line
+ * "FILE: JSON.PATH: expected ..., got ...". The loader knows each object's
+ * allowed keys, so a misspelt field is an error rather than a silent default.
+ */
+#include "stepbench/scene_load.h"
+
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "generators.h"
+#include "stepbench/reference.h"
+
+typedef struct loader {
+    const char *label; /* file name in messages */
+    char *err;
+    size_t err_size;
+    int dim;
+} loader;
+
+#define PATH_MAX_LEN 256
+
+static int fail(loader *L, const char *path, const char *fmt, ...)
+{
+    char msg[512];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (path && *path)
+        snprintf(L->err, L->err_size, "%s: %s: %s", L->label, path, msg);
+    else
+        snprintf(L->err, L->err_size, "%s: %s", L->label, msg);
+    return -1;
+}
+
+static void join(char *out, const char *parent, const char *key)
+{
+    if (parent && *parent)
+        snprintf(out, PATH_MAX_LEN, "%s.%s", parent, key);
+    else
+        snprintf(out, PATH_MAX_LEN, "%s", key);
+}
+
+static void join_index(char *out, const char *parent, size_t i)
+{
+    snprintf(out, PATH_MAX_LEN, "%s[%zu]", parent, i);
+}
+
+static const char *type_name(const json_t *j)
+{
+    switch (json_typeof(j)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: return "a string";
+    case JSON_INTEGER: return "an integer";
+    case JSON_REAL: return "a number";
+    case JSON_TRUE:
+    case JSON_FALSE: return "a boolean";
+    case JSON_NULL: return "null";
+    }
+    return "a value";
+}
+
+/* Rejects keys of `obj` not in the NULL-terminated `allowed`. */
+static int check_keys(loader *L, json_t *obj, const char *path, const char *const *allowed)
+{
+    const char *key;
+    json_t *value;
+    json_object_foreach(obj, key, value) {
+        int known = 0;
+        for (const char *const *a = allowed; *a; ++a)
+            if (strcmp(key, *a) == 0)
+                known = 1;
+        if (!known) {
+            char list[256] = "", p[PATH_MAX_LEN];
+            for (const char *const *a = allowed; *a; ++a) {
+                if (a != allowed)
+                    strncat(list, ", ", sizeof list - strlen(list) - 1);
+                strncat(list, *a, sizeof list - strlen(list) - 1);
+            }
+            join(p, path, key);
+            return fail(L, p, "unknown field; expected one of %s", list);
+        }
+    }
+    return 0;
+}
+
+typedef enum range { ANY, POSITIVE, NONNEGATIVE, UNIT, BELOW_ONE } range;
+
+static const char *range_text(range r)
+{
+    switch (r) {
+    case ANY: return "a finite number";
+    case POSITIVE: return "a number > 0";
+    case NONNEGATIVE: return "a number >= 0";
+    case UNIT: return "a number in [0, 1]";
+    case BELOW_ONE: return "a number in [0, 1)";
+    }
+    return "a number";
+}
+
+static int in_range(double x, range r)
+{
+    if (!isfinite(x))
+        return 0;
+    switch (r) {
+    case ANY: return 1;
+    case POSITIVE: return x > 0.0;
+    case NONNEGATIVE: return x >= 0.0;
+    case UNIT: return x >= 0.0 && x <= 1.0;
+    case BELOW_ONE: return x >= 0.0 && x < 1.0;
+    }
+    return 0;
+}
+
+/* A number at obj[key]; *out keeps its default when the key is absent
+ * and not required. */
+static int read_number(loader *L, json_t *obj, const char *parent, const char *key, range r,
+                       int required, double *out)
+{
+    char p[PATH_MAX_LEN];
+    join(p, parent, key);
+    json_t *j = json_object_get(obj, key);
+    if (!j) {
+        if (required)
+            return fail(L, p, "missing; expected %s", range_text(r));
+        return 0;
+    }
+    if (!json_is_number(j))
+        return fail(L, p, "expected %s, got %s", range_text(r), type_name(j));
+    const double x = json_number_value(j);
+    if (!in_range(x, r))
+        return fail(L, p, "expected %s, got %g", range_text(r), x);
+    *out = x;
+    return 0;
+}
+
+static int read_integer(loader *L, json_t *obj, const char *parent, const char *key,
+                        long long lo, long long hi, int required, long long *out)
+{
+    char p[PATH_MAX_LEN];
+    join(p, parent, key);
+    json_t *j = json_object_get(obj, key);
+    if (!j) {
+        if (required)
+            return fail(L, p, "missing; expected an integer in [%lld, %lld]", lo, hi);
+        return 0;
+    }
+    if (!json_is_integer(j))
+        return fail(L, p, "expected an integer in [%lld, %lld], got %s", lo, hi, type_name(j));
+    const long long x = (long long)json_integer_value(j);
+    if (x < lo || x > hi)
+        return fail(L, p, "expected an integer in [%lld, %lld], got %lld", lo, hi, x);
+    *out = x;
+    return 0;
+}
+
+static int read_bool(loader *L, json_t *obj, const char *parent, const char *key, int *out)
+{
+    char p[PATH_MAX_LEN];
+    join(p, parent, key);
+    json_t *j = json_object_get(obj, key);
+    if (!j)
+        return 0;
+    if (!json_is_boolean(j))
+        return fail(L, p, "expected true or false, got %s", type_name(j));
+    *out = json_is_true(j);
+    return 0;
+}
+
+/* A string that must be one of `choices`; *out gets its index. */
+static int read_enum(loader *L, json_t *obj, const char *parent, const char *key,
+                     const char *const *choices, int required, int *out)
+{
+    char p[PATH_MAX_LEN], list[256] = "";
+    join(p, parent, key);
+    for (const char *const *c = choices; *c; ++c) {
+        if (c != choices)
+            strncat(list, ", ", sizeof list - strlen(list) - 1);
+        strncat(list, "\"", sizeof list - strlen(list) - 1);
+        strncat(list, *c, sizeof list - strlen(list) - 1);
+        strncat(list, "\"", sizeof list - strlen(list) - 1);
+    }
+    json_t *j = json_object_get(obj, key);
+    if (!j) {
+        if (required)
+            return fail(L, p, "missing; expected one of %s", list);
+        return 0;
+    }
+    if (!json_is_string(j))
+        return fail(L, p, "expected one of %s, got %s", list, type_name(j));
+    for (int i = 0; choices[i]; ++i) {
+        if (strcmp(json_string_value(j), choices[i]) == 0) {
+            *out = i;
+            return 0;
+        }
+    }
+    return fail(L, p, "expected one of %s, got \"%s\"", list, json_string_value(j));
+}
+
+/* A vector of L->dim numbers; in 2-D a third component is allowed if zero. */
+static int read_vector(loader *L, json_t *obj, const char *parent, const char *key,
+                       int required, double out[3])
+{
+    char p[PATH_MAX_LEN];
+    join(p, parent, key);
+    json_t *j = json_object_get(obj, key);
+    const char *expect = L->dim == 2 ? "an array of 2 numbers" : "an array of 3 numbers";
+    if (!j) {
+        if (required)
+            return fail(L, p, "missing; expected %s", expect);
+        return 0;
+    }
+    if (!json_is_array(j))
+        return fail(L, p, "expected %s, got %s", expect, type_name(j));
+    const size_t len = json_array_size(j);
+    if (!(len == (size_t)L->dim || (L->dim == 2 && len == 3)))
+        return fail(L, p, "expected %s, got an array of %zu", expect, len);
+    double v[3] = {0, 0, 0};
+    for (size_t i = 0; i < len; ++i) {
+        char pi[PATH_MAX_LEN];
+        join_index(pi, p, i);
+        json_t *e = json_array_get(j, i);
+        if (!json_is_number(e))
+            return fail(L, pi, "expected a finite number, got %s", type_name(e));
+        v[i] = json_number_value(e);
+        if (!isfinite(v[i]))
+            return fail(L, pi, "expected a finite number, got %g", v[i]);
+    }
+    if (L->dim == 2 && v[2] != 0.0) {
+        char pz[PATH_MAX_LEN];
+        join_index(pz, p, 2);
+        return fail(L, pz, "a 2-D scene needs z = 0, got %g", v[2]);
+    }
+    memcpy(out, v, sizeof v);
+    return 0;
+}
+
+static json_t *read_object(loader *L, json_t *obj, const char *parent, const char *key, int *rc)
+{
+    char p[PATH_MAX_LEN];
+    join(p, parent, key);
+    json_t *j = json_object_get(obj, key);
+    *rc = 0;
+    if (j && !json_is_object(j)) {
+        *rc = fail(L, p, "expected an object, got %s", type_name(j));
+        return NULL;
+    }
+    return j;
+}
+
+static json_t *read_array(loader *L, json_t *obj, const char *key, int required, int *rc)
+{
+    json_t *j = json_object_get(obj, key);
+    *rc = 0;
+    if (!j) {
+        if (required)
+            *rc = fail(L, key, "missing; expected an array");
+        return NULL;
+    }
+    if (!json_is_array(j)) {
+        *rc = fail(L, key, "expected an array, got %s", type_name(j));
+        return NULL;
+    }
+    return j;
+}
+
+static int element_object(loader *L, json_t *arr, size_t i, const char *key, char *path,
+                          json_t **out)
+{
+    join_index(path, key, i);
+    *out = json_array_get(arr, i);
+    if (!json_is_object(*out))
+        return fail(L, path, "expected an object, got %s", type_name(*out));
+    return 0;
+}
+
+/* ---- particles, springs, colliders, contact ---------------------------- */
+
+static int read_particles(loader *L, json_t *arr, sb_scene *s)
+{
+    static const char *const keys[] = {"x", "v", "mass", "radius", "fixed", NULL};
+    const size_t n = json_array_size(arr);
+    if (n == 0)
+        return fail(L, "particles", "expected at least one particle, got an empty array");
+    s->particles = calloc(n, sizeof(sb_particle));
+    if (!s->particles)
+        return fail(L, "particles", "out of memory for %zu particles", n);
+    s->particle_count = n;
+    for (size_t i = 0; i < n; ++i) {
+        char p[PATH_MAX_LEN];
+        json_t *o;
+        sb_particle *q = &s->particles[i];
+        q->mass = 1.0;
+        if (element_object(L, arr, i, "particles", p, &o) || check_keys(L, o, p, keys) ||
+            read_vector(L, o, p, "x", 1, q->x) || read_vector(L, o, p, "v", 0, q->v) ||
+            read_number(L, o, p, "mass", POSITIVE, 0, &q->mass) ||
+            read_number(L, o, p, "radius", NONNEGATIVE, 0, &q->radius) ||
+            read_bool(L, o, p, "fixed", &q->fixed))
+            return -1;
+    }
+    return 0;
+}
+
+static int read_springs(loader *L, json_t *arr, sb_scene *s)
+{
+    static const char *const keys[] = {"a", "b", "k", "rest", "damping", NULL};
+    const size_t n = json_array_size(arr);
+    if (n == 0)
+        return 0;
+    s->springs = calloc(n, sizeof(sb_spring));
+    if (!s->springs)
+        return fail(L, "springs", "out of memory for %zu springs", n);
+    s->spring_count = n;
+    const long long last = (long long)s->particle_count - 1;
+    for (size_t i = 0; i < n; ++i) {
+        char p[PATH_MAX_LEN], pb[PATH_MAX_LEN];
+        json_t *o;
+        long long a = 0, b = 0;
+        sb_spring *sp = &s->springs[i];
+        if (element_object(L, arr, i, "springs", p, &o) || check_keys(L, o, p, keys))
+            return -1;
+        join(pb, p, "a");
+        json_t *ja = json_object_get(o, "a");
+        if (ja && json_is_integer(ja) && (json_integer_value(ja) < 0 || json_integer_value(ja) > last))
+            return fail(L, pb, "expected a particle index in [0, %lld], got %lld", last,
+                        (long long)json_integer_value(ja));
+        if (read_integer(L, o, p, "a", 0, last, 1, &a))
+            return -1;
+        join(pb, p, "b");
+        json_t *jb = json_object_get(o, "b");
+        if (jb && json_is_integer(jb) && (json_integer_value(jb) < 0 || json_integer_value(jb) > last))
+            return fail(L, pb, "expected a particle index in [0, %lld], got %lld", last,
+                        (long long)json_integer_value(jb));
+        if (read_integer(L, o, p, "b", 0, last, 1, &b))
+            return -1;
+        if (a == b)
+            return fail(L, pb, "expected a particle other than a (%lld), got %lld", a, b);
+        sp->a = (uint32_t)a;
+        sp->b = (uint32_t)b;
+        /* Rest length defaults to the initial distance of the two ends. */
+        double d2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+            const double diff = s->particles[a].x[d] - s->particles[b].x[d];
+            d2 += diff * diff;
+        }
+        sp->rest = sqrt(d2);
+        if (read_number(L, o, p, "k", NONNEGATIVE, 1, &sp->k) ||
+            read_number(L, o, p, "rest", NONNEGATIVE, 0, &sp->rest) ||
+            read_number(L, o, p, "damping", NONNEGATIVE, 0, &sp->damping))
+            return -1;
+    }
+    return 0;
+}
+
+static int read_colliders(loader *L, json_t *arr, sb_scene *s)
+{
+    static const char *const types[] = {"plane", "sphere", "box", NULL};
+    static const char *const plane_keys[] = {"type", "normal", "offset", NULL};
+    static const char *const sphere_keys[] = {"type", "center", "radius", "inside", NULL};
+    static const char *const box_keys[] = {"type", "min", "max", NULL};
+    const size_t n = json_array_size(arr);
+    if (n == 0)
+        return 0;
+    s->colliders = calloc(n, sizeof(sb_collider));
+    if (!s->colliders)
+        return fail(L, "colliders", "out of memory for %zu colliders", n);
+    s->collider_count = n;
+    for (size_t i = 0; i < n; ++i) {
+        char p[PATH_MAX_LEN], q[PATH_MAX_LEN];
+        json_t *o;
+        int type = 0;
+        sb_collider *c = &s->colliders[i];
+        if (element_object(L, arr, i, "colliders", p, &o) ||
+            read_enum(L, o, p, "type", types, 1, &type))
+            return -1;
+        c->type = (sb_collider_type)(type + 1);
+        if (c->type == SB_COLLIDER_PLANE) {
+            if (check_keys(L, o, p, plane_keys) || read_vector(L, o, p, "normal", 1, c->normal) ||
+                read_number(L, o, p, "offset", ANY, 0, &c->offset))
+                return -1;
+            const double len = sqrt(c->normal[0] * c->normal[0] + c->normal[1] * c->normal[1] +
+                                    c->normal[2] * c->normal[2]);
+            join(q, p, "normal");
+            if (!(len > 0.0))
+                return fail(L, q, "expected a non-zero vector, got [0, 0, 0]");
+            for (int d = 0; d < 3; ++d)
+                c->normal[d] /= len;
+        } else if (c->type == SB_COLLIDER_SPHERE) {
+            if (check_keys(L, o, p, sphere_keys) || read_vector(L, o, p, "center", 1, c->center) ||
+                read_number(L, o, p, "radius", POSITIVE, 1, &c->radius) ||
+                read_bool(L, o, p, "inside", &c->inside))
+                return -1;
+        } else {
+            if (check_keys(L, o, p, box_keys) || read_vector(L, o, p, "min", 1, c->min) ||
+                read_vector(L, o, p, "max", 1, c->max))
+                return -1;
+            for (int d = 0; d < L->dim; ++d) {
+                if (!(c->min[d] < c->max[d])) {
+                    join(q, p, "max");
+                    char qi[PATH_MAX_LEN];
+                    join_index(qi, q, (size_t)d);
+                    return fail(L, qi, "expected a number > min (%g), got %g", c->min[d],
+                                c->max[d]);
+                }
+            }
+        }
+    }
+    return 0;
+}
+
+static int read_contact(loader *L, json_t *o, sb_scene *s)
+{
+    static const char *const keys[] = {"restitution", "friction", "mode", "pairs", NULL};
+    static const char *const modes[] = {"backup", "project", NULL};
+    int mode = (int)s->contact.mode;
+    if (check_keys(L, o, "contact", keys) ||
+        read_number(L, o, "contact", "restitution", UNIT, 0, &s->contact.restitution) ||
+        read_number(L, o, "contact", "friction", NONNEGATIVE, 0, &s->contact.friction) ||
+        read_enum(L, o, "contact", "mode", modes, 0, &mode) ||
+        read_bool(L, o, "contact", "pairs", &s->contact.pairs))
+        return -1;
+    s->contact.mode = (sb_contact_mode)mode;
+    return 0;
+}
+
+/* ---- generators --------------------------------------------------------- */
+
+typedef enum param_kind { P_REAL, P_INT, P_ENUM } param_kind;
+
+typedef struct param_spec {
+    const char *name;
+    param_kind kind;
+    range r;                       /* P_REAL */
+    long long lo, hi;              /* P_INT */
+    const char *const *choices;    /* P_ENUM (stored as int) */
+    size_t offset;
+} param_spec;
+
+static const char *const distributions[] = {"uniform", "clustered", NULL};
+
+#define REAL(s, f, rg) {#f, P_REAL, rg, 0, 0, NULL, offsetof(s, f)}
+#define INT(s, f, l, h) {#f, P_INT, ANY, l, h, NULL, offsetof(s, f)}
+#define ENUM(s, f, c) {#f, P_ENUM, ANY, 0, 0, c, offsetof(s, f)}
+#define LARGE 1000000000000LL /* sizes are checked against memory separately */
+
+static const param_spec chain_specs[] = {
+    INT(sb_chain_params, n, 2, LARGE),
+    REAL(sb_chain_params, spacing, POSITIVE),
+    REAL(sb_chain_params, rest, NONNEGATIVE),
+    REAL(sb_chain_params, k, NONNEGATIVE),
+    REAL(sb_chain_params, damping, NONNEGATIVE),
+    REAL(sb_chain_params, mass, POSITIVE),
+    REAL(sb_chain_params, radius, NONNEGATIVE),
+    INT(sb_chain_params, stiff_link, 0, LARGE),
+    REAL(sb_chain_params, stiff_k, NONNEGATIVE),
+    {NULL, P_REAL, ANY, 0, 0, NULL, 0}};
+
+static const param_spec cloth_specs[] = {
+    INT(sb_cloth_params, n, 2, 1000000),
+    REAL(sb_cloth_params, spacing, POSITIVE),
+    REAL(sb_cloth_params, k, NONNEGATIVE),
+    REAL(sb_cloth_params, shear_k, NONNEGATIVE),
+    REAL(sb_cloth_params, damping, NONNEGATIVE),
+    REAL(sb_cloth_params, mass, POSITIVE),
+    REAL(sb_cloth_params, height, ANY),
+    REAL(sb_cloth_params, radius, NONNEGATIVE),
+    {NULL, P_REAL, ANY, 0, 0, NULL, 0}};
+
+static const param_spec cloud_specs[] = {
+    INT(sb_cloud_params, n, 1, LARGE),
+    INT(sb_cloud_params, seed, 0, 9223372036854775807LL),
+    ENUM(sb_cloud_params, distribution, distributions),
+    REAL(sb_cloud_params, radius, POSITIVE),
+    REAL(sb_cloud_params, radius_spread, BELOW_ONE),
+    REAL(sb_cloud_params, neighbours, POSITIVE),
+    INT(sb_cloud_params, clusters, 1, LARGE),
+    REAL(sb_cloud_params, mass, POSITIVE),
+    {NULL, P_REAL, ANY, 0, 0, NULL, 0}};
+
+static int read_params(loader *L, json_t *params, const param_spec *specs, void *out)
+{
+    const char *keys[16];
+    size_t k = 0;
+    for (const param_spec *sp = specs; sp->name; ++sp)
+        keys[k++] = sp->name;
+    keys[k] = NULL;
+    if (!params)
+        return 0;
+    if (check_keys(L, params, "params", keys))
+        return -1;
+    for (const param_spec *sp = specs; sp->name; ++sp) {
+        char *field = (char *)out + sp->offset;
+        switch (sp->kind) {
+        case P_REAL:
+            if (read_number(L, params, "params", sp->name, sp->r, 0, (double *)field))
+                return -1;
+            break;
+        case P_INT:
+            if (read_integer(L, params, "params", sp->name, sp->lo, sp->hi, 0, (long long *)field))
+                return -1;
+            break;
+        case P_ENUM:
+            if (read_enum(L, params, "params", sp->name, sp->choices, 0, (int *)field))
+                return -1;
+            break;
+        }
+    }
+    return 0;
+}
+
+static int run_generator(loader *L, json_t *root, sb_scene *s)
+{
+    static const char *const generators[] = {"chain", "cloth", "sphere_cloud", NULL};
+    int which = 0, rc = 0;
+    char msg[384];
+    if (read_enum(L, root, "", "generator", generators, 1, &which))
+        return -1;
+    if (json_object_get(root, "particles"))
+        return fail(L, "particles", "not allowed with a generator (the generator makes them)");
+    if (json_object_get(root, "springs"))
+        return fail(L, "springs", "not allowed with a generator (the generator makes them)");
+    json_t *params = read_object(L, root, "", "params", &rc);
+    if (rc)
+        return -1;
+    if (which == 0) {
+        sb_chain_params p = sb_chain_params_default();
+        if (read_params(L, params, chain_specs, &p))
+            return -1;
+        if (p.stiff_link > p.n - 2)
+            return fail(L, "params.stiff_link", "expected a spring index in [0, %lld], got %lld",
+                        p.n - 2, p.stiff_link);
+        if (p.stiff_k < 0.0)
+            p.stiff_k = 1e4 * p.k;
+        rc = sb_generate_chain(&p, s, msg, sizeof msg);
+    } else if (which == 1) {
+        sb_cloth_params p = sb_cloth_params_default();
+        if (read_params(L, params, cloth_specs, &p))
+            return -1;
+        rc = sb_generate_cloth(&p, s, msg, sizeof msg);
+    } else {
+        sb_cloud_params p = sb_cloud_params_default();
+        if (read_params(L, params, cloud_specs, &p))
+            return -1;
+        rc = sb_generate_cloud(&p, s, msg, sizeof msg);
+    }
+    if (rc)
+        return fail(L, "params", "%s", msg);
+    return 0;
+}
+
+/* ---- the scene ---------------------------------------------------------- */
+
+static char *name_from_label(const char *label)
+{
+    const char *base = strrchr(label, '/');
+    base = base ? base + 1 : label;
+    size_t len = strlen(base);
+    if (len > 5 && strcmp(base + len - 5, ".json") == 0)
+        len -= 5;
+    char *name = malloc(len + 1);
+    if (name) {
+        memcpy(name, base, len);
+        name[len] = '\0';
+    }
+    return name;
+}
+
+static int read_scene(loader *L, json_t *root, sb_scene *s)
+{
+    static const char *const keys[] = {"name",   "dim",       "gravity",   "duration",
+                                       "samples", "particles", "springs",  "drag",
+                                       "colliders", "contact", "reference", "generator",
+                                       "params", NULL};
+    static const char *const reference_keys[] = {"kind", NULL};
+    static const char *const reference_kinds[] = {"auto", "analytic", "none", NULL};
+    int rc = 0;
+    if (!json_is_object(root))
+        return fail(L, NULL, "expected a JSON object at the top level, got %s", type_name(root));
+    if (check_keys(L, root, "", keys))
+        return -1;
+
+    json_t *jname = json_object_get(root, "name");
+    if (jname && !json_is_string(jname))
+        return fail(L, "name", "expected a string, got %s", type_name(jname));
+    s->name = jname ? strdup(json_string_value(jname)) : name_from_label(L->label);
+    if (!s->name)
+        return fail(L, "name", "out of memory");
+
+    long long dim = 3, samples = s->samples;
+    json_t *jdim = json_object_get(root, "dim");
+    if (jdim && (!json_is_integer(jdim) ||
+                 (json_integer_value(jdim) != 2 && json_integer_value(jdim) != 3))) {
+        if (json_is_integer(jdim))
+            return fail(L, "dim", "expected 2 or 3, got %lld", (long long)json_integer_value(jdim));
+        return fail(L, "dim", "expected 2 or 3, got %s", type_name(jdim));
+    }
+    if (jdim)
+        dim = json_integer_value(jdim);
+    s->dim = (int)dim;
+    L->dim = s->dim;
+
+    if (read_vector(L, root, "", "gravity", 0, s->gravity) ||
+        read_number(L, root, "", "duration", POSITIVE, 1, &s->duration) ||
+        read_integer(L, root, "", "samples", 0, 100000000, 0, &samples) ||
+        read_number(L, root, "", "drag", NONNEGATIVE, 0, &s->drag))
+        return -1;
+    if (samples == 1)
+        return fail(L, "samples", "expected 0 (no samples) or at least 2 (both ends included), got 1");
+    s->samples = samples;
+
+    if (json_object_get(root, "generator")) {
+        if (run_generator(L, root, s))
+            return -1;
+    } else {
+        if (json_object_get(root, "params"))
+            return fail(L, "params", "only allowed with a generator");
+        json_t *particles = read_array(L, root, "particles", 1, &rc);
+        if (rc || read_particles(L, particles, s))
+            return -1;
+        json_t *springs = read_array(L, root, "springs", 0, &rc);
+        if (rc || (springs && read_springs(L, springs, s)))
+            return -1;
+    }
+
+    json_t *colliders = read_array(L, root, "colliders", 0, &rc);
+    if (rc || (colliders && read_colliders(L, colliders, s)))
+        return -1;
+    json_t *contact = read_object(L, root, "", "contact", &rc);
+    if (rc || (contact && read_contact(L, contact, s)))
+        return -1;
+
+    json_t *reference = read_object(L, root, "", "reference", &rc);
+    if (rc)
+        return -1;
+    if (reference) {
+        int kind = 0;
+        if (check_keys(L, reference, "reference", reference_keys) ||
+            read_enum(L, reference, "reference", "kind", reference_kinds, 1, &kind))
+            return -1;
+        s->reference = kind == 2 ? SB_REFERENCE_NONE : SB_REFERENCE_AUTO;
+        if (kind == 1) {
+            sb_reference ref;
+            char why[256];
+            if (sb_reference_detect(s, &ref, why, sizeof why) == SB_FORM_NONE)
+                return fail(L, "reference.kind",
+                            "\"analytic\" but the scene has no closed form (%s)", why);
+        }
+    }
+    return 0;
+}
+
+int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene *scene,
+                   char *err, size_t err_size)
+{
+    loader L = {label, err, err_size, 3};
+    json_error_t jerr;
+    *scene = sb_scene_default();
+    json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES, &jerr);
+    if (!root) {
+        snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", label, jerr.line, jerr.column,
+                 jerr.text);
+        return -1;
+    }
+    const int rc = read_scene(&L, root, scene);
+    json_decref(root);
+    if (rc)
+        sb_scene_free(scene);
+    return rc;
+}
+
+int sb_scene_load(const char *path, sb_scene *scene, char *err, size_t err_size)
+{
+    *scene = sb_scene_default();
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, err_size, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = 1 << 16, len = 0;
+    char *text = malloc(cap);
+    while (text) {
+        const size_t got = fread(text + len, 1, cap - len, f);
+        len += got;
+        if (len < cap)
+            break;
+        char *bigger = realloc(text, cap * 2);
+        if (!bigger) {
+            free(text);
+            text = NULL;
+            break;
+        }
+        text = bigger;
+        cap *= 2;
+    }
+    const int read_error = ferror(f);
+    fclose(f);
+    if (!text || read_error) {
+        free(text);
+        snprintf(err, err_size, "%s: cannot read: %s", path, text ? "read error" : "out of memory");
+        return -1;
+    }
+    const int rc = sb_scene_parse(text, len, path, scene, err, err_size);
+    free(text);
+    return rc;
+}
