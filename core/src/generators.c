@@ -218,9 +218,10 @@ int sb_generate_cloud(const sb_cloud_params *p, sb_scene *scene, char *err, size
         for (size_t c = 0; c < clusters; ++c)
             for (int d = 0; d < 3; ++d)
                 centres[3 * c + (size_t)d] = d < dim ? side * uniform01(&state) : 0.0;
-        /* Each cluster's standard deviation: a quarter of the spacing the
-         * clusters would have on a regular grid. */
-        spread = side / (4.0 * root_dim((double)clusters, dim));
+        /* Each cluster's standard deviation: a tenth of the spacing the
+         * clusters would have on a regular grid, so clusters are dense
+         * (about 8x the uniform pair count in 2-D, 20x in 3-D). */
+        spread = side / (10.0 * root_dim((double)clusters, dim));
     }
     for (size_t i = 0; i < n; ++i) {
         sb_particle *q = &scene->particles[i];

@@ -665,8 +665,19 @@ int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene 
     *scene = sb_scene_default();
     json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES, &jerr);
     if (!root) {
-        snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", label, jerr.line, jerr.column,
-                 jerr.text);
+        /* jansson reads NaN/Infinity as bad tokens and 1e999 as overflow;
+         * say plainly that numbers must be finite. */
+        const char *reason = jerr.text;
+        if (strstr(jerr.text, "real number overflow"))
+            reason = "number out of range (numbers must be finite doubles)";
+        else if (strstr(jerr.text, "invalid token near 'NaN'") ||
+                 strstr(jerr.text, "invalid token near 'nan'") ||
+                 strstr(jerr.text, "invalid token near 'Inf") ||
+                 strstr(jerr.text, "invalid token near 'inf") ||
+                 strstr(jerr.text, "invalid token near '-Inf") ||
+                 strstr(jerr.text, "invalid token near '-inf"))
+            reason = "NaN and Infinity are not numbers in JSON (numbers must be finite)";
+        snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", label, jerr.line, jerr.column, reason);
         return -1;
     }
     const int rc = read_scene(&L, root, scene);

@@ -11,7 +11,8 @@ static const sb_stepper_info steppers[] = {
     {"rk4", 4, "classical Runge-Kutta, four slopes (order 4)", 5, sb_step_rk4},
     {"symplectic_euler", 1, "symplectic Euler: v += h a, then x += h v (order 1)", 1,
      sb_step_symplectic_euler},
-    {"verlet", 2, "velocity Verlet: half kick, drift, half kick (order 2)", 1, sb_step_verlet},
+    {"verlet", 2, "velocity Verlet: x += h v + h^2 a/2, v += h (a0 + a1)/2 (order 2)", 3,
+     sb_step_verlet},
 };
 
 size_t sb_stepper_count(void) { return sizeof steppers / sizeof steppers[0]; }

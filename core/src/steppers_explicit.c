@@ -130,24 +130,27 @@ void sb_step_symplectic_euler(const sb_dynamics *dyn, double *x, double *v, doub
     }
 }
 
-/* Velocity Verlet — kick half, drift, kick half:
- *     vh = v0 + (h/2) a(x0, v0),   x1 = x0 + h vh,
- *     v1 = vh + (h/2) a(x1, vh).
- * For position-only forces this is the classic velocity Verlet, symplectic
- * and time-reversible, global order 2, stable for h < 2/w. Velocity-
- * dependent forces (drag, spring damping) are evaluated with the half-step
- * velocity vh, which keeps the scheme explicit and second order; on pure
- * decay it gives R = (1 - h k / 2)^2, stable for h < 4/k. */
+/* Velocity Verlet — Taylor for x, trapezoid for v:
+ *     x1 = x0 + h v0 + (h^2/2) a0,             a0 = a(x0, v0)
+ *     v1 = v0 + (h/2) (a0 + a1),               a1 = a(x1, v0 + h a0).
+ * For position-only forces a1 = a(x1) and this is the classic velocity
+ * Verlet: symplectic, time-reversible, global order 2, stable for
+ * h < 2/w. Velocity-dependent forces (drag, spring damping) would make a1
+ * implicit in v1; evaluating them at the Euler-predicted velocity v0 + h a0
+ * keeps the scheme explicit and second order. On pure decay it then gives
+ * R = 1 - hk + (hk)^2/2, stable for h < 2/k, and its positions accumulate
+ * h v0 (1 - hk/2) per step, whose sum over the decay is exact at the limit. */
 void sb_step_verlet(const sb_dynamics *dyn, double *x, double *v, double t, double h,
                     double *scratch)
 {
-    double *a = scratch;
-    dyn->accel(dyn->context, x, v, t, a);
-    for (size_t i = 0; i < dyn->dof; ++i) {
-        v[i] += 0.5 * h * a[i];
-        x[i] += h * v[i];
+    const size_t n = dyn->dof;
+    double *a0 = scratch, *v_predicted = scratch + n, *a1 = scratch + 2 * n;
+    dyn->accel(dyn->context, x, v, t, a0);
+    for (size_t i = 0; i < n; ++i) {
+        x[i] += h * v[i] + 0.5 * h * h * a0[i];
+        v_predicted[i] = v[i] + h * a0[i];
     }
-    dyn->accel(dyn->context, x, v, t + h, a);
-    for (size_t i = 0; i < dyn->dof; ++i)
-        v[i] += 0.5 * h * a[i];
+    dyn->accel(dyn->context, x, v_predicted, t + h, a1);
+    for (size_t i = 0; i < n; ++i)
+        v[i] += 0.5 * h * (a0[i] + a1[i]);
 }

@@ -1,0 +1,75 @@
+// Shared helpers for the tests: the core engine loaded through the plugin
+// ABI exactly as the stepbench command loads it, scene files, runs.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "plugin_host.h"
+#include "simulate.h"
+#include "stepbench/scene_load.h"
+}
+
+namespace sbtest {
+
+inline std::string scene_path(const std::string &name)
+{
+    return std::string(STEPBENCH_SOURCE_DIR) + "/benchmarks/scenes/" + name + ".json";
+}
+
+// A loaded scene that frees itself.
+struct Scene {
+    sb_scene s{};
+    explicit Scene(const std::string &name)
+    {
+        char err[1024];
+        if (sb_scene_load(scene_path(name).c_str(), &s, err, sizeof err) != 0)
+            throw std::runtime_error(err);
+    }
+    Scene(const Scene &) = delete;
+    Scene &operator=(const Scene &) = delete;
+    ~Scene() { sb_scene_free(&s); }
+};
+
+// The plugins of the build directory, loaded once per test process.
+inline const sb_host &host()
+{
+    static sb_host h = [] {
+        sb_host loaded{};
+        sb_host_load_dir(&loaded, STEPBENCH_PLUGIN_DIR);
+        return loaded;
+    }();
+    return h;
+}
+
+inline const sb_engine &engine(const char *name)
+{
+    const sb_loaded_engine *e = sb_host_find(&host(), name);
+    if (!e)
+        throw std::runtime_error(std::string("engine not loaded: ") + name);
+    return e->engine;
+}
+
+// One run; throws on an invalid request.
+struct Run {
+    sb_run_result r{};
+    Run(const sb_scene &scene, const char *method, double dt, double duration = 0.0,
+        long long samples = -1, const char *engine_name = "core")
+    {
+        sb_run_config cfg = sb_run_config_default();
+        cfg.dt = dt;
+        cfg.duration = duration;
+        cfg.samples = samples;
+        char err[1024];
+        if (sb_simulate(&engine(engine_name), method, &scene, &cfg, &r, err, sizeof err) != 0)
+            throw std::runtime_error(err);
+    }
+    Run(const Run &) = delete;
+    Run &operator=(const Run &) = delete;
+    ~Run() { sb_run_result_free(&r); }
+};
+
+}  // namespace sbtest

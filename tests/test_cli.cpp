@@ -1,0 +1,406 @@
+// The stepbench command, run as a user runs it: its JSON parsed field by
+// field, and every bad input answered with its exact one-line error, a
+// non-zero exit status and no output file.
+#include <gtest/gtest.h>
+
+#include <jansson.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+    int status;
+    std::string out, err;
+};
+
+std::string slurp(const fs::path &p)
+{
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::string quote(const std::string &s)
+{
+    std::string q = "'";
+    for (char c : s)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// A scratch directory per test, removed afterwards.
+class Cli : public ::testing::Test {
+  protected:
+    fs::path dir;
+    void SetUp() override
+    {
+        const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
+        dir = fs::temp_directory_path() / ("stepbench_cli_" + std::string(info->name()) + "_" +
+                                           std::to_string(::getpid()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+    }
+    void TearDown() override { fs::remove_all(dir); }
+
+    Result run(const std::vector<std::string> &args)
+    {
+        std::string cmd = quote(STEPBENCH_BINARY);
+        for (const auto &a : args)
+            cmd += " " + quote(a);
+        const fs::path out = dir / ".stdout", err = dir / ".stderr";
+        cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+        const int raw = std::system(cmd.c_str());
+        Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), slurp(out), slurp(err)};
+        fs::remove(out);
+        fs::remove(err);
+        return r;
+    }
+
+    std::string write_scene(const std::string &name, const std::string &json)
+    {
+        const fs::path p = dir / name;
+        std::ofstream(p) << json;
+        return p.string();
+    }
+
+    // Files in the scratch directory other than the scenes we wrote.
+    std::vector<std::string> leftovers(const std::string &except)
+    {
+        std::vector<std::string> found;
+        for (const auto &e : fs::directory_iterator(dir))
+            if (e.path().filename() != except)
+                found.push_back(e.path().filename().string());
+        return found;
+    }
+
+    // One bad scene: exact message (after "stepbench: FILE"), exit 1,
+    // nothing written.
+    void expect_rejected(const std::string &json, const std::string &message,
+                         const std::vector<std::string> &extra = {})
+    {
+        const std::string scene = write_scene("bad.json", json);
+        std::vector<std::string> args = {"simulate", scene, "--method", "rk4", "--dt", "0.1",
+                                         "--out", (dir / "out.json").string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const Result r = run(args);
+        EXPECT_EQ(r.status, 1) << json;
+        EXPECT_EQ(r.err, "stepbench: " + scene + message + "\n") << json;
+        EXPECT_EQ(r.out, "");
+        EXPECT_TRUE(leftovers("bad.json").empty()) << "output left behind for " << json;
+    }
+};
+
+json_t *parse(const std::string &text)
+{
+    json_error_t e;
+    json_t *j = json_loads(text.c_str(), 0, &e);
+    EXPECT_NE(j, nullptr) << e.text << " in: " << text.substr(0, 200);
+    return j;
+}
+
+const std::string kScenes = std::string(STEPBENCH_SOURCE_DIR) + "/benchmarks/scenes/";
+const std::string kParticle = R"("particles": [{"x": [0, 0, 0]}])";
+
+}  // namespace
+
+TEST_F(Cli, SimulatePrintsTheDocumentedJson)
+{
+    const Result r = run({"simulate", kScenes + "spring_oscillator.json", "--engine", "core",
+                          "--method", "rk4", "--dt", "1e-3"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "scene")), "spring_oscillator");
+    EXPECT_STREQ(json_string_value(json_object_get(j, "engine")), "core");
+    EXPECT_STREQ(json_string_value(json_object_get(j, "engine_version")), STEPBENCH_VERSION);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "precision")), "double");
+    EXPECT_STREQ(json_string_value(json_object_get(j, "method")), "rk4");
+    EXPECT_EQ(json_real_value(json_object_get(j, "dt")), 1e-3);
+    EXPECT_EQ(json_integer_value(json_object_get(j, "steps")), 10000);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "ok");
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status_detail")), "");
+    EXPECT_TRUE(json_is_integer(json_object_get(j, "setup_ns")));
+    EXPECT_GT(json_integer_value(json_object_get(j, "wall_ns")), 0);
+    json_t *samples = json_object_get(j, "samples");
+    ASSERT_EQ(json_array_size(samples), 201u);
+    for (size_t s = 0; s < 201; ++s) {
+        json_t *sample = json_array_get(samples, s);
+        // sample s is at step 50 s, t = 50 s * dt
+        EXPECT_DOUBLE_EQ(json_number_value(json_object_get(sample, "t")), 50.0 * (double)s * 1e-3);
+        for (const char *key : {"x", "v"}) {
+            json_t *a = json_object_get(sample, key);
+            ASSERT_EQ(json_array_size(a), 2u);
+            for (size_t i = 0; i < 2; ++i)
+                EXPECT_EQ(json_array_size(json_array_get(a, i)), 3u);
+        }
+    }
+    // the pinned anchor stays at the origin; the particle starts at 1.1
+    json_t *first = json_array_get(samples, 0);
+    EXPECT_EQ(json_number_value(json_array_get(json_array_get(json_object_get(first, "x"), 1), 0)), 1.1);
+    json_t *err = json_object_get(j, "error");
+    ASSERT_TRUE(json_is_object(err));
+    EXPECT_LT(json_number_value(json_object_get(err, "max_pos")), 1e-9);  // the issue's bound
+    EXPECT_GT(json_number_value(json_object_get(err, "max_pos")), 0.0);
+    EXPECT_LE(json_number_value(json_object_get(err, "rms_pos")), json_number_value(json_object_get(err, "max_pos")));
+    EXPECT_TRUE(json_is_number(json_object_get(err, "energy_drift")));
+    json_decref(j);
+}
+
+TEST_F(Cli, SamplesZeroAndOutFile)
+{
+    const std::string out = (dir / "result.json").string();
+    const Result r = run({"simulate", kScenes + "free_fall.json", "--method", "euler", "--dt", "0.01",
+                          "--samples", "0", "--out", out});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out, "");
+    json_t *j = parse(slurp(out));
+    ASSERT_NE(j, nullptr);
+    EXPECT_EQ(json_array_size(json_object_get(j, "samples")), 0u);
+    EXPECT_EQ(json_integer_value(json_object_get(j, "steps")), 100);
+    // error at the final state: forward Euler from rest errs by g h t / 2 ...
+    // no: it lags one step behind symplectic Euler, y_n = y0 - g h^2 n(n-1)/2,
+    // so the error is g h t / 2 as well, opposite in sign.
+    EXPECT_NEAR(json_number_value(json_object_get(json_object_get(j, "error"), "max_pos")),
+                9.81 * 0.01 * 1.0 / 2.0, 1e-12);
+    json_decref(j);
+    EXPECT_EQ(leftovers("result.json").size(), 0u);  // no temporary file left
+}
+
+TEST_F(Cli, DivergedRunEndsCleanlyAtTheExactStep)
+{
+    // RK4 on the stiff chain at dt = 0.01: h w ~ 450 for the 1e8 N/m link.
+    const Result r = run({"simulate", kScenes + "stiff_chain.json", "--method", "rk4", "--dt", "0.01"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "diverged");
+    const long long taken = json_integer_value(json_object_get(j, "steps_taken"));
+    EXPECT_GT(taken, 0);
+    EXPECT_LT(taken, 200);
+    char expect[128];
+    std::snprintf(expect, sizeof expect, "state became non-finite at step %lld (t = %.9g s)", taken,
+                  (double)taken * 0.01);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status_detail")), expect);
+    json_t *samples = json_object_get(j, "samples");
+    ASSERT_GE(json_array_size(samples), 1u);  // the samples before it are kept
+    for (size_t s = 0; s < json_array_size(samples); ++s)
+        EXPECT_LT(json_number_value(json_object_get(json_array_get(samples, s), "t")), taken * 0.01);
+    json_decref(j);
+}
+
+TEST_F(Cli, UnstableRunSaysSo)
+{
+    // Forward Euler on drag decay (k = 1/s) is unstable for dt > 2 s.
+    const Result r = run({"simulate", kScenes + "drag_decay.json", "--method", "euler", "--dt", "2.5",
+                          "--duration", "5000"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "unstable");
+    EXPECT_NE(std::string(json_string_value(json_object_get(j, "status_detail")))
+                  .find("exceeds 10 x the scene size (1 m) at step"),
+              std::string::npos);
+    json_decref(j);
+}
+
+TEST_F(Cli, BadScenesAreRejectedWithTheirPath)
+{
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0], "vx": 1}]})",
+                    ": particles[0].vx: unknown field; expected one of x, v, mass, radius, fixed");
+    expect_rejected(R"({"duration": 1, "colour": "red", )" + kParticle + "}",
+                    ": colour: unknown field; expected one of name, dim, gravity, duration, samples, "
+                    "particles, springs, drag, colliders, contact, reference, generator, params");
+    expect_rejected(R"({"duration": "10", )" + kParticle + "}",
+                    ": duration: expected a number > 0, got a string");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, "a", 0]}]})",
+                    ": particles[0].x[1]: expected a finite number, got a string");
+    expect_rejected(R"({"duration": 1, "particles": {"x": [0, 0, 0]}})",
+                    ": particles: expected an array, got an object");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0], "fixed": 1}]})",
+                    ": particles[0].fixed: expected true or false, got an integer");
+    expect_rejected(R"({"duration": 1e999, )" + kParticle + "}",
+                    ":1:18: invalid JSON: number out of range (numbers must be finite doubles)");
+    expect_rejected(R"({"duration": NaN, )" + kParticle + "}",
+                    ":1:16: invalid JSON: NaN and Infinity are not numbers in JSON (numbers must be finite)");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0], "mass": 0}]})",
+                    ": particles[0].mass: expected a number > 0, got 0");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0], "mass": -2.5}]})",
+                    ": particles[0].mass: expected a number > 0, got -2.5");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}, {"x": [1, 0, 0]}],
+                        "springs": [{"a": 0, "b": 1, "k": 1}, {"a": 0, "b": 5, "k": 1}]})",
+                    ": springs[1].b: expected a particle index in [0, 1], got 5");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}, {"x": [1, 0, 0]}],
+                        "springs": [{"a": -1, "b": 1, "k": 1}]})",
+                    ": springs[0].a: expected a particle index in [0, 1], got -1");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}, {"x": [1, 0, 0]}],
+                        "springs": [{"a": 1, "b": 1, "k": 1}]})",
+                    ": springs[0].b: expected a particle other than a (1), got 1");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}, {"x": [1, 0, 0]}],
+                        "springs": [{"a": 0, "b": 1, "k": -3}]})",
+                    ": springs[0].k: expected a number >= 0, got -3");
+    expect_rejected(R"({"dim": 4, "duration": 1, )" + kParticle + "}", ": dim: expected 2 or 3, got 4");
+    expect_rejected(R"({"dim": 2.5, "duration": 1, )" + kParticle + "}",
+                    ": dim: expected 2 or 3, got a number");
+    expect_rejected(R"({"dim": 2, "duration": 1, "particles": [{"x": [0, 0, 1]}]})",
+                    ": particles[0].x[2]: a 2-D scene needs z = 0, got 1");
+    expect_rejected(R"({"dim": 2, "duration": 1, "particles": [{"x": [0, 0], "v": [1, 2, 3, 4]}]})",
+                    ": particles[0].v: expected an array of 2 numbers, got an array of 4");
+    expect_rejected(R"({"duration": 0, )" + kParticle + "}", ": duration: expected a number > 0, got 0");
+    expect_rejected(R"({"duration": -1, )" + kParticle + "}", ": duration: expected a number > 0, got -1");
+    expect_rejected(R"({)" + kParticle + "}", ": duration: missing; expected a number > 0");
+    expect_rejected(R"({"duration": 1, "samples": -1, )" + kParticle + "}",
+                    ": samples: expected an integer in [0, 100000000], got -1");
+    expect_rejected(R"({"duration": 1, "samples": 1, )" + kParticle + "}",
+                    ": samples: expected 0 (no samples) or at least 2 (both ends included), got 1");
+    expect_rejected(R"({"duration": 1, "particles": []})",
+                    ": particles: expected at least one particle, got an empty array");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}], "duration": 2})",
+                    ":1:59: invalid JSON: duplicate object key near '\"duration\"'");
+    expect_rejected(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}],)",
+                    ":1:48: invalid JSON: string or '}' expected near end of file");
+    expect_rejected(R"([1, 2])", ": expected a JSON object at the top level, got an array");
+    expect_rejected(R"({"duration": 1, "generator": "chain", "params": {"n": 4, "stiffness": 1}})",
+                    ": params.stiffness: unknown field; expected one of n, spacing, rest, k, damping, "
+                    "mass, radius, stiff_link, stiff_k");
+    expect_rejected(R"({"duration": 1, "generator": "rope"})",
+                    ": generator: expected one of \"chain\", \"cloth\", \"sphere_cloud\", got \"rope\"");
+    expect_rejected(R"({"duration": 1, "generator": "chain", )" + kParticle + "}",
+                    ": particles: not allowed with a generator (the generator makes them)");
+}
+
+TEST_F(Cli, MemoryCheckedBeforeAllocating)
+{
+    // The message names the machine's memory, so only its start is fixed.
+    const std::string scene = write_scene("big.json",
+        R"({"duration": 1, "generator": "sphere_cloud", "params": {"n": 100000000000}})");
+    const Result r = run({"simulate", scene, "--method", "rk4", "--dt", "0.1"});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.err.rfind("stepbench: " + scene + ": params: 100000000000 particles and 0 springs need about ", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("GiB of memory\n"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, BadCommandLinesAreRejected)
+{
+    const std::string osc = kScenes + "spring_oscillator.json";
+    struct Case { std::vector<std::string> args; int status; std::string err; };
+    const std::vector<Case> cases = {
+        {{"simulate", osc, "--method", "rk4", "--dt", "0.003"}, 1,
+         "stepbench: duration 10 s is not a whole number of steps of dt 0.0030000000000000001 s "
+         "(3333.3333333333335 steps)"},
+        {{"simulate", osc, "--method", "rk4", "--dt", "abc"}, 2,
+         "stepbench simulate: --dt: expected a finite number > 0, got \"abc\" (see stepbench simulate --help)"},
+        {{"simulate", osc, "--method", "rk4", "--dt", "-1"}, 2,
+         "stepbench simulate: --dt: expected a finite number > 0, got \"-1\" (see stepbench simulate --help)"},
+        {{"simulate", osc, "--method", "rk4"}, 2,
+         "stepbench simulate: missing --dt (see stepbench simulate --help)"},
+        {{"simulate", osc, "--dt", "0.1"}, 2,
+         "stepbench simulate: missing --method (see stepbench simulate --help)"},
+        {{"simulate", osc, "--method", "rk4", "--dt", "0.1", "--frobnicate"}, 2,
+         "stepbench simulate: unknown option --frobnicate (see stepbench simulate --help)"},
+        {{"simulate", osc, "--method", "rk4", "--dt", "0.1", "--samples", "-3"}, 2,
+         "stepbench simulate: --samples: expected 0 or an integer in [2, 100000000], got \"-3\" "
+         "(see stepbench simulate --help)"},
+        {{"simulate", osc, "--method", "leapfrog", "--dt", "0.1"}, 1,
+         "stepbench: engine core has no method \"leapfrog\" (see: stepbench list methods --engine core)"},
+        {{"simulate", osc, "--engine", "havok", "--method", "rk4", "--dt", "0.1"}, 1,
+         "stepbench: no engine \"havok\" (available: core)"},
+        {{"simulate", osc, "--method", "rk4", "--dt", "0.1", "--option", "tol=1e-8"}, 1,
+         "stepbench: create failed: method rk4 takes no option \"tol\""},
+        {{"simulate", (dir / "missing.json").string(), "--method", "rk4", "--dt", "0.1"}, 1,
+         "stepbench: " + (dir / "missing.json").string() + ": cannot open: No such file or directory"},
+        {{"list", "widgets"}, 2,
+         "stepbench list: cannot list \"widgets\"; expected engines, methods or scenes (see stepbench list --help)"},
+        {{"frobnicate"}, 2, "stepbench: unknown command \"frobnicate\" (see stepbench --help)"},
+    };
+    for (const Case &c : cases) {
+        std::vector<std::string> args = c.args;
+        if (args[0] == "simulate") {
+            args.push_back("--out");
+            args.push_back((dir / "out.json").string());
+        }
+        const Result r = run(args);
+        EXPECT_EQ(r.status, c.status) << c.err;
+        EXPECT_EQ(r.err, c.err + "\n");
+        EXPECT_TRUE(leftovers("").empty()) << "output left behind for: " << c.err;
+    }
+}
+
+TEST_F(Cli, ListEnginesMethodsAndScenes)
+{
+    Result r = run({"list", "engines", "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    json_t *engines = json_object_get(j, "engines");
+    ASSERT_GE(json_array_size(engines), 1u);
+    json_t *core = nullptr;
+    for (size_t i = 0; i < json_array_size(engines); ++i)
+        if (std::string(json_string_value(json_object_get(json_array_get(engines, i), "name"))) == "core")
+            core = json_array_get(engines, i);
+    ASSERT_NE(core, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(core, "precision")), "double");
+    EXPECT_EQ(json_array_size(json_object_get(core, "dimensions")), 2u);
+    EXPECT_EQ(json_array_size(json_object_get(core, "methods")), 6u);
+    json_decref(j);
+
+    r = run({"list", "methods", "--engine", "core"});
+    ASSERT_EQ(r.status, 0);
+    for (const char *m : {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler", "verlet"})
+        EXPECT_NE(r.out.find(std::string("core       ") + m), std::string::npos) << m;
+
+    r = run({"list", "scenes", "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    std::vector<std::string> names;
+    for (size_t i = 0; i < json_array_size(j); ++i)
+        names.push_back(json_string_value(json_object_get(json_array_get(j, i), "name")));
+    for (const char *s : {"free_fall", "projectile", "spring_oscillator", "damped_oscillator",
+                          "drag_decay", "stiff_chain", "cloth"})
+        EXPECT_NE(std::find(names.begin(), names.end(), s), names.end()) << s;
+    json_decref(j);
+}
+
+TEST_F(Cli, EveryCommandHasHelp)
+{
+    for (const char *cmd : {"list", "simulate", "convergence"}) {
+        const Result r = run({cmd, "--help"});
+        EXPECT_EQ(r.status, 0) << cmd;
+        EXPECT_EQ(r.out.rfind(std::string("usage: stepbench ") + cmd, 0), 0u) << cmd;
+    }
+    const Result r = run({"--help"});
+    EXPECT_EQ(r.status, 0);
+}
+
+TEST_F(Cli, ConvergencePrintsMeasuredOrders)
+{
+    const Result r = run({"convergence", kScenes + "spring_oscillator.json", "--methods",
+                          "symplectic_euler,rk4", "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    json_t *methods = json_object_get(j, "methods");
+    ASSERT_EQ(json_array_size(methods), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+        json_t *m = json_array_get(methods, i);
+        const double measured = json_number_value(json_object_get(m, "measured_order"));
+        const double theory = (double)json_integer_value(json_object_get(m, "theoretical_order"));
+        EXPECT_NEAR(measured, theory, 0.15);  // as in test_convergence.cpp
+    }
+    json_decref(j);
+}

@@ -1,0 +1,79 @@
+// Stability limits of the explicit steppers against theory (DESIGN.md §2),
+// with the criterion of DESIGN.md §6: bounded means finite and a position
+// error below 10 x the scene size, over the duration or 2000 steps,
+// whichever is longer. Each stepper must stay bounded at 0.98 x its limit
+// and break the criterion at 1.02 x.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "support.h"
+
+namespace {
+
+// Largest h with |R(-h k)| <= 1 on the decay axis, by bisection on the
+// stability polynomial: the limit is derived here, not typed in.
+double decay_limit(const std::function<double(double)> &R, double k)
+{
+    double lo = 1e-6, hi = 10.0;  // |R| <= 1 at lo, > 1 at hi for every method here
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (std::fabs(R(-mid * k)) <= 1.0 ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+double rk4_R(double z) { return 1 + z + z * z / 2 + z * z * z / 6 + z * z * z * z / 24; }
+
+bool bounded(const sb_scene &scene, const char *method, double dt)
+{
+    const double steps = std::fmax(2000.0, std::ceil(scene.duration / dt));
+    sbtest::Run run(scene, method, dt, steps * dt, 0);
+    return run.r.status == SB_RUN_OK;
+}
+
+void check_limit(const sb_scene &scene, const char *method, double limit)
+{
+    EXPECT_TRUE(bounded(scene, method, 0.98 * limit)) << method << " at 0.98 x " << limit;
+    EXPECT_FALSE(bounded(scene, method, 1.02 * limit)) << method << " at 1.02 x " << limit;
+}
+
+}  // namespace
+
+TEST(Stability, DecayLimitsOnDragDecay)
+{
+    sbtest::Scene scene("drag_decay");
+    const double k = scene.s.drag / scene.s.particles[0].mass;  // 1/s
+    const auto euler_R = [](double z) { return 1 + z; };
+    const auto second_R = [](double z) { return 1 + z + z * z / 2; };
+    EXPECT_NEAR(decay_limit(euler_R, k), 2.0 / k, 1e-9);
+    EXPECT_NEAR(decay_limit(rk4_R, k), 2.7853 / k, 1e-4);  // DESIGN.md's 2.7853
+    check_limit(scene.s, "euler", decay_limit(euler_R, k));
+    check_limit(scene.s, "symplectic_euler", decay_limit(euler_R, k));  // v follows 1 - hk
+    check_limit(scene.s, "midpoint", decay_limit(second_R, k));
+    check_limit(scene.s, "trapezoid", decay_limit(second_R, k));
+    check_limit(scene.s, "rk4", decay_limit(rk4_R, k));
+    // Verlet evaluates drag at the predicted velocity v + h a: R = 1 + z + z^2/2.
+    check_limit(scene.s, "verlet", decay_limit(second_R, k));
+}
+
+TEST(Stability, OscillatorLimits)
+{
+    // Undamped, w = 10, zero rest length so the force -k x is linear
+    // everywhere (with a rest length, motion through the anchor is
+    // nonlinear and an unstable method's growth saturates): symplectic
+    // Euler and Verlet are stable for h < 2/w, RK4 for h <= 2 sqrt(2)/w.
+    const std::string json = R"({"duration": 10, "gravity": [0, 0, 0],
+        "particles": [{"x": [0, 0, 0], "fixed": true}, {"x": [0.1, 0, 0]}],
+        "springs": [{"a": 0, "b": 1, "k": 100, "rest": 0}]})";
+    sb_scene scene;
+    char err[512];
+    ASSERT_EQ(sb_scene_parse(json.data(), json.size(), "linear_oscillator", &scene, err, sizeof err), 0) << err;
+    const double w = 10.0;
+    check_limit(scene, "symplectic_euler", 2.0 / w);
+    check_limit(scene, "verlet", 2.0 / w);
+    check_limit(scene, "rk4", 2.0 * std::sqrt(2.0) / w);
+    sb_scene_free(&scene);
+}
