@@ -1,1 +1,3 @@
-
+# Google Benchmark micro-benchmarks of the core.
+add_executable(bench_steppers bench_steppers.cpp)
+target_link_libraries(bench_steppers PRIVATE stepbench_core benchmark::benchmark)
