@@ -6,7 +6,8 @@ add_library(stepbench_harness STATIC
   harness/convergence.c
   harness/json_writer.c
   harness/run_json.c
-  harness/atomic_file.c)
+  harness/atomic_file.c
+  harness/dir_list.c)
 target_include_directories(stepbench_harness PUBLIC harness)
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS})

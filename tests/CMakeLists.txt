@@ -26,7 +26,8 @@ gtest_discover_tests(stepbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 # A host compiled against a different ABI minor version must still load the
 # core plugin (minor versions only ever append fields).
 # plugin_host.c is compiled into it again so the host side really is 1.7.
-add_executable(abi_minor_host abi_minor_host.c ${PROJECT_SOURCE_DIR}/benchmarks/harness/plugin_host.c)
+add_executable(abi_minor_host abi_minor_host.c
+  ${PROJECT_SOURCE_DIR}/benchmarks/harness/plugin_host.c ${PROJECT_SOURCE_DIR}/benchmarks/harness/dir_list.c)
 target_include_directories(abi_minor_host PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/harness)
 target_compile_definitions(abi_minor_host PRIVATE SB_ABI_MINOR=7 _POSIX_C_SOURCE=200809L)
 target_link_libraries(abi_minor_host PRIVATE stepbench_core ${CMAKE_DL_LIBS})

@@ -53,6 +53,21 @@ inline const sb_engine &engine(const char *name)
     return e->engine;
 }
 
+// A scene parsed from text; error holds the loader's message, "" on success.
+struct Parsed {
+    sb_scene s{};
+    std::string error;
+    explicit Parsed(const std::string &json, const char *label = "test.json")
+    {
+        char err[1024] = "";
+        if (sb_scene_parse(json.data(), json.size(), label, &s, err, sizeof err) != 0)
+            error = err;
+    }
+    Parsed(const Parsed &) = delete;
+    Parsed &operator=(const Parsed &) = delete;
+    ~Parsed() { sb_scene_free(&s); }
+};
+
 // One run; throws on an invalid request.
 struct Run {
     sb_run_result r{};

@@ -5,23 +5,10 @@
 #include <cmath>
 #include <string>
 
-extern "C" {
-#include "stepbench/scene_load.h"
-}
+#include "support.h"
 
 namespace {
 
-struct Parsed {
-    sb_scene s{};
-    std::string error;
-    explicit Parsed(const std::string &json)
-    {
-        char err[1024] = "";
-        if (sb_scene_parse(json.data(), json.size(), "test.json", &s, err, sizeof err) != 0)
-            error = err;
-    }
-    ~Parsed() { sb_scene_free(&s); }
-};
 
 double distance(const sb_particle &a, const sb_particle &b)
 {
@@ -35,7 +22,7 @@ double distance(const sb_particle &a, const sb_particle &b)
 
 TEST(Generators, ChainWithOneStiffLink)
 {
-    Parsed p(R"({"duration": 1, "generator": "chain",
+    sbtest::Parsed p(R"({"duration": 1, "generator": "chain",
                  "params": {"n": 6, "spacing": 0.5, "k": 10, "stiff_link": 2, "stiff_k": 1e6}})");
     ASSERT_EQ(p.error, "");
     ASSERT_EQ(p.s.particle_count, 6u);
@@ -55,7 +42,7 @@ TEST(Generators, ChainWithOneStiffLink)
 TEST(Generators, ClothHasStructuralAndShearSpringsAtRest)
 {
     for (int dim : {2, 3}) {
-        Parsed p("{\"dim\": " + std::to_string(dim) +
+        sbtest::Parsed p("{\"dim\": " + std::to_string(dim) +
                  ", \"duration\": 1, \"generator\": \"cloth\", \"params\": {\"n\": 7}}");
         ASSERT_EQ(p.error, "");
         const size_t n = 7;
@@ -82,7 +69,7 @@ TEST(Generators, ClothHasStructuralAndShearSpringsAtRest)
 TEST(Generators, SphereCloudIsDeterministicAndHasTheRequestedNeighbours)
 {
     const std::string base = R"({"duration": 1, "generator": "sphere_cloud", "params": {"n": 4000, "neighbours": 4, "seed": )";
-    Parsed a(base + "11}}"), b(base + "11}}"), c(base + "12}}");
+    sbtest::Parsed a(base + "11}}"), b(base + "11}}"), c(base + "12}}");
     ASSERT_EQ(a.error, "");
     ASSERT_EQ(c.error, "");
     bool all_equal = true, any_different = false;
@@ -116,8 +103,8 @@ TEST(Generators, SphereCloudIsDeterministicAndHasTheRequestedNeighbours)
 
 TEST(Generators, ClusteredCloudDiffersFromUniform)
 {
-    Parsed u(R"({"duration": 1, "dim": 2, "generator": "sphere_cloud", "params": {"n": 2000, "seed": 3}})");
-    Parsed c(R"({"duration": 1, "dim": 2, "generator": "sphere_cloud", "params": {"n": 2000, "seed": 3, "distribution": "clustered", "clusters": 5}})");
+    sbtest::Parsed u(R"({"duration": 1, "dim": 2, "generator": "sphere_cloud", "params": {"n": 2000, "seed": 3}})");
+    sbtest::Parsed c(R"({"duration": 1, "dim": 2, "generator": "sphere_cloud", "params": {"n": 2000, "seed": 3, "distribution": "clustered", "clusters": 5}})");
     ASSERT_EQ(u.error, "");
     ASSERT_EQ(c.error, "");
     auto count_pairs = [](const sb_scene &s) {

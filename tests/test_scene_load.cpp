@@ -7,24 +7,10 @@
 
 #include "support.h"
 
-namespace {
-struct Parsed {
-    sb_scene s{};
-    std::string error;
-    explicit Parsed(const std::string &json)
-    {
-        char err[1024] = "";
-        if (sb_scene_parse(json.data(), json.size(), "t.json", &s, err, sizeof err) != 0)
-            error = err;
-    }
-    ~Parsed() { sb_scene_free(&s); }
-};
-}  // namespace
-
 TEST(SceneLoad, Defaults)
 {
-    Parsed p(R"({"duration": 2, "particles": [{"x": [1, 2, 3]}, {"x": [1, 2, 7]}],
-                 "springs": [{"a": 0, "b": 1, "k": 5}]})");
+    sbtest::Parsed p(R"({"duration": 2, "particles": [{"x": [1, 2, 3]}, {"x": [1, 2, 7]}],
+                 "springs": [{"a": 0, "b": 1, "k": 5}]})", "t.json");
     ASSERT_EQ(p.error, "");
     EXPECT_STREQ(p.s.name, "t");  // from the file name
     EXPECT_EQ(p.s.dim, 3);
@@ -39,7 +25,7 @@ TEST(SceneLoad, Defaults)
 
 TEST(SceneLoad, TwoDimensionalScenesTakeTwoOrThreeComponents)
 {
-    Parsed p(R"({"dim": 2, "duration": 1, "gravity": [0, -1],
+    sbtest::Parsed p(R"({"dim": 2, "duration": 1, "gravity": [0, -1],
                  "particles": [{"x": [1, 2]}, {"x": [3, 4, 0], "v": [1, 1]}]})");
     ASSERT_EQ(p.error, "");
     EXPECT_EQ(p.s.gravity[1], -1.0);
@@ -73,7 +59,7 @@ TEST(SceneLoad, ShippedScenesLoadAndHaveTheirReferences)
 
 TEST(SceneLoad, ReferenceNoneTurnsTheClosedFormOff)
 {
-    Parsed p(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}], "reference": {"kind": "none"}})");
+    sbtest::Parsed p(R"({"duration": 1, "particles": [{"x": [0, 0, 0]}], "reference": {"kind": "none"}})");
     ASSERT_EQ(p.error, "");
     sb_reference ref;
     EXPECT_EQ(sb_reference_detect(&p.s, &ref, nullptr, 0), SB_FORM_NONE);

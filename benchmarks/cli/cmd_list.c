@@ -1,11 +1,11 @@
 /* stepbench list engines|methods|scenes [--json] */
 #define _POSIX_C_SOURCE 200809L
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "dir_list.h"
 #include "json_writer.h"
 #include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
@@ -168,26 +168,11 @@ static int list_methods(const sb_host *host, const char *only, int json)
     return SB_EXIT_OK;
 }
 
-static int compare_names(const void *a, const void *b)
-{
-    return strcmp(*(const char *const *)a, *(const char *const *)b);
-}
-
 static int list_scenes(const char *dir, int json)
 {
-    DIR *d = opendir(dir);
-    if (!d)
+    sb_names files;
+    if (sb_list_files(dir, ".json", &files) != 0)
         return sb_cli_fail("%s: cannot open the scene directory", dir);
-    char *names[512];
-    size_t count = 0;
-    struct dirent *ent;
-    while ((ent = readdir(d)) != NULL && count < 512) {
-        const size_t len = strlen(ent->d_name);
-        if (len > 5 && strcmp(ent->d_name + len - 5, ".json") == 0)
-            names[count++] = strdup(ent->d_name);
-    }
-    closedir(d);
-    qsort(names, count, sizeof names[0], compare_names);
     sb_json j;
     if (json) {
         sb_json_begin(&j, stdout);
@@ -196,14 +181,13 @@ static int list_scenes(const char *dir, int json)
         printf("%-20s %-4s %-9s %-8s %s\n", "scene", "dim", "particles", "springs", "reference");
     }
     int status = SB_EXIT_OK;
-    for (size_t i = 0; i < count; ++i) {
+    for (size_t i = 0; i < files.count; ++i) {
         char path[1024], err[512];
-        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        snprintf(path, sizeof path, "%s/%s", dir, files.names[i]);
         sb_scene s;
         if (sb_scene_load(path, &s, err, sizeof err) != 0) {
             fprintf(stderr, "stepbench: %s\n", err);
             status = SB_EXIT_FAIL;
-            free(names[i]);
             continue;
         }
         sb_reference ref;
@@ -228,8 +212,8 @@ static int list_scenes(const char *dir, int json)
                    sb_reference_describe(&ref));
         }
         sb_scene_free(&s);
-        free(names[i]);
     }
+    sb_names_free(&files);
     if (json) {
         sb_json_end_array(&j);
         fputc('\n', stdout);

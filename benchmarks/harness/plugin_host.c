@@ -1,7 +1,8 @@
 /* Loading engine plugins with dlopen and checking their descriptors. */
 #include "plugin_host.h"
 
-#include <dirent.h>
+#include "dir_list.h"
+
 #include <dlfcn.h>
 #include <limits.h>
 #include <stdio.h>
@@ -99,34 +100,17 @@ void sb_host_load_file(sb_host *host, const char *path)
     }
 }
 
-static int compare_names(const void *a, const void *b)
-{
-    return strcmp(*(const char *const *)a, *(const char *const *)b);
-}
-
 void sb_host_load_dir(sb_host *host, const char *dir)
 {
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    char *names[256];
-    size_t count = 0;
-    struct dirent *ent;
-    while ((ent = readdir(d)) != NULL && count < 256) {
-        const size_t len = strlen(ent->d_name);
-        if (len > 3 && strcmp(ent->d_name + len - 3, ".so") == 0)
-            names[count++] = strdup(ent->d_name);
-    }
-    closedir(d);
-    qsort(names, count, sizeof names[0], compare_names);
-    for (size_t i = 0; i < count; ++i) {
-        if (!names[i])
-            continue;
+    sb_names files;
+    if (sb_list_files(dir, ".so", &files) != 0)
+        return; /* no plugin directory: nothing to load */
+    for (size_t i = 0; i < files.count; ++i) {
         char path[1024];
-        snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+        snprintf(path, sizeof path, "%s/%s", dir, files.names[i]);
         sb_host_load_file(host, path);
-        free(names[i]);
     }
+    sb_names_free(&files);
 }
 
 const char *sb_host_default_dir(char *buf, size_t size)

@@ -59,9 +59,12 @@ sb_system *sb_system_create(const sb_scene *scene, char *err, size_t err_size)
     }
     memcpy(s->gravity, scene->gravity, sizeof s->gravity);
     s->drag = scene->drag;
-    s->spring_count = scene->spring_count;
-    if (scene->spring_count)
-        memcpy(s->springs, scene->springs, sizeof(sb_spring) * scene->spring_count);
+    /* A spring between two pinned particles moves nothing: leave it out. */
+    for (size_t k = 0; k < scene->spring_count; ++k) {
+        const sb_spring *sp = &scene->springs[k];
+        if (!(scene->particles[sp->a].fixed && scene->particles[sp->b].fixed))
+            s->springs[s->spring_count++] = *sp;
+    }
     return s;
 }
 
