@@ -5,7 +5,9 @@ add_library(stepbench_core STATIC
   src/system.c
   src/spring.c
   src/steppers_explicit.c
+  src/steppers_implicit.c
   src/stepper_table.c
+  src/block_matrix.c
   src/scene.c
   src/scene_load.c
   src/generators.c
@@ -16,9 +18,17 @@ target_link_libraries(stepbench_core PUBLIC PkgConfig::JANSSON ${MATH_LIBRARY})
 # Keep the core's symbols out of the plugin modules' dynamic symbol tables.
 set_target_properties(stepbench_core PROPERTIES C_VISIBILITY_PRESET hidden)
 
+# Eigen's solvers behind a C interface: the one C++ file, kept apart so the
+# C core stays C.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(stepbench_eigen_solvers STATIC src/eigen_solvers.cpp)
+target_include_directories(stepbench_eigen_solvers PUBLIC include)
+target_link_libraries(stepbench_eigen_solvers PRIVATE Eigen3::Eigen)
+set_target_properties(stepbench_eigen_solvers PROPERTIES CXX_VISIBILITY_PRESET hidden)
+
 # The core registered as the engine "core" through the plugin ABI.
 add_library(stepbench_engine_core MODULE src/core_plugin.c)
-target_link_libraries(stepbench_engine_core PRIVATE stepbench_core)
+target_link_libraries(stepbench_engine_core PRIVATE stepbench_core stepbench_eigen_solvers)
 set_target_properties(stepbench_engine_core PROPERTIES
   PREFIX "" OUTPUT_NAME "sb_engine_core"
   LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_PLUGIN_DIR}

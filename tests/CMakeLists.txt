@@ -17,9 +17,10 @@ add_executable(stepbench_tests
   test_energy.cpp
   test_stability.cpp
   test_abi.cpp
-  test_cli.cpp)
+  test_cli.cpp
+  test_implicit.cpp)
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
-target_link_libraries(stepbench_tests PRIVATE stepbench_harness GTest::gtest_main)
+target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
 add_dependencies(stepbench_tests stepbench stepbench_engine_core)
 gtest_discover_tests(stepbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

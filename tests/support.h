@@ -20,13 +20,19 @@ inline std::string scene_path(const std::string &name)
     return std::string(STEPBENCH_SOURCE_DIR) + "/benchmarks/scenes/" + name + ".json";
 }
 
-// A loaded scene that frees itself.
+inline std::string test_scene_path(const std::string &name)
+{
+    return std::string(STEPBENCH_SOURCE_DIR) + "/tests/scenes/" + name + ".json";
+}
+
+// A loaded scene that frees itself: a shipped scene's name, or a path.
 struct Scene {
     sb_scene s{};
     explicit Scene(const std::string &name)
     {
         char err[1024];
-        if (sb_scene_load(scene_path(name).c_str(), &s, err, sizeof err) != 0)
+        const std::string path = name.find('/') == std::string::npos ? scene_path(name) : name;
+        if (sb_scene_load(path.c_str(), &s, err, sizeof err) != 0)
             throw std::runtime_error(err);
     }
     Scene(const Scene &) = delete;
@@ -72,12 +78,15 @@ struct Parsed {
 struct Run {
     sb_run_result r{};
     Run(const sb_scene &scene, const char *method, double dt, double duration = 0.0,
-        long long samples = -1, const char *engine_name = "core")
+        long long samples = -1, const char *engine_name = "core",
+        const std::vector<sb_option> &options = {})
     {
         sb_run_config cfg = sb_run_config_default();
         cfg.dt = dt;
         cfg.duration = duration;
         cfg.samples = samples;
+        cfg.options = options.data();
+        cfg.option_count = options.size();
         char err[1024];
         if (sb_simulate(&engine(engine_name), method, &scene, &cfg, &r, err, sizeof err) != 0)
             throw std::runtime_error(err);
@@ -85,6 +94,14 @@ struct Run {
     Run(const Run &) = delete;
     Run &operator=(const Run &) = delete;
     ~Run() { sb_run_result_free(&r); }
+
+    double counter(const char *name) const
+    {
+        for (size_t i = 0; i < r.counter_count; ++i)
+            if (std::string(r.counters[i].name) == name)
+                return r.counters[i].value;
+        throw std::runtime_error(std::string("no counter ") + name);
+    }
 };
 
 }  // namespace sbtest

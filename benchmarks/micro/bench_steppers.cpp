@@ -71,7 +71,10 @@ void run_stepper(benchmark::State &state, const char *stepper_name, sb_scene sce
     const sb_stepper_info *stepper = sb_stepper_find(stepper_name);
     const size_t dof = sb_system_dof(sys);
     std::vector<double> scratch(stepper->scratch_vectors * dof + 1);
-    sb_dynamics dyn{dof, sys, accel};
+    sb_dynamics dyn{};
+    dyn.dof = dof;
+    dyn.context = sys;
+    dyn.accel = accel;
     double t = 0.0;
     const double h = 1e-3;
     for (auto _ : state) {

@@ -1,9 +1,13 @@
 /* The core registered as the engine "core" through the plugin ABI. The
  * harness reaches the core's steppers only through this descriptor. */
+#include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "stepbench/eigen_solvers.h"
+#include "stepbench/implicit.h"
 #include "stepbench/plugin.h"
 #include "stepbench/stepper.h"
 #include "stepbench/system.h"
@@ -16,7 +20,9 @@ struct sb_instance {
     sb_system *system;
     const sb_stepper_info *stepper;
     sb_dynamics dynamics;
-    double *scratch;
+    double *scratch;             /* explicit steppers */
+    sb_implicit_state *implicit; /* implicit steppers */
+    sb_linear_solver eigen;      /* when solver=eigen_cg|eigen_ldlt */
     unsigned long long steps;
 };
 
@@ -26,13 +32,129 @@ struct sb_instance {
     (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | \
      SB_CAP_PINNED)
 
-static sb_method core_methods[16];
-static uint32_t core_method_count;
+#define MAX_METHODS 16
+static sb_method core_methods[MAX_METHODS];
 
-static void accel_adapter(const void *context, const double *x, const double *v, double t,
-                          double *a)
+static void accel_adapter(const void *context, const double *x, const double *v, double t, double *a)
 {
     sb_system_accel((const sb_system *)context, x, v, t, a);
+}
+
+static size_t assemble_adapter(const void *context, const double *x, const double *v, double ck,
+                               double cd, sb_block_matrix *A)
+{
+    return sb_system_assemble((const sb_system *)context, x, v, ck, cd, A);
+}
+
+static void stiffness_adapter(const void *context, const double *x, const double *in, double *out)
+{
+    sb_system_stiffness_times((const sb_system *)context, x, in, out);
+}
+
+static double magnitude_adapter(const void *context, const double *x, const double *v)
+{
+    return sb_system_force_magnitude((const sb_system *)context, x, v);
+}
+
+static const char implicit_option_list[] =
+    "tol, max_newton, cg_tol, max_cg, solver, definiteness, on_nonconvergence";
+
+static int parse_positive(const char *text, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const double x = strtod(text, &end);
+    if (!*text || *end || errno == ERANGE || !isfinite(x) || !(x > 0.0))
+        return -1;
+    *out = x;
+    return 0;
+}
+
+static int parse_count(const char *text, int *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const long x = strtol(text, &end, 10);
+    if (!*text || *end || errno == ERANGE || x < 1 || x > 100000000)
+        return -1;
+    *out = (int)x;
+    return 0;
+}
+
+/* Options of the implicit methods, validated one by one. */
+static sb_status implicit_options(sb_instance *inst, const char *method, const sb_option *options,
+                                  size_t count, sb_implicit_options *out, char *err, size_t err_size)
+{
+    *out = sb_implicit_options_default();
+    int cg_tol_given = 0;
+    for (size_t i = 0; i < count; ++i) {
+        const char *name = options[i].name, *value = options[i].value;
+        int bad = 0;
+        if (strcmp(name, "tol") == 0) {
+            bad = parse_positive(value, &out->tol);
+        } else if (strcmp(name, "cg_tol") == 0) {
+            bad = parse_positive(value, &out->cg_tol);
+            cg_tol_given = 1;
+        } else if (strcmp(name, "max_newton") == 0) {
+            bad = parse_count(value, &out->max_newton);
+        } else if (strcmp(name, "max_cg") == 0) {
+            bad = parse_count(value, &out->max_cg);
+        } else if (strcmp(name, "solver") == 0) {
+            if (strcmp(value, "pcg") == 0) {
+                out->solver = sb_pcg_solver(NULL);
+            } else if (strcmp(value, "eigen_cg") == 0 || strcmp(value, "eigen_ldlt") == 0) {
+                if (inst->eigen.context)
+                    sb_eigen_solver_destroy(&inst->eigen);
+                inst->eigen = sb_eigen_solver_create(value[6] == 'c' ? SB_EIGEN_CG : SB_EIGEN_LDLT);
+                if (!inst->eigen.solve) {
+                    snprintf(err, err_size, "out of memory creating the Eigen solver");
+                    return SB_ERR_NOMEM;
+                }
+                out->solver = inst->eigen;
+            } else {
+                snprintf(err, err_size, "option solver: expected pcg, eigen_cg or eigen_ldlt, got \"%s\"", value);
+                return SB_ERR_INVALID;
+            }
+        } else if (strcmp(name, "definiteness") == 0) {
+            if (strcmp(value, "clamp") == 0 || strcmp(value, "none") == 0)
+                sb_system_set_clamp_compressed(inst->system, value[0] == 'c');
+            else {
+                snprintf(err, err_size, "option definiteness: expected clamp or none, got \"%s\"", value);
+                return SB_ERR_INVALID;
+            }
+        } else if (strcmp(name, "on_nonconvergence") == 0) {
+            if (strcmp(value, "fail") == 0 || strcmp(value, "continue") == 0)
+                out->fail_on_nonconvergence = value[0] == 'f';
+            else {
+                snprintf(err, err_size, "option on_nonconvergence: expected fail or continue, got \"%s\"", value);
+                return SB_ERR_INVALID;
+            }
+        } else {
+            snprintf(err, err_size, "method %s has no option \"%s\" (options: %s)", method, name,
+                     implicit_option_list);
+            return SB_ERR_INVALID;
+        }
+        if (bad) {
+            snprintf(err, err_size, "option %s: expected %s, got \"%s\"", name,
+                     strstr(name, "max_") ? "an integer in [1, 100000000]" : "a finite number > 0", value);
+            return SB_ERR_INVALID;
+        }
+    }
+    if (!cg_tol_given)
+        out->cg_tol = out->tol / 10.0;
+    return SB_OK;
+}
+
+static void core_destroy(sb_instance *inst)
+{
+    if (!inst)
+        return;
+    sb_implicit_destroy(inst->implicit);
+    if (inst->eigen.context)
+        sb_eigen_solver_destroy(&inst->eigen);
+    sb_system_destroy(inst->system);
+    free(inst->scratch);
+    free(inst);
 }
 
 static sb_status core_create(const sb_scene *scene, const char *method, const sb_option *options,
@@ -44,7 +166,7 @@ static sb_status core_create(const sb_scene *scene, const char *method, const sb
         snprintf(err, err_size, "engine core has no method \"%s\"", method);
         return SB_ERR_INVALID;
     }
-    if (option_count > 0) {
+    if (stepper->step && option_count > 0) {
         snprintf(err, err_size, "method %s takes no option \"%s\"", method, options[0].name);
         return SB_ERR_INVALID;
     }
@@ -63,31 +185,48 @@ static sb_status core_create(const sb_scene *scene, const char *method, const sb
         free(inst);
         return SB_ERR_NOMEM;
     }
-    const size_t dof = sb_system_dof(inst->system);
-    inst->scratch = malloc(sizeof(double) * (stepper->scratch_vectors * dof + 1));
-    if (!inst->scratch) {
-        sb_system_destroy(inst->system);
-        free(inst);
-        snprintf(err, err_size, "out of memory for %zu scratch vectors", stepper->scratch_vectors);
-        return SB_ERR_NOMEM;
-    }
+    sb_system *sys = inst->system;
+    const size_t dof = sb_system_dof(sys);
     inst->stepper = stepper;
-    inst->dynamics.dof = dof;
-    inst->dynamics.context = inst->system;
-    inst->dynamics.accel = accel_adapter;
+    inst->dynamics = (sb_dynamics){dof, sys, accel_adapter, sb_system_dim(sys), sb_system_mass_per_dof(sys),
+                                   sb_system_fixed(sys), sb_system_matrix_blocks(sys), assemble_adapter,
+                                   stiffness_adapter, magnitude_adapter};
+    if (stepper->step) {
+        inst->scratch = malloc(sizeof(double) * (stepper->scratch_vectors * dof + 1));
+        if (!inst->scratch) {
+            core_destroy(inst);
+            snprintf(err, err_size, "out of memory for %zu scratch vectors", stepper->scratch_vectors);
+            return SB_ERR_NOMEM;
+        }
+    } else {
+        sb_implicit_options o;
+        const sb_status st = implicit_options(inst, method, options, option_count, &o, err, err_size);
+        if (st != SB_OK) {
+            core_destroy(inst);
+            return st;
+        }
+        inst->implicit = sb_implicit_create(&inst->dynamics, &o);
+        if (!inst->implicit) {
+            core_destroy(inst);
+            snprintf(err, err_size, "out of memory for the implicit solver of %zu coordinates", dof);
+            return SB_ERR_NOMEM;
+        }
+    }
     *out = inst;
     return SB_OK;
 }
 
 static sb_status core_step(sb_instance *inst, double h, char *err, size_t err_size)
 {
-    (void)err;
-    (void)err_size;
     const double t = sb_system_time(inst->system);
-    inst->stepper->step(&inst->dynamics, sb_system_positions(inst->system),
-                        sb_system_velocities(inst->system), t, h, inst->scratch);
+    double *x = sb_system_positions(inst->system), *v = sb_system_velocities(inst->system);
+    if (inst->stepper->step) {
+        inst->stepper->step(&inst->dynamics, x, v, t, h, inst->scratch);
+    } else if (inst->stepper->implicit_step(&inst->dynamics, x, v, t, h, inst->implicit) != 0) {
+        snprintf(err, err_size, "%s", sb_implicit_last_error(inst->implicit));
+        return SB_ERR_NUMERIC;
+    }
     inst->steps++;
-    /* t = steps * h would drift less, but h may change between calls. */
     sb_system_set_time(inst->system, t + h);
     return SB_OK;
 }
@@ -102,22 +241,23 @@ static sb_status core_read_state(sb_instance *inst, double *positions, double *v
     return SB_OK;
 }
 
-static void core_destroy(sb_instance *inst)
-{
-    if (!inst)
-        return;
-    sb_system_destroy(inst->system);
-    free(inst->scratch);
-    free(inst);
-}
-
 static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
 {
-    if (capacity > 0) {
-        out[0].name = "force_evals";
-        out[0].value = (double)sb_system_force_evals(inst->system);
+    sb_counter all[10];
+    size_t n = 0;
+    all[n++] = (sb_counter){"force_evals", (double)sb_system_force_evals(inst->system)};
+    if (inst->implicit) {
+        const sb_implicit_counters *c = sb_implicit_get_counters(inst->implicit);
+        all[n++] = (sb_counter){"newton_iters", (double)c->newton_iters};
+        all[n++] = (sb_counter){"cg_iters", (double)c->cg_iters};
+        all[n++] = (sb_counter){"max_cg_iters_per_solve", (double)c->max_cg_iters_per_solve};
+        all[n++] = (sb_counter){"nonconverged_steps", (double)c->nonconverged_steps};
+        all[n++] = (sb_counter){"clamped_springs", (double)c->clamped_springs};
+        all[n++] = (sb_counter){"roundoff_stops", (double)c->roundoff_stops};
     }
-    return 1;
+    for (size_t i = 0; i < n && i < capacity; ++i)
+        out[i] = all[i];
+    return n;
 }
 
 static sb_engine core_engine = {
@@ -127,19 +267,13 @@ static sb_engine core_engine = {
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {
+    (void)host_abi_major; /* the host refuses a mismatch itself, naming both versions */
     (void)host_abi_minor;
-    if (host_abi_major != SB_ABI_MAJOR)
-        return &core_engine; /* the host refuses the mismatch with both versions named */
-    if (core_method_count == 0) {
-        for (size_t i = 0; i < sb_stepper_count() && i < 16; ++i) {
-            const sb_stepper_info *s = sb_stepper_at(i);
-            core_methods[i].name = s->name;
-            core_methods[i].description = s->description;
-            core_methods[i].order = s->order;
-            core_methods[i].capabilities = CORE_CAPS;
-        }
-        core_method_count = (uint32_t)(sb_stepper_count() < 16 ? sb_stepper_count() : 16);
-        core_engine.method_count = core_method_count;
+    const size_t count = sb_stepper_count() < MAX_METHODS ? sb_stepper_count() : MAX_METHODS;
+    for (size_t i = 0; i < count; ++i) {
+        const sb_stepper_info *s = sb_stepper_at(i);
+        core_methods[i] = (sb_method){s->name, s->description, s->order, CORE_CAPS};
     }
+    core_engine.method_count = (uint32_t)count;
     return &core_engine;
 }

@@ -98,6 +98,47 @@ void sb_spring_jacobian(const sb_spring *sp, int dim, const double *xa, const do
     }
 }
 
+/* For the implicit matrix: the elastic Jacobian and the velocity Jacobian,
+ * both symmetric. Compression (l < L) makes t = 1 - L/l negative, so the
+ * transverse stiffness -k t Q pushes sideways: a compressed spring is a
+ * buckling strut, and M - h^2 Ks loses definiteness once h^2 k |t| exceeds
+ * m. Clamping t at 0 (the "definiteness fix" of Choi & Ko 2002) keeps the
+ * along-spring stiffness and drops the destabilising transverse part; the
+ * Newton iteration still converges to the exact implicit step, because the
+ * residual always uses the true force. */
+int sb_spring_implicit_blocks(const sb_spring *sp, int dim, const double *xa, const double *xb,
+                              int clamp_compressed, double *ks, double *dv)
+{
+    double d[3] = {0, 0, 0};
+    for (int i = 0; i < dim; ++i)
+        d[i] = xa[i] - xb[i];
+    const double l = sqrt(dot(d, d, dim));
+    if (!(l > 0.0)) {
+        for (int i = 0; i < dim * dim; ++i) {
+            ks[i] = 0.0;
+            dv[i] = 0.0;
+        }
+        for (int i = 0; i < dim; ++i)
+            ks[i * dim + i] = -sp->k;
+        return 0;
+    }
+    double t = sp->rest == 0.0 ? 1.0 : 1.0 - sp->rest / l;
+    int clamped = 0;
+    if (clamp_compressed && t < 0.0) {
+        t = 0.0;
+        clamped = 1;
+    }
+    for (int i = 0; i < dim; ++i) {
+        for (int j = 0; j < dim; ++j) {
+            const double p = d[i] * d[j] / (l * l);
+            const double q = (i == j ? 1.0 : 0.0) - p;
+            ks[i * dim + j] = -sp->k * (p + t * q);
+            dv[i * dim + j] = -sp->damping * p;
+        }
+    }
+    return clamped;
+}
+
 double sb_spring_energy(const sb_spring *sp, int dim, const double *xa, const double *xb)
 {
     double d[3] = {0, 0, 0};

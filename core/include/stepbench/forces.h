@@ -24,6 +24,16 @@ void sb_spring_force(const sb_spring *spring, int dim, const double *xa, const d
 void sb_spring_jacobian(const sb_spring *spring, int dim, const double *xa, const double *xb,
                         const double *va, const double *vb, double *dfdx, double *dfdv);
 
+/// The blocks the implicit steppers' symmetric matrix is built from:
+/// stiffness Ks = -k (P + t Q) with t = 1 - rest/l, and Dv = dFa/dva = -c P.
+/// The damping term's dFa/dxa (not symmetric) is left out. With
+/// clamp_compressed, t is clamped at 0 when the spring is shorter than its
+/// rest length, so -Ks is positive semi-definite and M - h^2 Ks - h Dv is
+/// positive definite (otherwise compression makes it indefinite for
+/// large h^2 k). Returns 1 when the clamp changed the block.
+int sb_spring_implicit_blocks(const sb_spring *spring, int dim, const double *xa, const double *xb,
+                              int clamp_compressed, double *ks, double *dv);
+
 /// Potential energy stored in a spring, k (|d| - rest)^2 / 2.
 double sb_spring_energy(const sb_spring *spring, int dim, const double *xa, const double *xb);
 

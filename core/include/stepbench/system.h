@@ -16,6 +16,8 @@
 
 #include "stepbench/scene.h"
 
+struct sb_block_matrix;
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -42,6 +44,34 @@ void sb_system_set_time(sb_system *system, double t);
 /// x, v and a are dof-long; a may not alias x or v.
 void sb_system_accel(const sb_system *system, const double *x, const double *v,
                      double t, double *a);
+
+/* ---- what the implicit steppers need ---------------------------------- */
+
+/// Mass of each coordinate's particle (dof-long), kg.
+const double *sb_system_mass_per_dof(const sb_system *system);
+/// Pinned flag per particle.
+const unsigned char *sb_system_fixed(const sb_system *system);
+/// Off-diagonal blocks sb_system_assemble() writes (one per active spring).
+size_t sb_system_matrix_blocks(const sb_system *system);
+
+/// Clamp the transverse stiffness of compressed springs in the implicit
+/// matrix (default on; see sb_spring_implicit_blocks).
+void sb_system_set_clamp_compressed(sb_system *system, int on);
+
+/// A = M - ck dF/dx - cd dF/dv at (x, v), pinned rows and columns those of
+/// the identity. A must have been initialised with sb_system_particle_count
+/// blocks and sb_system_matrix_blocks off-diagonal blocks. Returns the
+/// number of springs whose transverse stiffness was clamped.
+size_t sb_system_assemble(const sb_system *system, const double *x, const double *v, double ck,
+                          double cd, struct sb_block_matrix *A);
+
+/// out = (dF/dx) in at x, with the same stiffness blocks as the matrix.
+void sb_system_stiffness_times(const sb_system *system, const double *x, const double *in,
+                               double *out);
+
+/// The size of the force's terms: sqrt(sum over particles of
+/// (m |g| + c |v| + sum of its springs' k max(l, rest) + damping |w|)^2), N.
+double sb_system_force_magnitude(const sb_system *system, const double *x, const double *v);
 
 /// Force-evaluation count since creation (one per sb_system_accel call).
 unsigned long long sb_system_force_evals(const sb_system *system);

@@ -1,0 +1,197 @@
+/* Block-sparse symmetric matrices and Jacobi-preconditioned CG. */
+#include "stepbench/block_matrix.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int sb_block_matrix_init(sb_block_matrix *A, int dim, size_t n, size_t m)
+{
+    memset(A, 0, sizeof *A);
+    A->dim = dim;
+    A->n = n;
+    A->m = m;
+    const size_t bb = (size_t)(dim * dim);
+    A->diag = calloc(n ? n * bb : 1, sizeof(double));
+    A->off = calloc(m ? m * bb : 1, sizeof(double));
+    A->row = calloc(m ? m : 1, sizeof(uint32_t));
+    A->col = calloc(m ? m : 1, sizeof(uint32_t));
+    if (!A->diag || !A->off || !A->row || !A->col) {
+        sb_block_matrix_free(A);
+        return -1;
+    }
+    return 0;
+}
+
+void sb_block_matrix_free(sb_block_matrix *A)
+{
+    free(A->diag);
+    free(A->off);
+    free(A->row);
+    free(A->col);
+    memset(A, 0, sizeof *A);
+}
+
+void sb_block_matrix_apply(const sb_block_matrix *A, const double *x, double *y)
+{
+    const size_t d = (size_t)A->dim, bb = d * d;
+    for (size_t i = 0; i < A->n; ++i) {
+        const double *D = A->diag + i * bb;
+        for (size_t r = 0; r < d; ++r) {
+            double s = 0.0;
+            for (size_t c = 0; c < d; ++c)
+                s += D[r * d + c] * x[i * d + c];
+            y[i * d + r] = s;
+        }
+    }
+    for (size_t k = 0; k < A->m; ++k) {
+        const double *O = A->off + k * bb;
+        const size_t a = A->row[k] * d, b = A->col[k] * d;
+        for (size_t r = 0; r < d; ++r) {
+            double sa = 0.0, sb = 0.0;
+            for (size_t c = 0; c < d; ++c) {
+                sa += O[r * d + c] * x[b + c];  /* block (a, b) = O   */
+                sb += O[c * d + r] * x[a + c];  /* block (b, a) = O^T */
+            }
+            y[a + r] += sa;
+            y[b + r] += sb;
+        }
+    }
+}
+
+void sb_block_matrix_dense(const sb_block_matrix *A, double *out)
+{
+    const size_t d = (size_t)A->dim, N = A->n * d, bb = d * d;
+    memset(out, 0, sizeof(double) * N * N);
+    for (size_t i = 0; i < A->n; ++i)
+        for (size_t r = 0; r < d; ++r)
+            for (size_t c = 0; c < d; ++c)
+                out[(i * d + r) * N + i * d + c] += A->diag[i * bb + r * d + c];
+    for (size_t k = 0; k < A->m; ++k) {
+        const size_t a = A->row[k] * d, b = A->col[k] * d;
+        for (size_t r = 0; r < d; ++r) {
+            for (size_t c = 0; c < d; ++c) {
+                out[(a + r) * N + b + c] += A->off[k * bb + r * d + c];
+                out[(b + c) * N + a + r] += A->off[k * bb + r * d + c];
+            }
+        }
+    }
+}
+
+static double dot(const double *a, const double *b, size_t n)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; ++i)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* Preconditioned conjugate gradients (Hestenes–Stiefel with M^-1 = diag(A)^-1):
+ *     r0 = b - A x0, z0 = M^-1 r0, p0 = z0
+ *     alpha = (r.z) / (p.Ap);  x += alpha p;  r -= alpha Ap
+ *     z = M^-1 r;  beta = (r.z)_new / (r.z)_old;  p = z + beta p
+ * For SPD A this minimises the A-norm of the error over the growing Krylov
+ * space, so p.Ap > 0 always; p.Ap <= 0 proves A is not positive definite. */
+int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double *b, double *x,
+                    double tol, int max_iterations, sb_solve_stats *st)
+{
+    const size_t N = A->n * (size_t)A->dim, d = (size_t)A->dim, bb = d * d;
+    memset(st, 0, sizeof *st);
+    if (ws->capacity < 5 * N) {
+        double *grown = realloc(ws->buffer, sizeof(double) * 5 * (N ? N : 1));
+        if (!grown) {
+            snprintf(st->message, sizeof st->message, "out of memory for CG vectors (%zu)", N);
+            return -1;
+        }
+        ws->buffer = grown;
+        ws->capacity = 5 * (N ? N : 1);
+    }
+    double *r = ws->buffer, *z = r + N, *p = z + N, *q = p + N, *inv_diag = q + N;
+    int status = -1;
+    for (size_t i = 0; i < A->n; ++i) {
+        for (size_t c = 0; c < d; ++c) {
+            const double a = A->diag[i * bb + c * d + c];
+            inv_diag[i * d + c] = a > 0.0 ? 1.0 / a : 1.0;
+        }
+    }
+    for (size_t i = 0; i < N; ++i) {
+        x[i] = 0.0;
+        r[i] = b[i];
+        z[i] = inv_diag[i] * r[i];
+        p[i] = z[i];
+    }
+    const double b_norm = sqrt(dot(b, b, N));
+    if (b_norm == 0.0) {
+        st->converged = 1;
+        status = 0;
+        goto done;
+    }
+    double rz = dot(r, z, N);
+    for (int it = 0;; ++it) {
+        const double r_norm = sqrt(dot(r, r, N));
+        st->iterations = it;
+        st->relative_residual = r_norm / b_norm;
+        if (st->relative_residual <= tol) {
+            st->converged = 1;
+            status = 0;
+            break;
+        }
+        if (it >= max_iterations) {
+            snprintf(st->message, sizeof st->message,
+                     "CG did not converge in %d iterations (relative residual %.3g > %.3g)",
+                     max_iterations, st->relative_residual, tol);
+            break;
+        }
+        sb_block_matrix_apply(A, p, q);
+        const double pq = dot(p, q, N);
+        if (!(pq > 0.0)) {
+            snprintf(st->message, sizeof st->message,
+                     "matrix is not positive definite (p^T A p = %.3g at CG iteration %d)", pq, it);
+            break;
+        }
+        const double alpha = rz / pq;
+        for (size_t i = 0; i < N; ++i) {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * q[i];
+            z[i] = inv_diag[i] * r[i];
+        }
+        const double rz_new = dot(r, z, N);
+        const double beta = rz_new / rz;
+        rz = rz_new;
+        for (size_t i = 0; i < N; ++i)
+            p[i] = z[i] + beta * p[i];
+    }
+done:
+    return status;
+}
+
+void sb_pcg_workspace_free(sb_pcg_workspace *ws)
+{
+    free(ws->buffer);
+    ws->buffer = NULL;
+    ws->capacity = 0;
+}
+
+int sb_pcg_solve(const sb_block_matrix *A, const double *b, double *x, double tol,
+                 int max_iterations, sb_solve_stats *stats)
+{
+    sb_pcg_workspace ws = {NULL, 0};
+    const int rc = sb_pcg_solve_in(&ws, A, b, x, tol, max_iterations, stats);
+    sb_pcg_workspace_free(&ws);
+    return rc;
+}
+
+static int pcg_adapter(void *context, const sb_block_matrix *A, const double *b, double *x,
+                       double tol, int max_iterations, sb_solve_stats *stats)
+{
+    if (!context)
+        return sb_pcg_solve(A, b, x, tol, max_iterations, stats);
+    return sb_pcg_solve_in((sb_pcg_workspace *)context, A, b, x, tol, max_iterations, stats);
+}
+
+sb_linear_solver sb_pcg_solver(sb_pcg_workspace *workspace)
+{
+    sb_linear_solver s = {"pcg", workspace, pcg_adapter};
+    return s;
+}
