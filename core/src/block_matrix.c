@@ -33,31 +33,58 @@ void sb_block_matrix_free(sb_block_matrix *A)
     memset(A, 0, sizeof *A);
 }
 
+/* y = A x with the block size known at compile time: the loops unroll and
+ * each off-diagonal block is read once for both of its products. Springs
+ * come grouped by their first particle (the generators emit them so), so
+ * the row-a sums stay in registers while a repeats, instead of a
+ * read-modify-write of y per block. */
+#define APPLY_BLOCKS(D)                                                         \
+    do {                                                                        \
+        for (size_t i = 0; i < A->n; ++i) {                                     \
+            const double *B = A->diag + i * D * D;                              \
+            const double *xi = x + i * D;                                       \
+            double *yi = y + i * D;                                             \
+            for (size_t r = 0; r < D; ++r) {                                    \
+                double s = 0.0;                                                 \
+                for (size_t c = 0; c < D; ++c)                                  \
+                    s += B[r * D + c] * xi[c];                                  \
+                yi[r] = s;                                                      \
+            }                                                                   \
+        }                                                                       \
+        double sa[D] = {0};                                                     \
+        size_t current = A->m ? A->row[0] : 0;                                  \
+        for (size_t k = 0; k < A->m; ++k) {                                     \
+            const size_t a = A->row[k];                                         \
+            if (a != current) {                                                 \
+                for (size_t r = 0; r < D; ++r) {                                \
+                    y[current * D + r] += sa[r];                                \
+                    sa[r] = 0.0;                                                \
+                }                                                               \
+                current = a;                                                    \
+            }                                                                   \
+            const double *O = A->off + k * D * D;                               \
+            const double *xa = x + a * D;                                       \
+            const double *xb = x + (size_t)A->col[k] * D;                       \
+            double *yb = y + (size_t)A->col[k] * D;                             \
+            double sb[D] = {0};                                                 \
+            for (size_t r = 0; r < D; ++r)                                      \
+                for (size_t c = 0; c < D; ++c) {                                \
+                    sa[r] += O[r * D + c] * xb[c]; /* block (a, b) = O   */     \
+                    sb[c] += O[r * D + c] * xa[r]; /* block (b, a) = O^T */     \
+                }                                                               \
+            for (size_t r = 0; r < D; ++r)                                      \
+                yb[r] += sb[r];                                                 \
+        }                                                                       \
+        for (size_t r = 0; r < D && A->m; ++r)                                  \
+            y[current * D + r] += sa[r];                                        \
+    } while (0)
+
 void sb_block_matrix_apply(const sb_block_matrix *A, const double *x, double *y)
 {
-    const size_t d = (size_t)A->dim, bb = d * d;
-    for (size_t i = 0; i < A->n; ++i) {
-        const double *D = A->diag + i * bb;
-        for (size_t r = 0; r < d; ++r) {
-            double s = 0.0;
-            for (size_t c = 0; c < d; ++c)
-                s += D[r * d + c] * x[i * d + c];
-            y[i * d + r] = s;
-        }
-    }
-    for (size_t k = 0; k < A->m; ++k) {
-        const double *O = A->off + k * bb;
-        const size_t a = A->row[k] * d, b = A->col[k] * d;
-        for (size_t r = 0; r < d; ++r) {
-            double sa = 0.0, sb = 0.0;
-            for (size_t c = 0; c < d; ++c) {
-                sa += O[r * d + c] * x[b + c];  /* block (a, b) = O   */
-                sb += O[c * d + r] * x[a + c];  /* block (b, a) = O^T */
-            }
-            y[a + r] += sa;
-            y[b + r] += sb;
-        }
-    }
+    if (A->dim == 3)
+        APPLY_BLOCKS(3);
+    else
+        APPLY_BLOCKS(2);
 }
 
 void sb_block_matrix_dense(const sb_block_matrix *A, double *out)
@@ -127,11 +154,10 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
         status = 0;
         goto done;
     }
-    double rz = dot(r, z, N);
+    double rz = dot(r, z, N), rr = dot(r, r, N);
     for (int it = 0;; ++it) {
-        const double r_norm = sqrt(dot(r, r, N));
         st->iterations = it;
-        st->relative_residual = r_norm / b_norm;
+        st->relative_residual = sqrt(rr) / b_norm;
         if (st->relative_residual <= tol) {
             st->converged = 1;
             status = 0;
@@ -151,14 +177,18 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
             break;
         }
         const double alpha = rz / pq;
+        /* one pass: update x and r, precondition, and both dot products */
+        double rz_new = 0.0, rr_new = 0.0;
         for (size_t i = 0; i < N; ++i) {
             x[i] += alpha * p[i];
             r[i] -= alpha * q[i];
             z[i] = inv_diag[i] * r[i];
+            rz_new += r[i] * z[i];
+            rr_new += r[i] * r[i];
         }
-        const double rz_new = dot(r, z, N);
         const double beta = rz_new / rz;
         rz = rz_new;
+        rr = rr_new;
         for (size_t i = 0; i < N; ++i)
             p[i] = z[i] + beta * p[i];
     }

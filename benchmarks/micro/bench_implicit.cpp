@@ -1,0 +1,190 @@
+// Cost of the implicit steppers against cloth size, per method and linear
+// solver, with Google Benchmark's complexity fit and CG-iteration counters;
+// and the linear solve alone, the core's PCG against Eigen's
+// ConjugateGradient (Jacobi preconditioner, same tolerance) on identical
+// matrices.
+//
+// Targets, reported not tested: PCG takes no more time than Eigen's CG on
+// the 128^2 cloth system; implicit_euler_1step at dt = 1/60 on 64^2 cloth
+// is faster than real time on one core (real_time_factor > 1).
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "stepbench/block_matrix.h"
+#include "stepbench/eigen_solvers.h"
+#include "stepbench/implicit.h"
+#include "stepbench/scene_load.h"
+#include "stepbench/system.h"
+}
+
+namespace {
+
+// The shipped cloth scene's parameters at n x n.
+sb_scene cloth(long n)
+{
+    const std::string json = R"({"duration": 1, "generator": "cloth", "params": {"n": )" + std::to_string(n) +
+                             R"(, "spacing": 0.05, "k": 500, "damping": 0.05, "mass": 0.005}})";
+    sb_scene s;
+    char err[512];
+    if (sb_scene_parse(json.data(), json.size(), "bench", &s, err, sizeof err) != 0)
+        throw std::runtime_error(err);
+    return s;
+}
+
+void accel(const void *c, const double *x, const double *v, double t, double *a)
+{
+    sb_system_accel(static_cast<const sb_system *>(c), x, v, t, a);
+}
+size_t assemble(const void *c, const double *x, const double *v, double ck, double cd, sb_block_matrix *A)
+{
+    return sb_system_assemble(static_cast<const sb_system *>(c), x, v, ck, cd, A);
+}
+void stiffness(const void *c, const double *x, const double *in, double *out)
+{
+    sb_system_stiffness_times(static_cast<const sb_system *>(c), x, in, out);
+}
+double magnitude(const void *c, const double *x, const double *v)
+{
+    return sb_system_force_magnitude(static_cast<const sb_system *>(c), x, v);
+}
+
+sb_dynamics dynamics_of(sb_system *sys)
+{
+    sb_dynamics d{};
+    d.dof = sb_system_dof(sys);
+    d.context = sys;
+    d.accel = accel;
+    d.dim = sb_system_dim(sys);
+    d.mass = sb_system_mass_per_dof(sys);
+    d.fixed = sb_system_fixed(sys);
+    d.matrix_blocks = sb_system_matrix_blocks(sys);
+    d.assemble = assemble;
+    d.stiffness_times = stiffness;
+    d.force_magnitude = magnitude;
+    return d;
+}
+
+void implicit_step(benchmark::State &state, const char *method, int solver_kind, double h)
+{
+    const long n = state.range(0);
+    sb_scene scene = cloth(n);
+    char err[256];
+    sb_system *sys = sb_system_create(&scene, err, sizeof err);
+    const sb_dynamics dyn = dynamics_of(sys);
+    sb_implicit_options o = sb_implicit_options_default();
+    sb_linear_solver eigen{};
+    if (solver_kind != 0) {
+        eigen = sb_eigen_solver_create(solver_kind == 1 ? SB_EIGEN_CG : SB_EIGEN_LDLT);
+        o.solver = eigen;
+    }
+    sb_implicit_state *ws = sb_implicit_create(&dyn, &o);
+    const sb_stepper_info *stepper = sb_stepper_find(method);
+    double t = 0.0;
+    for (auto _ : state) {
+        if (stepper->implicit_step(&dyn, sb_system_positions(sys), sb_system_velocities(sys), t, h, ws) != 0) {
+            state.SkipWithError(sb_implicit_last_error(ws));
+            break;
+        }
+        t += h;
+    }
+    const sb_implicit_counters *c = sb_implicit_get_counters(ws);
+    const double steps = (double)state.iterations();
+    state.SetComplexityN(n * n);
+    state.counters["particles"] = (double)(n * n);
+    state.counters["newton_per_step"] = (double)c->newton_iters / steps;
+    state.counters["cg_per_step"] = (double)c->cg_iters / steps;
+    state.counters["max_cg_per_solve"] = (double)c->max_cg_iters_per_solve;
+    // simulated seconds per wall second: > 1 is faster than real time
+    state.counters["real_time_factor"] = benchmark::Counter(h * steps, benchmark::Counter::kIsRate);
+    sb_implicit_destroy(ws);
+    if (eigen.context)
+        sb_eigen_solver_destroy(&eigen);
+    sb_system_destroy(sys);
+    sb_scene_free(&scene);
+}
+
+// The linear system of one implicit-Euler step of the n x n cloth at
+// dt = 1/60, after 10 steps of motion, with its right-hand side.
+struct ClothSystem {
+    sb_scene scene;
+    sb_system *sys;
+    sb_block_matrix A{};
+    std::vector<double> b;
+    explicit ClothSystem(long n) : scene(cloth(n))
+    {
+        char err[256];
+        sys = sb_system_create(&scene, err, sizeof err);
+        const sb_dynamics dyn = dynamics_of(sys);
+        sb_implicit_options o = sb_implicit_options_default();
+        sb_implicit_state *ws = sb_implicit_create(&dyn, &o);
+        const double h = 1.0 / 60.0;
+        for (int k = 0; k < 10; ++k)
+            sb_step_implicit_euler_1step(&dyn, sb_system_positions(sys), sb_system_velocities(sys), k * h, h, ws);
+        sb_implicit_destroy(ws);
+        sb_block_matrix_init(&A, 3, sb_system_particle_count(sys), sb_system_matrix_blocks(sys));
+        sb_system_assemble(sys, sb_system_positions(sys), sb_system_velocities(sys), h * h, h, &A);
+        b.resize(sb_system_dof(sys));
+        std::mt19937_64 rng(1);
+        std::uniform_real_distribution<double> u(-1, 1);
+        for (size_t i = 0; i < b.size(); ++i)
+            b[i] = sb_system_fixed(sys)[i / 3] ? 0.0 : u(rng);
+    }
+    ~ClothSystem()
+    {
+        sb_block_matrix_free(&A);
+        sb_system_destroy(sys);
+        sb_scene_free(&scene);
+    }
+};
+
+const double kSolveTol = 1e-10;
+
+void solve_pcg(benchmark::State &state)
+{
+    ClothSystem cs(state.range(0));
+    std::vector<double> x(cs.b.size());
+    sb_pcg_workspace ws{nullptr, 0};
+    sb_solve_stats st{};
+    for (auto _ : state)
+        sb_pcg_solve_in(&ws, &cs.A, cs.b.data(), x.data(), kSolveTol, 100000, &st);
+    state.counters["iterations"] = st.iterations;
+    state.counters["relative_residual"] = st.relative_residual;
+    state.SetComplexityN(state.range(0) * state.range(0));
+    sb_pcg_workspace_free(&ws);
+}
+
+void solve_eigen_cg(benchmark::State &state)
+{
+    ClothSystem cs(state.range(0));
+    std::vector<double> x(cs.b.size());
+    sb_eigen_matrix *m = sb_eigen_matrix_create(&cs.A);  // converted once, outside the timing
+    sb_solve_stats st{};
+    for (auto _ : state)
+        sb_eigen_matrix_cg(m, cs.b.data(), x.data(), kSolveTol, 100000, &st);
+    state.counters["iterations"] = st.iterations;
+    state.counters["relative_residual"] = st.relative_residual;
+    state.SetComplexityN(state.range(0) * state.range(0));
+    sb_eigen_matrix_destroy(m);
+}
+
+}  // namespace
+
+#define CLOTH_SIZES ->RangeMultiplier(2)->Range(16, 128)->Complexity()->Unit(benchmark::kMillisecond)
+
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_pcg, "implicit_euler", 0, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_eigen_cg, "implicit_euler", 1, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_eigen_ldlt, "implicit_euler", 2, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_pcg, "implicit_euler_1step", 0, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_cg, "implicit_euler_1step", 1, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_ldlt, "implicit_euler_1step", 2, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, bdf2_pcg, "bdf2", 0, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_midpoint_pcg, "implicit_midpoint", 0, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK(solve_pcg) CLOTH_SIZES;
+BENCHMARK(solve_eigen_cg) CLOTH_SIZES;
+
+BENCHMARK_MAIN();
