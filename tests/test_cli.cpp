@@ -340,6 +340,59 @@ TEST_F(Cli, BadCommandLinesAreRejected)
     }
 }
 
+TEST_F(Cli, ImplicitMethodsReportCountersAndTheStiffChainVerdicts)
+{
+    const std::string chain = kScenes + "stiff_chain.json";
+    Result r = run({"simulate", chain, "--engine", "core", "--method", "implicit_euler", "--dt", "0.01"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "ok");
+    json_t *c = json_object_get(j, "counters");
+    for (const char *key : {"newton_iters", "cg_iters", "max_cg_iters_per_solve", "nonconverged_steps"})
+        EXPECT_TRUE(json_is_number(json_object_get(c, key))) << key;
+    // every step solved at least once; none failed to converge
+    EXPECT_GE(json_number_value(json_object_get(c, "newton_iters")), 200.0);
+    EXPECT_EQ(json_number_value(json_object_get(c, "nonconverged_steps")), 0.0);
+    json_decref(j);
+
+    r = run({"simulate", chain, "--engine", "core", "--method", "rk4", "--dt", "0.01"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "diverged");
+    json_decref(j);
+}
+
+TEST_F(Cli, ImplicitOptionsAreValidated)
+{
+    const std::string osc = kScenes + "spring_oscillator.json";
+    struct Case { std::string option, err; };
+    const std::vector<Case> cases = {
+        {"tolerance=1e-8",
+         "stepbench: create failed: method implicit_euler has no option \"tolerance\" (options: tol, max_newton, "
+         "cg_tol, max_cg, solver, definiteness, on_nonconvergence)"},
+        {"tol=-1", "stepbench: create failed: option tol: expected a finite number > 0, got \"-1\""},
+        {"max_newton=0",
+         "stepbench: create failed: option max_newton: expected an integer in [1, 100000000], got \"0\""},
+        {"solver=mkl", "stepbench: create failed: option solver: expected pcg, eigen_cg or eigen_ldlt, got \"mkl\""},
+        {"definiteness=maybe",
+         "stepbench: create failed: option definiteness: expected clamp or none, got \"maybe\""},
+    };
+    for (const Case &c : cases) {
+        const Result r = run({"simulate", osc, "--method", "implicit_euler", "--dt", "0.01", "--option", c.option,
+                              "--out", (dir / "out.json").string()});
+        EXPECT_EQ(r.status, 1) << c.option;
+        EXPECT_EQ(r.err, c.err + "\n");
+        EXPECT_TRUE(leftovers("").empty());
+    }
+    for (const char *solver : {"pcg", "eigen_cg", "eigen_ldlt"}) {
+        const Result r = run({"simulate", osc, "--method", "implicit_euler", "--dt", "0.01", "--samples", "0",
+                              "--option", std::string("solver=") + solver, "--option", "tol=1e-8"});
+        EXPECT_EQ(r.status, 0) << solver << ": " << r.err;
+    }
+}
+
 TEST_F(Cli, ListEnginesMethodsAndScenes)
 {
     Result r = run({"list", "engines", "--json"});

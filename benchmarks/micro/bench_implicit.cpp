@@ -7,6 +7,14 @@
 // Targets, reported not tested: PCG takes no more time than Eigen's CG on
 // the 128^2 cloth system; implicit_euler_1step at dt = 1/60 on 64^2 cloth
 // is faster than real time on one core (real_time_factor > 1).
+//
+// Tolerances: the Newton methods run at tol = 1e-6 here. At the default
+// 1e-10 a crumpling cloth at dt = 1/60 (h^2 k / m = 28) converges only
+// linearly, about 0.9 per iteration, because the definiteness fix drops
+// the compressed springs' transverse stiffness from the Jacobian; BDF2 and
+// the midpoint rule then exceed the 50-iteration cap on 16^2 cloth. The
+// one-step method runs at its default cg_tol (1e-11) and at 1e-4, a
+// typical animation setting.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -69,7 +77,8 @@ sb_dynamics dynamics_of(sb_system *sys)
     return d;
 }
 
-void implicit_step(benchmark::State &state, const char *method, int solver_kind, double h)
+void implicit_step(benchmark::State &state, const char *method, int solver_kind, double h, double tol,
+                   double cg_tol)
 {
     const long n = state.range(0);
     sb_scene scene = cloth(n);
@@ -77,6 +86,8 @@ void implicit_step(benchmark::State &state, const char *method, int solver_kind,
     sb_system *sys = sb_system_create(&scene, err, sizeof err);
     const sb_dynamics dyn = dynamics_of(sys);
     sb_implicit_options o = sb_implicit_options_default();
+    o.tol = tol;
+    o.cg_tol = cg_tol;
     sb_linear_solver eigen{};
     if (solver_kind != 0) {
         eigen = sb_eigen_solver_create(solver_kind == 1 ? SB_EIGEN_CG : SB_EIGEN_LDLT);
@@ -176,14 +187,16 @@ void solve_eigen_cg(benchmark::State &state)
 
 #define CLOTH_SIZES ->RangeMultiplier(2)->Range(16, 128)->Complexity()->Unit(benchmark::kMillisecond)
 
-BENCHMARK_CAPTURE(implicit_step, implicit_euler_pcg, "implicit_euler", 0, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, implicit_euler_eigen_cg, "implicit_euler", 1, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, implicit_euler_eigen_ldlt, "implicit_euler", 2, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_pcg, "implicit_euler_1step", 0, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_cg, "implicit_euler_1step", 1, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_ldlt, "implicit_euler_1step", 2, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, bdf2_pcg, "bdf2", 0, 1.0 / 60.0) CLOTH_SIZES;
-BENCHMARK_CAPTURE(implicit_step, implicit_midpoint_pcg, "implicit_midpoint", 0, 1.0 / 60.0) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_pcg, "implicit_euler", 0, 1.0 / 60, 1e-6, 1e-7) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_eigen_cg, "implicit_euler", 1, 1.0 / 60, 1e-6, 1e-7) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_eigen_ldlt, "implicit_euler", 2, 1.0 / 60, 1e-6, 1e-7) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, bdf2_pcg, "bdf2", 0, 1.0 / 60, 1e-6, 1e-7) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_midpoint_pcg, "implicit_midpoint", 0, 1.0 / 60, 1e-6, 1e-7) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_pcg, "implicit_euler_1step", 0, 1.0 / 60, 1e-10, 1e-11) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_cg, "implicit_euler_1step", 1, 1.0 / 60, 1e-10, 1e-11) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_ldlt, "implicit_euler_1step", 2, 1.0 / 60, 1e-10, 1e-11) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_pcg_cgtol1e-4, "implicit_euler_1step", 0, 1.0 / 60, 1e-10, 1e-4) CLOTH_SIZES;
+BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_cg_cgtol1e-4, "implicit_euler_1step", 1, 1.0 / 60, 1e-10, 1e-4) CLOTH_SIZES;
 BENCHMARK(solve_pcg) CLOTH_SIZES;
 BENCHMARK(solve_eigen_cg) CLOTH_SIZES;
 

@@ -79,10 +79,48 @@ void sb_block_matrix_free(sb_block_matrix *A)
             y[current * D + r] += sa[r];                                        \
     } while (0)
 
+/* The 3-D case written out: the hot loop of every CG iteration. */
+static void apply3(const sb_block_matrix *A, const double *restrict x, double *restrict y)
+{
+    for (size_t i = 0; i < A->n; ++i) {
+        const double *B = A->diag + 9 * i;
+        const double x0 = x[3 * i], x1 = x[3 * i + 1], x2 = x[3 * i + 2];
+        y[3 * i] = B[0] * x0 + B[1] * x1 + B[2] * x2;
+        y[3 * i + 1] = B[3] * x0 + B[4] * x1 + B[5] * x2;
+        y[3 * i + 2] = B[6] * x0 + B[7] * x1 + B[8] * x2;
+    }
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    size_t current = A->m ? A->row[0] : 0;
+    for (size_t k = 0; k < A->m; ++k) {
+        const size_t a = A->row[k], b = A->col[k];
+        if (a != current) {
+            y[3 * current] += s0;
+            y[3 * current + 1] += s1;
+            y[3 * current + 2] += s2;
+            s0 = s1 = s2 = 0.0;
+            current = a;
+        }
+        const double *O = A->off + 9 * k;
+        const double a0 = x[3 * a], a1 = x[3 * a + 1], a2 = x[3 * a + 2];
+        const double b0 = x[3 * b], b1 = x[3 * b + 1], b2 = x[3 * b + 2];
+        s0 += O[0] * b0 + O[1] * b1 + O[2] * b2;
+        s1 += O[3] * b0 + O[4] * b1 + O[5] * b2;
+        s2 += O[6] * b0 + O[7] * b1 + O[8] * b2;
+        y[3 * b] += O[0] * a0 + O[3] * a1 + O[6] * a2;
+        y[3 * b + 1] += O[1] * a0 + O[4] * a1 + O[7] * a2;
+        y[3 * b + 2] += O[2] * a0 + O[5] * a1 + O[8] * a2;
+    }
+    if (A->m) {
+        y[3 * current] += s0;
+        y[3 * current + 1] += s1;
+        y[3 * current + 2] += s2;
+    }
+}
+
 void sb_block_matrix_apply(const sb_block_matrix *A, const double *x, double *y)
 {
     if (A->dim == 3)
-        APPLY_BLOCKS(3);
+        apply3(A, x, y);
     else
         APPLY_BLOCKS(2);
 }

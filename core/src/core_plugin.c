@@ -253,7 +253,7 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
         all[n++] = (sb_counter){"max_cg_iters_per_solve", (double)c->max_cg_iters_per_solve};
         all[n++] = (sb_counter){"nonconverged_steps", (double)c->nonconverged_steps};
         all[n++] = (sb_counter){"clamped_springs", (double)c->clamped_springs};
-        all[n++] = (sb_counter){"roundoff_stops", (double)c->roundoff_stops};
+        all[n++] = (sb_counter){"newton_stalls", (double)c->newton_stalls};
     }
     for (size_t i = 0; i < n && i < capacity; ++i)
         out[i] = all[i];

@@ -36,7 +36,7 @@
  * has converged. Should round-off still put the floor above tol, Newton's
  * quadratic convergence shows it: a residual that no longer halves, below
  * sqrt(tol), while the update is below 1e-8 of the velocities, has reached
- * the floor; the iteration stops there, counted as a round-off stop. Where the definiteness fix
+ * the floor; the iteration stops there, counted as a stall (newton_stalls), not a failure. Where the definiteness fix
  * changes the Jacobian (compressed stiff springs) Newton converges only
  * linearly, about 0.4 per iteration on the stiff chain, hence the default
  * cap of 50 iterations.
@@ -197,7 +197,7 @@ static int newton_step(const sb_dynamics *dyn, double *x, double *v, double t, d
             break;
         }
         if (it >= 2 && rel > 0.5 * previous_rel && update_rel <= 1e-8 && rel <= sqrt(s->options.tol)) {
-            s->counters.roundoff_stops++;
+            s->counters.newton_stalls++;
             converged = 1;
             break;
         }

@@ -35,7 +35,7 @@ typedef struct sb_implicit_counters {
     unsigned long long max_cg_iters_per_solve;
     unsigned long long nonconverged_steps; ///< steps that ended above the tolerance
     unsigned long long clamped_springs;    ///< spring blocks the definiteness fix changed
-    unsigned long long roundoff_stops;     ///< Newton ended by a round-off-sized update
+    unsigned long long newton_stalls;      ///< Newton ended stalled: update < 1e-8, residual not halving
 } sb_implicit_counters;
 
 typedef struct sb_implicit_state sb_implicit_state;
