@@ -3,7 +3,7 @@
 # those missing), configures and builds, then runs what was asked for.
 #
 #   ./setup.sh          install dependencies and build
-#   ./setup.sh main     ... then run the main job (the convergence table)
+#   ./setup.sh main     ... then run the main job (the convergence tables)
 #   ./setup.sh test     ... then run the tests (CTest)
 #
 # Idempotent: with everything present it installs nothing and the build is
@@ -48,7 +48,9 @@ cmake --build "$BUILD_DIR" -j 2 >&2
 
 case "$MODE" in
   main)
-    "$BUILD_DIR/bin/stepbench" convergence benchmarks/scenes/spring_oscillator.json ;;
+    "$BUILD_DIR/bin/stepbench" convergence benchmarks/scenes/spring_oscillator.json
+    echo
+    "$BUILD_DIR/bin/stepbench" convergence benchmarks/scenes/damped_oscillator.json ;;
   test)
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 ;;
 esac

@@ -14,9 +14,10 @@
 // the compressed springs' transverse stiffness from the Jacobian; BDF2 and
 // the midpoint rule then exceed the 50-iteration cap on 16^2 cloth. The
 // one-step method runs at its default cg_tol (1e-11) and at 1e-4, a
-// typical animation setting.
+// typical animation setting, and starts CG from the previous step's dv.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -161,8 +162,10 @@ void solve_pcg(benchmark::State &state)
     std::vector<double> x(cs.b.size());
     sb_pcg_workspace ws{nullptr, 0};
     sb_solve_stats st{};
-    for (auto _ : state)
+    for (auto _ : state) {
+        std::fill(x.begin(), x.end(), 0.0);  // from zero: no warm start
         sb_pcg_solve_in(&ws, &cs.A, cs.b.data(), x.data(), kSolveTol, 100000, &st);
+    }
     state.counters["iterations"] = st.iterations;
     state.counters["relative_residual"] = st.relative_residual;
     state.SetComplexityN(state.range(0) * state.range(0));
@@ -175,8 +178,10 @@ void solve_eigen_cg(benchmark::State &state)
     std::vector<double> x(cs.b.size());
     sb_eigen_matrix *m = sb_eigen_matrix_create(&cs.A);  // converted once, outside the timing
     sb_solve_stats st{};
-    for (auto _ : state)
+    for (auto _ : state) {
+        std::fill(x.begin(), x.end(), 0.0);
         sb_eigen_matrix_cg(m, cs.b.data(), x.data(), kSolveTol, 100000, &st);
+    }
     state.counters["iterations"] = st.iterations;
     state.counters["relative_residual"] = st.relative_residual;
     state.SetComplexityN(state.range(0) * state.range(0));

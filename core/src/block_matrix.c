@@ -180,14 +180,17 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
             inv_diag[i * d + c] = a > 0.0 ? 1.0 / a : 1.0;
         }
     }
+    /* r = b - A x0 from the caller's initial guess in x */
+    sb_block_matrix_apply(A, x, q);
     for (size_t i = 0; i < N; ++i) {
-        x[i] = 0.0;
-        r[i] = b[i];
+        r[i] = b[i] - q[i];
         z[i] = inv_diag[i] * r[i];
         p[i] = z[i];
     }
     const double b_norm = sqrt(dot(b, b, N));
     if (b_norm == 0.0) {
+        for (size_t i = 0; i < N; ++i)
+            x[i] = 0.0;
         st->converged = 1;
         status = 0;
         goto done;

@@ -62,7 +62,8 @@ int run_cg(CG &cg, const SparseMatrix &M, const double *b, double *x, double tol
     cg.setMaxIterations(max_iterations);
     cg.compute(M);
     Eigen::Map<Eigen::VectorXd> xs(x, N);
-    xs = cg.solve(Vector(b, N));
+    const Eigen::VectorXd guess = xs;
+    xs = cg.solveWithGuess(Vector(b, N), guess);
     st->iterations = (int)cg.iterations();
     st->relative_residual = cg.error();
     st->converged = cg.info() == Eigen::Success;

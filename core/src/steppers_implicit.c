@@ -207,8 +207,10 @@ static int newton_step(const sb_dynamics *dyn, double *x, double *v, double t, d
         /* s->xe, s->ve hold the current iterate's evaluation point */
         s->counters.clamped_springs += dyn->assemble(dyn->context, s->xe, s->ve, sc->b * h * h,
                                                      sc->c * h, &s->A);
-        for (size_t i = 0; i < n; ++i)
+        for (size_t i = 0; i < n; ++i) {
             s->rhs[i] = -s->r[i];
+            s->delta[i] = 0.0; /* a Newton correction has no better guess */
+        }
         int capped;
         if (linear_solve(s, s->rhs, s->delta, &capped) != 0)
             return -1;
@@ -258,9 +260,13 @@ int sb_step_implicit_euler_1step(const sb_dynamics *dyn, double *x, double *v, d
     for (size_t i = 0; i < n; ++i)
         s->rhs[i] = dyn->fixed[i / dim] ? 0.0 : h * (dyn->mass[i] * s->a[i] + h * s->r[i]);
     s->counters.clamped_springs += dyn->assemble(dyn->context, x, v, h * h, h, &s->A);
+    /* Warm start: the last step's dv (kept in s->delta), which for smooth
+     * motion is close to this one's. */
+    memcpy(s->dv, s->delta, sizeof(double) * n);
     int capped;
     if (linear_solve(s, s->rhs, s->dv, &capped) != 0)
         return -1;
+    memcpy(s->delta, s->dv, sizeof(double) * n);
     if (capped) {
         s->counters.nonconverged_steps++;
         if (s->options.fail_on_nonconvergence) {

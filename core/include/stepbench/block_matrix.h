@@ -54,7 +54,8 @@ typedef struct sb_pcg_workspace {
 void sb_pcg_workspace_free(sb_pcg_workspace *workspace);
 
 /// Solves A x = b by conjugate gradients with a Jacobi (diagonal)
-/// preconditioner, from x = 0, until |r| <= tol |b| or max_iterations.
+/// preconditioner, from the initial guess in x (zero it for none), until
+/// |r| <= tol |b| or max_iterations.
 /// A must be symmetric positive definite; a direction with p^T A p <= 0
 /// ends the solve with a message saying so. Returns 0 when converged.
 int sb_pcg_solve(const sb_block_matrix *A, const double *b, double *x, double tol,
@@ -64,6 +65,7 @@ int sb_pcg_solve_in(sb_pcg_workspace *workspace, const sb_block_matrix *A, const
                     double *x, double tol, int max_iterations, sb_solve_stats *stats);
 
 /// A linear solver as the implicit steppers see it (PCG, or Eigen's).
+/// On entry x holds an initial guess (iterative solvers start there).
 typedef struct sb_linear_solver {
     const char *name;
     void *context;
