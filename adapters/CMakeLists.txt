@@ -1,3 +1,5 @@
+add_subdirectory(common)
+
 # Engine adapters, one plugin module each. An adapter whose library is
 # missing (or whose sources are not written yet) is left out with a status
 # line; everything else still builds and runs.

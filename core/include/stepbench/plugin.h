@@ -106,6 +106,8 @@ typedef struct sb_engine {
 
     /// Builds an instance simulating `scene` with `method`. On failure
     /// returns non-SB_OK, leaves *out NULL and writes one line into err.
+    /// The instance may keep the scene pointer: the host keeps the scene
+    /// alive and unchanged until destroy().
     sb_status (*create)(const sb_scene *scene, const char *method,
                         const sb_option *options, size_t option_count,
                         sb_instance **out, char *err, size_t err_size);

@@ -1,0 +1,281 @@
+// Bullet 3.24 (double precision, bullet-float64) as a stepbench engine.
+//
+// Mapping of a scene:
+//   - each free particle is a btRigidBody of the particle's mass with an
+//     empty collision shape (no contacts exist yet in this adapter), its
+//     rotation locked (angular factor 0), damping 0, deactivation off;
+//     collision filtering group/mask 0, so the broad phase never pairs it;
+//     pinned particles are static bodies (mass 0) at their positions;
+//   - gravity is the world's; each call is stepSimulation(h, 1, h): exactly
+//     one internal step of h (Bullet's default fixed substep is 1/60 s);
+//   - method `forces`: the adapter applies the scene's spring and drag
+//     forces (computed as the core computes them) before every step and
+//     Bullet integrates them: symplectic Euler;
+//   - method `spring6dof`: each spring is a btGeneric6DofSpring2Constraint
+//     with linear springs of stiffness k (N/m) and damping c on the three
+//     world axes, equilibrium at the rest offset. Semantic difference: that
+//     is three axis-aligned springs, not one spring along the line: exact
+//     for motion along an axis-aligned spring, and for zero rest length; a
+//     rotating spring with rest length is not reproduced. Drag is a force.
+//   - option solver=si (sequential impulse, default) with iterations=N
+//     (default 10).
+// Every entry point catches C++ exceptions at the extern "C" edge.
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
+
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <vector>
+
+extern "C" {
+#include "adapter_common.h"
+}
+
+namespace {
+
+constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG |
+                           SB_CAP_PINNED;
+
+const sb_method kMethods[] = {
+    {"forces", "springs and drag as forces the adapter applies each step; Bullet integrates (symplectic Euler)", 1,
+     kCaps},
+    {"spring6dof",
+     "springs as btGeneric6DofSpring2Constraint: k, c on three world axes (exact along an axis or at zero rest "
+     "length only); drag as forces",
+     1, kCaps},
+};
+
+}  // namespace
+
+struct sb_instance {
+    const sb_scene *scene = nullptr;
+    bool use_constraints = false;
+    btDefaultCollisionConfiguration configuration;
+    std::unique_ptr<btCollisionDispatcher> dispatcher;
+    std::unique_ptr<btBroadphaseInterface> broadphase;
+    std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
+    std::unique_ptr<btDiscreteDynamicsWorld> world;
+    btEmptyShape shape;
+    std::vector<std::unique_ptr<btRigidBody>> bodies;  // one per particle (static when pinned)
+    std::vector<std::unique_ptr<btTypedConstraint>> constraints;
+    std::vector<double> x, v, f;
+
+    ~sb_instance()
+    {
+        if (world) {
+            for (auto &c : constraints)
+                world->removeConstraint(c.get());
+            for (auto &b : bodies)
+                world->removeRigidBody(b.get());
+        }
+    }
+};
+
+namespace {
+
+void copy_error(char *err, size_t size, const char *what) { std::snprintf(err, size, "%s", what); }
+
+sb_status create(const sb_scene *scene, const char *method, const sb_option *options, size_t option_count,
+                 sb_instance **out, char *err, size_t err_size)
+{
+    *out = nullptr;
+    const bool constraints = std::strcmp(method, "spring6dof") == 0;
+    if (!constraints && std::strcmp(method, "forces") != 0) {
+        std::snprintf(err, err_size, "engine bullet has no method \"%s\"", method);
+        return SB_ERR_INVALID;
+    }
+    int iterations = 10;
+    for (size_t i = 0; i < option_count; ++i) {
+        const sb_option &o = options[i];
+        if (std::strcmp(o.name, "solver") == 0) {
+            if (std::strcmp(o.value, "si") != 0) {
+                std::snprintf(err, err_size, "option solver: expected si, got \"%s\"", o.value);
+                return SB_ERR_INVALID;
+            }
+        } else if (std::strcmp(o.name, "iterations") == 0) {
+            if (sb_adapter_option_count(&o, &iterations, err, err_size) != 0)
+                return SB_ERR_INVALID;
+        } else {
+            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: solver, iterations)", method,
+                          o.name);
+            return SB_ERR_INVALID;
+        }
+    }
+    auto inst = std::make_unique<sb_instance>();
+    inst->scene = scene;
+    inst->use_constraints = constraints;
+    inst->dispatcher = std::make_unique<btCollisionDispatcher>(&inst->configuration);
+    // The world needs a broad phase object; with every body filtered out of
+    // collisions (group and mask 0) it never finds a pair.
+    inst->broadphase = std::make_unique<btSimpleBroadphase>();
+    inst->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    inst->world = std::make_unique<btDiscreteDynamicsWorld>(inst->dispatcher.get(), inst->broadphase.get(),
+                                                            inst->solver.get(), &inst->configuration);
+    inst->world->setGravity(btVector3(scene->gravity[0], scene->gravity[1], scene->gravity[2]));
+    inst->world->getSolverInfo().m_numIterations = iterations;
+    const size_t n = scene->particle_count, dof = n * (size_t)scene->dim;
+    inst->x.assign(dof, 0.0);
+    inst->v.assign(dof, 0.0);
+    inst->f.assign(dof, 0.0);
+    for (size_t i = 0; i < n; ++i) {
+        const sb_particle &p = scene->particles[i];
+        const btScalar mass = p.fixed ? 0.0 : p.mass;
+        btTransform start;
+        start.setIdentity();
+        start.setOrigin(btVector3(p.x[0], p.x[1], p.x[2]));
+        // Inertia (1,1,1): never used, rotation is locked below.
+        btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, &inst->shape,
+                                                      p.fixed ? btVector3(0, 0, 0) : btVector3(1, 1, 1));
+        info.m_startWorldTransform = start;
+        info.m_linearDamping = 0.0;
+        info.m_angularDamping = 0.0;
+        auto body = std::make_unique<btRigidBody>(info);
+        body->setAngularFactor(0.0);
+        if (scene->dim == 2)
+            body->setLinearFactor(btVector3(1, 1, 0));  // constrained to the x-y plane
+        if (!p.fixed) {
+            body->setLinearVelocity(btVector3(p.v[0], p.v[1], p.v[2]));
+            body->setActivationState(DISABLE_DEACTIVATION);
+            body->setSleepingThresholds(0.0, 0.0);
+        }
+        inst->world->addRigidBody(body.get(), 0, 0);
+        inst->bodies.push_back(std::move(body));
+    }
+    if (constraints) {
+        for (size_t k = 0; k < scene->spring_count; ++k) {
+            const sb_spring &sp = scene->springs[k];
+            btRigidBody &a = *inst->bodies[sp.a], &b = *inst->bodies[sp.b];
+            // Frames at both bodies' centres, world-aligned (rotation is
+            // locked): the constraint's linear coordinate is x_b - x_a per
+            // axis, and its equilibrium the rest offset along the initial
+            // direction.
+            btTransform frame;
+            frame.setIdentity();
+            auto c = std::make_unique<btGeneric6DofSpring2Constraint>(a, b, frame, frame);
+            const sb_particle &pa = scene->particles[sp.a], &pb = scene->particles[sp.b];
+            const btVector3 d(pb.x[0] - pa.x[0], pb.x[1] - pa.x[1], pb.x[2] - pa.x[2]);
+            const btScalar len = d.length();
+            const btVector3 rest = len > 0 ? d * (sp.rest / len) : btVector3(0, 0, 0);
+            for (int axis = 0; axis < 6; ++axis)
+                c->setLimit(axis, 1, -1);  // lower > upper: free
+            for (int axis = 0; axis < 3; ++axis) {
+                c->enableSpring(axis, true);
+                c->setStiffness(axis, sp.k);
+                c->setDamping(axis, sp.damping);
+                c->setEquilibriumPoint(axis, rest[axis]);
+            }
+            inst->world->addConstraint(c.get(), true);
+            inst->constraints.push_back(std::move(c));
+        }
+    }
+    *out = inst.release();
+    return SB_OK;
+}
+
+sb_status read_state(sb_instance *inst, double *positions, double *velocities)
+{
+    const size_t dim = (size_t)inst->scene->dim;
+    for (size_t i = 0; i < inst->bodies.size(); ++i) {
+        const btVector3 &p = inst->bodies[i]->getCenterOfMassPosition();
+        const btVector3 &v = inst->bodies[i]->getLinearVelocity();
+        for (size_t d = 0; d < dim; ++d) {
+            if (positions)
+                positions[i * dim + d] = p[(int)d];
+            if (velocities)
+                velocities[i * dim + d] = v[(int)d];
+        }
+    }
+    return SB_OK;
+}
+
+sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
+{
+    const sb_scene *s = inst->scene;
+    const size_t dim = (size_t)s->dim;
+    if (s->drag > 0.0 || (!inst->use_constraints && s->spring_count > 0)) {
+        read_state(inst, inst->x.data(), inst->v.data());
+        if (inst->use_constraints) {
+            for (size_t i = 0; i < inst->f.size(); ++i)
+                inst->f[i] = s->particles[i / dim].fixed ? 0.0 : -s->drag * inst->v[i];
+        } else {
+            sb_adapter_scene_forces(s, inst->x.data(), inst->v.data(), inst->f.data());
+        }
+        for (size_t i = 0; i < inst->bodies.size(); ++i) {
+            if (s->particles[i].fixed)
+                continue;
+            const double *f = &inst->f[i * dim];
+            inst->bodies[i]->applyCentralForce(btVector3(f[0], f[1], dim == 3 ? f[2] : 0.0));
+        }
+    }
+    const int steps = inst->world->stepSimulation(h, 1, h);
+    if (steps != 1) {
+        std::snprintf(err, err_size, "stepSimulation(%g, 1, %g) took %d internal steps, not 1", h, h, steps);
+        return SB_ERR_INTERNAL;
+    }
+    return SB_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+static sb_status bullet_create(const sb_scene *scene, const char *method, const sb_option *options,
+                               size_t option_count, sb_instance **out, char *err, size_t err_size)
+{
+    try {
+        return create(scene, method, options, option_count, out, err, err_size);
+    } catch (const std::bad_alloc &) {
+        copy_error(err, err_size, "out of memory in Bullet");
+        return SB_ERR_NOMEM;
+    } catch (...) {
+        copy_error(err, err_size, "Bullet raised an exception while building the world");
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static sb_status bullet_step(sb_instance *inst, double h, char *err, size_t err_size)
+{
+    try {
+        return step(inst, h, err, err_size);
+    } catch (...) {
+        copy_error(err, err_size, "Bullet raised an exception in stepSimulation");
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static sb_status bullet_read_state(sb_instance *inst, double *positions, double *velocities)
+{
+    try {
+        return read_state(inst, positions, velocities);
+    } catch (...) {
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static void bullet_destroy(sb_instance *inst)
+{
+    try {
+        delete inst;
+    } catch (...) {
+    }
+}
+
+static char bullet_version[32];
+
+static sb_engine bullet_engine = {
+    SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "bullet", bullet_version,
+    SB_PRECISION_DOUBLE, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
+    bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr};
+
+SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
+{
+    const int v = btGetVersion();  // e.g. 324
+    std::snprintf(bullet_version, sizeof bullet_version, "%d.%02d", v / 100, v % 100);
+    // btScalar is double here (BT_USE_DOUBLE_PRECISION from bullet-float64).
+    bullet_engine.precision = sizeof(btScalar) == sizeof(double) ? SB_PRECISION_DOUBLE : SB_PRECISION_FLOAT;
+    return &bullet_engine;
+}
+
+}  // extern "C"

@@ -1,0 +1,58 @@
+/* Shared adapter helpers. */
+#include "adapter_common.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stepbench/forces.h"
+
+void sb_adapter_scene_forces(const sb_scene *s, const double *x, const double *v, double *force)
+{
+    const size_t dim = (size_t)s->dim, dof = s->particle_count * dim;
+    for (size_t i = 0; i < dof; ++i)
+        force[i] = 0.0;
+    if (s->drag > 0.0)
+        for (size_t i = 0; i < s->particle_count; ++i)
+            for (size_t d = 0; d < dim && !s->particles[i].fixed; ++d)
+                force[i * dim + d] = -s->drag * v[i * dim + d];
+    for (size_t k = 0; k < s->spring_count; ++k) {
+        const sb_spring *sp = &s->springs[k];
+        double f[3];
+        sb_spring_force(sp, s->dim, x + sp->a * dim, x + sp->b * dim, v + sp->a * dim, v + sp->b * dim, f);
+        for (size_t d = 0; d < dim; ++d) {
+            if (!s->particles[sp->a].fixed)
+                force[sp->a * dim + d] += f[d];
+            if (!s->particles[sp->b].fixed)
+                force[sp->b * dim + d] -= f[d];
+        }
+    }
+}
+
+int sb_adapter_option_positive(const sb_option *o, double *out, char *err, size_t err_size)
+{
+    char *end = NULL;
+    errno = 0;
+    const double x = strtod(o->value, &end);
+    if (!*o->value || *end || errno == ERANGE || !isfinite(x) || !(x > 0.0)) {
+        snprintf(err, err_size, "option %s: expected a finite number > 0, got \"%s\"", o->name, o->value);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_size)
+{
+    char *end = NULL;
+    errno = 0;
+    const long x = strtol(o->value, &end, 10);
+    if (!*o->value || *end || errno == ERANGE || x < 1 || x > 1000000) {
+        snprintf(err, err_size, "option %s: expected an integer in [1, 1000000], got \"%s\"", o->name, o->value);
+        return -1;
+    }
+    *out = (int)x;
+    return 0;
+}

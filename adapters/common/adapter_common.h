@@ -1,0 +1,30 @@
+/* stepbench adapters — what every engine adapter shares: the scene's
+ * non-gravity forces computed exactly as the core computes them (for the
+ * `forces` mapping), and option parsing. Adapters know nothing of each
+ * other; this is scene semantics, not engine code. */
+#ifndef STEPBENCH_ADAPTER_COMMON_H
+#define STEPBENCH_ADAPTER_COMMON_H
+
+#include <stddef.h>
+
+#include "stepbench/plugin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/// Spring and drag forces on every particle (dof-long, dim numbers each)
+/// at positions x and velocities v; gravity is left to the engine.
+/// Pinned particles get none.
+void sb_adapter_scene_forces(const sb_scene *scene, const double *x, const double *v, double *force);
+
+/// Parses "a number > 0" / "an integer in [1, 1e6]"; 0 on success, else a
+/// message "option NAME: expected ..., got \"VALUE\"" in err.
+int sb_adapter_option_positive(const sb_option *o, double *out, char *err, size_t err_size);
+int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_size);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
