@@ -8,11 +8,21 @@
 
 #include "simulate.h"
 
-/* Round-off floor of a run of n steps: each step rounds at relative
- * DBL_EPSILON and the errors add up at worst linearly in n; the factor 100
- * covers the few operations per step and the size of the state relative to
- * the scene. Errors below it say nothing about the method's order. */
-static double roundoff_floor(double steps, double size) { return 100.0 * DBL_EPSILON * steps * size; }
+/* Round-off floor of a run of n steps. In double precision: each step
+ * rounds at relative DBL_EPSILON and the errors add up at worst linearly
+ * in n; the factor 100 covers the few operations per step and the size of
+ * the state relative to the scene. That worst case would put every float
+ * run (Box2D: FLT_EPSILON = 1.2e-7) under the floor after a few thousand
+ * steps, yet its measured errors stay first order far beyond; the
+ * per-step roundings of the stored float state have random signs, so for
+ * float the floor is the random walk 10 FLT_EPSILON sqrt(n) size. Errors
+ * below the floor say nothing about the method's order. */
+static double roundoff_floor(double steps, double size, sb_precision precision)
+{
+    if (precision == SB_PRECISION_FLOAT)
+        return 10.0 * (double)FLT_EPSILON * sqrt(steps) * size;
+    return 100.0 * DBL_EPSILON * steps * size;
+}
 
 /* Errors above this fraction of the scene size are not small, so the
  * method is not yet in its asymptotic range. */
@@ -48,7 +58,7 @@ int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene 
         }
         out->dt[k] = cfg.dt;
         out->max_pos[k] = r.status == SB_RUN_OK ? r.max_pos : NAN;
-        out->floor[k] = roundoff_floor(steps, r.scene_size);
+        out->floor[k] = roundoff_floor(steps, r.scene_size, e->precision);
         out->wall_ns[k] = (double)r.wall_ns;
         out->scene_size = r.scene_size;
         out->count = k + 1;

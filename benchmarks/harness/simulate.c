@@ -250,8 +250,11 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     sb_status st = e->create(scene, method, cfg->options, cfg->option_count, &inst, eerr, sizeof eerr);
     r->setup_ns = now_ns() - t0;
     if (st != SB_OK) {
-        r->status = SB_RUN_FAILED;
-        snprintf(r->detail, sizeof r->detail, "create failed: %s", eerr[0] ? eerr : "no reason given");
+        /* An engine that finds at create time that it cannot express the
+         * scene (a limit no capability bit names) skips it with its reason. */
+        r->status = st == SB_ERR_UNSUPPORTED ? SB_RUN_SKIPPED : SB_RUN_FAILED;
+        snprintf(r->detail, sizeof r->detail, "%s%s", st == SB_ERR_UNSUPPORTED ? "" : "create failed: ",
+                 eerr[0] ? eerr : "no reason given");
         free(x), free(v), free(xref), free(vref);
         return 0;
     }

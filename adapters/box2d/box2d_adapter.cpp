@@ -1,0 +1,242 @@
+// Box2D 2.4.1 (float, 2-D only) as a stepbench engine.
+//
+// Mapping of a scene (2-D scenes only; a 3-D scene is skipped, "2-D engine"):
+//   - each free particle is a dynamic b2Body with fixed rotation and the
+//     particle's mass set directly (no fixtures: no contacts exist yet in
+//     this adapter); pinned particles are static bodies; sleeping is off,
+//     damping 0;
+//   - gravity is the world's; one world.Step(h, velocity_iterations,
+//     position_iterations) per call (options, defaults 8 and 3);
+//   - method `forces`: the adapter applies the scene's spring and drag
+//     forces (computed in double as the core computes them) before every
+//     step and Box2D integrates them: symplectic Euler, in float;
+//   - method `distance_joint`: each spring is a b2DistanceJoint with
+//     stiffness k (N/m), damping c (N s/m), length = rest and its length
+//     limits widened to [0, FLT_MAX] so it is a spring, not a rod. Box2D
+//     clamps the length to at least b2_linearSlop (5 mm): a zero rest
+//     length cannot be expressed and is skipped with that reason. Drag is a
+//     force.
+// Limits that remain: float state (about 7 digits), and Box2D caps a body's
+// translation at b2_maxTranslation = 2 m per step (it scales the velocity
+// down beyond that).
+#include <box2d/box2d.h>
+
+#include <cfloat>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <vector>
+
+extern "C" {
+#include "adapter_common.h"
+}
+
+namespace {
+
+constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+
+const sb_method kMethods[] = {
+    {"forces", "springs and drag as forces the adapter applies each step; Box2D integrates (symplectic Euler, float)",
+     1, kCaps},
+    {"distance_joint",
+     "springs as b2DistanceJoint (stiffness N/m, damping N s/m, length limits widened; rest >= 5 mm); drag as forces",
+     1, kCaps},
+};
+
+}  // namespace
+
+struct sb_instance {
+    const sb_scene *scene = nullptr;
+    bool use_joints = false;
+    int velocity_iterations = 8, position_iterations = 3;
+    std::unique_ptr<b2World> world;
+    std::vector<b2Body *> bodies;  // owned by the world
+    std::vector<double> x, v, f;
+};
+
+namespace {
+
+sb_status create(const sb_scene *scene, const char *method, const sb_option *options, size_t option_count,
+                 sb_instance **out, char *err, size_t err_size)
+{
+    *out = nullptr;
+    const bool joints = std::strcmp(method, "distance_joint") == 0;
+    if (!joints && std::strcmp(method, "forces") != 0) {
+        std::snprintf(err, err_size, "engine box2d has no method \"%s\"", method);
+        return SB_ERR_INVALID;
+    }
+    if (scene->dim != 2) {
+        std::snprintf(err, err_size, "engine box2d is a 2-D engine; the scene is %d-D", scene->dim);
+        return SB_ERR_UNSUPPORTED;
+    }
+    auto inst = std::make_unique<sb_instance>();
+    inst->scene = scene;
+    inst->use_joints = joints;
+    for (size_t i = 0; i < option_count; ++i) {
+        const sb_option &o = options[i];
+        if (std::strcmp(o.name, "velocity_iterations") == 0) {
+            if (sb_adapter_option_count(&o, &inst->velocity_iterations, err, err_size) != 0)
+                return SB_ERR_INVALID;
+        } else if (std::strcmp(o.name, "position_iterations") == 0) {
+            if (sb_adapter_option_count(&o, &inst->position_iterations, err, err_size) != 0)
+                return SB_ERR_INVALID;
+        } else {
+            std::snprintf(err, err_size,
+                          "method %s has no option \"%s\" (options: velocity_iterations, position_iterations)", method,
+                          o.name);
+            return SB_ERR_INVALID;
+        }
+    }
+    if (joints) {
+        for (size_t k = 0; k < scene->spring_count; ++k) {
+            if (scene->springs[k].rest < b2_linearSlop) {
+                std::snprintf(err, err_size,
+                              "method distance_joint cannot express springs[%zu]: rest length %g m is below Box2D's "
+                              "minimum joint length b2_linearSlop = %g m",
+                              k, scene->springs[k].rest, (double)b2_linearSlop);
+                return SB_ERR_UNSUPPORTED;
+            }
+        }
+    }
+    inst->world = std::make_unique<b2World>(b2Vec2((float)scene->gravity[0], (float)scene->gravity[1]));
+    inst->world->SetAllowSleeping(false);
+    const size_t n = scene->particle_count;
+    inst->x.assign(2 * n, 0.0);
+    inst->v.assign(2 * n, 0.0);
+    inst->f.assign(2 * n, 0.0);
+    for (size_t i = 0; i < n; ++i) {
+        const sb_particle &p = scene->particles[i];
+        b2BodyDef def;
+        def.type = p.fixed ? b2_staticBody : b2_dynamicBody;
+        def.position.Set((float)p.x[0], (float)p.x[1]);
+        def.fixedRotation = true;
+        def.allowSleep = false;
+        def.linearDamping = 0.0f;
+        def.angularDamping = 0.0f;
+        if (!p.fixed)
+            def.linearVelocity.Set((float)p.v[0], (float)p.v[1]);
+        b2Body *body = inst->world->CreateBody(&def);
+        if (!p.fixed) {
+            b2MassData mass;
+            mass.mass = (float)p.mass;
+            mass.center.SetZero();
+            mass.I = 0.0f;  // rotation is fixed
+            body->SetMassData(&mass);
+        }
+        inst->bodies.push_back(body);
+    }
+    if (joints) {
+        for (size_t k = 0; k < scene->spring_count; ++k) {
+            const sb_spring &sp = scene->springs[k];
+            b2DistanceJointDef def;
+            b2Body *a = inst->bodies[sp.a], *b = inst->bodies[sp.b];
+            def.Initialize(a, b, a->GetPosition(), b->GetPosition());
+            def.length = (float)sp.rest;
+            def.minLength = 0.0f;
+            def.maxLength = FLT_MAX;
+            def.stiffness = (float)sp.k;
+            def.damping = (float)sp.damping;
+            def.collideConnected = false;
+            inst->world->CreateJoint(&def);
+        }
+    }
+    *out = inst.release();
+    return SB_OK;
+}
+
+sb_status read_state(sb_instance *inst, double *positions, double *velocities)
+{
+    for (size_t i = 0; i < inst->bodies.size(); ++i) {
+        const b2Vec2 p = inst->bodies[i]->GetPosition(), v = inst->bodies[i]->GetLinearVelocity();
+        if (positions) {
+            positions[2 * i] = p.x;
+            positions[2 * i + 1] = p.y;
+        }
+        if (velocities) {
+            velocities[2 * i] = v.x;
+            velocities[2 * i + 1] = v.y;
+        }
+    }
+    return SB_OK;
+}
+
+sb_status step(sb_instance *inst, double h, char *, size_t)
+{
+    const sb_scene *s = inst->scene;
+    if (s->drag > 0.0 || (!inst->use_joints && s->spring_count > 0)) {
+        read_state(inst, inst->x.data(), inst->v.data());
+        if (inst->use_joints) {
+            for (size_t i = 0; i < inst->f.size(); ++i)
+                inst->f[i] = s->particles[i / 2].fixed ? 0.0 : -s->drag * inst->v[i];
+        } else {
+            sb_adapter_scene_forces(s, inst->x.data(), inst->v.data(), inst->f.data());
+        }
+        for (size_t i = 0; i < inst->bodies.size(); ++i)
+            if (!s->particles[i].fixed)
+                inst->bodies[i]->ApplyForceToCenter(b2Vec2((float)inst->f[2 * i], (float)inst->f[2 * i + 1]), true);
+    }
+    inst->world->Step((float)h, inst->velocity_iterations, inst->position_iterations);
+    return SB_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+static sb_status box2d_create(const sb_scene *scene, const char *method, const sb_option *options,
+                              size_t option_count, sb_instance **out, char *err, size_t err_size)
+{
+    try {
+        return create(scene, method, options, option_count, out, err, err_size);
+    } catch (const std::bad_alloc &) {
+        std::snprintf(err, err_size, "out of memory in Box2D");
+        return SB_ERR_NOMEM;
+    } catch (...) {
+        std::snprintf(err, err_size, "Box2D raised an exception while building the world");
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static sb_status box2d_step(sb_instance *inst, double h, char *err, size_t err_size)
+{
+    try {
+        return step(inst, h, err, err_size);
+    } catch (...) {
+        std::snprintf(err, err_size, "Box2D raised an exception in Step");
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static sb_status box2d_read_state(sb_instance *inst, double *positions, double *velocities)
+{
+    try {
+        return read_state(inst, positions, velocities);
+    } catch (...) {
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static void box2d_destroy(sb_instance *inst)
+{
+    try {
+        delete inst;
+    } catch (...) {
+    }
+}
+
+static char box2d_version[32];
+
+static sb_engine box2d_engine = {
+    SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "box2d", box2d_version,
+    SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
+    box2d_create, box2d_step, box2d_read_state, box2d_destroy, nullptr};
+
+SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
+{
+    std::snprintf(box2d_version, sizeof box2d_version, "%d.%d.%d", b2_version.major, b2_version.minor,
+                  b2_version.revision);
+    return &box2d_engine;
+}
+
+}  // extern "C"
