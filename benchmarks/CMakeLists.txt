@@ -17,12 +17,18 @@ add_executable(stepbench
   cli/cli.c
   cli/cmd_list.c
   cli/cmd_simulate.c
-  cli/cmd_convergence.c)
+  cli/cmd_convergence.c
+  cli/cmd_identify.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stepbench PRIVATE stepbench_harness)
 # The command finds plugins in ../plugins; build the core engine with it.
 add_dependencies(stepbench stepbench_engine_core)
+foreach(plugin IN ITEMS sb_engine_ode sb_engine_bullet sb_engine_box2d)
+  if(TARGET ${plugin})
+    add_dependencies(stepbench ${plugin})
+  endif()
+endforeach()
 
 if(STEPBENCH_BENCHMARKS)
   add_subdirectory(micro)

@@ -43,5 +43,6 @@ const char *sb_cli_scenes_dir(void);
 int sb_cmd_list(int argc, char **argv);
 int sb_cmd_simulate(int argc, char **argv);
 int sb_cmd_convergence(int argc, char **argv);
+int sb_cmd_identify(int argc, char **argv);
 
 #endif

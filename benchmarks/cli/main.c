@@ -20,6 +20,7 @@ static const char usage[] =
     "                                         one run: samples, timing, error\n"
     "  convergence SCENE [--engine E] [--methods a,b]\n"
     "                                         measured convergence order per method\n"
+    "  identify --engine E --scene SCENE      which core stepper an engine integrates with\n"
     "\n"
     "Run 'stepbench COMMAND --help' for a command's options.\n";
 
@@ -40,6 +41,8 @@ int main(int argc, char **argv)
         return sb_cmd_simulate(argc - 1, argv + 1);
     if (strcmp(argv[1], "convergence") == 0)
         return sb_cmd_convergence(argc - 1, argv + 1);
+    if (strcmp(argv[1], "identify") == 0)
+        return sb_cmd_identify(argc - 1, argv + 1);
     fprintf(stderr, "stepbench: unknown command \"%s\" (see stepbench --help)\n", argv[1]);
     return SB_EXIT_USAGE;
 }

@@ -1,0 +1,178 @@
+/* stepbench identify --engine E --scene S — which core stepper an engine's
+ * integrator really is: run the engine and every core explicit stepper at
+ * the same dt, compare the trajectories sample by sample, and measure the
+ * engine's own convergence order when the scene has a closed form. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "convergence.h"
+#include "json_writer.h"
+#include "simulate.h"
+#include "stepbench/scene_load.h"
+
+static const char help[] =
+    "usage: stepbench identify --engine E --scene SCENE [--method M] [--dt H] [--json]\n"
+    "\n"
+    "Runs engine E (method M, default its first) and each of the core's\n"
+    "explicit steppers on SCENE at the same dt (default 1e-3 s) and reports\n"
+    "which core stepper reproduces the engine's trajectory best: the largest\n"
+    "particle position difference over the scene's samples, relative to the\n"
+    "scene size. When the scene has a closed form it also measures the\n"
+    "engine's convergence order over a dt sweep (duration / (100 2^k), k < 12).\n";
+
+static const char *const explicit_steppers[] = {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler",
+                                                "verlet"};
+#define STEPPER_COUNT (sizeof explicit_steppers / sizeof explicit_steppers[0])
+
+static double trajectory_difference(const sb_run_result *a, const sb_run_result *b, size_t particles, int dim)
+{
+    const size_t n = a->sample_count < b->sample_count ? a->sample_count : b->sample_count;
+    double worst = 0.0;
+    for (size_t s = 0; s < n; ++s) {
+        const double e = sb_max_particle_error(a->x + s * a->dof, b->x + s * b->dof, particles, dim);
+        worst = e > worst || isnan(e) ? e : worst;
+    }
+    return worst;
+}
+
+int sb_cmd_identify(int argc, char **argv)
+{
+    const char *engine_name = NULL, *scene_path = NULL, *method = NULL;
+    double dt = 1e-3;
+    int json = 0;
+    sb_cli_plugins plugins = {0};
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const int r = sb_cli_plugin_arg("identify", argc, argv, &i, &plugins);
+        if (r < 0)
+            return SB_EXIT_USAGE;
+        if (r > 0)
+            continue;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fputs(help, stdout);
+            return SB_EXIT_OK;
+        }
+        if (strcmp(a, "--json") == 0) {
+            json = 1;
+        } else if (strcmp(a, "--engine") == 0 || strcmp(a, "--scene") == 0 || strcmp(a, "--method") == 0 ||
+                   strcmp(a, "--dt") == 0) {
+            if (i + 1 >= argc)
+                return sb_cli_usage("identify", "%s needs a value", a);
+            const char *v = argv[++i];
+            if (a[2] == 'e')
+                engine_name = v;
+            else if (a[2] == 's')
+                scene_path = v;
+            else if (a[2] == 'm')
+                method = v;
+            else if (sb_cli_positive(v, &dt) != 0)
+                return sb_cli_usage("identify", "--dt: expected a finite number > 0, got \"%s\"", v);
+        } else {
+            return sb_cli_usage("identify", "unexpected argument \"%s\"", a);
+        }
+    }
+    if (!engine_name)
+        return sb_cli_usage("identify", "missing --engine");
+    if (!scene_path)
+        return sb_cli_usage("identify", "missing --scene");
+
+    char err[1024];
+    sb_scene scene;
+    if (sb_scene_load(scene_path, &scene, err, sizeof err) != 0)
+        return sb_cli_fail("%s", err);
+    sb_host host = {0};
+    sb_cli_load_plugins(&plugins, &host);
+    const sb_loaded_engine *le = sb_cli_engine(&host, engine_name);
+    const sb_loaded_engine *core = le ? sb_cli_engine(&host, "core") : NULL;
+    int rc = le && core ? SB_EXIT_OK : SB_EXIT_FAIL;
+    if (rc == SB_EXIT_OK && !method)
+        method = le->engine.method_count ? le->engine.methods[0].name : "";
+    sb_run_result target = {0}, runs[STEPPER_COUNT];
+    memset(runs, 0, sizeof runs);
+    double diff[STEPPER_COUNT];
+    sb_run_config cfg = sb_run_config_default();
+    cfg.dt = dt;
+    if (rc == SB_EXIT_OK) {
+        if (sb_simulate(&le->engine, method, &scene, &cfg, &target, err, sizeof err) != 0) {
+            rc = sb_cli_fail("%s", err);
+        } else if (target.status != SB_RUN_OK) {
+            rc = sb_cli_fail("engine %s, method %s: %s: %s", engine_name, method, sb_run_status_name(target.status),
+                             target.detail);
+        }
+    }
+    for (size_t k = 0; rc == SB_EXIT_OK && k < STEPPER_COUNT; ++k) {
+        if (sb_simulate(&core->engine, explicit_steppers[k], &scene, &cfg, &runs[k], err, sizeof err) != 0) {
+            rc = sb_cli_fail("%s", err);
+            break;
+        }
+        diff[k] = runs[k].status == SB_RUN_OK
+                      ? trajectory_difference(&target, &runs[k], scene.particle_count, scene.dim) / target.scene_size
+                      : INFINITY;
+    }
+    sb_sweep sweep;
+    int have_order = 0;
+    if (rc == SB_EXIT_OK && target.has_reference)
+        have_order = sb_convergence_sweep(&le->engine, method, &scene, 100, 12, &sweep, err, sizeof err) == 0;
+    if (rc == SB_EXIT_OK) {
+        size_t best = 0;
+        for (size_t k = 1; k < STEPPER_COUNT; ++k)
+            if (diff[k] < diff[best])
+                best = k;
+        if (json) {
+            sb_json j;
+            sb_json_begin(&j, stdout);
+            sb_json_object(&j);
+            sb_json_key(&j, "engine");
+            sb_json_string(&j, engine_name);
+            sb_json_key(&j, "method");
+            sb_json_string(&j, method);
+            sb_json_key(&j, "scene");
+            sb_json_string(&j, scene.name);
+            sb_json_key(&j, "dt");
+            sb_json_number(&j, dt);
+            sb_json_key(&j, "best");
+            sb_json_string(&j, explicit_steppers[best]);
+            sb_json_key(&j, "relative_difference");
+            sb_json_object(&j);
+            for (size_t k = 0; k < STEPPER_COUNT; ++k) {
+                sb_json_key(&j, explicit_steppers[k]);
+                sb_json_number(&j, diff[k]);
+            }
+            sb_json_end_object(&j);
+            sb_json_key(&j, "measured_order");
+            if (have_order && sweep.fit.ok)
+                sb_json_number(&j, sweep.fit.order);
+            else
+                sb_json_null(&j);
+            sb_json_end_object(&j);
+            fputc('\n', stdout);
+        } else {
+            printf("Engine %s, method %s, on %s at dt = %g s:\n\n", engine_name, method, scene.name, dt);
+            printf("| core stepper | max position difference / scene size |\n|---|---|\n");
+            for (size_t k = 0; k < STEPPER_COUNT; ++k)
+                printf("| %s%s | %.3e |\n", explicit_steppers[k], k == best ? " (best)" : "", diff[k]);
+            printf("\nBest match: %s", explicit_steppers[best]);
+            if (diff[best] <= 1e-9)
+                printf(" (identical to round-off)");
+            printf(".\n");
+            if (have_order && sweep.fit.ok)
+                printf("Measured convergence order of %s/%s: %.3f (%zu dt values).\n", engine_name, method,
+                       sweep.fit.order, sweep.fit.count);
+            else if (have_order && sweep.fit.exact)
+                printf("Convergence order of %s/%s: exact to round-off on this scene.\n", engine_name, method);
+            else if (!target.has_reference)
+                printf("No closed form for %s: convergence order not measured.\n", scene.name);
+            else
+                printf("Convergence order of %s/%s: no asymptotic range found.\n", engine_name, method);
+        }
+    }
+    sb_run_result_free(&target);
+    for (size_t k = 0; k < STEPPER_COUNT; ++k)
+        sb_run_result_free(&runs[k]);
+    sb_host_close(&host);
+    sb_scene_free(&scene);
+    return rc;
+}
