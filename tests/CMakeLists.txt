@@ -2,7 +2,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Deliberately broken plugin modules, kept out of the real plugin directory.
+set(STEPBENCH_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
+foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error)
+  add_library(${broken} MODULE broken_plugins/${broken}.c)
+  target_link_libraries(${broken} PRIVATE stepbench_core)
+  set_target_properties(${broken} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}
+                                             C_VISIBILITY_PRESET hidden)
+  list(APPEND STEPBENCH_BROKEN_PLUGINS ${broken})
+endforeach()
+
 set(STEPBENCH_TEST_DEFS
+  STEPBENCH_TEST_PLUGIN_DIR="${STEPBENCH_TEST_PLUGIN_DIR}"
   STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STEPBENCH_PLUGIN_DIR="${STEPBENCH_PLUGIN_DIR}"
   STEPBENCH_BINARY="$<TARGET_FILE:stepbench>")
@@ -18,10 +29,12 @@ add_executable(stepbench_tests
   test_stability.cpp
   test_abi.cpp
   test_cli.cpp
-  test_implicit.cpp)
+  test_implicit.cpp
+  test_plugins.cpp
+  test_engines.cpp)
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
 target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
-add_dependencies(stepbench_tests stepbench stepbench_engine_core)
+add_dependencies(stepbench_tests stepbench stepbench_engine_core ${STEPBENCH_BROKEN_PLUGINS})
 gtest_discover_tests(stepbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # A host compiled against a different ABI minor version must still load the

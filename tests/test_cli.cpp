@@ -17,100 +17,11 @@
 #include <string>
 #include <vector>
 
-namespace fs = std::filesystem;
+#include "cli_support.h"
+
+using namespace clitest;
 
 namespace {
-
-struct Result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path &p)
-{
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-std::string quote(const std::string &s)
-{
-    std::string q = "'";
-    for (char c : s)
-        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-// A scratch directory per test, removed afterwards.
-class Cli : public ::testing::Test {
-  protected:
-    fs::path dir;
-    void SetUp() override
-    {
-        const auto *info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / ("stepbench_cli_" + std::string(info->name()) + "_" +
-                                           std::to_string(::getpid()));
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override { fs::remove_all(dir); }
-
-    Result run(const std::vector<std::string> &args)
-    {
-        std::string cmd = quote(STEPBENCH_BINARY);
-        for (const auto &a : args)
-            cmd += " " + quote(a);
-        const fs::path out = dir / ".stdout", err = dir / ".stderr";
-        cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-        const int raw = std::system(cmd.c_str());
-        Result r{WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), slurp(out), slurp(err)};
-        fs::remove(out);
-        fs::remove(err);
-        return r;
-    }
-
-    std::string write_scene(const std::string &name, const std::string &json)
-    {
-        const fs::path p = dir / name;
-        std::ofstream(p) << json;
-        return p.string();
-    }
-
-    // Files in the scratch directory other than the scenes we wrote.
-    std::vector<std::string> leftovers(const std::string &except)
-    {
-        std::vector<std::string> found;
-        for (const auto &e : fs::directory_iterator(dir))
-            if (e.path().filename() != except)
-                found.push_back(e.path().filename().string());
-        return found;
-    }
-
-    // One bad scene: exact message (after "stepbench: FILE"), exit 1,
-    // nothing written.
-    void expect_rejected(const std::string &json, const std::string &message,
-                         const std::vector<std::string> &extra = {})
-    {
-        const std::string scene = write_scene("bad.json", json);
-        std::vector<std::string> args = {"simulate", scene, "--method", "rk4", "--dt", "0.1",
-                                         "--out", (dir / "out.json").string()};
-        args.insert(args.end(), extra.begin(), extra.end());
-        const Result r = run(args);
-        EXPECT_EQ(r.status, 1) << json;
-        EXPECT_EQ(r.err, "stepbench: " + scene + message + "\n") << json;
-        EXPECT_EQ(r.out, "");
-        EXPECT_TRUE(leftovers("bad.json").empty()) << "output left behind for " << json;
-    }
-};
-
-json_t *parse(const std::string &text)
-{
-    json_error_t e;
-    json_t *j = json_loads(text.c_str(), 0, &e);
-    EXPECT_NE(j, nullptr) << e.text << " in: " << text.substr(0, 200);
-    return j;
-}
 
 const std::string kScenes = std::string(STEPBENCH_SOURCE_DIR) + "/benchmarks/scenes/";
 const std::string kParticle = R"("particles": [{"x": [0, 0, 0]}])";
@@ -318,7 +229,7 @@ TEST_F(Cli, BadCommandLinesAreRejected)
         {{"simulate", osc, "--method", "leapfrog", "--dt", "0.1"}, 1,
          "stepbench: engine core has no method \"leapfrog\" (see: stepbench list methods --engine core)"},
         {{"simulate", osc, "--engine", "havok", "--method", "rk4", "--dt", "0.1"}, 1,
-         "stepbench: no engine \"havok\" (available: core)"},
+         "stepbench: no engine \"havok\" (available: box2d, bullet, core, ode)"},
         {{"simulate", osc, "--method", "rk4", "--dt", "0.1", "--option", "tol=1e-8"}, 1,
          "stepbench: create failed: method rk4 takes no option \"tol\""},
         {{"simulate", (dir / "missing.json").string(), "--method", "rk4", "--dt", "0.1"}, 1,

@@ -4,6 +4,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "simulate.h"
@@ -24,9 +25,32 @@ static double roundoff_floor(double steps, double size, sb_precision precision)
     return 100.0 * DBL_EPSILON * steps * size;
 }
 
-/* Errors above this fraction of the scene size are not small, so the
- * method is not yet in its asymptotic range. */
+/* Errors above this fraction of how far the reference solution moves are
+ * not small, so the method is not yet in its asymptotic range. (The scene
+ * size, which includes where an anchor sits, would let through a strongly
+ * damped oscillation whose error is its whole amplitude.) */
 #define ASYMPTOTIC_CEILING 0.1
+
+/* The largest displacement of any particle from its start along the
+ * reference trajectory, sampled 1001 times over the duration. */
+static double reference_motion(const sb_scene *s, const sb_reference *ref)
+{
+    const size_t dim = (size_t)s->dim, dof = s->particle_count * dim;
+    double *x = malloc(sizeof(double) * (dof ? dof : 1)), *v = malloc(sizeof(double) * (dof ? dof : 1));
+    double worst = 0.0;
+    for (int k = 0; x && v && k <= 1000; ++k) {
+        sb_reference_eval(ref, s->duration * k / 1000.0, x, v);
+        for (size_t i = 0; i < s->particle_count; ++i) {
+            double d2 = 0.0;
+            for (size_t d = 0; d < dim; ++d)
+                d2 += (x[i * dim + d] - s->particles[i].x[d]) * (x[i * dim + d] - s->particles[i].x[d]);
+            worst = sqrt(d2) > worst ? sqrt(d2) : worst;
+        }
+    }
+    free(x);
+    free(v);
+    return worst;
+}
 
 int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene *scene,
                          long long base_steps, size_t levels, sb_sweep *out, char *err,
@@ -64,7 +88,8 @@ int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene 
         out->count = k + 1;
         sb_run_result_free(&r);
     }
+    const double motion = reference_motion(scene, &ref);
     out->fit = sb_fit_order(out->dt, out->max_pos, out->floor, out->count,
-                            ASYMPTOTIC_CEILING * out->scene_size, 4);
+                            ASYMPTOTIC_CEILING * (motion > 0.0 ? motion : out->scene_size), 4);
     return 0;
 }
