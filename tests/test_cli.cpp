@@ -343,7 +343,7 @@ TEST_F(Cli, ListEnginesMethodsAndScenes)
 
 TEST_F(Cli, EveryCommandHasHelp)
 {
-    for (const char *cmd : {"list", "simulate", "convergence"}) {
+    for (const char *cmd : {"list", "simulate", "convergence", "identify"}) {
         const Result r = run({cmd, "--help"});
         EXPECT_EQ(r.status, 0) << cmd;
         EXPECT_EQ(r.out.rfind(std::string("usage: stepbench ") + cmd, 0), 0u) << cmd;
