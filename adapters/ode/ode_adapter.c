@@ -16,8 +16,15 @@
  *     "How do I make a spring"), which ODE solves implicitly; drag is still
  *     a force. Exact for springs along their line; a DBall joint acts only
  *     along the line between its anchors, as the scene's springs do.
- * Nothing here is contact-related: scenes with colliders or sphere contacts
- * are skipped with their reason until the adapter gains contacts.
+ *   - contacts (only when the scene has colliders or sphere contacts):
+ *     each particle gets a sphere geom of its radius (a point particle,
+ *     radius 0, cannot collide in ODE and is skipped with that reason);
+ *     a plane collider is a dPlane, a box a static dBox, a sphere a static
+ *     dSphere (particles inside a sphere cannot be expressed: skipped). The
+ *     near callback makes contact joints with the scene's restitution
+ *     (dContactBounce, bounce_vel = 0: no threshold) and Coulomb friction
+ *     mu; ODE keeps its soft-contact ERP 0.2 and CFM 1e-10, so a resting
+ *     contact sinks slightly and is pushed out over a few steps.
  */
 #include <ode/ode.h>
 #include <stdio.h>
@@ -26,7 +33,15 @@
 
 #include "adapter_common.h"
 
-#define ODE_CAPS (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED)
+#define ODE_CAPS                                                                                   \
+    (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED | \
+     SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS |             \
+     SB_CAP_RESTITUTION | SB_CAP_FRICTION)
+
+/* geom categories: particles collide with statics, and with each other
+ * only when the scene asks for sphere contacts */
+#define CATEGORY_PARTICLE 1u
+#define CATEGORY_STATIC 2u
 
 static const sb_method ode_methods[] = {
     {"forces", "springs and drag as forces the adapter adds each step; ODE integrates (symplectic Euler)", 1,
@@ -43,6 +58,8 @@ struct sb_instance {
     int use_joints, quickstep, iterations;
     double joint_h;        /* the h the joints' ERP/CFM were set for */
     double *x, *v, *f;     /* dof-long scratch */
+    dSpaceID space;        /* NULL without contacts */
+    dJointGroupID contacts;
 };
 
 static int ode_initialised;
@@ -58,10 +75,33 @@ static void set_joint_softness(sb_instance *inst, double h)
     inst->joint_h = h;
 }
 
+static void near_callback(void *data, dGeomID a, dGeomID b)
+{
+    sb_instance *inst = data;
+    dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+    if (!ba && !bb)
+        return;
+    dContact contact[4];
+    const int n = dCollide(a, b, 4, &contact[0].geom, sizeof(dContact));
+    const sb_contact_params *cp = &inst->scene->contact;
+    for (int i = 0; i < n; ++i) {
+        contact[i].surface.mode = (cp->restitution > 0.0 ? dContactBounce : 0);
+        contact[i].surface.mu = cp->friction;
+        contact[i].surface.bounce = cp->restitution;
+        contact[i].surface.bounce_vel = 0.0;
+        dJointID j = dJointCreateContact(inst->world, inst->contacts, &contact[i]);
+        dJointAttach(j, ba, bb);
+    }
+}
+
 static void ode_destroy(sb_instance *inst)
 {
     if (!inst)
         return;
+    if (inst->contacts)
+        dJointGroupDestroy(inst->contacts);
+    if (inst->space)
+        dSpaceDestroy(inst->space); /* destroys its geoms */
     if (inst->world)
         dWorldDestroy(inst->world); /* destroys its bodies and joints */
     free(inst->bodies);
@@ -140,6 +180,50 @@ static sb_status ode_create(const sb_scene *scene, const char *method, const sb_
         dBodySetGravityMode(b, 1);
         inst->bodies[i] = b;
     }
+    if (scene->collider_count > 0 || scene->contact.pairs) {
+        for (size_t c = 0; c < scene->collider_count; ++c) {
+            if (scene->colliders[c].type == SB_COLLIDER_SPHERE && scene->colliders[c].inside) {
+                ode_destroy(inst);
+                snprintf(err, err_size, "engine ode cannot express colliders[%zu]: particles inside a sphere", c);
+                return SB_ERR_UNSUPPORTED;
+            }
+        }
+        for (size_t i = 0; i < n; ++i) {
+            if (!scene->particles[i].fixed && !(scene->particles[i].radius > 0.0)) {
+                ode_destroy(inst);
+                snprintf(err, err_size, "engine ode cannot collide particles[%zu]: radius 0 (a point has no geom)", i);
+                return SB_ERR_UNSUPPORTED;
+            }
+        }
+        inst->space = n < 64 ? dSimpleSpaceCreate(0) : dHashSpaceCreate(0);
+        inst->contacts = dJointGroupCreate(0);
+        for (size_t i = 0; i < n; ++i) {
+            if (!inst->bodies[i])
+                continue;
+            dGeomID g = dCreateSphere(inst->space, scene->particles[i].radius);
+            dGeomSetBody(g, inst->bodies[i]);
+            dGeomSetCategoryBits(g, CATEGORY_PARTICLE);
+            dGeomSetCollideBits(g, CATEGORY_STATIC | (scene->contact.pairs ? CATEGORY_PARTICLE : 0u));
+        }
+        for (size_t c = 0; c < scene->collider_count; ++c) {
+            const sb_collider *col = &scene->colliders[c];
+            dGeomID g;
+            if (col->type == SB_COLLIDER_PLANE) {
+                g = dCreatePlane(inst->space, col->normal[0], col->normal[1], col->normal[2], col->offset);
+            } else if (col->type == SB_COLLIDER_SPHERE) {
+                g = dCreateSphere(inst->space, col->radius);
+                dGeomSetPosition(g, col->center[0], col->center[1], col->center[2]);
+            } else {
+                /* a 2-D scene's box has no z extent: give it a unit one */
+                const double lz = scene->dim == 2 ? 1.0 : col->max[2] - col->min[2];
+                g = dCreateBox(inst->space, col->max[0] - col->min[0], col->max[1] - col->min[1], lz);
+                dGeomSetPosition(g, 0.5 * (col->min[0] + col->max[0]), 0.5 * (col->min[1] + col->max[1]),
+                                 scene->dim == 2 ? 0.0 : 0.5 * (col->min[2] + col->max[2]));
+            }
+            dGeomSetCategoryBits(g, CATEGORY_STATIC);
+            dGeomSetCollideBits(g, CATEGORY_PARTICLE);
+        }
+    }
     if (joints) {
         for (size_t k = 0; k < scene->spring_count; ++k) {
             const sb_spring *sp = &scene->springs[k];
@@ -206,7 +290,11 @@ static sb_status ode_step(sb_instance *inst, double h, char *err, size_t err_siz
             dBodyAddForce(inst->bodies[i], f[0], f[1], dim == 3 ? f[2] : 0.0);
         }
     }
+    if (inst->space)
+        dSpaceCollide(inst->space, inst, near_callback);
     const int ok = inst->quickstep ? dWorldQuickStep(inst->world, h) : dWorldStep(inst->world, h);
+    if (inst->contacts)
+        dJointGroupEmpty(inst->contacts);
     if (!ok) {
         snprintf(err, err_size, "%s returned failure (out of memory in ODE's step)",
                  inst->quickstep ? "dWorldQuickStep" : "dWorldStep");
