@@ -187,35 +187,55 @@ TEST(Engines, TwoDimensionalChainOnAllFourEngines)
     }
 }
 
+namespace {
+// Apex heights of the contact point (centre minus radius) in a run.
+std::vector<double> apex_heights(const sb_run_result &r, double radius)
+{
+    std::vector<double> apex;
+    for (size_t k = 1; k + 1 < r.sample_count; ++k) {
+        const double y0 = r.x[(k - 1) * r.dof + 1], y = r.x[k * r.dof + 1], y1 = r.x[(k + 1) * r.dof + 1];
+        if (y >= y0 && y > y1)
+            apex.push_back(y - radius);
+    }
+    return apex;
+}
+}  // namespace
+
 TEST(Engines, BouncingBallApexHeights)
 {
     // A 0.1 m sphere dropped from 1 m (contact point) onto a plane with
     // restitution 0.8: apex n of the contact point is 0.8^(2n) x 1 m.
-    sbtest::Scene scene("bouncing_ball");
     const double h0 = 1.0, radius = 0.1, e = 0.8;
-    for (double dt : {1e-3, 1e-4}) {
-        sbtest::Run run(scene.s, "forces", dt, 0, 3001, "ode");
-        ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
-        std::vector<double> apex;
-        for (size_t k = 1; k + 1 < run.r.sample_count; ++k) {
-            const double y0 = run.r.x[(k - 1) * run.r.dof + 1], y = run.r.x[k * run.r.dof + 1],
-                         y1 = run.r.x[(k + 1) * run.r.dof + 1];
-            if (y >= y0 && y > y1)
-                apex.push_back(y - radius);
-        }
-        ASSERT_GE(apex.size(), 3u);
-        for (int n = 1; n <= 3; ++n) {
-            // ODE applies the bounce in the step in which the sphere first
-            // penetrates, up to v dt below the surface (4.4 mm at dt = 1e-3),
-            // and its soft contact (ERP 0.2) pushes it out over later steps:
-            // the apex is off by about v dt / h0. Measured 0.19 % at 1e-3 and
-            // 0.01 % at 1e-4; the bound is 1 % x (dt / 1e-3).
-            EXPECT_NEAR(apex[(size_t)n - 1], std::pow(e, 2 * n) * h0, 1e-2 * (dt / 1e-3) * std::pow(e, 2 * n) * h0)
-                << "ODE apex " << n << " at dt " << dt;
+    struct Case { const char *engine, *scene; double tolerance; };
+    // Relative tolerance at dt = 1e-3; every engine's error shrinks with dt
+    // (the bound is scaled by dt / 1e-3):
+    //  - ODE bounces in the step in which the sphere first penetrates, up to
+    //    v dt (4.4 mm) deep, and its soft contact (ERP 0.2) pushes it out
+    //    over later steps: measured 0.19 %, 0.12 %, 0.19 %; bound 0.5 %;
+    //  - Bullet, with the adapter's contact settings (no threshold, split
+    //    impulse for every penetration): measured 0.05 %, 0.09 %, 0.10 %;
+    //    bound 0.5 %;
+    //  - Box2D's position iterations push the ball out of the edge after
+    //    the bounce, adding up to v dt of height, and it computes in float:
+    //    measured +0.26 %, +0.75 %, +1.4 %; bound 2.5 %.
+    for (const Case &c : {Case{"ode", "bouncing_ball", 5e-3}, Case{"bullet", "bouncing_ball", 5e-3},
+                          Case{"box2d", "bouncing_ball_2d", 2.5e-2}}) {
+        sbtest::Scene scene(c.scene);
+        for (double dt : {1e-3, 1e-4}) {
+            sbtest::Run run(scene.s, "forces", dt, 0, 3001, c.engine);
+            ASSERT_EQ(run.r.status, SB_RUN_OK) << c.engine << ": " << run.r.detail;
+            const std::vector<double> apex = apex_heights(run.r, radius);
+            ASSERT_GE(apex.size(), 3u) << c.engine;
+            for (int n = 1; n <= 3; ++n) {
+                const double expected = std::pow(e, 2 * n) * h0;
+                EXPECT_NEAR(apex[(size_t)n - 1], expected, c.tolerance * (dt / 1e-3) * expected)
+                    << c.engine << " apex " << n << " at dt " << dt;
+            }
         }
     }
-    // Bullet's and Box2D's adapters have no contacts yet: a reasoned skip.
-    sbtest::Run bullet(scene.s, "forces", 1e-3, 0, -1, "bullet");
-    EXPECT_EQ(bullet.r.status, SB_RUN_SKIPPED);
-    EXPECT_STREQ(bullet.r.detail, "engine bullet, method forces cannot express: plane_collider, restitution");
+    // The core has no contact response yet: a reasoned skip.
+    sbtest::Scene scene("bouncing_ball");
+    sbtest::Run core(scene.s, "rk4", 1e-3);
+    EXPECT_EQ(core.r.status, SB_RUN_SKIPPED);
+    EXPECT_STREQ(core.r.detail, "engine core, method rk4 cannot express: plane_collider, restitution");
 }

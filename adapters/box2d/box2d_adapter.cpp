@@ -16,6 +16,17 @@
 //     clamps the length to at least b2_linearSlop (5 mm): a zero rest
 //     length cannot be expressed and is skipped with that reason. Drag is a
 //     force.
+//   - contacts (only when the scene has colliders or sphere contacts): each
+//     free particle a circle fixture of its radius (radius 0 cannot collide:
+//     skipped); a plane collider a long static edge, a box a static
+//     polygon, a sphere a static circle (particles inside a sphere:
+//     skipped). Polygons and edges carry a skin of b2_polygonRadius (1 cm)
+//     in which they already collide; the adapter moves edges and shrinks
+//     boxes by that skin, so the surface is where the scene puts it.
+//     Box2D takes the larger restitution and the geometric mean of the
+//     frictions, so particles carry the scene's restitution and friction,
+//     colliders restitution 0 and the scene's friction; the restitution
+//     threshold (1 m/s by default) is 0 on every fixture.
 // Limits that remain: float state (about 7 digits), and Box2D caps a body's
 // translation at b2_maxTranslation = 2 m per step (it scales the velocity
 // down beyond that).
@@ -34,7 +45,13 @@ extern "C" {
 
 namespace {
 
-constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED |
+                           SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS |
+                           SB_CAP_RESTITUTION | SB_CAP_FRICTION;
+constexpr uint16 kCategoryParticle = 1, kCategoryStatic = 2;
+// Half the length of the edge standing for a plane: long enough for any
+// scene here, short enough for float (1e3 m keeps 0.1 mm resolution).
+constexpr float kPlaneHalfLength = 1000.0f;
 
 const sb_method kMethods[] = {
     {"forces", "springs and drag as forces the adapter applies each step; Box2D integrates (symplectic Euler, float)",
@@ -99,6 +116,20 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             }
         }
     }
+    const bool contacts = scene->collider_count > 0 || scene->contact.pairs;
+    for (size_t c = 0; c < scene->collider_count; ++c) {
+        if (scene->colliders[c].type == SB_COLLIDER_SPHERE && scene->colliders[c].inside) {
+            std::snprintf(err, err_size, "engine box2d cannot express colliders[%zu]: particles inside a circle", c);
+            return SB_ERR_UNSUPPORTED;
+        }
+    }
+    for (size_t i = 0; contacts && i < scene->particle_count; ++i) {
+        if (!scene->particles[i].fixed && !(scene->particles[i].radius > 0.0)) {
+            std::snprintf(err, err_size, "engine box2d cannot collide particles[%zu]: radius 0 (a point has no shape)",
+                          i);
+            return SB_ERR_UNSUPPORTED;
+        }
+    }
     inst->world = std::make_unique<b2World>(b2Vec2((float)scene->gravity[0], (float)scene->gravity[1]));
     inst->world->SetAllowSleeping(false);
     const size_t n = scene->particle_count;
@@ -117,6 +148,19 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         if (!p.fixed)
             def.linearVelocity.Set((float)p.v[0], (float)p.v[1]);
         b2Body *body = inst->world->CreateBody(&def);
+        if (contacts && !p.fixed) {
+            b2CircleShape circle;
+            circle.m_radius = (float)p.radius;
+            b2FixtureDef fixture;
+            fixture.shape = &circle;
+            fixture.density = 0.0f;  // the mass is set below
+            fixture.restitution = (float)scene->contact.restitution;
+            fixture.restitutionThreshold = 0.0f;
+            fixture.friction = (float)scene->contact.friction;
+            fixture.filter.categoryBits = kCategoryParticle;
+            fixture.filter.maskBits = kCategoryStatic | (scene->contact.pairs ? kCategoryParticle : 0);
+            body->CreateFixture(&fixture);
+        }
         if (!p.fixed) {
             b2MassData mass;
             mass.mass = (float)p.mass;
@@ -125,6 +169,47 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             body->SetMassData(&mass);
         }
         inst->bodies.push_back(body);
+    }
+    if (scene->collider_count > 0) {
+        b2BodyDef def;
+        def.type = b2_staticBody;
+        b2Body *ground = inst->world->CreateBody(&def);
+        const float skin = b2_polygonRadius;
+        for (size_t c = 0; c < scene->collider_count; ++c) {
+            const sb_collider &col = scene->colliders[c];
+            b2FixtureDef fixture;
+            fixture.restitution = 0.0f;  // max(particle's, 0) = the scene's
+            fixture.restitutionThreshold = 0.0f;
+            fixture.friction = (float)scene->contact.friction;  // sqrt(mu mu) = mu
+            fixture.filter.categoryBits = kCategoryStatic;
+            fixture.filter.maskBits = kCategoryParticle;
+            b2EdgeShape edge;
+            b2PolygonShape box;
+            b2CircleShape circle;
+            if (col.type == SB_COLLIDER_PLANE) {
+                const b2Vec2 n((float)col.normal[0], (float)col.normal[1]);
+                const b2Vec2 t(-n.y, n.x);
+                const b2Vec2 p0 = (float)(col.offset - skin) * n;
+                edge.SetTwoSided(p0 - kPlaneHalfLength * t, p0 + kPlaneHalfLength * t);
+                fixture.shape = &edge;
+            } else if (col.type == SB_COLLIDER_BOX) {
+                const float hx = (float)(0.5 * (col.max[0] - col.min[0])) - skin;
+                const float hy = (float)(0.5 * (col.max[1] - col.min[1])) - skin;
+                if (!(hx > 0.0f && hy > 0.0f)) {
+                    std::snprintf(err, err_size, "engine box2d cannot express colliders[%zu]: thinner than twice its "
+                                  "1 cm skin", c);
+                    return SB_ERR_UNSUPPORTED;
+                }
+                box.SetAsBox(hx, hy, b2Vec2((float)(0.5 * (col.min[0] + col.max[0])), (float)(0.5 * (col.min[1] + col.max[1]))),
+                             0.0f);
+                fixture.shape = &box;
+            } else {
+                circle.m_radius = (float)col.radius;
+                circle.m_p.Set((float)col.center[0], (float)col.center[1]);
+                fixture.shape = &circle;
+            }
+            ground->CreateFixture(&fixture);
+        }
     }
     if (joints) {
         for (size_t k = 0; k < scene->spring_count; ++k) {

@@ -18,7 +18,20 @@
 //     for motion along an axis-aligned spring, and for zero rest length; a
 //     rotating spring with rest length is not reproduced. Drag is a force.
 //   - option solver=si (sequential impulse, default) with iterations=N
-//     (default 10).
+//     (default 10);
+//   - contacts (only when the scene has colliders or sphere contacts): a
+//     btDbvtBroadphase; each free particle a btSphereShape of its radius
+//     (radius 0 cannot collide: skipped with that reason); plane, sphere
+//     and box colliders static btStaticPlaneShape, btSphereShape, btBoxShape
+//     (particles inside a sphere: skipped). Bullet multiplies the two
+//     bodies' restitutions and frictions, so particles carry the scene's
+//     values and colliders 1. For restitution as the scene means it: no
+//     restitution velocity threshold (0.2 m/s by default), no warm
+//     starting, no slop, no contact before touching (processing threshold
+//     0), and every penetration resolved by split impulse (the default
+//     splits only those deeper than 4 cm; shallower ones get a Baumgarte
+//     push that adds energy: with it a ball with restitution 0.8 bounced
+//     back to 99 % of its height). Pinned particles do not collide.
 // Every entry point catches C++ exceptions at the extern "C" edge.
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
@@ -36,7 +49,9 @@ extern "C" {
 namespace {
 
 constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG |
-                           SB_CAP_PINNED;
+                           SB_CAP_PINNED | SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER |
+                           SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION | SB_CAP_FRICTION;
+constexpr int kGroupParticle = 1, kGroupStatic = 2;
 
 const sb_method kMethods[] = {
     {"forces", "springs and drag as forces the adapter applies each step; Bullet integrates (symplectic Euler)", 1,
@@ -58,7 +73,9 @@ struct sb_instance {
     std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
     std::unique_ptr<btDiscreteDynamicsWorld> world;
     btEmptyShape shape;
+    std::vector<std::unique_ptr<btCollisionShape>> shapes;  // contact scenes: spheres, static shapes
     std::vector<std::unique_ptr<btRigidBody>> bodies;  // one per particle (static when pinned)
+    std::vector<std::unique_ptr<btRigidBody>> statics;  // colliders
     std::vector<std::unique_ptr<btTypedConstraint>> constraints;
     std::vector<double> x, v, f;
 
@@ -68,6 +85,8 @@ struct sb_instance {
             for (auto &c : constraints)
                 world->removeConstraint(c.get());
             for (auto &b : bodies)
+                world->removeRigidBody(b.get());
+            for (auto &b : statics)
                 world->removeRigidBody(b.get());
         }
     }
@@ -103,18 +122,41 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             return SB_ERR_INVALID;
         }
     }
+    const bool contacts = scene->collider_count > 0 || scene->contact.pairs;
+    for (size_t c = 0; c < scene->collider_count; ++c) {
+        if (scene->colliders[c].type == SB_COLLIDER_SPHERE && scene->colliders[c].inside) {
+            std::snprintf(err, err_size, "engine bullet cannot express colliders[%zu]: particles inside a sphere", c);
+            return SB_ERR_UNSUPPORTED;
+        }
+    }
+    for (size_t i = 0; contacts && i < scene->particle_count; ++i) {
+        if (!scene->particles[i].fixed && !(scene->particles[i].radius > 0.0)) {
+            std::snprintf(err, err_size, "engine bullet cannot collide particles[%zu]: radius 0 (a point has no shape)",
+                          i);
+            return SB_ERR_UNSUPPORTED;
+        }
+    }
     auto inst = std::make_unique<sb_instance>();
     inst->scene = scene;
     inst->use_constraints = constraints;
     inst->dispatcher = std::make_unique<btCollisionDispatcher>(&inst->configuration);
-    // The world needs a broad phase object; with every body filtered out of
-    // collisions (group and mask 0) it never finds a pair.
-    inst->broadphase = std::make_unique<btSimpleBroadphase>();
+    // The world needs a broad phase object; without contacts every body is
+    // filtered out of collisions (group and mask 0) and it never finds a pair.
+    if (contacts)
+        inst->broadphase = std::make_unique<btDbvtBroadphase>();
+    else
+        inst->broadphase = std::make_unique<btSimpleBroadphase>();
     inst->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
     inst->world = std::make_unique<btDiscreteDynamicsWorld>(inst->dispatcher.get(), inst->broadphase.get(),
                                                             inst->solver.get(), &inst->configuration);
     inst->world->setGravity(btVector3(scene->gravity[0], scene->gravity[1], scene->gravity[2]));
-    inst->world->getSolverInfo().m_numIterations = iterations;
+    btContactSolverInfo &solver_info = inst->world->getSolverInfo();
+    solver_info.m_numIterations = iterations;
+    solver_info.m_restitutionVelocityThreshold = 0.0;
+    solver_info.m_warmstartingFactor = 0.0;
+    solver_info.m_linearSlop = 0.0;
+    solver_info.m_splitImpulse = 1;
+    solver_info.m_splitImpulsePenetrationThreshold = 0.0;
     const size_t n = scene->particle_count, dof = n * (size_t)scene->dim;
     inst->x.assign(dof, 0.0);
     inst->v.assign(dof, 0.0);
@@ -126,8 +168,15 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         start.setIdentity();
         start.setOrigin(btVector3(p.x[0], p.x[1], p.x[2]));
         // Inertia (1,1,1): never used, rotation is locked below.
-        btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, &inst->shape,
+        btCollisionShape *shape = &inst->shape;
+        if (contacts && !p.fixed) {
+            inst->shapes.push_back(std::make_unique<btSphereShape>(p.radius));
+            shape = inst->shapes.back().get();
+        }
+        btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape,
                                                       p.fixed ? btVector3(0, 0, 0) : btVector3(1, 1, 1));
+        info.m_restitution = scene->contact.restitution;
+        info.m_friction = scene->contact.friction;
         info.m_startWorldTransform = start;
         info.m_linearDamping = 0.0;
         info.m_angularDamping = 0.0;
@@ -140,8 +189,39 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             body->setActivationState(DISABLE_DEACTIVATION);
             body->setSleepingThresholds(0.0, 0.0);
         }
-        inst->world->addRigidBody(body.get(), 0, 0);
+        body->setContactProcessingThreshold(0.0);
+        if (contacts && !p.fixed)
+            inst->world->addRigidBody(body.get(), kGroupParticle,
+                                      kGroupStatic | (scene->contact.pairs ? kGroupParticle : 0));
+        else
+            inst->world->addRigidBody(body.get(), 0, 0);
         inst->bodies.push_back(std::move(body));
+    }
+    for (size_t c = 0; c < scene->collider_count; ++c) {
+        const sb_collider &col = scene->colliders[c];
+        btTransform where;
+        where.setIdentity();
+        if (col.type == SB_COLLIDER_PLANE) {
+            inst->shapes.push_back(std::make_unique<btStaticPlaneShape>(
+                btVector3(col.normal[0], col.normal[1], col.normal[2]), col.offset));
+        } else if (col.type == SB_COLLIDER_SPHERE) {
+            inst->shapes.push_back(std::make_unique<btSphereShape>(col.radius));
+            where.setOrigin(btVector3(col.center[0], col.center[1], col.center[2]));
+        } else {
+            const double hz = scene->dim == 2 ? 0.5 : 0.5 * (col.max[2] - col.min[2]);
+            inst->shapes.push_back(std::make_unique<btBoxShape>(
+                btVector3(0.5 * (col.max[0] - col.min[0]), 0.5 * (col.max[1] - col.min[1]), hz)));
+            where.setOrigin(btVector3(0.5 * (col.min[0] + col.max[0]), 0.5 * (col.min[1] + col.max[1]),
+                                      scene->dim == 2 ? 0.0 : 0.5 * (col.min[2] + col.max[2])));
+        }
+        btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, inst->shapes.back().get());
+        info.m_startWorldTransform = where;
+        info.m_restitution = 1.0;  // times the particle's: the scene's value
+        info.m_friction = 1.0;
+        auto body = std::make_unique<btRigidBody>(info);
+        body->setContactProcessingThreshold(0.0);
+        inst->world->addRigidBody(body.get(), kGroupStatic, kGroupParticle);
+        inst->statics.push_back(std::move(body));
     }
     if (constraints) {
         for (size_t k = 0; k < scene->spring_count; ++k) {
