@@ -239,3 +239,17 @@ TEST(Engines, BouncingBallApexHeights)
     EXPECT_EQ(core.r.status, SB_RUN_SKIPPED);
     EXPECT_STREQ(core.r.detail, "engine core, method rk4 cannot express: plane_collider, restitution");
 }
+
+TEST(Engines, Box2DRecordsItsTranslationCap)
+{
+    // 3000 m/s at dt = 1e-3 is 3 m a step; Box2D moves a body at most
+    // b2_maxTranslation = 2 m per step, and the run records each such step.
+    sbtest::Parsed p(R"({"dim": 2, "duration": 1, "gravity": [0, 0], "samples": 2,
+                         "particles": [{"x": [0, 0], "v": [3000, 0]}]})");
+    ASSERT_EQ(p.error, "");
+    sbtest::Run run(p.s, "forces", 1e-3, 0, -1, "box2d");
+    ASSERT_EQ(run.r.status, SB_RUN_OK);
+    EXPECT_EQ(run.counter("translation_capped_steps"), 1000.0);
+    EXPECT_NEAR(run.r.x[run.r.dof], 2000.0, 1e-2);  // 1000 steps x 2 m (float)
+    EXPECT_NEAR(run.r.max_pos, 1000.0, 1e-2);       // against the closed form's 3000 m
+}

@@ -70,6 +70,7 @@ struct sb_instance {
     std::unique_ptr<b2World> world;
     std::vector<b2Body *> bodies;  // owned by the world
     std::vector<double> x, v, f;
+    double capped_steps = 0;  // steps in which a body moved more than b2_maxTranslation
 };
 
 namespace {
@@ -262,6 +263,15 @@ sb_status step(sb_instance *inst, double h, char *, size_t)
                 inst->bodies[i]->ApplyForceToCenter(b2Vec2((float)inst->f[2 * i], (float)inst->f[2 * i + 1]), true);
     }
     inst->world->Step((float)h, inst->velocity_iterations, inst->position_iterations);
+    // Box2D scales down any velocity that would move a body more than
+    // b2_maxTranslation (2 m) in one step; count the steps where it had to.
+    for (b2Body *b : inst->bodies) {
+        const b2Vec2 v = b->GetLinearVelocity();
+        if (b->GetType() == b2_dynamicBody && (v.x * v.x + v.y * v.y) * (float)(h * h) >= 0.999f * b2_maxTranslationSquared) {
+            inst->capped_steps += 1;
+            break;
+        }
+    }
     return SB_OK;
 }
 
@@ -310,12 +320,21 @@ static void box2d_destroy(sb_instance *inst)
     }
 }
 
+static size_t box2d_counters(sb_instance *inst, sb_counter *out, size_t capacity)
+{
+    if (capacity > 0) {
+        out[0].name = "translation_capped_steps";
+        out[0].value = inst->capped_steps;
+    }
+    return 1;
+}
+
 static char box2d_version[32];
 
 static sb_engine box2d_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "box2d", box2d_version,
     SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
-    box2d_create, box2d_step, box2d_read_state, box2d_destroy, nullptr};
+    box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

@@ -18,7 +18,8 @@
 //     for motion along an axis-aligned spring, and for zero rest length; a
 //     rotating spring with rest length is not reproduced. Drag is a force.
 //   - option solver=si (sequential impulse, default) with iterations=N
-//     (default 10);
+//     (default 10), or solver=mlcp (btMLCPSolver with the Dantzig LCP
+//     solver, a direct solve of the contact LCP);
 //   - contacts (only when the scene has colliders or sphere contacts): a
 //     btDbvtBroadphase; each free particle a btSphereShape of its radius
 //     (radius 0 cannot collide: skipped with that reason); plane, sphere
@@ -35,6 +36,8 @@
 // Every entry point catches C++ exceptions at the extern "C" edge.
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
+#include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
+#include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 
 #include <cstdio>
 #include <cstring>
@@ -70,6 +73,7 @@ struct sb_instance {
     btDefaultCollisionConfiguration configuration;
     std::unique_ptr<btCollisionDispatcher> dispatcher;
     std::unique_ptr<btBroadphaseInterface> broadphase;
+    std::unique_ptr<btMLCPSolverInterface> lcp;  // solver=mlcp
     std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
     std::unique_ptr<btDiscreteDynamicsWorld> world;
     btEmptyShape shape;
@@ -106,13 +110,15 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         return SB_ERR_INVALID;
     }
     int iterations = 10;
+    bool mlcp = false;
     for (size_t i = 0; i < option_count; ++i) {
         const sb_option &o = options[i];
         if (std::strcmp(o.name, "solver") == 0) {
-            if (std::strcmp(o.value, "si") != 0) {
-                std::snprintf(err, err_size, "option solver: expected si, got \"%s\"", o.value);
+            if (std::strcmp(o.value, "si") != 0 && std::strcmp(o.value, "mlcp") != 0) {
+                std::snprintf(err, err_size, "option solver: expected si or mlcp, got \"%s\"", o.value);
                 return SB_ERR_INVALID;
             }
+            mlcp = o.value[0] == 'm';
         } else if (std::strcmp(o.name, "iterations") == 0) {
             if (sb_adapter_option_count(&o, &iterations, err, err_size) != 0)
                 return SB_ERR_INVALID;
@@ -146,7 +152,12 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         inst->broadphase = std::make_unique<btDbvtBroadphase>();
     else
         inst->broadphase = std::make_unique<btSimpleBroadphase>();
-    inst->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    if (mlcp) {
+        inst->lcp = std::make_unique<btDantzigSolver>();
+        inst->solver = std::make_unique<btMLCPSolver>(inst->lcp.get());
+    } else {
+        inst->solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+    }
     inst->world = std::make_unique<btDiscreteDynamicsWorld>(inst->dispatcher.get(), inst->broadphase.get(),
                                                             inst->solver.get(), &inst->configuration);
     inst->world->setGravity(btVector3(scene->gravity[0], scene->gravity[1], scene->gravity[2]));
