@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -338,6 +339,48 @@ TEST_F(Cli, ListEnginesMethodsAndScenes)
     for (const char *s : {"free_fall", "projectile", "spring_oscillator", "damped_oscillator",
                           "drag_decay", "stiff_chain", "cloth"})
         EXPECT_NE(std::find(names.begin(), names.end(), s), names.end()) << s;
+    json_decref(j);
+}
+
+TEST_F(Cli, IdentifyNamesTheIntegratorOfOde)
+{
+    const Result r = run({"identify", "--engine", "ode", "--scene", kScenes + "projectile.json", "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "best")), "symplectic_euler");
+    // identical to round-off; every other stepper is visibly different
+    json_t *d = json_object_get(j, "relative_difference");
+    EXPECT_LE(json_number_value(json_object_get(d, "symplectic_euler")), 1e-12);
+    EXPECT_GE(json_number_value(json_object_get(d, "rk4")), 1e-5);
+    EXPECT_NEAR(json_number_value(json_object_get(j, "measured_order")), 1.0, 0.15);
+    json_decref(j);
+    const Result text = run({"identify", "--engine", "ode", "--scene", kScenes + "projectile.json"});
+    EXPECT_NE(text.out.find("Best match: symplectic_euler (identical to round-off)."), std::string::npos) << text.out;
+}
+
+TEST_F(Cli, ListEnginesShowsEveryEngineVersionAndPrecision)
+{
+    const Result r = run({"list", "engines", "--json"});
+    ASSERT_EQ(r.status, 0);
+    json_t *j = parse(r.out);
+    ASSERT_NE(j, nullptr);
+    std::map<std::string, std::string> precision;
+    json_t *engines = json_object_get(j, "engines");
+    for (size_t i = 0; i < json_array_size(engines); ++i) {
+        json_t *e = json_array_get(engines, i);
+        precision[json_string_value(json_object_get(e, "name"))] = json_string_value(json_object_get(e, "precision"));
+        EXPECT_GE(json_array_size(json_object_get(e, "methods")), 2u);
+        for (size_t m = 0; m < json_array_size(json_object_get(e, "methods")); ++m)
+            EXPECT_NE(std::string(json_string_value(json_object_get(json_array_get(json_object_get(e, "methods"), m),
+                                                                    "description"))),
+                      "");
+    }
+    EXPECT_EQ(precision["core"], "double");
+    EXPECT_EQ(precision["ode"], "double");
+    EXPECT_EQ(precision["bullet"], "double");
+    EXPECT_EQ(precision["box2d"], "float");
+    EXPECT_EQ(json_array_size(json_object_get(j, "broken")), 0u);
     json_decref(j);
 }
 

@@ -253,3 +253,36 @@ TEST(Engines, Box2DRecordsItsTranslationCap)
     EXPECT_NEAR(run.r.x[run.r.dof], 2000.0, 1e-2);  // 1000 steps x 2 m (float)
     EXPECT_NEAR(run.r.max_pos, 1000.0, 1e-2);       // against the closed form's 3000 m
 }
+
+TEST(Engines, EveryShippedSceneRunsOrIsSkippedWithAReason)
+{
+    const char *scenes[] = {"free_fall", "projectile", "spring_oscillator", "damped_oscillator", "drag_decay",
+                            "stiff_chain", "cloth", "projectile_2d", "spring_oscillator_2d", "damped_oscillator_2d",
+                            "chain_2d", "bouncing_ball", "bouncing_ball_2d"};
+    for (const char *name : scenes) {
+        sbtest::Scene scene(name);
+        for (const char *engine : {"core", "ode", "bullet", "box2d"}) {
+            const sb_engine &e = sbtest::engine(engine);
+            for (uint32_t m = 0; m < e.method_count; ++m) {
+                // ten steps: enough to exercise every mapping, short enough for
+                // ODE's dense dWorldStep on the 930 cloth joints
+                sbtest::Run run(scene.s, e.methods[m].name, 1e-3, 0.01, 2, engine);
+                const std::string what = std::string(name) + " " + engine + "/" + e.methods[m].name;
+                if (run.r.status == SB_RUN_SKIPPED) {
+                    EXPECT_NE(std::string(run.r.detail), "") << what;  // always with its reason
+                    continue;
+                }
+                // stiff_chain diverges for explicit methods only after more steps
+                EXPECT_EQ(run.r.status, SB_RUN_OK) << what << ": " << run.r.detail;
+                EXPECT_EQ(run.r.steps_taken, 10) << what;
+                EXPECT_EQ(run.r.sample_count, 2u) << what;
+            }
+        }
+        // A 3-D scene is skipped by Box2D with the dimension as the reason.
+        if (scene.s.dim == 3) {
+            sbtest::Run box(scene.s, "forces", 1e-3, 0.01, 2, "box2d");
+            EXPECT_EQ(box.r.status, SB_RUN_SKIPPED);
+            EXPECT_NE(std::string(box.r.detail).find("cannot express: dim3"), std::string::npos) << box.r.detail;
+        }
+    }
+}
