@@ -8,6 +8,8 @@ add_library(stepbench_core STATIC
   src/steppers_implicit.c
   src/stepper_table.c
   src/block_matrix.c
+  src/colliders.c
+  src/contacts.c
   src/scene.c
   src/scene_load.c
   src/generators.c

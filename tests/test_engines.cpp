@@ -233,11 +233,6 @@ TEST(Engines, BouncingBallApexHeights)
             }
         }
     }
-    // The core has no contact response yet: a reasoned skip.
-    sbtest::Scene scene("bouncing_ball");
-    sbtest::Run core(scene.s, "rk4", 1e-3);
-    EXPECT_EQ(core.r.status, SB_RUN_SKIPPED);
-    EXPECT_STREQ(core.r.detail, "engine core, method rk4 cannot express: plane_collider, restitution");
 }
 
 TEST(Engines, Box2DRecordsItsTranslationCap)

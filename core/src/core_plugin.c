@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "stepbench/contacts.h"
 #include "stepbench/eigen_solvers.h"
 #include "stepbench/implicit.h"
 #include "stepbench/plugin.h"
@@ -23,14 +24,15 @@ struct sb_instance {
     double *scratch;             /* explicit steppers */
     sb_implicit_state *implicit; /* implicit steppers */
     sb_linear_solver eigen;      /* when solver=eigen_cg|eigen_ldlt */
+    sb_contacts *contacts;       /* scenes with colliders or sphere contacts */
     unsigned long long steps;
 };
 
-/* What every core stepper can express today; colliders and contacts come
- * with the collision work. */
-#define CORE_CAPS                                                                        \
-    (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | \
-     SB_CAP_PINNED)
+/* What every core stepper can express: contacts wrap any stepper. */
+#define CORE_CAPS                                                                              \
+    (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG |       \
+     SB_CAP_PINNED | SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER |             \
+     SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION | SB_CAP_FRICTION)
 
 #define MAX_METHODS 16
 static sb_method core_methods[MAX_METHODS];
@@ -150,6 +152,7 @@ static void core_destroy(sb_instance *inst)
     if (!inst)
         return;
     sb_implicit_destroy(inst->implicit);
+    sb_contacts_destroy(inst->contacts);
     if (inst->eigen.context)
         sb_eigen_solver_destroy(&inst->eigen);
     sb_system_destroy(inst->system);
@@ -212,18 +215,37 @@ static sb_status core_create(const sb_scene *scene, const char *method, const sb
             return SB_ERR_NOMEM;
         }
     }
+    if (scene->collider_count > 0 || scene->contact.pairs) {
+        inst->contacts = sb_contacts_create(scene);
+        if (!inst->contacts) {
+            core_destroy(inst);
+            snprintf(err, err_size, "out of memory for the contact state");
+            return SB_ERR_NOMEM;
+        }
+    }
     *out = inst;
     return SB_OK;
+}
+
+/* One plain step of the instance's stepper, as the contact code sees it. */
+static int advance(void *context, double *x, double *v, double t, double h)
+{
+    sb_instance *inst = context;
+    if (inst->stepper->step) {
+        inst->stepper->step(&inst->dynamics, x, v, t, h, inst->scratch);
+        return 0;
+    }
+    return inst->stepper->implicit_step(&inst->dynamics, x, v, t, h, inst->implicit);
 }
 
 static sb_status core_step(sb_instance *inst, double h, char *err, size_t err_size)
 {
     const double t = sb_system_time(inst->system);
     double *x = sb_system_positions(inst->system), *v = sb_system_velocities(inst->system);
-    if (inst->stepper->step) {
-        inst->stepper->step(&inst->dynamics, x, v, t, h, inst->scratch);
-    } else if (inst->stepper->implicit_step(&inst->dynamics, x, v, t, h, inst->implicit) != 0) {
-        snprintf(err, err_size, "%s", sb_implicit_last_error(inst->implicit));
+    const int rc = inst->contacts ? sb_contacts_step(inst->contacts, advance, inst, x, v, t, h)
+                                  : advance(inst, x, v, t, h);
+    if (rc != 0) {
+        snprintf(err, err_size, "%s", inst->implicit ? sb_implicit_last_error(inst->implicit) : "step failed");
         return SB_ERR_NUMERIC;
     }
     inst->steps++;
@@ -243,7 +265,7 @@ static sb_status core_read_state(sb_instance *inst, double *positions, double *v
 
 static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
 {
-    sb_counter all[10];
+    sb_counter all[16];
     size_t n = 0;
     all[n++] = (sb_counter){"force_evals", (double)sb_system_force_evals(inst->system)};
     if (inst->implicit) {
@@ -254,6 +276,14 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
         all[n++] = (sb_counter){"nonconverged_steps", (double)c->nonconverged_steps};
         all[n++] = (sb_counter){"clamped_springs", (double)c->clamped_springs};
         all[n++] = (sb_counter){"newton_stalls", (double)c->newton_stalls};
+    }
+    if (inst->contacts) {
+        const sb_contact_counters *c = sb_contacts_counters(inst->contacts);
+        all[n++] = (sb_counter){"contact_backups", (double)c->backups};
+        all[n++] = (sb_counter){"contact_projections", (double)c->projections};
+        all[n++] = (sb_counter){"contact_bounces", (double)c->bounces};
+        all[n++] = (sb_counter){"pair_impulses", (double)c->pair_impulses};
+        all[n++] = (sb_counter){"backup_capped_steps", (double)c->capped_steps};
     }
     for (size_t i = 0; i < n && i < capacity; ++i)
         out[i] = all[i];

@@ -109,6 +109,21 @@ sb_reference_form sb_reference_detect(const sb_scene *s, sb_reference *ref, char
     ref->scene = s;
     if (s->reference == SB_REFERENCE_NONE)
         return none(why, why_size, "turned off by the scene (reference.kind = none)");
+    if (s->collider_count == 1 && s->colliders[0].type == SB_COLLIDER_PLANE && !s->contact.pairs &&
+        s->spring_count == 0) {
+        const sb_collider *plane = &s->colliders[0];
+        if (s->drag > 0.0 || s->contact.friction > 0.0)
+            return none(why, why_size, "bouncing with drag or friction has no closed form here");
+        if (!(dot3(s->gravity, plane->normal) < 0.0))
+            return none(why, why_size, "gravity does not pull towards the plane");
+        for (size_t i = 0; i < s->particle_count; ++i) {
+            const sb_particle *p = &s->particles[i];
+            if (!p->fixed && dot3(plane->normal, p->x) - plane->offset < p->radius)
+                return none(why, why_size, "a particle starts touching or inside the plane");
+        }
+        ref->form = SB_FORM_BOUNCING;
+        return ref->form;
+    }
     if (s->collider_count > 0 || s->contact.pairs)
         return none(why, why_size, "contacts have no closed form here");
     if (s->spring_count == 0) {
@@ -190,6 +205,42 @@ void sb_reference_eval(const sb_reference *ref, double t, double *x, double *v)
                 v[i * dim + d] = p->v[d] * e + s->gravity[d] * t * f1;
             }
         }
+    } else if (ref->form == SB_FORM_BOUNCING) {
+        const sb_collider *plane = &s->colliders[0];
+        const double *n = plane->normal;
+        const double an = dot3(s->gravity, n); /* < 0 */
+        const double e = s->contact.restitution;
+        for (size_t i = 0; i < s->particle_count; ++i) {
+            const sb_particle *p = &s->particles[i];
+            if (p->fixed)
+                continue;
+            /* normal coordinate q (height of the contact point), its speed u */
+            double q = dot3(n, p->x) - plane->offset - p->radius, u = dot3(n, p->v), left = t;
+            for (int bounce = 0; bounce < 100000; ++bounce) {
+                /* time to reach q = 0: q + u s + an s^2 / 2 = 0, the positive root */
+                const double to_impact = (-u - sqrt(u * u - 2.0 * an * q)) / an;
+                if (left <= to_impact) {
+                    q += u * left + 0.5 * an * left * left;
+                    u += an * left;
+                    left = 0.0;
+                    break;
+                }
+                left -= to_impact;
+                u = -e * (u + an * to_impact);
+                q = 0.0;
+                if (u <= 1e-12 * sqrt(-2.0 * an * 1.0)) { /* at rest: the geometric series of bounces is spent */
+                    u = 0.0;
+                    break;
+                }
+            }
+            const double q0 = dot3(n, p->x) - plane->offset - p->radius, u0 = dot3(n, p->v);
+            for (size_t d = 0; d < dim; ++d) {
+                /* tangential: ballistic; normal: the bouncing coordinate */
+                const double gt = s->gravity[d] - an * n[d], vt = p->v[d] - u0 * n[d];
+                x[i * dim + d] = p->x[d] + vt * t + 0.5 * gt * t * t + (q - q0) * n[d];
+                v[i * dim + d] = vt + gt * t + u * n[d];
+            }
+        }
     } else if (ref->form == SB_FORM_OSCILLATOR_ISOTROPIC) {
         const sb_particle *p = &s->particles[ref->particle], *q = &s->particles[ref->anchor];
         for (size_t d = 0; d < dim; ++d) {
@@ -222,6 +273,7 @@ const char *sb_reference_describe(const sb_reference *ref)
     case SB_FORM_BALLISTIC: return drag ? "closed form: ballistic with linear drag" : "closed form: ballistic";
     case SB_FORM_OSCILLATOR_LINE: return "closed form: damped oscillator along the spring";
     case SB_FORM_OSCILLATOR_ISOTROPIC: return "closed form: isotropic oscillator (zero rest length)";
+    case SB_FORM_BOUNCING: return "closed form: bouncing on a plane with restitution";
     case SB_FORM_NONE: break;
     }
     return "none";

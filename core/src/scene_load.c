@@ -402,6 +402,11 @@ static int read_colliders(loader *L, json_t *arr, sb_scene *s)
             if (check_keys(L, o, p, box_keys) || read_vector(L, o, p, "min", 1, c->min) ||
                 read_vector(L, o, p, "max", 1, c->max))
                 return -1;
+            if (L->dim == 2) {
+                /* a 2-D box is a rectangle: unbounded across the plane */
+                c->min[2] = -INFINITY;
+                c->max[2] = INFINITY;
+            }
             for (int d = 0; d < L->dim; ++d) {
                 if (!(c->min[d] < c->max[d])) {
                     join(q, p, "max");

@@ -8,7 +8,11 @@
  *     along it, and the particle never reaches the anchor), undamped,
  *     under-, critically or over-damped by spring damping and drag;
  *   - isotropic oscillator: the same with zero rest length and no spring
- *     damping, any initial velocity (the force -k d is linear everywhere).
+ *     damping, any initial velocity (the force -k d is linear everywhere);
+ *   - bouncing: particles falling onto one plane with restitution e and no
+ *     friction, drag, springs or sphere contacts: parabolas between
+ *     impacts, the normal velocity reversed and scaled by e at each, so
+ *     apex n is e^(2n) times the first drop height.
  */
 #ifndef STEPBENCH_REFERENCE_H
 #define STEPBENCH_REFERENCE_H
@@ -25,7 +29,8 @@ typedef enum sb_reference_form {
     SB_FORM_NONE = 0,
     SB_FORM_BALLISTIC = 1,
     SB_FORM_OSCILLATOR_LINE = 2,
-    SB_FORM_OSCILLATOR_ISOTROPIC = 3
+    SB_FORM_OSCILLATOR_ISOTROPIC = 3,
+    SB_FORM_BOUNCING = 4
 } sb_reference_form;
 
 typedef struct sb_reference {

@@ -1,0 +1,267 @@
+/* Collision response: static colliders with back-up or projection, and
+ * sphere-sphere impulses.
+ *
+ * Back-up (contact.mode = backup). Step the whole system by h from X0 to
+ * X1. For every free particle and collider, the segment x0 -> x1 tells
+ * where the particle's sphere first reaches the surface (ray-surface
+ * intersection, colliders.c): the fraction f of the step. Take the
+ * earliest f > 0, go back to X0, step f h (all particles move together,
+ * so the others stay consistent), put the particle on the surface, respond
+ * there, and advance the remaining (1 - f) h the same way; at most
+ * SB_MAX_BACKUPS contact times per step, after which the rest of the step
+ * is projected. A particle already touching at the start of a step
+ * (resting on a surface) has f = 0 and is projected instead, or backing up
+ * would never leave that instant.
+ *
+ * Projection (contact.mode = project). Step by h; a particle found inside
+ * (H < r) moves along the normal to H = r and responds there. Its
+ * penetration, up to |v| h, is lost from the trajectory: the bounce
+ * happens late and from the wrong height, and a thin wall can be stepped
+ * over entirely.
+ *
+ * Response. v = v_n + v_t with v_n = (v . n) n; if v . n < 0,
+ * v <- v_t - e v_n, and Coulomb friction removes at most mu (1 + e) |v_n|
+ * from v_t (the tangential impulse is bounded by mu times the normal).
+ *
+ * Sphere pairs (contact.pairs). After each step, every pair with
+ * |x_i - x_j| < r_i + r_j that is approaching gets the impulse
+ *     j = -(1 + e) (w . n) / (1/m_i + 1/m_j),  w = v_i - v_j,
+ *     v_i += j n / m_i,  v_j -= j n / m_j,
+ * and the overlap is removed by moving both apart in proportion to their
+ * inverse masses. For equal masses and e = 1 the normal velocities
+ * exchange; momentum is conserved exactly (up to round-off) for any masses.
+ * Pinned particles have infinite mass. Pairs are found by brute force; as
+ * separating a pair can push one into a collider, the colliders are
+ * projected once more after the pairs. */
+#include "stepbench/contacts.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stepbench/colliders.h"
+
+#define SB_MAX_BACKUPS 8
+
+struct sb_contacts {
+    const sb_scene *scene;
+    size_t dof;
+    double *x0, *v0;
+    sb_contact_counters counters;
+};
+
+sb_contacts *sb_contacts_create(const sb_scene *scene)
+{
+    sb_contacts *c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->scene = scene;
+    c->dof = scene->particle_count * (size_t)scene->dim;
+    c->x0 = malloc(sizeof(double) * (c->dof ? c->dof : 1));
+    c->v0 = malloc(sizeof(double) * (c->dof ? c->dof : 1));
+    if (!c->x0 || !c->v0) {
+        sb_contacts_destroy(c);
+        return NULL;
+    }
+    return c;
+}
+
+void sb_contacts_destroy(sb_contacts *c)
+{
+    if (!c)
+        return;
+    free(c->x0);
+    free(c->v0);
+    free(c);
+}
+
+const sb_contact_counters *sb_contacts_counters(const sb_contacts *c) { return &c->counters; }
+
+static double dot(const double *a, const double *b, int dim)
+{
+    double s = 0.0;
+    for (int k = 0; k < dim; ++k)
+        s += a[k] * b[k];
+    return s;
+}
+
+int sb_contact_respond(double *v, const double *n, int dim, double e, double mu)
+{
+    const double vn = dot(v, n, dim);
+    if (!(vn < 0.0))
+        return 0;
+    double vt[3];
+    for (int k = 0; k < dim; ++k)
+        vt[k] = v[k] - vn * n[k];
+    double scale = 1.0;
+    if (mu > 0.0) {
+        const double speed = sqrt(dot(vt, vt, dim));
+        const double loss = mu * (1.0 + e) * -vn;
+        scale = speed > loss ? 1.0 - loss / speed : 0.0;
+    }
+    for (int k = 0; k < dim; ++k)
+        v[k] = scale * vt[k] - e * vn * n[k];
+    return 1;
+}
+
+/* A particle's 3-vector (z = 0 in 2-D). */
+static void get3(const double *a, size_t i, int dim, double *out)
+{
+    out[0] = a[i * (size_t)dim];
+    out[1] = a[i * (size_t)dim + 1];
+    out[2] = dim == 3 ? a[i * (size_t)dim + 2] : 0.0;
+}
+
+/* Moves particle i out of collider c to H = r and responds; 1 if it was inside. */
+static int project(sb_contacts *cw, const sb_collider *c, size_t i, double *x, double *v)
+{
+    const sb_scene *s = cw->scene;
+    const int dim = s->dim;
+    const double r = s->particles[i].radius;
+    double p[3], n[3];
+    get3(x, i, dim, p);
+    const double h = sb_collider_distance(c, p);
+    if (!(h < r))
+        return 0;
+    sb_collider_normal(c, p, n);
+    for (int k = 0; k < dim; ++k)
+        x[i * (size_t)dim + (size_t)k] += (r - h) * n[k];
+    cw->counters.projections++;
+    if (sb_contact_respond(v + i * (size_t)dim, n, dim, s->contact.restitution, s->contact.friction))
+        cw->counters.bounces++;
+    return 1;
+}
+
+static void project_all(sb_contacts *cw, double *x, double *v)
+{
+    const sb_scene *s = cw->scene;
+    for (size_t i = 0; i < s->particle_count; ++i)
+        if (!s->particles[i].fixed)
+            for (size_t c = 0; c < s->collider_count; ++c)
+                project(cw, &s->colliders[c], i, x, v);
+}
+
+static void pair_impulses(sb_contacts *cw, double *x, double *v)
+{
+    const sb_scene *s = cw->scene;
+    const int dim = s->dim;
+    const double e = s->contact.restitution;
+    for (size_t i = 0; i < s->particle_count; ++i) {
+        for (size_t j = i + 1; j < s->particle_count; ++j) {
+            const sb_particle *pi = &s->particles[i], *pj = &s->particles[j];
+            if (pi->fixed && pj->fixed)
+                continue;
+            double d[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+            for (int k = 0; k < dim; ++k) {
+                d[k] = x[i * (size_t)dim + (size_t)k] - x[j * (size_t)dim + (size_t)k];
+                w[k] = v[i * (size_t)dim + (size_t)k] - v[j * (size_t)dim + (size_t)k];
+            }
+            const double l = sqrt(dot(d, d, dim)), reach = pi->radius + pj->radius;
+            if (!(l < reach) || !(l > 0.0))
+                continue;
+            double n[3];
+            for (int k = 0; k < dim; ++k)
+                n[k] = d[k] / l;
+            const double wi = pi->fixed ? 0.0 : 1.0 / pi->mass, wj = pj->fixed ? 0.0 : 1.0 / pj->mass;
+            const double wn = dot(w, n, dim);
+            if (wn < 0.0) {
+                const double jn = -(1.0 + e) * wn / (wi + wj);
+                for (int k = 0; k < dim; ++k) {
+                    v[i * (size_t)dim + (size_t)k] += jn * wi * n[k];
+                    v[j * (size_t)dim + (size_t)k] -= jn * wj * n[k];
+                }
+                cw->counters.pair_impulses++;
+            }
+            const double push = (reach - l) / (wi + wj);
+            for (int k = 0; k < dim; ++k) {
+                x[i * (size_t)dim + (size_t)k] += push * wi * n[k];
+                x[j * (size_t)dim + (size_t)k] -= push * wj * n[k];
+            }
+        }
+    }
+}
+
+/* The earliest contact fraction f in (0, 1] over free particles and
+ * colliders for the segments x0 -> x; -1 when there is none. */
+static double earliest_touch(const sb_contacts *cw, const double *x)
+{
+    const sb_scene *s = cw->scene;
+    double best = -1.0;
+    for (size_t i = 0; i < s->particle_count; ++i) {
+        if (s->particles[i].fixed)
+            continue;
+        double a[3], b[3];
+        get3(cw->x0, i, s->dim, a);
+        get3(x, i, s->dim, b);
+        for (size_t c = 0; c < s->collider_count; ++c) {
+            const double f = sb_collider_first_touch(&s->colliders[c], a, b, s->particles[i].radius);
+            if (f > 0.0 && (best < 0.0 || f < best))
+                best = f;
+        }
+    }
+    return best;
+}
+
+int sb_contacts_step(sb_contacts *cw, sb_advance_fn advance, void *context, double *x, double *v, double t,
+                     double h)
+{
+    const sb_scene *s = cw->scene;
+    const size_t bytes = sizeof(double) * cw->dof;
+    int rc = 0;
+    if (s->collider_count > 0 && s->contact.mode == SB_CONTACT_BACKUP) {
+        double remaining = h;
+        for (int backups = 0;; ++backups) {
+            memcpy(cw->x0, x, bytes);
+            memcpy(cw->v0, v, bytes);
+            if ((rc = advance(context, x, v, t, remaining)) != 0)
+                return rc;
+            const double f = backups < SB_MAX_BACKUPS ? earliest_touch(cw, x) : -1.0;
+            if (backups == SB_MAX_BACKUPS)
+                cw->counters.capped_steps++;
+            if (f < 0.0) {
+                project_all(cw, x, v); /* resting contacts, and the capped rest */
+                break;
+            }
+            /* back up to the contact time and respond there */
+            memcpy(x, cw->x0, bytes);
+            memcpy(v, cw->v0, bytes);
+            if ((rc = advance(context, x, v, t, f * remaining)) != 0)
+                return rc;
+            cw->counters.backups++;
+            project_all(cw, x, v);
+            /* Those that reached a surface without quite entering it
+             * (the step's path is curved, the segment straight) respond too. */
+            for (size_t i = 0; i < s->particle_count; ++i) {
+                if (s->particles[i].fixed)
+                    continue;
+                double p[3], n[3];
+                get3(x, i, s->dim, p);
+                for (size_t c = 0; c < s->collider_count; ++c) {
+                    const sb_collider *col = &s->colliders[c];
+                    if (sb_collider_distance(col, p) <= s->particles[i].radius * (1.0 + 1e-9) + 1e-12) {
+                        sb_collider_normal(col, p, n);
+                        if (sb_contact_respond(v + i * (size_t)s->dim, n, s->dim, s->contact.restitution,
+                                               s->contact.friction))
+                            cw->counters.bounces++;
+                    }
+                }
+            }
+            t += f * remaining;
+            remaining -= f * remaining;
+            if (!(remaining > 0.0))
+                break;
+        }
+    } else {
+        if ((rc = advance(context, x, v, t, h)) != 0)
+            return rc;
+        if (s->collider_count > 0)
+            project_all(cw, x, v);
+    }
+    if (s->contact.pairs) {
+        pair_impulses(cw, x, v);
+        /* separating a pair can push one of them into a collider */
+        if (s->collider_count > 0)
+            project_all(cw, x, v);
+    }
+    return 0;
+}
