@@ -10,6 +10,7 @@ add_library(stepbench_core STATIC
   src/block_matrix.c
   src/colliders.c
   src/contacts.c
+  src/sphere_tree.c
   src/scene.c
   src/scene_load.c
   src/generators.c

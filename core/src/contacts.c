@@ -30,9 +30,11 @@
  * and the overlap is removed by moving both apart in proportion to their
  * inverse masses. For equal masses and e = 1 the normal velocities
  * exchange; momentum is conserved exactly (up to round-off) for any masses.
- * Pinned particles have infinite mass. Pairs are found by brute force; as
- * separating a pair can push one into a collider, the colliders are
- * projected once more after the pairs. */
+ * Pinned particles have infinite mass. The broad phase is the sphere tree,
+ * built each step over the current positions; pairs are handled in sorted
+ * order, so the result does not depend on the traversal. As separating a
+ * pair can push one into a collider, the colliders are projected once more
+ * after the pairs. */
 #include "stepbench/contacts.h"
 
 #include <math.h>
@@ -40,6 +42,7 @@
 #include <string.h>
 
 #include "stepbench/colliders.h"
+#include "stepbench/sphere_tree.h"
 
 #define SB_MAX_BACKUPS 8
 
@@ -47,6 +50,8 @@ struct sb_contacts {
     const sb_scene *scene;
     size_t dof;
     double *x0, *v0;
+    double *radii;
+    sb_pair_list pairs;
     sb_contact_counters counters;
 };
 
@@ -59,10 +64,13 @@ sb_contacts *sb_contacts_create(const sb_scene *scene)
     c->dof = scene->particle_count * (size_t)scene->dim;
     c->x0 = malloc(sizeof(double) * (c->dof ? c->dof : 1));
     c->v0 = malloc(sizeof(double) * (c->dof ? c->dof : 1));
-    if (!c->x0 || !c->v0) {
+    c->radii = malloc(sizeof(double) * (scene->particle_count ? scene->particle_count : 1));
+    if (!c->x0 || !c->v0 || !c->radii) {
         sb_contacts_destroy(c);
         return NULL;
     }
+    for (size_t i = 0; i < scene->particle_count; ++i)
+        c->radii[i] = scene->particles[i].radius;
     return c;
 }
 
@@ -72,6 +80,8 @@ void sb_contacts_destroy(sb_contacts *c)
         return;
     free(c->x0);
     free(c->v0);
+    free(c->radii);
+    sb_pair_list_free(&c->pairs);
     free(c);
 }
 
@@ -141,44 +151,54 @@ static void project_all(sb_contacts *cw, double *x, double *v)
                 project(cw, &s->colliders[c], i, x, v);
 }
 
-static void pair_impulses(sb_contacts *cw, double *x, double *v)
+static int pair_impulses(sb_contacts *cw, double *x, double *v)
 {
     const sb_scene *s = cw->scene;
     const int dim = s->dim;
     const double e = s->contact.restitution;
-    for (size_t i = 0; i < s->particle_count; ++i) {
-        for (size_t j = i + 1; j < s->particle_count; ++j) {
-            const sb_particle *pi = &s->particles[i], *pj = &s->particles[j];
-            if (pi->fixed && pj->fixed)
-                continue;
-            double d[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    sb_sphere_tree tree;
+    cw->pairs.count = 0;
+    if (sb_sphere_tree_build(&tree, dim, s->particle_count, x, cw->radii) != 0)
+        return -1;
+    const int rc = sb_sphere_tree_self_pairs(&tree, &cw->pairs, NULL);
+    sb_sphere_tree_free(&tree);
+    if (rc != 0)
+        return -1;
+    sb_pair_list_sort(&cw->pairs);
+    for (size_t p = 0; p < cw->pairs.count; ++p) {
+        const size_t i = cw->pairs.pairs[2 * p], j = cw->pairs.pairs[2 * p + 1];
+        const sb_particle *pi = &s->particles[i], *pj = &s->particles[j];
+        if (pi->fixed && pj->fixed)
+            continue;
+        double d[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+        for (int k = 0; k < dim; ++k) {
+            d[k] = x[i * (size_t)dim + (size_t)k] - x[j * (size_t)dim + (size_t)k];
+            w[k] = v[i * (size_t)dim + (size_t)k] - v[j * (size_t)dim + (size_t)k];
+        }
+        /* positions may have moved since the tree's test: check again */
+        const double l = sqrt(dot(d, d, dim)), reach = pi->radius + pj->radius;
+        if (!(l < reach) || !(l > 0.0))
+            continue;
+        double n[3];
+        for (int k = 0; k < dim; ++k)
+            n[k] = d[k] / l;
+        const double wi = pi->fixed ? 0.0 : 1.0 / pi->mass, wj = pj->fixed ? 0.0 : 1.0 / pj->mass;
+        const double wn = dot(w, n, dim);
+        if (wn < 0.0) {
+            const double jn = -(1.0 + e) * wn / (wi + wj);
             for (int k = 0; k < dim; ++k) {
-                d[k] = x[i * (size_t)dim + (size_t)k] - x[j * (size_t)dim + (size_t)k];
-                w[k] = v[i * (size_t)dim + (size_t)k] - v[j * (size_t)dim + (size_t)k];
+                v[i * (size_t)dim + (size_t)k] += jn * wi * n[k];
+                v[j * (size_t)dim + (size_t)k] -= jn * wj * n[k];
             }
-            const double l = sqrt(dot(d, d, dim)), reach = pi->radius + pj->radius;
-            if (!(l < reach) || !(l > 0.0))
-                continue;
-            double n[3];
-            for (int k = 0; k < dim; ++k)
-                n[k] = d[k] / l;
-            const double wi = pi->fixed ? 0.0 : 1.0 / pi->mass, wj = pj->fixed ? 0.0 : 1.0 / pj->mass;
-            const double wn = dot(w, n, dim);
-            if (wn < 0.0) {
-                const double jn = -(1.0 + e) * wn / (wi + wj);
-                for (int k = 0; k < dim; ++k) {
-                    v[i * (size_t)dim + (size_t)k] += jn * wi * n[k];
-                    v[j * (size_t)dim + (size_t)k] -= jn * wj * n[k];
-                }
-                cw->counters.pair_impulses++;
-            }
-            const double push = (reach - l) / (wi + wj);
-            for (int k = 0; k < dim; ++k) {
-                x[i * (size_t)dim + (size_t)k] += push * wi * n[k];
-                x[j * (size_t)dim + (size_t)k] -= push * wj * n[k];
-            }
+            cw->counters.pair_impulses++;
+        }
+        const double push = (reach - l) / (wi + wj);
+        for (int k = 0; k < dim; ++k) {
+            x[i * (size_t)dim + (size_t)k] += push * wi * n[k];
+            x[j * (size_t)dim + (size_t)k] -= push * wj * n[k];
         }
     }
+    return 0;
 }
 
 /* The earliest contact fraction f in (0, 1] over free particles and
@@ -258,7 +278,8 @@ int sb_contacts_step(sb_contacts *cw, sb_advance_fn advance, void *context, doub
             project_all(cw, x, v);
     }
     if (s->contact.pairs) {
-        pair_impulses(cw, x, v);
+        if (pair_impulses(cw, x, v) != 0)
+            return -1;
         /* separating a pair can push one of them into a collider */
         if (s->collider_count > 0)
             project_all(cw, x, v);

@@ -1,0 +1,411 @@
+/* Bounding-sphere hierarchy: top-down build, refit, self, cross and sphere
+ * queries with explicit stacks, and the brute-force reference. */
+#include "stepbench/sphere_tree.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Node radii are widened by this relative margin (and 1e-300 absolute) so
+ * that rounding in their computation can never make a node sphere smaller
+ * than what it contains: pruning must not lose a pair. */
+#define RADIUS_MARGIN 1e-12
+
+static int pair_reserve(sb_pair_list *l, size_t more)
+{
+    if (l->count + more <= l->capacity)
+        return 0;
+    size_t cap = l->capacity ? l->capacity : 64;
+    while (cap < l->count + more)
+        cap *= 2;
+    uint32_t *p = realloc(l->pairs, sizeof(uint32_t) * 2 * cap);
+    if (!p)
+        return -1;
+    l->pairs = p;
+    l->capacity = cap;
+    return 0;
+}
+
+static int pair_push(sb_pair_list *l, uint32_t i, uint32_t j)
+{
+    if (pair_reserve(l, 1) != 0)
+        return -1;
+    l->pairs[2 * l->count] = i < j ? i : j;
+    l->pairs[2 * l->count + 1] = i < j ? j : i;
+    l->count++;
+    return 0;
+}
+
+void sb_pair_list_free(sb_pair_list *l)
+{
+    free(l->pairs);
+    memset(l, 0, sizeof *l);
+}
+
+static int compare_pairs(const void *a, const void *b)
+{
+    const uint32_t *p = a, *q = b;
+    if (p[0] != q[0])
+        return p[0] < q[0] ? -1 : 1;
+    return p[1] < q[1] ? -1 : (p[1] > q[1] ? 1 : 0);
+}
+
+void sb_pair_list_sort(sb_pair_list *l)
+{
+    if (l->count > 1)
+        qsort(l->pairs, l->count, 2 * sizeof(uint32_t), compare_pairs);
+}
+
+/* The exact test, identical in the tree and the brute force so their
+ * answers agree bit for bit: squared distance against squared reach. */
+static int overlap(const double *a, double ra, const double *b, double rb, int dim)
+{
+    double d2 = 0.0;
+    for (int k = 0; k < dim; ++k)
+        d2 += (a[k] - b[k]) * (a[k] - b[k]);
+    const double reach = ra + rb;
+    return d2 < reach * reach;
+}
+
+int sb_brute_force_pairs(int dim, size_t n, const double *c, const double *r, sb_pair_list *out,
+                         sb_tree_stats *stats)
+{
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j) {
+            if (stats)
+                stats->primitive_tests++;
+            if (overlap(c + i * (size_t)dim, r[i], c + j * (size_t)dim, r[j], dim) &&
+                pair_push(out, (uint32_t)i, (uint32_t)j) != 0)
+                return -1;
+        }
+    return 0;
+}
+
+/* Bounding sphere of primitives order[first .. first+count): centre at the
+ * centre of their box, radius the farthest surface. */
+static void bound_primitives(const sb_sphere_tree *t, uint32_t first, uint32_t count, sb_tree_node *node,
+                             double lo[3], double hi[3])
+{
+    const int dim = t->dim;
+    for (int k = 0; k < 3; ++k) {
+        lo[k] = INFINITY;
+        hi[k] = -INFINITY;
+    }
+    for (uint32_t q = first; q < first + count; ++q) {
+        const uint32_t i = t->order[q];
+        for (int k = 0; k < dim; ++k) {
+            const double c = t->centers[i * (size_t)dim + (size_t)k];
+            lo[k] = c - t->radii[i] < lo[k] ? c - t->radii[i] : lo[k];
+            hi[k] = c + t->radii[i] > hi[k] ? c + t->radii[i] : hi[k];
+        }
+    }
+    for (int k = 0; k < 3; ++k)
+        node->center[k] = k < dim ? 0.5 * (lo[k] + hi[k]) : 0.0;
+    double radius = 0.0;
+    for (uint32_t q = first; q < first + count; ++q) {
+        const uint32_t i = t->order[q];
+        double d2 = 0.0;
+        for (int k = 0; k < dim; ++k) {
+            const double d = t->centers[i * (size_t)dim + (size_t)k] - node->center[k];
+            d2 += d * d;
+        }
+        const double reach = sqrt(d2) + t->radii[i];
+        radius = reach > radius ? reach : radius;
+    }
+    node->radius = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
+}
+
+static double coordinate(const sb_sphere_tree *t, uint32_t i, int axis)
+{
+    return t->centers[i * (size_t)t->dim + (size_t)axis];
+}
+
+/* Quickselect: order[first .. first+count) partitioned so the element at
+ * first + k is the k-th smallest along the axis. */
+static void select_kth(sb_sphere_tree *t, uint32_t first, uint32_t count, uint32_t k, int axis)
+{
+    uint32_t lo = first, hi = first + count - 1, target = first + k;
+    while (lo < hi) {
+        const double pivot = coordinate(t, t->order[lo + (hi - lo) / 2], axis);
+        uint32_t i = lo, j = hi;
+        while (i <= j) {
+            while (coordinate(t, t->order[i], axis) < pivot)
+                ++i;
+            while (coordinate(t, t->order[j], axis) > pivot)
+                --j;
+            if (i <= j) {
+                const uint32_t s = t->order[i];
+                t->order[i] = t->order[j];
+                t->order[j] = s;
+                ++i;
+                if (j == 0)
+                    break;
+                --j;
+            }
+        }
+        if (target <= j)
+            hi = j;
+        else if (target >= i)
+            lo = i;
+        else
+            break;
+    }
+}
+
+static double sb_sphere_tree_refit_sum(sb_sphere_tree *t);
+
+int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *centers, const double *radii)
+{
+    memset(t, 0, sizeof *t);
+    t->dim = dim;
+    t->n = n;
+    t->centers = centers;
+    t->radii = radii;
+    if (n == 0)
+        return 0;
+    const size_t max_nodes = 2 * n; /* a binary tree with <= n leaves */
+    t->nodes = malloc(sizeof(sb_tree_node) * max_nodes);
+    t->order = malloc(sizeof(uint32_t) * n);
+    uint32_t *stack = malloc(sizeof(uint32_t) * 3 * (max_nodes + 1));
+    if (!t->nodes || !t->order || !stack) {
+        free(stack);
+        sb_sphere_tree_free(t);
+        return -1;
+    }
+    for (size_t i = 0; i < n; ++i)
+        t->order[i] = (uint32_t)i;
+    size_t top = 0;
+    t->node_count = 1;
+    stack[top++] = 0, stack[top++] = 0, stack[top++] = (uint32_t)n; /* node, first, count */
+    while (top > 0) {
+        const uint32_t count = stack[--top], first = stack[--top], index = stack[--top];
+        sb_tree_node *node = &t->nodes[index];
+        double lo[3], hi[3];
+        bound_primitives(t, first, count, node, lo, hi);
+        if (count <= SB_TREE_LEAF) {
+            node->first = first;
+            node->count = count;
+            node->left = node->right = 0;
+            continue;
+        }
+        int axis = 0;
+        for (int k = 1; k < dim; ++k)
+            if (hi[k] - lo[k] > hi[axis] - lo[axis])
+                axis = k;
+        /* split at the middle of the box along that axis */
+        const double mid = 0.5 * (lo[axis] + hi[axis]);
+        uint32_t i = first, j = first + count;
+        while (i < j) {
+            if (coordinate(t, t->order[i], axis) < mid) {
+                ++i;
+            } else {
+                --j;
+                const uint32_t s = t->order[i];
+                t->order[i] = t->order[j];
+                t->order[j] = s;
+            }
+        }
+        uint32_t left_count = i - first;
+        if (left_count == 0 || left_count == count) { /* one side empty: the median */
+            left_count = count / 2;
+            select_kth(t, first, count, left_count, axis);
+        }
+        node->count = 0;
+        node->left = (uint32_t)t->node_count++;
+        node->right = (uint32_t)t->node_count++;
+        stack[top++] = node->right, stack[top++] = first + left_count, stack[top++] = count - left_count;
+        stack[top++] = node->left, stack[top++] = first, stack[top++] = left_count;
+    }
+    free(stack);
+    /* Internal spheres tight over their children, as refitting makes them:
+     * one bottom-up pass, whose radius sum is the measure refits compare
+     * against. */
+    t->built_radius_sum = 0.0;
+    t->built_radius_sum = sb_sphere_tree_refit_sum(t);
+    return 0;
+}
+
+void sb_sphere_tree_free(sb_sphere_tree *t)
+{
+    free(t->nodes);
+    free(t->order);
+    memset(t, 0, sizeof *t);
+}
+
+static double sb_sphere_tree_refit_sum(sb_sphere_tree *t)
+{
+    double sum = 0.0;
+    /* children come after their parent, so a reverse sweep sees them first */
+    for (size_t k = t->node_count; k-- > 0;) {
+        sb_tree_node *node = &t->nodes[k];
+        double lo[3], hi[3];
+        if (node->count > 0) {
+            bound_primitives(t, node->first, node->count, node, lo, hi);
+        } else {
+            const sb_tree_node *a = &t->nodes[node->left], *b = &t->nodes[node->right];
+            for (int d = 0; d < 3; ++d) {
+                const double la = a->center[d] - a->radius, lb = b->center[d] - b->radius;
+                const double ha = a->center[d] + a->radius, hb = b->center[d] + b->radius;
+                node->center[d] = d < t->dim ? 0.5 * ((la < lb ? la : lb) + (ha > hb ? ha : hb)) : 0.0;
+            }
+            double radius = 0.0;
+            for (int c = 0; c < 2; ++c) {
+                const sb_tree_node *ch = c ? b : a;
+                double d2 = 0.0;
+                for (int d = 0; d < t->dim; ++d)
+                    d2 += (ch->center[d] - node->center[d]) * (ch->center[d] - node->center[d]);
+                const double reach = sqrt(d2) + ch->radius;
+                radius = reach > radius ? reach : radius;
+            }
+            node->radius = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
+        }
+        sum += node->radius;
+    }
+    return sum;
+}
+
+double sb_sphere_tree_refit(sb_sphere_tree *t)
+{
+    const double sum = sb_sphere_tree_refit_sum(t);
+    return t->built_radius_sum > 0.0 ? sum / t->built_radius_sum : 1.0;
+}
+
+static int nodes_overlap(const sb_tree_node *a, const sb_tree_node *b, int dim, sb_tree_stats *stats)
+{
+    if (stats)
+        stats->node_tests++;
+    return overlap(a->center, a->radius, b->center, b->radius, dim);
+}
+
+/* A growable stack of node-index pairs. */
+typedef struct pair_stack {
+    uint32_t *items;
+    size_t top, capacity;
+} pair_stack;
+
+static int push2(pair_stack *s, uint32_t a, uint32_t b)
+{
+    if (s->top + 2 > s->capacity) {
+        const size_t cap = s->capacity ? 2 * s->capacity : 256;
+        uint32_t *p = realloc(s->items, sizeof(uint32_t) * cap);
+        if (!p)
+            return -1;
+        s->items = p;
+        s->capacity = cap;
+    }
+    s->items[s->top++] = a;
+    s->items[s->top++] = b;
+    return 0;
+}
+
+/* Exact tests between two leaves. same_node: a leaf with itself (only
+ * q > p); self_tree: indices of one set, stored as (min, max); otherwise
+ * cross pairs keep (index in a, index in b). */
+static int leaf_pairs(const sb_sphere_tree *ta, const sb_tree_node *a, const sb_sphere_tree *tb,
+                      const sb_tree_node *b, int same_node, int self_tree, sb_pair_list *out, sb_tree_stats *stats)
+{
+    const int dim = ta->dim;
+    for (uint32_t p = 0; p < a->count; ++p) {
+        const uint32_t i = ta->order[a->first + p];
+        for (uint32_t q = same_node ? p + 1 : 0; q < b->count; ++q) {
+            const uint32_t j = tb->order[b->first + q];
+            if (stats)
+                stats->primitive_tests++;
+            if (!overlap(ta->centers + i * (size_t)dim, ta->radii[i], tb->centers + j * (size_t)dim, tb->radii[j], dim))
+                continue;
+            if (self_tree) {
+                if (pair_push(out, i, j) != 0)
+                    return -1;
+            } else {
+                if (pair_reserve(out, 1) != 0)
+                    return -1;
+                out->pairs[2 * out->count] = i;
+                out->pairs[2 * out->count + 1] = j;
+                out->count++;
+            }
+        }
+    }
+    return 0;
+}
+
+/* The lecture's traversal: a node with itself descends into (l, l),
+ * (r, r) and (l, r); two different nodes that overlap descend the larger. */
+static int traverse(const sb_sphere_tree *ta, const sb_sphere_tree *tb, int self, sb_pair_list *out,
+                    sb_tree_stats *stats)
+{
+    if (ta->node_count == 0 || tb->node_count == 0)
+        return 0;
+    pair_stack s = {0};
+    int rc = push2(&s, 0, 0);
+    while (rc == 0 && s.top > 0) {
+        const uint32_t b = s.items[--s.top], a = s.items[--s.top];
+        const sb_tree_node *na = &ta->nodes[a], *nb = &tb->nodes[b];
+        if (self && a == b) {
+            if (na->count > 0)
+                rc = leaf_pairs(ta, na, tb, nb, 1, 1, out, stats);
+            else
+                rc = push2(&s, na->left, na->left) || push2(&s, na->right, na->right) ||
+                     push2(&s, na->left, na->right);
+            continue;
+        }
+        if (!nodes_overlap(na, nb, ta->dim, stats))
+            continue;
+        if (na->count > 0 && nb->count > 0) {
+            rc = leaf_pairs(ta, na, tb, nb, 0, self, out, stats);
+        } else if (na->count > 0 || (nb->count == 0 && nb->radius > na->radius)) {
+            rc = push2(&s, a, nb->left) || push2(&s, a, nb->right);
+        } else {
+            rc = push2(&s, na->left, b) || push2(&s, na->right, b);
+        }
+    }
+    free(s.items);
+    return rc ? -1 : 0;
+}
+
+int sb_sphere_tree_self_pairs(const sb_sphere_tree *t, sb_pair_list *out, sb_tree_stats *stats)
+{
+    return traverse(t, t, 1, out, stats);
+}
+
+int sb_sphere_tree_cross_pairs(const sb_sphere_tree *a, const sb_sphere_tree *b, sb_pair_list *out,
+                               sb_tree_stats *stats)
+{
+    return traverse(a, b, 0, out, stats);
+}
+
+int sb_sphere_tree_query_sphere(const sb_sphere_tree *t, const double *center, double radius, sb_pair_list *out,
+                                sb_tree_stats *stats)
+{
+    if (t->node_count == 0)
+        return 0;
+    pair_stack s = {0};
+    int rc = push2(&s, 0, 0);
+    while (rc == 0 && s.top > 0) {
+        s.top--;
+        const uint32_t a = s.items[--s.top];
+        const sb_tree_node *n = &t->nodes[a];
+        if (stats)
+            stats->node_tests++;
+        if (!overlap(n->center, n->radius, center, radius, t->dim))
+            continue;
+        if (n->count == 0) {
+            rc = push2(&s, n->left, 0) || push2(&s, n->right, 0);
+            continue;
+        }
+        for (uint32_t p = 0; p < n->count && rc == 0; ++p) {
+            const uint32_t i = t->order[n->first + p];
+            if (stats)
+                stats->primitive_tests++;
+            if (overlap(t->centers + i * (size_t)t->dim, t->radii[i], center, radius, t->dim)) {
+                rc = pair_reserve(out, 1);
+                if (rc == 0) {
+                    out->pairs[2 * out->count] = i;
+                    out->pairs[2 * out->count + 1] = 0;
+                    out->count++;
+                }
+            }
+        }
+    }
+    free(s.items);
+    return rc ? -1 : 0;
+}
