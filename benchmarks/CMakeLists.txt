@@ -18,7 +18,8 @@ add_executable(stepbench
   cli/cmd_list.c
   cli/cmd_simulate.c
   cli/cmd_convergence.c
-  cli/cmd_identify.c)
+  cli/cmd_identify.c
+  cli/cmd_pairs.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stepbench PRIVATE stepbench_harness)

@@ -32,6 +32,7 @@ set_target_properties(stepbench_eigen_solvers PROPERTIES CXX_VISIBILITY_PRESET h
 # The core registered as the engine "core" through the plugin ABI.
 add_library(stepbench_engine_core MODULE src/core_plugin.c)
 target_link_libraries(stepbench_engine_core PRIVATE stepbench_core stepbench_eigen_solvers)
+target_compile_definitions(stepbench_engine_core PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(stepbench_engine_core PROPERTIES
   PREFIX "" OUTPUT_NAME "sb_engine_core"
   LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_PLUGIN_DIR}

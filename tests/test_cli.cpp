@@ -384,9 +384,48 @@ TEST_F(Cli, ListEnginesShowsEveryEngineVersionAndPrecision)
     json_decref(j);
 }
 
+TEST_F(Cli, PairsAreIdenticalForEveryCoreMethodOnA1e4Cloud)
+{
+    std::vector<std::vector<std::pair<long long, long long>>> sets;
+    for (const char *method : {"sphere_tree", "brute"}) {
+        const std::string out = (dir / (std::string(method) + ".json")).string();
+        const Result r = run({"pairs", kScenes + "sphere_cloud_1e4.json", "--engine", "core", "--method", method,
+                              "--repeat", "2", "--out", out});
+        ASSERT_EQ(r.status, 0) << r.err;
+        json_t *j = parse(slurp(out));
+        ASSERT_NE(j, nullptr);
+        EXPECT_EQ(json_integer_value(json_object_get(j, "n")), 10000);
+        EXPECT_EQ(json_integer_value(json_object_get(j, "dim")), 3);
+        EXPECT_STREQ(json_string_value(json_object_get(j, "method")), method);
+        EXPECT_TRUE(json_is_integer(json_object_get(j, "build_ns")));
+        EXPECT_GT(json_integer_value(json_object_get(j, "query_ns")), 0);
+        json_t *pairs = json_object_get(j, "pairs");
+        std::vector<std::pair<long long, long long>> v;
+        for (size_t k = 0; k < json_array_size(pairs); ++k) {
+            json_t *p = json_array_get(pairs, k);
+            v.emplace_back(json_integer_value(json_array_get(p, 0)), json_integer_value(json_array_get(p, 1)));
+            EXPECT_LT(v.back().first, v.back().second);
+        }
+        EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
+        EXPECT_EQ((long long)v.size(), json_integer_value(json_object_get(j, "count")));
+        // about 4 partners per sphere by construction, fewer at the faces
+        EXPECT_GT(v.size(), 10000u * 3 / 2);
+        EXPECT_LT(v.size(), 10000u * 4 / 2);
+        sets.push_back(v);
+        json_decref(j);
+    }
+    EXPECT_EQ(sets[0], sets[1]);
+    const Result bad = run({"pairs", kScenes + "sphere_cloud_1e4.json", "--method", "octree"});
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err, "stepbench: engine core has no pair method \"octree\" (sphere_tree, brute)\n");
+    const Result none = run({"pairs", kScenes + "sphere_cloud_1e4.json", "--engine", "ode"});
+    EXPECT_EQ(none.status, 1);
+    EXPECT_EQ(none.err, "stepbench: engine ode has no pair queries\n");
+}
+
 TEST_F(Cli, EveryCommandHasHelp)
 {
-    for (const char *cmd : {"list", "simulate", "convergence", "identify"}) {
+    for (const char *cmd : {"list", "simulate", "convergence", "identify", "pairs"}) {
         const Result r = run({cmd, "--help"});
         EXPECT_EQ(r.status, 0) << cmd;
         EXPECT_EQ(r.out.rfind(std::string("usage: stepbench ") + cmd, 0), 0u) << cmd;

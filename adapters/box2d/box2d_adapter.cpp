@@ -334,7 +334,8 @@ static char box2d_version[32];
 static sb_engine box2d_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "box2d", box2d_version,
     SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
-    box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters};
+    box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters,
+    0, nullptr, nullptr /* no pair queries yet */};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

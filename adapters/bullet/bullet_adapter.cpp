@@ -358,7 +358,8 @@ static char bullet_version[32];
 static sb_engine bullet_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "bullet", bullet_version,
     SB_PRECISION_DOUBLE, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
-    bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr};
+    bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr,
+    0, nullptr, nullptr /* no pair queries yet */};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

@@ -308,7 +308,8 @@ static char ode_version[64];
 static sb_engine ode_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "ode", ode_version,
     SB_PRECISION_DOUBLE, ODE_CAPS, (uint32_t)(sizeof ode_methods / sizeof ode_methods[0]), ode_methods,
-    ode_create, ode_step, ode_read_state, ode_destroy, NULL};
+    ode_create, ode_step, ode_read_state, ode_destroy, NULL,
+    0, NULL, NULL /* no pair queries yet */};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

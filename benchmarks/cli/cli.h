@@ -44,5 +44,6 @@ int sb_cmd_list(int argc, char **argv);
 int sb_cmd_simulate(int argc, char **argv);
 int sb_cmd_convergence(int argc, char **argv);
 int sb_cmd_identify(int argc, char **argv);
+int sb_cmd_pairs(int argc, char **argv);
 
 #endif

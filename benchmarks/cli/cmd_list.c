@@ -96,6 +96,11 @@ static int list_engines(const sb_host *host, int json)
             json_capabilities(&j, e->capabilities);
             sb_json_key(&j, "methods");
             json_methods(&j, e);
+            sb_json_key(&j, "pair_methods");
+            sb_json_array(&j);
+            for (uint32_t m = 0; e->pairs && m < e->pair_method_count; ++m)
+                sb_json_string(&j, e->pair_methods[m].name);
+            sb_json_end_array(&j);
             sb_json_key(&j, "path");
             sb_json_string(&j, le->path);
             sb_json_end_object(&j);
@@ -160,6 +165,9 @@ static int list_methods(const sb_host *host, const char *only, int json)
         for (uint32_t m = 0; m < e->method_count; ++m)
             printf("%-10s %-20s %-5d %s\n", e->name, e->methods[m].name, e->methods[m].order,
                    e->methods[m].description);
+        for (uint32_t m = 0; e->pairs && m < e->pair_method_count; ++m)
+            printf("%-10s %-20s %-5s pair query: %s\n", e->name, e->pair_methods[m].name, "-",
+                   e->pair_methods[m].description);
     }
     if (json) {
         sb_json_end_object(&j);

@@ -21,6 +21,7 @@ static const char usage[] =
     "  convergence SCENE [--engine E] [--methods a,b]\n"
     "                                         measured convergence order per method\n"
     "  identify --engine E --scene SCENE      which core stepper an engine integrates with\n"
+    "  pairs SCENE [--engine E] [--method M]  the exact overlapping pairs of a sphere set\n"
     "\n"
     "Run 'stepbench COMMAND --help' for a command's options.\n";
 
@@ -43,6 +44,8 @@ int main(int argc, char **argv)
         return sb_cmd_convergence(argc - 1, argv + 1);
     if (strcmp(argv[1], "identify") == 0)
         return sb_cmd_identify(argc - 1, argv + 1);
+    if (strcmp(argv[1], "pairs") == 0)
+        return sb_cmd_pairs(argc - 1, argv + 1);
     fprintf(stderr, "stepbench: unknown command \"%s\" (see stepbench --help)\n", argv[1]);
     return SB_EXIT_USAGE;
 }

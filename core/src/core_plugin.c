@@ -5,11 +5,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "stepbench/contacts.h"
 #include "stepbench/eigen_solvers.h"
 #include "stepbench/implicit.h"
 #include "stepbench/plugin.h"
+#include "stepbench/sphere_tree.h"
 #include "stepbench/stepper.h"
 #include "stepbench/system.h"
 
@@ -290,10 +292,65 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
     return n;
 }
 
+/* ---- pair queries (ABI 1.1) ------------------------------------------- */
+
+static const sb_method core_pair_methods[] = {
+    {"sphere_tree", "top-down bounding-sphere tree, self query with an explicit stack", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"brute", "every pair tested: the O(n^2) reference", 0, SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+};
+
+static uint64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
+}
+
+static sb_status core_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
+                            sb_pair_output *out, char *err, size_t err_size)
+{
+    const int tree = strcmp(method, "sphere_tree") == 0;
+    if (!tree && strcmp(method, "brute") != 0) {
+        snprintf(err, err_size, "engine core has no pair method \"%s\" (sphere_tree, brute)", method);
+        return SB_ERR_INVALID;
+    }
+    sb_pair_list list = {0};
+    sb_tree_stats stats = {0, 0};
+    sb_sphere_tree t;
+    uint64_t t0 = now_ns();
+    int rc = tree ? sb_sphere_tree_build(&t, dim, n, centers, radii) : 0;
+    const uint64_t t1 = now_ns();
+    if (rc == 0)
+        rc = tree ? sb_sphere_tree_self_pairs(&t, &list, &stats)
+                  : sb_brute_force_pairs(dim, n, centers, radii, &list, &stats);
+    const uint64_t t2 = now_ns();
+    if (tree)
+        sb_sphere_tree_free(&t);
+    if (rc == 0 && list.count > out->capacity && out->grow(out, list.count) != 0)
+        rc = -1;
+    if (rc != 0) {
+        sb_pair_list_free(&list);
+        snprintf(err, err_size, "out of memory in the pair query of %zu spheres", n);
+        return SB_ERR_NOMEM;
+    }
+    memcpy(out->pairs, list.pairs, sizeof(uint32_t) * 2 * list.count);
+    out->count = list.count;
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 2;
+    out->counters[0] = (sb_counter){"node_tests", (double)stats.node_tests};
+    out->counters[1] = (sb_counter){"exact_tests", (double)stats.primitive_tests};
+    sb_pair_list_free(&list);
+    (void)t0;
+    return SB_OK;
+}
+
 static sb_engine core_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "core", STEPBENCH_VERSION,
     SB_PRECISION_DOUBLE, CORE_CAPS, 0, core_methods,
-    core_create, core_step, core_read_state, core_destroy, core_counters};
+    core_create, core_step, core_read_state, core_destroy, core_counters,
+    (uint32_t)(sizeof core_pair_methods / sizeof core_pair_methods[0]), core_pair_methods, core_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

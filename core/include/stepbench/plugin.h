@@ -15,6 +15,7 @@
  *
  * Minor version history:
  *   1.0  descriptor, create/step/read_state/destroy, counters
+ *   1.1  optional pair queries: pair_method_count, pair_methods, pairs
  */
 #ifndef STEPBENCH_PLUGIN_H
 #define STEPBENCH_PLUGIN_H
@@ -30,7 +31,7 @@ extern "C" {
 
 #define SB_ABI_MAJOR 1
 #ifndef SB_ABI_MINOR /* overridable only so a test can build an "older/newer" host */
-#define SB_ABI_MINOR 0
+#define SB_ABI_MINOR 1
 #endif
 
 #define SB_PLUGIN_ENTRY_NAME "sb_plugin_entry"
@@ -93,6 +94,18 @@ typedef struct sb_method {
 
 typedef struct sb_instance sb_instance;  ///< opaque, owned by the plugin
 
+/// Where a pair query writes its answer (ABI 1.1). The host owns the
+/// buffer; the plugin calls grow() before writing beyond capacity.
+typedef struct sb_pair_output {
+    uint32_t *pairs;          ///< 2 * count indices, each pair (i, j) with i < j
+    size_t count, capacity;   ///< pairs written, pairs the buffer holds
+    int (*grow)(struct sb_pair_output *out, size_t capacity); ///< 0 on success
+    uint64_t build_ns;        ///< time to build the structure
+    uint64_t query_ns;        ///< time to find the pairs
+    size_t counter_count;
+    sb_counter counters[8];   ///< e.g. candidates, node tests
+} sb_pair_output;
+
 typedef struct sb_engine {
     uint32_t abi_major;    ///< SB_ABI_MAJOR the plugin was built against
     uint32_t abi_minor;    ///< SB_ABI_MINOR the plugin was built against
@@ -119,7 +132,15 @@ typedef struct sb_engine {
     void (*destroy)(sb_instance *instance);
     /// Optional (may be NULL): fills up to `capacity` counters, returns how many exist.
     size_t (*counters)(sb_instance *instance, sb_counter *out, size_t capacity);
-    /* ABI 1.1+: append new fields here, never reorder. */
+
+    /* ---- ABI 1.1 ---- */
+    uint32_t pair_method_count;     ///< 0: no pair queries
+    const sb_method *pair_methods;
+    /// Optional: the exact overlapping pairs (|c_i - c_j| < r_i + r_j) of n
+    /// spheres with `method`, unsorted, with its build and query times.
+    sb_status (*pairs)(const char *method, size_t n, int dim, const double *centers, const double *radii,
+                       sb_pair_output *out, char *err, size_t err_size);
+    /* ABI 1.2+: append new fields here, never reorder. */
 } sb_engine;
 
 /// The one symbol each plugin module exports. The host passes its own

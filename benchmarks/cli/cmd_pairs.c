@@ -1,0 +1,184 @@
+/* stepbench pairs SCENE — the exact overlapping pairs of a sphere set. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "atomic_file.h"
+#include "cli.h"
+#include "json_writer.h"
+#include "stepbench/scene_load.h"
+
+static const char help[] =
+    "usage: stepbench pairs SCENE [--engine E] [--method M] [--repeat R] [--out FILE]\n"
+    "\n"
+    "Reads the particles (centres and radii) of SCENE (a file or a generator such\n"
+    "as sphere_cloud) and prints, as JSON, every pair i < j, sorted, with\n"
+    "|c_i - c_j| < r_i + r_j (touching is not overlapping), found by the engine's\n"
+    "pair method, with the build and query times (medians over R runs).\n"
+    "\n"
+    "  --engine E   default core\n"
+    "  --method M   default the engine's first pair method (core: sphere_tree; brute)\n"
+    "  --repeat R   runs to take the median times over (default 1)\n"
+    "  --out FILE   write there (atomically) instead of stdout\n";
+
+static int grow(sb_pair_output *out, size_t capacity)
+{
+    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
+    if (!p)
+        return -1;
+    out->pairs = p;
+    out->capacity = capacity;
+    return 0;
+}
+
+static int compare_pairs(const void *a, const void *b)
+{
+    const uint32_t *p = a, *q = b;
+    if (p[0] != q[0])
+        return p[0] < q[0] ? -1 : 1;
+    return p[1] < q[1] ? -1 : (p[1] > q[1] ? 1 : 0);
+}
+
+static int compare_u64(const void *a, const void *b)
+{
+    const uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+static void write_result(FILE *f, const sb_scene *scene, const char *engine, const char *method, long long repeat,
+                         const sb_pair_output *o, uint64_t build_ns, uint64_t query_ns)
+{
+    sb_json j;
+    sb_json_begin(&j, f);
+    sb_json_object(&j);
+    sb_json_key(&j, "n");
+    sb_json_integer(&j, (long long)scene->particle_count);
+    sb_json_key(&j, "dim");
+    sb_json_integer(&j, scene->dim);
+    sb_json_key(&j, "engine");
+    sb_json_string(&j, engine);
+    sb_json_key(&j, "method");
+    sb_json_string(&j, method);
+    sb_json_key(&j, "repeat");
+    sb_json_integer(&j, repeat);
+    sb_json_key(&j, "build_ns");
+    sb_json_integer(&j, (long long)build_ns);
+    sb_json_key(&j, "query_ns");
+    sb_json_integer(&j, (long long)query_ns);
+    sb_json_key(&j, "count");
+    sb_json_integer(&j, (long long)o->count);
+    sb_json_key(&j, "counters");
+    sb_json_object(&j);
+    for (size_t c = 0; c < o->counter_count && c < 8; ++c) {
+        sb_json_key(&j, o->counters[c].name);
+        sb_json_number(&j, o->counters[c].value);
+    }
+    sb_json_end_object(&j);
+    sb_json_key(&j, "pairs");
+    sb_json_array(&j);
+    for (size_t k = 0; k < o->count; ++k) {
+        if (k % 16 == 0)
+            sb_json_newline(&j);
+        sb_json_array(&j);
+        sb_json_integer(&j, o->pairs[2 * k]);
+        sb_json_integer(&j, o->pairs[2 * k + 1]);
+        sb_json_end_array(&j);
+    }
+    sb_json_end_array(&j);
+    sb_json_end_object(&j);
+    fputc('\n', f);
+}
+
+int sb_cmd_pairs(int argc, char **argv)
+{
+    const char *scene_path = NULL, *engine_name = "core", *method = NULL, *out_path = NULL;
+    long long repeat = 1;
+    sb_cli_plugins plugins = {0};
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const int r = sb_cli_plugin_arg("pairs", argc, argv, &i, &plugins);
+        if (r < 0)
+            return SB_EXIT_USAGE;
+        if (r > 0)
+            continue;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            fputs(help, stdout);
+            return SB_EXIT_OK;
+        }
+        if (a[0] == '-') {
+            if (strcmp(a, "--engine") && strcmp(a, "--method") && strcmp(a, "--repeat") && strcmp(a, "--out"))
+                return sb_cli_usage("pairs", "unknown option %s", a);
+            if (i + 1 >= argc)
+                return sb_cli_usage("pairs", "%s needs a value", a);
+            const char *v = argv[++i];
+            if (strcmp(a, "--engine") == 0)
+                engine_name = v;
+            else if (strcmp(a, "--method") == 0)
+                method = v;
+            else if (strcmp(a, "--out") == 0)
+                out_path = v;
+            else if (sb_cli_integer(v, 1, 1000000, &repeat) != 0)
+                return sb_cli_usage("pairs", "--repeat: expected an integer in [1, 1000000], got \"%s\"", v);
+            continue;
+        }
+        if (scene_path)
+            return sb_cli_usage("pairs", "unexpected argument \"%s\"", a);
+        scene_path = a;
+    }
+    if (!scene_path)
+        return sb_cli_usage("pairs", "missing SCENE");
+    char err[1024];
+    sb_scene scene;
+    if (sb_scene_load(scene_path, &scene, err, sizeof err) != 0)
+        return sb_cli_fail("%s", err);
+    sb_host host = {0};
+    sb_cli_load_plugins(&plugins, &host);
+    const sb_loaded_engine *le = sb_cli_engine(&host, engine_name);
+    int rc = le ? SB_EXIT_OK : SB_EXIT_FAIL;
+    if (rc == SB_EXIT_OK && (!le->engine.pairs || le->engine.pair_method_count == 0))
+        rc = sb_cli_fail("engine %s has no pair queries", engine_name);
+    if (rc == SB_EXIT_OK && !method)
+        method = le->engine.pair_methods[0].name;
+    const size_t n = scene.particle_count, dim = (size_t)scene.dim;
+    double *centers = malloc(sizeof(double) * (n * dim + 1)), *radii = malloc(sizeof(double) * (n + 1));
+    uint64_t *build = malloc(sizeof(uint64_t) * (size_t)repeat), *query = malloc(sizeof(uint64_t) * (size_t)repeat);
+    sb_pair_output out = {NULL, 0, 0, grow, 0, 0, 0, {{0}}};
+    if (rc == SB_EXIT_OK && (!centers || !radii || !build || !query))
+        rc = sb_cli_fail("out of memory for %zu spheres", n);
+    for (size_t i = 0; rc == SB_EXIT_OK && i < n; ++i) {
+        for (size_t d = 0; d < dim; ++d)
+            centers[i * dim + d] = scene.particles[i].x[d];
+        radii[i] = scene.particles[i].radius;
+    }
+    for (long long k = 0; rc == SB_EXIT_OK && k < repeat; ++k) {
+        out.count = 0;
+        const sb_status st = le->engine.pairs(method, n, scene.dim, centers, radii, &out, err, sizeof err);
+        if (st != SB_OK)
+            rc = sb_cli_fail("%s", err);
+        build[k] = out.build_ns;
+        query[k] = out.query_ns;
+    }
+    if (rc == SB_EXIT_OK) {
+        qsort(out.pairs, out.count, 2 * sizeof(uint32_t), compare_pairs);
+        qsort(build, (size_t)repeat, sizeof(uint64_t), compare_u64);
+        qsort(query, (size_t)repeat, sizeof(uint64_t), compare_u64);
+        const uint64_t b = build[repeat / 2], q = query[repeat / 2];
+        if (out_path) {
+            sb_atomic_file af;
+            if (sb_atomic_open(&af, out_path, err, sizeof err) != 0) {
+                rc = sb_cli_fail("%s", err);
+            } else {
+                write_result(af.f, &scene, engine_name, method, repeat, &out, b, q);
+                if (sb_atomic_commit(&af, err, sizeof err) != 0)
+                    rc = sb_cli_fail("%s", err);
+            }
+        } else {
+            write_result(stdout, &scene, engine_name, method, repeat, &out, b, q);
+        }
+    }
+    free(out.pairs);
+    free(centers), free(radii), free(build), free(query);
+    sb_host_close(&host);
+    sb_scene_free(&scene);
+    return rc;
+}
