@@ -1,0 +1,89 @@
+// Pair queries of the core against n: the sphere tree's build and self
+// query separately, and brute force as the reference, on uniform and
+// clustered sphere clouds (r = 0.5, about 4 neighbours each), with
+// Google Benchmark's complexity fit and node-test counters.
+#include <benchmark/benchmark.h>
+
+#include <stdexcept>
+#include <string>
+
+extern "C" {
+#include "stepbench/scene_load.h"
+#include "stepbench/sphere_tree.h"
+}
+
+namespace {
+
+struct Cloud {
+    sb_scene scene{};
+    std::vector<double> c, r;
+    Cloud(long n, bool clustered)
+    {
+        const std::string json = R"({"duration": 1, "generator": "sphere_cloud", "params": {"n": )" +
+                                 std::to_string(n) + (clustered ? R"(, "distribution": "clustered")" : "") + "}}";
+        char err[512];
+        if (sb_scene_parse(json.data(), json.size(), "bench", &scene, err, sizeof err) != 0)
+            throw std::runtime_error(err);
+        for (size_t i = 0; i < scene.particle_count; ++i) {
+            for (int d = 0; d < 3; ++d)
+                c.push_back(scene.particles[i].x[d]);
+            r.push_back(scene.particles[i].radius);
+        }
+    }
+    ~Cloud() { sb_scene_free(&scene); }
+};
+
+void tree_build(benchmark::State &state, bool clustered)
+{
+    Cloud cloud(state.range(0), clustered);
+    for (auto _ : state) {
+        sb_sphere_tree t;
+        sb_sphere_tree_build(&t, 3, cloud.r.size(), cloud.c.data(), cloud.r.data());
+        benchmark::DoNotOptimize(t.nodes);
+        sb_sphere_tree_free(&t);
+    }
+    state.SetComplexityN(state.range(0));
+}
+
+void tree_query(benchmark::State &state, bool clustered)
+{
+    Cloud cloud(state.range(0), clustered);
+    sb_sphere_tree t;
+    sb_sphere_tree_build(&t, 3, cloud.r.size(), cloud.c.data(), cloud.r.data());
+    sb_pair_list pairs{};
+    sb_tree_stats stats{};
+    for (auto _ : state) {
+        pairs.count = 0;
+        stats = sb_tree_stats{};
+        sb_sphere_tree_self_pairs(&t, &pairs, &stats);
+    }
+    state.counters["pairs"] = (double)pairs.count;
+    state.counters["node_tests"] = (double)stats.node_tests;
+    state.counters["exact_tests"] = (double)stats.primitive_tests;
+    state.SetComplexityN(state.range(0));
+    sb_pair_list_free(&pairs);
+    sb_sphere_tree_free(&t);
+}
+
+void brute(benchmark::State &state)
+{
+    Cloud cloud(state.range(0), false);
+    sb_pair_list pairs{};
+    for (auto _ : state) {
+        pairs.count = 0;
+        sb_brute_force_pairs(3, cloud.r.size(), cloud.c.data(), cloud.r.data(), &pairs, nullptr);
+    }
+    state.counters["pairs"] = (double)pairs.count;
+    state.SetComplexityN(state.range(0));
+    sb_pair_list_free(&pairs);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(tree_build, uniform, false)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_query, uniform, false)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_build, clustered, true)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_query, clustered, true)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity()->Unit(benchmark::kMillisecond);
+BENCHMARK(brute)->RangeMultiplier(10)->Range(1000, 10000)->Complexity(benchmark::oNSquared)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
