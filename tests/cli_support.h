@@ -42,7 +42,7 @@ inline std::string quote(const std::string &s)
 
 // A scratch directory per test, removed afterwards.
 class Cli : public ::testing::Test {
-  protected:
+  public:
     fs::path dir;
     void SetUp() override
     {

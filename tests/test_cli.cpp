@@ -384,43 +384,67 @@ TEST_F(Cli, ListEnginesShowsEveryEngineVersionAndPrecision)
     json_decref(j);
 }
 
-TEST_F(Cli, PairsAreIdenticalForEveryCoreMethodOnA1e4Cloud)
+namespace {
+// The sorted pairs of one `stepbench pairs` run, with its JSON checked.
+std::vector<std::pair<long long, long long>> pairs_of(Cli &t, const std::string &scene, const char *engine,
+                                                      const char *method, const fs::path &dir)
 {
-    std::vector<std::vector<std::pair<long long, long long>>> sets;
-    for (const char *method : {"sphere_tree", "brute"}) {
-        const std::string out = (dir / (std::string(method) + ".json")).string();
-        const Result r = run({"pairs", kScenes + "sphere_cloud_1e4.json", "--engine", "core", "--method", method,
-                              "--repeat", "2", "--out", out});
-        ASSERT_EQ(r.status, 0) << r.err;
-        json_t *j = parse(slurp(out));
-        ASSERT_NE(j, nullptr);
-        EXPECT_EQ(json_integer_value(json_object_get(j, "n")), 10000);
-        EXPECT_EQ(json_integer_value(json_object_get(j, "dim")), 3);
-        EXPECT_STREQ(json_string_value(json_object_get(j, "method")), method);
-        EXPECT_TRUE(json_is_integer(json_object_get(j, "build_ns")));
-        EXPECT_GT(json_integer_value(json_object_get(j, "query_ns")), 0);
-        json_t *pairs = json_object_get(j, "pairs");
-        std::vector<std::pair<long long, long long>> v;
-        for (size_t k = 0; k < json_array_size(pairs); ++k) {
-            json_t *p = json_array_get(pairs, k);
-            v.emplace_back(json_integer_value(json_array_get(p, 0)), json_integer_value(json_array_get(p, 1)));
-            EXPECT_LT(v.back().first, v.back().second);
-        }
-        EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
-        EXPECT_EQ((long long)v.size(), json_integer_value(json_object_get(j, "count")));
-        // about 4 partners per sphere by construction, fewer at the faces
-        EXPECT_GT(v.size(), 10000u * 3 / 2);
-        EXPECT_LT(v.size(), 10000u * 4 / 2);
-        sets.push_back(v);
-        json_decref(j);
+    const std::string out = (dir / (std::string(engine) + "_" + method + ".json")).string();
+    const Result r = t.run({"pairs", scene, "--engine", engine, "--method", method, "--out", out});
+    EXPECT_EQ(r.status, 0) << r.err;
+    json_t *j = parse(slurp(out));
+    std::vector<std::pair<long long, long long>> v;
+    if (!j)
+        return v;
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "ok");
+    EXPECT_EQ(json_integer_value(json_object_get(j, "n")), 10000);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "method")), method);
+    EXPECT_TRUE(json_is_integer(json_object_get(j, "build_ns")));
+    EXPECT_GT(json_integer_value(json_object_get(j, "query_ns")), 0);
+    json_t *pairs = json_object_get(j, "pairs");
+    for (size_t k = 0; k < json_array_size(pairs); ++k) {
+        json_t *p = json_array_get(pairs, k);
+        v.emplace_back(json_integer_value(json_array_get(p, 0)), json_integer_value(json_array_get(p, 1)));
+        EXPECT_LT(v.back().first, v.back().second);
     }
-    EXPECT_EQ(sets[0], sets[1]);
-    const Result bad = run({"pairs", kScenes + "sphere_cloud_1e4.json", "--method", "octree"});
+    EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
+    EXPECT_EQ((long long)v.size(), json_integer_value(json_object_get(j, "count")));
+    json_decref(j);
+    return v;
+}
+}  // namespace
+
+TEST_F(Cli, PairsAreIdenticalForEveryEngineAndMethodOnA1e4Cloud)
+{
+    const std::string cloud3 = kScenes + "sphere_cloud_1e4.json";
+    const std::string cloud2 = write_scene("cloud_2d.json", R"({"dim": 2, "duration": 1, "generator": "sphere_cloud",
+        "params": {"n": 10000, "seed": 5}})");
+    struct M { const char *engine, *method; bool three_d; };
+    const std::vector<M> methods = {
+        {"core", "sphere_tree", true}, {"core", "brute", true},          {"ode", "simple", true},
+        {"ode", "hash", true},         {"ode", "sap", true},             {"ode", "quadtree", true},
+        {"bullet", "dbvt", true},      {"bullet", "dbvt_broadphase", true}, {"bullet", "axis_sweep", true},
+        {"box2d", "dynamic_tree", false}};
+    for (int dim : {3, 2}) {
+        const std::string &scene = dim == 3 ? cloud3 : cloud2;
+        const auto reference = pairs_of(*this, scene, "core", "brute", dir);
+        // about 4 partners per sphere by construction, fewer at the faces
+        EXPECT_GT(reference.size(), 10000u * 3 / 2);
+        EXPECT_LT(reference.size(), 10000u * 4 / 2);
+        for (const M &m : methods) {
+            if (dim == 3 && !m.three_d)
+                continue;
+            EXPECT_EQ(pairs_of(*this, scene, m.engine, m.method, dir), reference) << m.engine << "/" << m.method;
+        }
+    }
+    // A method that cannot take the set skips it with the reason.
+    const Result skip = run({"pairs", cloud3, "--engine", "box2d"});
+    EXPECT_EQ(skip.status, 0);
+    EXPECT_EQ(skip.err, "stepbench: skipped: engine box2d is a 2-D engine; the sphere set is 3-D\n");
+    EXPECT_NE(skip.out.find("\"status\":\"skipped\""), std::string::npos);
+    const Result bad = run({"pairs", cloud3, "--method", "octree"});
     EXPECT_EQ(bad.status, 1);
     EXPECT_EQ(bad.err, "stepbench: engine core has no pair method \"octree\" (sphere_tree, brute)\n");
-    const Result none = run({"pairs", kScenes + "sphere_cloud_1e4.json", "--engine", "ode"});
-    EXPECT_EQ(none.status, 1);
-    EXPECT_EQ(none.err, "stepbench: engine ode has no pair queries\n");
 }
 
 TEST_F(Cli, EveryCommandHasHelp)

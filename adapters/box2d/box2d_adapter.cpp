@@ -33,6 +33,8 @@
 #include <box2d/box2d.h>
 
 #include <cfloat>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -275,9 +277,95 @@ sb_status step(sb_instance *inst, double h, char *, size_t)
     return SB_OK;
 }
 
+// ---- pair queries (ABI 1.1) ---------------------------------------------
+// b2DynamicTree with one proxy per circle: each proxy's box queried against
+// the tree gives the candidates; the exact test in double filters them.
+// Boxes are built in float, so each is widened by a relative 1e-6 to stay
+// conservative: no pair is lost to rounding.
+const sb_method kPairMethods[] = {
+    {"dynamic_tree", "b2DynamicTree (2-D): proxies created, then one Query per proxy", 0,
+     SB_CAP_DIM2 | SB_CAP_PAIR_QUERY},
+};
+
+struct TreeQuery {
+    const b2DynamicTree *tree;
+    const double *c, *r;
+    sb_pair_output *out;
+    uint32_t self = 0;
+    double candidates = 0;
+    bool failed = false;
+    bool QueryCallback(int32 proxy)
+    {
+        const uint32_t other = (uint32_t)(uintptr_t)tree->GetUserData(proxy);
+        if (other <= self)  // each unordered pair once
+            return true;
+        candidates += 1;
+        if (sb_adapter_spheres_overlap(c, r, 2, self, other) && sb_adapter_push_pair(out, self, other) != 0) {
+            failed = true;
+            return false;
+        }
+        return true;
+    }
+};
+
+b2AABB box_of(const double *c, const double *r, size_t i)
+{
+    const double x = c[2 * i], y = c[2 * i + 1], pad = r[i] + 1e-6 * (std::fabs(x) + std::fabs(y) + r[i]) + 1e-30;
+    b2AABB box;
+    box.lowerBound.Set((float)(x - pad), (float)(y - pad));
+    box.upperBound.Set((float)(x + pad), (float)(y + pad));
+    return box;
+}
+
+sb_status pairs(const char *method, size_t n, int dim, const double *c, const double *r, sb_pair_output *out,
+                char *err, size_t err_size)
+{
+    if (std::strcmp(method, "dynamic_tree") != 0) {
+        std::snprintf(err, err_size, "engine box2d has no pair method \"%s\" (dynamic_tree)", method);
+        return SB_ERR_INVALID;
+    }
+    if (dim != 2) {
+        std::snprintf(err, err_size, "engine box2d is a 2-D engine; the sphere set is %d-D", dim);
+        return SB_ERR_UNSUPPORTED;
+    }
+    const uint64_t t0 = sb_adapter_now_ns();
+    b2DynamicTree tree;
+    std::vector<int32> proxies(n);
+    for (size_t i = 0; i < n; ++i)
+        proxies[i] = tree.CreateProxy(box_of(c, r, i), (void *)(uintptr_t)i);
+    const uint64_t t1 = sb_adapter_now_ns();
+    TreeQuery q{&tree, c, r, out};
+    for (size_t i = 0; i < n && !q.failed; ++i) {
+        q.self = (uint32_t)i;
+        tree.Query(&q, tree.GetFatAABB(proxies[i]));
+    }
+    const uint64_t t2 = sb_adapter_now_ns();
+    if (q.failed) {
+        std::snprintf(err, err_size, "out of memory for the pairs of %zu circles", n);
+        return SB_ERR_NOMEM;
+    }
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 1;
+    out->counters[0].name = "candidates";
+    out->counters[0].value = q.candidates;
+    return SB_OK;
+}
+
 }  // namespace
 
 extern "C" {
+
+static sb_status box2d_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
+                             sb_pair_output *out, char *err, size_t err_size)
+{
+    try {
+        return pairs(method, n, dim, centers, radii, out, err, err_size);
+    } catch (...) {
+        std::snprintf(err, err_size, "Box2D raised an exception in its dynamic tree");
+        return SB_ERR_INTERNAL;
+    }
+}
 
 static sb_status box2d_create(const sb_scene *scene, const char *method, const sb_option *options,
                               size_t option_count, sb_instance **out, char *err, size_t err_size)
@@ -335,7 +423,7 @@ static sb_engine box2d_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "box2d", box2d_version,
     SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters,
-    0, nullptr, nullptr /* no pair queries yet */};
+    (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, box2d_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

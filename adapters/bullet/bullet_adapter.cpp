@@ -39,6 +39,11 @@
 #include <BulletDynamics/MLCPSolvers/btDantzigSolver.h>
 #include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 
+#include <BulletCollision/BroadphaseCollision/btAxisSweep3.h>
+#include <BulletCollision/BroadphaseCollision/btDbvt.h>
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -308,9 +313,129 @@ sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
     return SB_OK;
 }
 
+// ---- pair queries (ABI 1.1) ---------------------------------------------
+// Bullet's broad phases report candidate pairs whose boxes overlap; the
+// exact sphere test (the core's arithmetic) filters them.
+const sb_method kPairMethods[] = {
+    {"dbvt", "btDbvt built by insertion (as btDbvtBroadphase does), then collideTT over itself", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"dbvt_broadphase", "btDbvtBroadphase, deferred: proxies created, then calculateOverlappingPairs", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"axis_sweep", "bt32BitAxisSweep3 (sweep and prune, ray accelerator off) over the set's box", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+};
+
+btVector3 centre_of(const double *c, int dim, size_t i)
+{
+    return btVector3(c[i * (size_t)dim], c[i * (size_t)dim + 1], dim == 3 ? c[i * (size_t)dim + 2] : 0.0);
+}
+
+struct Filter {
+    const double *c, *r;
+    int dim;
+    sb_pair_output *out;
+    double candidates = 0;
+    bool failed = false;
+    void candidate(uint32_t i, uint32_t j)
+    {
+        candidates += 1;
+        if (sb_adapter_spheres_overlap(c, r, dim, i, j) && sb_adapter_push_pair(out, i, j) != 0)
+            failed = true;
+    }
+};
+
+struct DbvtCollide : btDbvt::ICollide {
+    Filter *filter;
+    void Process(const btDbvtNode *a, const btDbvtNode *b) override
+    {
+        filter->candidate((uint32_t)(uintptr_t)a->data, (uint32_t)(uintptr_t)b->data);
+    }
+};
+
+sb_status pairs(const char *method, size_t n, int dim, const double *c, const double *r, sb_pair_output *out,
+                char *err, size_t err_size)
+{
+    Filter filter{c, r, dim, out};
+    const uint64_t t0 = sb_adapter_now_ns();
+    uint64_t t1 = t0, t2 = t0;
+    if (std::strcmp(method, "dbvt") == 0) {
+        btDbvt tree;
+        for (size_t i = 0; i < n; ++i) {
+            const btVector3 centre = centre_of(c, dim, i), half(r[i], r[i], r[i]);
+            tree.insert(btDbvtVolume::FromMM(centre - half, centre + half), (void *)(uintptr_t)i);
+        }
+        t1 = sb_adapter_now_ns();
+        DbvtCollide collide;
+        collide.filter = &filter;
+        if (tree.m_root)
+            tree.collideTT(tree.m_root, tree.m_root, collide);
+        t2 = sb_adapter_now_ns();
+    } else if (std::strcmp(method, "dbvt_broadphase") == 0 || std::strcmp(method, "axis_sweep") == 0) {
+        const bool sweep = method[0] == 'a';
+        btVector3 lo(BT_LARGE_FLOAT, BT_LARGE_FLOAT, BT_LARGE_FLOAT), hi(-BT_LARGE_FLOAT, -BT_LARGE_FLOAT, -BT_LARGE_FLOAT);
+        for (size_t i = 0; i < n; ++i) {
+            const btVector3 centre = centre_of(c, dim, i), half(r[i], r[i], r[i]);
+            lo.setMin(centre - half);
+            hi.setMax(centre + half);
+        }
+        if (n == 0)
+            lo = hi = btVector3(0, 0, 0);
+        std::unique_ptr<btBroadphaseInterface> broadphase;
+        if (sweep)
+            broadphase = std::make_unique<bt32BitAxisSweep3>(lo - btVector3(1, 1, 1), hi + btVector3(1, 1, 1),
+                                                             (unsigned)(n + 2), nullptr, true);
+        else
+            broadphase = std::make_unique<btDbvtBroadphase>();
+        btDefaultCollisionConfiguration configuration;
+        btCollisionDispatcher dispatcher(&configuration);
+        for (size_t i = 0; i < n; ++i) {
+            const btVector3 centre = centre_of(c, dim, i), half(r[i], r[i], r[i]);
+            broadphase->createProxy(centre - half, centre + half, SPHERE_SHAPE_PROXYTYPE, (void *)(uintptr_t)i, 1, 1,
+                                    &dispatcher);
+        }
+        t1 = sb_adapter_now_ns();
+        broadphase->calculateOverlappingPairs(&dispatcher);
+        btOverlappingPairCache *cache = broadphase->getOverlappingPairCache();
+        const int count = cache->getNumOverlappingPairs();
+        btBroadphasePair *array = cache->getOverlappingPairArrayPtr();
+        for (int k = 0; k < count; ++k)
+            filter.candidate((uint32_t)(uintptr_t)array[k].m_pProxy0->m_clientObject,
+                             (uint32_t)(uintptr_t)array[k].m_pProxy1->m_clientObject);
+        t2 = sb_adapter_now_ns();
+    } else {
+        std::snprintf(err, err_size, "engine bullet has no pair method \"%s\" (dbvt, dbvt_broadphase, axis_sweep)",
+                      method);
+        return SB_ERR_INVALID;
+    }
+    if (filter.failed) {
+        std::snprintf(err, err_size, "out of memory for the pairs of %zu spheres", n);
+        return SB_ERR_NOMEM;
+    }
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 1;
+    out->counters[0].name = "candidates";
+    out->counters[0].value = filter.candidates;
+    return SB_OK;
+}
+
 }  // namespace
 
 extern "C" {
+
+static sb_status bullet_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
+                              sb_pair_output *out, char *err, size_t err_size)
+{
+    try {
+        return pairs(method, n, dim, centers, radii, out, err, err_size);
+    } catch (const std::bad_alloc &) {
+        std::snprintf(err, err_size, "out of memory in Bullet's broad phase");
+        return SB_ERR_NOMEM;
+    } catch (...) {
+        std::snprintf(err, err_size, "Bullet raised an exception in its broad phase");
+        return SB_ERR_INTERNAL;
+    }
+}
 
 static sb_status bullet_create(const sb_scene *scene, const char *method, const sb_option *options,
                                size_t option_count, sb_instance **out, char *err, size_t err_size)
@@ -359,7 +484,7 @@ static sb_engine bullet_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "bullet", bullet_version,
     SB_PRECISION_DOUBLE, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr,
-    0, nullptr, nullptr /* no pair queries yet */};
+    (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, bullet_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

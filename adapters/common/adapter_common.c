@@ -1,4 +1,5 @@
 /* Shared adapter helpers. */
+#define _POSIX_C_SOURCE 200809L
 #include "adapter_common.h"
 
 #include <errno.h>
@@ -6,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "stepbench/forces.h"
 
@@ -55,4 +57,31 @@ int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_
     }
     *out = (int)x;
     return 0;
+}
+
+int sb_adapter_spheres_overlap(const double *c, const double *r, int dim, uint32_t i, uint32_t j)
+{
+    double d2 = 0.0;
+    for (int k = 0; k < dim; ++k)
+        d2 += (c[i * (size_t)dim + (size_t)k] - c[j * (size_t)dim + (size_t)k]) *
+              (c[i * (size_t)dim + (size_t)k] - c[j * (size_t)dim + (size_t)k]);
+    const double reach = r[i] + r[j];
+    return d2 < reach * reach;
+}
+
+int sb_adapter_push_pair(sb_pair_output *out, uint32_t i, uint32_t j)
+{
+    if (out->count == out->capacity && out->grow(out, out->capacity ? 2 * out->capacity : 1024) != 0)
+        return -1;
+    out->pairs[2 * out->count] = i < j ? i : j;
+    out->pairs[2 * out->count + 1] = i < j ? j : i;
+    out->count++;
+    return 0;
+}
+
+uint64_t sb_adapter_now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
 }

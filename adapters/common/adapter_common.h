@@ -23,6 +23,16 @@ void sb_adapter_scene_forces(const sb_scene *scene, const double *x, const doubl
 int sb_adapter_option_positive(const sb_option *o, double *out, char *err, size_t err_size);
 int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_size);
 
+/// The exact test every pair method filters its candidates with, the same
+/// arithmetic as the core's: |c_i - c_j|^2 < (r_i + r_j)^2.
+int sb_adapter_spheres_overlap(const double *centers, const double *radii, int dim, uint32_t i, uint32_t j);
+
+/// Appends (min(i, j), max(i, j)) to out, growing it; 0 on success.
+int sb_adapter_push_pair(sb_pair_output *out, uint32_t i, uint32_t j);
+
+/// Monotonic clock, ns.
+uint64_t sb_adapter_now_ns(void);
+
 #ifdef __cplusplus
 }
 #endif

@@ -27,6 +27,7 @@
  *     contact sinks slightly and is pushed out over a few steps.
  */
 #include <ode/ode.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -304,12 +305,15 @@ static sb_status ode_step(sb_instance *inst, double h, char *err, size_t err_siz
 }
 
 static char ode_version[64];
+static const sb_method ode_pair_methods[4];
+static sb_status ode_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
+                           sb_pair_output *out, char *err, size_t err_size);
 
 static sb_engine ode_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "ode", ode_version,
     SB_PRECISION_DOUBLE, ODE_CAPS, (uint32_t)(sizeof ode_methods / sizeof ode_methods[0]), ode_methods,
     ode_create, ode_step, ode_read_state, ode_destroy, NULL,
-    0, NULL, NULL /* no pair queries yet */};
+    4, ode_pair_methods, ode_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {
@@ -321,4 +325,104 @@ SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint3
              config && strstr(config, "ODE_double_precision") ? "" : " (not double precision!)");
     ode_engine.precision = config && strstr(config, "ODE_single_precision") ? SB_PRECISION_FLOAT : SB_PRECISION_DOUBLE;
     return &ode_engine;
+}
+
+/* ---- pair queries (ABI 1.1) --------------------------------------------
+ * Each sphere a dSphere geom in one of ODE's spaces; dSpaceCollide reports
+ * the candidate pairs whose bounding boxes overlap, and the exact sphere
+ * test (the core's arithmetic) filters them, so every method answers the
+ * same set. Build = creating the space and geoms; query = dSpaceCollide. */
+static const sb_method ode_pair_methods[] = {
+    {"simple", "dSimpleSpace: every pair of boxes tested", 0, SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"hash", "dHashSpace (multi-resolution hash grid; its n^2/8-byte pair bitmap limits n)", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"sap", "dSweepAndPruneSpace (sweep and prune along x, then y, z)", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"quadtree", "dQuadTreeSpace over the set's bounding box (depth 6)", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+};
+
+typedef struct pair_query {
+    const double *centers, *radii;
+    int dim;
+    sb_pair_output *out;
+    double candidates;
+    int failed;
+} pair_query;
+
+static void pair_callback(void *data, dGeomID a, dGeomID b)
+{
+    pair_query *q = data;
+    const uint32_t i = (uint32_t)(uintptr_t)dGeomGetData(a), j = (uint32_t)(uintptr_t)dGeomGetData(b);
+    q->candidates += 1.0;
+    if (sb_adapter_spheres_overlap(q->centers, q->radii, q->dim, i, j) && sb_adapter_push_pair(q->out, i, j) != 0)
+        q->failed = 1;
+}
+
+static sb_status ode_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
+                           sb_pair_output *out, char *err, size_t err_size)
+{
+    int which = -1;
+    for (int m = 0; m < 4; ++m)
+        if (strcmp(method, ode_pair_methods[m].name) == 0)
+            which = m;
+    if (which < 0) {
+        snprintf(err, err_size, "engine ode has no pair method \"%s\" (simple, hash, sap, quadtree)", method);
+        return SB_ERR_INVALID;
+    }
+    /* The hash space keeps an n x n bit matrix of reported pairs. */
+    const double bitmap = (double)n * (double)n / 8.0;
+    if (which == 1 && bitmap > 4.0 * 1073741824.0) {
+        snprintf(err, err_size, "method hash skips %zu spheres: its pair bitmap would take %.3g GiB", n,
+                 bitmap / 1073741824.0);
+        return SB_ERR_UNSUPPORTED;
+    }
+    if (!ode_initialised) {
+        dInitODE2(0);
+        ode_initialised = 1;
+    }
+    const uint64_t t0 = sb_adapter_now_ns();
+    dSpaceID space;
+    if (which == 0) {
+        space = dSimpleSpaceCreate(0);
+    } else if (which == 1) {
+        space = dHashSpaceCreate(0);
+    } else if (which == 2) {
+        space = dSweepAndPruneSpaceCreate(0, dSAP_AXES_XYZ);
+    } else {
+        double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+        for (size_t i = 0; i < n; ++i)
+            for (int d = 0; d < dim; ++d) {
+                const double c = centers[i * (size_t)dim + (size_t)d];
+                lo[d] = i == 0 || c < lo[d] ? c : lo[d];
+                hi[d] = i == 0 || c > hi[d] ? c : hi[d];
+            }
+        dVector3 centre = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]), 0};
+        dVector3 extents = {hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1, 0};
+        space = dQuadTreeSpaceCreate(0, centre, extents, 6);
+    }
+    dSpaceSetCleanup(space, 1);
+    for (size_t i = 0; i < n; ++i) {
+        /* The geom only proposes candidates, so its radius is widened a
+         * little (1e-9 relative, 1e-9 m absolute): a point (radius 0) gets a
+         * box ODE reports, and rounding cannot drop a pair. */
+        dGeomID g = dCreateSphere(space, radii[i] * (1.0 + 1e-9) + 1e-9);
+        dGeomSetPosition(g, centers[i * (size_t)dim], centers[i * (size_t)dim + 1], dim == 3 ? centers[i * (size_t)dim + 2] : 0.0);
+        dGeomSetData(g, (void *)(uintptr_t)i);
+    }
+    const uint64_t t1 = sb_adapter_now_ns();
+    pair_query q = {centers, radii, dim, out, 0.0, 0};
+    dSpaceCollide(space, &q, pair_callback);
+    const uint64_t t2 = sb_adapter_now_ns();
+    dSpaceDestroy(space);
+    if (q.failed) {
+        snprintf(err, err_size, "out of memory for the pairs of %zu spheres", n);
+        return SB_ERR_NOMEM;
+    }
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 1;
+    out->counters[0].name = "candidates";
+    out->counters[0].value = q.candidates;
+    return SB_OK;
 }

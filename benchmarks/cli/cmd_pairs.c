@@ -46,11 +46,15 @@ static int compare_u64(const void *a, const void *b)
 }
 
 static void write_result(FILE *f, const sb_scene *scene, const char *engine, const char *method, long long repeat,
-                         const sb_pair_output *o, uint64_t build_ns, uint64_t query_ns)
+                         const sb_pair_output *o, uint64_t build_ns, uint64_t query_ns, const char *skipped)
 {
     sb_json j;
     sb_json_begin(&j, f);
     sb_json_object(&j);
+    sb_json_key(&j, "status");
+    sb_json_string(&j, skipped ? "skipped" : "ok");
+    sb_json_key(&j, "status_detail");
+    sb_json_string(&j, skipped ? skipped : "");
     sb_json_key(&j, "n");
     sb_json_integer(&j, (long long)scene->particle_count);
     sb_json_key(&j, "dim");
@@ -150,13 +154,23 @@ int sb_cmd_pairs(int argc, char **argv)
             centers[i * dim + d] = scene.particles[i].x[d];
         radii[i] = scene.particles[i].radius;
     }
-    for (long long k = 0; rc == SB_EXIT_OK && k < repeat; ++k) {
+    int skipped = 0;
+    for (long long k = 0; rc == SB_EXIT_OK && !skipped && k < repeat; ++k) {
         out.count = 0;
         const sb_status st = le->engine.pairs(method, n, scene.dim, centers, radii, &out, err, sizeof err);
-        if (st != SB_OK)
+        if (st == SB_ERR_UNSUPPORTED) {
+            /* a set the method cannot take: a skip with its reason, as in simulate */
+            skipped = 1;
+            fprintf(stderr, "stepbench: skipped: %s\n", err);
+            out.count = 0;
+            build[0] = query[0] = 0;
+            repeat = 1;
+        } else if (st != SB_OK) {
             rc = sb_cli_fail("%s", err);
-        build[k] = out.build_ns;
-        query[k] = out.query_ns;
+        } else {
+            build[k] = out.build_ns;
+            query[k] = out.query_ns;
+        }
     }
     if (rc == SB_EXIT_OK) {
         qsort(out.pairs, out.count, 2 * sizeof(uint32_t), compare_pairs);
@@ -168,12 +182,12 @@ int sb_cmd_pairs(int argc, char **argv)
             if (sb_atomic_open(&af, out_path, err, sizeof err) != 0) {
                 rc = sb_cli_fail("%s", err);
             } else {
-                write_result(af.f, &scene, engine_name, method, repeat, &out, b, q);
+                write_result(af.f, &scene, engine_name, method, repeat, &out, b, q, skipped ? err : NULL);
                 if (sb_atomic_commit(&af, err, sizeof err) != 0)
                     rc = sb_cli_fail("%s", err);
             }
         } else {
-            write_result(stdout, &scene, engine_name, method, repeat, &out, b, q);
+            write_result(stdout, &scene, engine_name, method, repeat, &out, b, q, skipped ? err : NULL);
         }
     }
     free(out.pairs);
