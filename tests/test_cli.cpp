@@ -423,7 +423,8 @@ TEST_F(Cli, PairsAreIdenticalForEveryEngineAndMethodOnA1e4Cloud)
     const std::vector<M> methods = {
         {"core", "sphere_tree", true}, {"core", "brute", true},          {"ode", "simple", true},
         {"ode", "hash", true},         {"ode", "sap", true},             {"ode", "quadtree", true},
-        {"bullet", "dbvt", true},      {"bullet", "dbvt_broadphase", true}, {"bullet", "axis_sweep", true},
+        {"bullet", "dbvt", true},      {"bullet", "dbvt_optimized", true}, {"bullet", "dbvt_broadphase", true},
+        {"bullet", "axis_sweep", true},
         {"box2d", "dynamic_tree", false}};
     for (int dim : {3, 2}) {
         const std::string &scene = dim == 3 ? cloud3 : cloud2;

@@ -319,6 +319,8 @@ sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
 const sb_method kPairMethods[] = {
     {"dbvt", "btDbvt built by insertion (as btDbvtBroadphase does), then collideTT over itself", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"dbvt_optimized", "btDbvt built by insertion, optimizeTopDown (counted in the build), then collideTT", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"dbvt_broadphase", "btDbvtBroadphase, deferred: proxies created, then calculateOverlappingPairs", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"axis_sweep", "bt32BitAxisSweep3 (sweep and prune, ray accelerator off) over the set's box", 0,
@@ -358,12 +360,14 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
     Filter filter{c, r, dim, out};
     const uint64_t t0 = sb_adapter_now_ns();
     uint64_t t1 = t0, t2 = t0;
-    if (std::strcmp(method, "dbvt") == 0) {
+    if (std::strcmp(method, "dbvt") == 0 || std::strcmp(method, "dbvt_optimized") == 0) {
         btDbvt tree;
         for (size_t i = 0; i < n; ++i) {
             const btVector3 centre = centre_of(c, dim, i), half(r[i], r[i], r[i]);
             tree.insert(btDbvtVolume::FromMM(centre - half, centre + half), (void *)(uintptr_t)i);
         }
+        if (method[4] == '_' && n > 0)
+            tree.optimizeTopDown();
         t1 = sb_adapter_now_ns();
         DbvtCollide collide;
         collide.filter = &filter;
@@ -403,7 +407,7 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
                              (uint32_t)(uintptr_t)array[k].m_pProxy1->m_clientObject);
         t2 = sb_adapter_now_ns();
     } else {
-        std::snprintf(err, err_size, "engine bullet has no pair method \"%s\" (dbvt, dbvt_broadphase, axis_sweep)",
+        std::snprintf(err, err_size, "engine bullet has no pair method \"%s\" (dbvt, dbvt_optimized, dbvt_broadphase, axis_sweep)",
                       method);
         return SB_ERR_INVALID;
     }

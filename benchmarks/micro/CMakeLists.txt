@@ -7,3 +7,8 @@ target_link_libraries(bench_implicit PRIVATE stepbench_core stepbench_eigen_solv
 
 add_executable(bench_pairs bench_pairs.cpp)
 target_link_libraries(bench_pairs PRIVATE stepbench_core benchmark::benchmark)
+
+# Every engine's pair queries through the plugin ABI.
+add_executable(bench_engine_pairs bench_engine_pairs.cpp)
+target_compile_definitions(bench_engine_pairs PRIVATE STEPBENCH_PLUGIN_DIR="${STEPBENCH_PLUGIN_DIR}")
+target_link_libraries(bench_engine_pairs PRIVATE stepbench_harness benchmark::benchmark)

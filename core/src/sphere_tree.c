@@ -115,6 +115,24 @@ static void bound_primitives(const sb_sphere_tree *t, uint32_t first, uint32_t c
     node->radius = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
 }
 
+/* The box of primitives order[first .. first+count) (their spheres). */
+static void box_of_primitives(const sb_sphere_tree *t, uint32_t first, uint32_t count, double lo[3], double hi[3])
+{
+    const int dim = t->dim;
+    for (int k = 0; k < 3; ++k) {
+        lo[k] = k < dim ? INFINITY : 0.0;
+        hi[k] = k < dim ? -INFINITY : 0.0;
+    }
+    for (uint32_t q = first; q < first + count; ++q) {
+        const uint32_t i = t->order[q];
+        const double *c = t->centers + i * (size_t)dim, r = t->radii[i];
+        for (int k = 0; k < dim; ++k) {
+            lo[k] = c[k] - r < lo[k] ? c[k] - r : lo[k];
+            hi[k] = c[k] + r > hi[k] ? c[k] + r : hi[k];
+        }
+    }
+}
+
 static double coordinate(const sb_sphere_tree *t, uint32_t i, int axis)
 {
     return t->centers[i * (size_t)t->dim + (size_t)axis];
@@ -181,7 +199,8 @@ int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *cen
         const uint32_t count = stack[--top], first = stack[--top], index = stack[--top];
         sb_tree_node *node = &t->nodes[index];
         double lo[3], hi[3];
-        bound_primitives(t, first, count, node, lo, hi);
+        /* only the box here: the spheres come from the refit pass below */
+        box_of_primitives(t, first, count, lo, hi);
         if (count <= SB_TREE_LEAF) {
             node->first = first;
             node->count = count;
@@ -329,14 +348,21 @@ static int leaf_pairs(const sb_sphere_tree *ta, const sb_tree_node *a, const sb_
 }
 
 /* The lecture's traversal: a node with itself descends into (l, l),
- * (r, r) and (l, r); two different nodes that overlap descend the larger. */
+ * (r, r) and (l, r); two different nodes that overlap descend the larger.
+ * Pairs of different nodes are tested before they are pushed, so the stack
+ * only ever holds overlapping pairs (the same tests, fewer stack moves). */
 static int traverse(const sb_sphere_tree *ta, const sb_sphere_tree *tb, int self, sb_pair_list *out,
                     sb_tree_stats *stats)
 {
     if (ta->node_count == 0 || tb->node_count == 0)
         return 0;
+    const int dim = ta->dim;
     pair_stack s = {0};
-    int rc = push2(&s, 0, 0);
+    int rc = 0;
+    if (self || nodes_overlap(&ta->nodes[0], &tb->nodes[0], dim, stats))
+        rc = push2(&s, 0, 0);
+#define PUSH_IF_OVERLAP(x, y) \
+    (nodes_overlap(&ta->nodes[x], &tb->nodes[y], dim, stats) ? push2(&s, (x), (y)) : 0)
     while (rc == 0 && s.top > 0) {
         const uint32_t b = s.items[--s.top], a = s.items[--s.top];
         const sb_tree_node *na = &ta->nodes[a], *nb = &tb->nodes[b];
@@ -345,19 +371,19 @@ static int traverse(const sb_sphere_tree *ta, const sb_sphere_tree *tb, int self
                 rc = leaf_pairs(ta, na, tb, nb, 1, 1, out, stats);
             else
                 rc = push2(&s, na->left, na->left) || push2(&s, na->right, na->right) ||
-                     push2(&s, na->left, na->right);
+                     PUSH_IF_OVERLAP(na->left, na->right);
             continue;
         }
-        if (!nodes_overlap(na, nb, ta->dim, stats))
-            continue;
+        /* (a, b) overlap: it was tested when pushed */
         if (na->count > 0 && nb->count > 0) {
             rc = leaf_pairs(ta, na, tb, nb, 0, self, out, stats);
         } else if (na->count > 0 || (nb->count == 0 && nb->radius > na->radius)) {
-            rc = push2(&s, a, nb->left) || push2(&s, a, nb->right);
+            rc = PUSH_IF_OVERLAP(a, nb->left) || PUSH_IF_OVERLAP(a, nb->right);
         } else {
-            rc = push2(&s, na->left, b) || push2(&s, na->right, b);
+            rc = PUSH_IF_OVERLAP(na->left, b) || PUSH_IF_OVERLAP(na->right, b);
         }
     }
+#undef PUSH_IF_OVERLAP
     free(s.items);
     return rc ? -1 : 0;
 }

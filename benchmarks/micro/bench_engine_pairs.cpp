@@ -1,0 +1,116 @@
+// Pair queries of every engine and method, through the plugin ABI as the
+// stepbench command runs them: build and query time per run (counters
+// build_ms and query_ms, from the engine's own timing) against n, on
+// uniform sphere clouds (r = 0.5 m, about 4 neighbours; 2-D for Box2D).
+// Methods too slow or too large for a size are left out at that size:
+// brute force above 1e4, ODE simple and quadtree above 1e4, Bullet's axis
+// sweep above 1e4 (its insertion is quadratic), ODE hash above its bitmap.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "plugin_host.h"
+#include "stepbench/scene_load.h"
+}
+
+namespace {
+
+const sb_host &host()
+{
+    static sb_host h = [] {
+        sb_host loaded{};
+        sb_host_load_dir(&loaded, STEPBENCH_PLUGIN_DIR);
+        return loaded;
+    }();
+    return h;
+}
+
+struct Cloud {
+    int dim;
+    std::vector<double> c, r;
+};
+
+const Cloud &cloud(long n, int dim)
+{
+    static std::map<std::pair<long, int>, Cloud> cache;
+    auto it = cache.find({n, dim});
+    if (it != cache.end())
+        return it->second;
+    const std::string json = "{\"dim\": " + std::to_string(dim) +
+                             R"(, "duration": 1, "generator": "sphere_cloud", "params": {"n": )" + std::to_string(n) +
+                             "}}";
+    sb_scene s;
+    char err[512];
+    if (sb_scene_parse(json.data(), json.size(), "bench", &s, err, sizeof err) != 0)
+        throw std::runtime_error(err);
+    Cloud c{dim, {}, {}};
+    for (size_t i = 0; i < s.particle_count; ++i) {
+        for (int d = 0; d < dim; ++d)
+            c.c.push_back(s.particles[i].x[d]);
+        c.r.push_back(s.particles[i].radius);
+    }
+    sb_scene_free(&s);
+    return cache[{n, dim}] = c;
+}
+
+int grow(sb_pair_output *out, size_t capacity)
+{
+    auto *p = static_cast<uint32_t *>(std::realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1)));
+    if (!p)
+        return -1;
+    out->pairs = p;
+    out->capacity = capacity;
+    return 0;
+}
+
+void pairs(benchmark::State &state, const char *engine, const char *method, int dim)
+{
+    const sb_loaded_engine *e = sb_host_find(&host(), engine);
+    if (!e || !e->engine.pairs) {
+        state.SkipWithError("engine not loaded");
+        return;
+    }
+    const Cloud &c = cloud(state.range(0), dim);
+    sb_pair_output out{nullptr, 0, 0, grow, 0, 0, 0, {}};
+    double build = 0, query = 0;
+    char err[256];
+    for (auto _ : state) {
+        out.count = 0;
+        if (e->engine.pairs(method, c.r.size(), dim, c.c.data(), c.r.data(), &out, err, sizeof err) != SB_OK) {
+            state.SkipWithError(err);
+            break;
+        }
+        build += (double)out.build_ns;
+        query += (double)out.query_ns;
+    }
+    const double runs = (double)state.iterations();
+    state.counters["build_ms"] = build / runs / 1e6;
+    state.counters["query_ms"] = query / runs / 1e6;
+    state.counters["pairs"] = (double)out.count;
+    state.SetComplexityN(state.range(0));
+    std::free(out.pairs);
+}
+
+}  // namespace
+
+#define UP_TO(limit) ->RangeMultiplier(10)->Range(1000, limit)->Complexity()->Unit(benchmark::kMillisecond)
+
+BENCHMARK_CAPTURE(pairs, core_sphere_tree, "core", "sphere_tree", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, core_brute, "core", "brute", 3) UP_TO(10000);
+BENCHMARK_CAPTURE(pairs, bullet_dbvt, "bullet", "dbvt", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, bullet_dbvt_optimized, "bullet", "dbvt_optimized", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, bullet_dbvt_broadphase, "bullet", "dbvt_broadphase", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, bullet_axis_sweep, "bullet", "axis_sweep", 3) UP_TO(10000);
+BENCHMARK_CAPTURE(pairs, ode_simple, "ode", "simple", 3) UP_TO(10000);
+BENCHMARK_CAPTURE(pairs, ode_hash, "ode", "hash", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, ode_sap, "ode", "sap", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, ode_quadtree, "ode", "quadtree", 3) UP_TO(10000);
+BENCHMARK_CAPTURE(pairs, box2d_dynamic_tree_2d, "box2d", "dynamic_tree", 2) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, core_sphere_tree_2d, "core", "sphere_tree", 2) UP_TO(100000);
+
+BENCHMARK_MAIN();
