@@ -421,7 +421,8 @@ TEST_F(Cli, PairsAreIdenticalForEveryEngineAndMethodOnA1e4Cloud)
         "params": {"n": 10000, "seed": 5}})");
     struct M { const char *engine, *method; bool three_d; };
     const std::vector<M> methods = {
-        {"core", "sphere_tree", true}, {"core", "brute", true},          {"ode", "simple", true},
+        {"core", "sphere_tree", true}, {"core", "sphere_tree_bottom_up", true},
+        {"core", "sphere_tree_incremental", true}, {"ode", "simple", true},
         {"ode", "hash", true},         {"ode", "sap", true},             {"ode", "quadtree", true},
         {"bullet", "dbvt", true},      {"bullet", "dbvt_optimized", true}, {"bullet", "dbvt_broadphase", true},
         {"bullet", "axis_sweep", true},
@@ -445,7 +446,8 @@ TEST_F(Cli, PairsAreIdenticalForEveryEngineAndMethodOnA1e4Cloud)
     EXPECT_NE(skip.out.find("\"status\":\"skipped\""), std::string::npos);
     const Result bad = run({"pairs", cloud3, "--method", "octree"});
     EXPECT_EQ(bad.status, 1);
-    EXPECT_EQ(bad.err, "stepbench: engine core has no pair method \"octree\" (sphere_tree, brute)\n");
+    EXPECT_EQ(bad.err, "stepbench: engine core has no pair method \"octree\" (sphere_tree, sphere_tree_bottom_up, "
+                       "sphere_tree_incremental, brute)\n");
 }
 
 TEST_F(Cli, EveryCommandHasHelp)

@@ -72,12 +72,14 @@ TEST(SphereTree, SelfPairsEqualBruteForceOnManyRandomSets)
             for (size_t n : {0u, 1u, 2u, 7u, 64u, 500u, 2000u})
                 for (unsigned seed = 1; seed <= 3; ++seed) {
                     const Set s = make_set(seed * 7919u + (unsigned)kind * 31u + (unsigned)n, dim, n, kind);
+                    const sb_tree_strategy strategy = (sb_tree_strategy)(seed % 3);  // each strategy, in turn
                     sb_sphere_tree t;
-                    ASSERT_EQ(sb_sphere_tree_build(&t, dim, n, s.c.data(), s.r.data()), 0);
+                    ASSERT_EQ(sb_sphere_tree_build_with(&t, strategy, dim, n, s.c.data(), s.r.data()), 0);
                     sb_pair_list tree{}, brute{};
                     ASSERT_EQ(sb_sphere_tree_self_pairs(&t, &tree, nullptr), 0);
                     ASSERT_EQ(sb_brute_force_pairs(dim, n, s.c.data(), s.r.data(), &brute, nullptr), 0);
-                    EXPECT_EQ(as_vector(tree), as_vector(brute)) << "dim " << dim << " kind " << kind << " n " << n;
+                    EXPECT_EQ(as_vector(tree), as_vector(brute))
+                        << "dim " << dim << " kind " << kind << " n " << n << " strategy " << strategy;
                     // i < j and no duplicates
                     std::set<std::pair<uint32_t, uint32_t>> unique;
                     for (size_t k = 0; k < tree.count; ++k) {
@@ -200,4 +202,22 @@ TEST(SphereTree, StructureIsAFlatBinaryTreeWithSmallLeaves)
     EXPECT_EQ(primitives, 1000u);
     EXPECT_LE(t.node_count, 2000u);
     sb_sphere_tree_free(&t);
+}
+
+TEST(SphereTree, EveryStrategyAnswersTheSamePairsAndRefits)
+{
+    const Set s = make_set(21, 3, 3000, 1);
+    sb_pair_list brute{};
+    ASSERT_EQ(sb_brute_force_pairs(3, s.n(), s.c.data(), s.r.data(), &brute, nullptr), 0);
+    for (sb_tree_strategy strategy : {SB_TREE_TOP_DOWN, SB_TREE_BOTTOM_UP, SB_TREE_INCREMENTAL}) {
+        sb_sphere_tree t;
+        ASSERT_EQ(sb_sphere_tree_build_with(&t, strategy, 3, s.n(), s.c.data(), s.r.data()), 0);
+        EXPECT_NEAR(sb_sphere_tree_refit(&t), 1.0, 1e-12) << strategy;  // built tight: a refit changes nothing
+        sb_pair_list l{};
+        ASSERT_EQ(sb_sphere_tree_self_pairs(&t, &l, nullptr), 0);
+        EXPECT_EQ(as_vector(l), as_vector(brute)) << strategy;
+        sb_pair_list_free(&l);
+        sb_sphere_tree_free(&t);
+    }
+    sb_pair_list_free(&brute);
 }

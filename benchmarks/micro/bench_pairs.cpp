@@ -33,23 +33,23 @@ struct Cloud {
     ~Cloud() { sb_scene_free(&scene); }
 };
 
-void tree_build(benchmark::State &state, bool clustered)
+void tree_build(benchmark::State &state, bool clustered, sb_tree_strategy strategy = SB_TREE_TOP_DOWN)
 {
     Cloud cloud(state.range(0), clustered);
     for (auto _ : state) {
         sb_sphere_tree t;
-        sb_sphere_tree_build(&t, 3, cloud.r.size(), cloud.c.data(), cloud.r.data());
+        sb_sphere_tree_build_with(&t, strategy, 3, cloud.r.size(), cloud.c.data(), cloud.r.data());
         benchmark::DoNotOptimize(t.nodes);
         sb_sphere_tree_free(&t);
     }
     state.SetComplexityN(state.range(0));
 }
 
-void tree_query(benchmark::State &state, bool clustered)
+void tree_query(benchmark::State &state, bool clustered, sb_tree_strategy strategy = SB_TREE_TOP_DOWN)
 {
     Cloud cloud(state.range(0), clustered);
     sb_sphere_tree t;
-    sb_sphere_tree_build(&t, 3, cloud.r.size(), cloud.c.data(), cloud.r.data());
+    sb_sphere_tree_build_with(&t, strategy, 3, cloud.r.size(), cloud.c.data(), cloud.r.data());
     sb_pair_list pairs{};
     sb_tree_stats stats{};
     for (auto _ : state) {
@@ -84,6 +84,10 @@ BENCHMARK_CAPTURE(tree_build, uniform, false)->RangeMultiplier(10)->Range(1000, 
 BENCHMARK_CAPTURE(tree_query, uniform, false)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity()->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(tree_build, clustered, true)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(tree_query, clustered, true)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_build, uniform_bottom_up, false, SB_TREE_BOTTOM_UP)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_query, uniform_bottom_up, false, SB_TREE_BOTTOM_UP)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_build, uniform_incremental, false, SB_TREE_INCREMENTAL)->RangeMultiplier(10)->Range(1000, 100000)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(tree_query, uniform_incremental, false, SB_TREE_INCREMENTAL)->RangeMultiplier(10)->Range(1000, 100000)->Complexity()->Unit(benchmark::kMillisecond);
 BENCHMARK(brute)->RangeMultiplier(10)->Range(1000, 10000)->Complexity(benchmark::oNSquared)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

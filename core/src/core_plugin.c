@@ -295,7 +295,11 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
 /* ---- pair queries (ABI 1.1) ------------------------------------------- */
 
 static const sb_method core_pair_methods[] = {
-    {"sphere_tree", "top-down bounding-sphere tree, self query with an explicit stack", 0,
+    {"sphere_tree", "bounding-sphere tree built top-down (longest axis split at its middle), self query", 0,
+     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"sphere_tree_bottom_up", "bounding-sphere tree built bottom-up (Morton-ordered neighbours paired), self query",
+     0, SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
+    {"sphere_tree_incremental", "bounding-sphere tree built by inserting one sphere at a time, self query", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"brute", "every pair tested: the O(n^2) reference", 0, SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
 };
@@ -310,16 +314,27 @@ static uint64_t now_ns(void)
 static sb_status core_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
                             sb_pair_output *out, char *err, size_t err_size)
 {
-    const int tree = strcmp(method, "sphere_tree") == 0;
-    if (!tree && strcmp(method, "brute") != 0) {
-        snprintf(err, err_size, "engine core has no pair method \"%s\" (sphere_tree, brute)", method);
+    int tree = 0;
+    sb_tree_strategy strategy = SB_TREE_TOP_DOWN;
+    if (strcmp(method, "sphere_tree") == 0) {
+        tree = 1;
+    } else if (strcmp(method, "sphere_tree_bottom_up") == 0) {
+        tree = 1;
+        strategy = SB_TREE_BOTTOM_UP;
+    } else if (strcmp(method, "sphere_tree_incremental") == 0) {
+        tree = 1;
+        strategy = SB_TREE_INCREMENTAL;
+    } else if (strcmp(method, "brute") != 0) {
+        snprintf(err, err_size,
+                 "engine core has no pair method \"%s\" (sphere_tree, sphere_tree_bottom_up, sphere_tree_incremental, brute)",
+                 method);
         return SB_ERR_INVALID;
     }
     sb_pair_list list = {0};
     sb_tree_stats stats = {0, 0};
     sb_sphere_tree t;
     uint64_t t0 = now_ns();
-    int rc = tree ? sb_sphere_tree_build(&t, dim, n, centers, radii) : 0;
+    int rc = tree ? sb_sphere_tree_build_with(&t, strategy, dim, n, centers, radii) : 0;
     const uint64_t t1 = now_ns();
     if (rc == 0)
         rc = tree ? sb_sphere_tree_self_pairs(&t, &list, &stats)

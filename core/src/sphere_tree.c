@@ -194,6 +194,7 @@ int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *cen
         t->order[i] = (uint32_t)i;
     size_t top = 0;
     t->node_count = 1;
+    t->root = 0;
     stack[top++] = 0, stack[top++] = 0, stack[top++] = (uint32_t)n; /* node, first, count */
     while (top > 0) {
         const uint32_t count = stack[--top], first = stack[--top], index = stack[--top];
@@ -251,35 +252,59 @@ void sb_sphere_tree_free(sb_sphere_tree *t)
     memset(t, 0, sizeof *t);
 }
 
+/* The sphere of node k from its primitives (leaf) or its children. */
+static void refit_node(sb_sphere_tree *t, uint32_t k)
+{
+    sb_tree_node *node = &t->nodes[k];
+    double lo[3], hi[3];
+    if (node->count > 0) {
+        bound_primitives(t, node->first, node->count, node, lo, hi);
+        return;
+    }
+    const sb_tree_node *a = &t->nodes[node->left], *b = &t->nodes[node->right];
+    for (int d = 0; d < 3; ++d) {
+        const double la = a->center[d] - a->radius, lb = b->center[d] - b->radius;
+        const double ha = a->center[d] + a->radius, hb = b->center[d] + b->radius;
+        node->center[d] = d < t->dim ? 0.5 * ((la < lb ? la : lb) + (ha > hb ? ha : hb)) : 0.0;
+    }
+    double radius = 0.0;
+    for (int c = 0; c < 2; ++c) {
+        const sb_tree_node *ch = c ? b : a;
+        double d2 = 0.0;
+        for (int d = 0; d < t->dim; ++d)
+            d2 += (ch->center[d] - node->center[d]) * (ch->center[d] - node->center[d]);
+        const double reach = sqrt(d2) + ch->radius;
+        radius = reach > radius ? reach : radius;
+    }
+    node->radius = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
+}
+
+/* Refits every node, children before parents (an explicit post-order walk,
+ * whatever order the strategy left the array in); returns the radius sum. */
 static double sb_sphere_tree_refit_sum(sb_sphere_tree *t)
 {
+    if (t->node_count == 0)
+        return 0.0;
+    uint32_t *stack = malloc(sizeof(uint32_t) * 2 * (t->node_count + 1));
+    if (!stack)
+        return INFINITY;
     double sum = 0.0;
-    /* children come after their parent, so a reverse sweep sees them first */
-    for (size_t k = t->node_count; k-- > 0;) {
-        sb_tree_node *node = &t->nodes[k];
-        double lo[3], hi[3];
-        if (node->count > 0) {
-            bound_primitives(t, node->first, node->count, node, lo, hi);
-        } else {
-            const sb_tree_node *a = &t->nodes[node->left], *b = &t->nodes[node->right];
-            for (int d = 0; d < 3; ++d) {
-                const double la = a->center[d] - a->radius, lb = b->center[d] - b->radius;
-                const double ha = a->center[d] + a->radius, hb = b->center[d] + b->radius;
-                node->center[d] = d < t->dim ? 0.5 * ((la < lb ? la : lb) + (ha > hb ? ha : hb)) : 0.0;
-            }
-            double radius = 0.0;
-            for (int c = 0; c < 2; ++c) {
-                const sb_tree_node *ch = c ? b : a;
-                double d2 = 0.0;
-                for (int d = 0; d < t->dim; ++d)
-                    d2 += (ch->center[d] - node->center[d]) * (ch->center[d] - node->center[d]);
-                const double reach = sqrt(d2) + ch->radius;
-                radius = reach > radius ? reach : radius;
-            }
-            node->radius = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
+    size_t top = 0;
+    stack[top++] = t->root;
+    stack[top++] = 0; /* 0: children not yet visited */
+    while (top > 0) {
+        const uint32_t state = stack[--top], k = stack[--top];
+        const sb_tree_node *node = &t->nodes[k];
+        if (node->count > 0 || state == 1) {
+            refit_node(t, k);
+            sum += t->nodes[k].radius;
+            continue;
         }
-        sum += node->radius;
+        stack[top++] = k, stack[top++] = 1;
+        stack[top++] = node->right, stack[top++] = 0;
+        stack[top++] = node->left, stack[top++] = 0;
     }
+    free(stack);
     return sum;
 }
 
@@ -359,8 +384,8 @@ static int traverse(const sb_sphere_tree *ta, const sb_sphere_tree *tb, int self
     const int dim = ta->dim;
     pair_stack s = {0};
     int rc = 0;
-    if (self || nodes_overlap(&ta->nodes[0], &tb->nodes[0], dim, stats))
-        rc = push2(&s, 0, 0);
+    if (self || nodes_overlap(&ta->nodes[ta->root], &tb->nodes[tb->root], dim, stats))
+        rc = push2(&s, ta->root, tb->root);
 #define PUSH_IF_OVERLAP(x, y) \
     (nodes_overlap(&ta->nodes[x], &tb->nodes[y], dim, stats) ? push2(&s, (x), (y)) : 0)
     while (rc == 0 && s.top > 0) {
@@ -405,7 +430,7 @@ int sb_sphere_tree_query_sphere(const sb_sphere_tree *t, const double *center, d
     if (t->node_count == 0)
         return 0;
     pair_stack s = {0};
-    int rc = push2(&s, 0, 0);
+    int rc = push2(&s, t->root, 0);
     while (rc == 0 && s.top > 0) {
         s.top--;
         const uint32_t a = s.items[--s.top];
@@ -434,4 +459,201 @@ int sb_sphere_tree_query_sphere(const sb_sphere_tree *t, const double *center, d
     }
     free(s.items);
     return rc ? -1 : 0;
+}
+
+/* ---- bottom-up: neighbours in Morton order -------------------------------
+ * Each centre is quantised to 10 bits per axis (16 in 2-D) inside the
+ * set's box and the bits interleaved (a Morton, or Z-order, code), so
+ * spheres close in space are mostly close in the sorted order. Runs of
+ * SB_TREE_LEAF become leaves; then adjacent nodes are paired level by
+ * level until one remains: clustering neighbours from the bottom up. */
+typedef struct coded {
+    uint64_t code;
+    uint32_t index;
+} coded;
+
+static int compare_coded(const void *a, const void *b)
+{
+    const coded *x = a, *y = b;
+    if (x->code != y->code)
+        return x->code < y->code ? -1 : 1;
+    return x->index < y->index ? -1 : (x->index > y->index ? 1 : 0);
+}
+
+static uint64_t spread_bits(uint64_t v, int dim)
+{
+    uint64_t out = 0;
+    for (int b = 0; b < 21; ++b)
+        out |= ((v >> b) & 1u) << (b * dim);
+    return out;
+}
+
+static int build_bottom_up(sb_sphere_tree *t)
+{
+    const size_t n = t->n;
+    const int dim = t->dim, bits = dim == 3 ? 10 : 16;
+    coded *codes = malloc(sizeof(coded) * n);
+    uint32_t *level = malloc(sizeof(uint32_t) * n);
+    if (!codes || !level) {
+        free(codes), free(level);
+        return -1;
+    }
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < n; ++i)
+        for (int d = 0; d < dim; ++d) {
+            const double c = t->centers[i * (size_t)dim + (size_t)d];
+            lo[d] = c < lo[d] ? c : lo[d];
+            hi[d] = c > hi[d] ? c : hi[d];
+        }
+    const double cells = (double)((1u << bits) - 1);
+    for (size_t i = 0; i < n; ++i) {
+        uint64_t code = 0;
+        for (int d = 0; d < dim; ++d) {
+            const double span = hi[d] - lo[d];
+            const double f = span > 0.0 ? (t->centers[i * (size_t)dim + (size_t)d] - lo[d]) / span : 0.0;
+            code |= spread_bits((uint64_t)(f * cells), dim) << d;
+        }
+        codes[i].code = code;
+        codes[i].index = (uint32_t)i;
+    }
+    qsort(codes, n, sizeof(coded), compare_coded);
+    for (size_t i = 0; i < n; ++i)
+        t->order[i] = codes[i].index;
+    free(codes);
+    size_t count = 0;
+    for (size_t first = 0; first < n; first += SB_TREE_LEAF) {
+        sb_tree_node *leaf = &t->nodes[t->node_count];
+        leaf->first = (uint32_t)first;
+        leaf->count = (uint32_t)(n - first < SB_TREE_LEAF ? n - first : SB_TREE_LEAF);
+        leaf->left = leaf->right = 0;
+        level[count++] = (uint32_t)t->node_count++;
+    }
+    while (count > 1) {
+        size_t next = 0;
+        for (size_t k = 0; k + 1 < count; k += 2) {
+            sb_tree_node *parent = &t->nodes[t->node_count];
+            parent->count = 0;
+            parent->left = level[k];
+            parent->right = level[k + 1];
+            level[next++] = (uint32_t)t->node_count++;
+        }
+        if (count % 2)
+            level[next++] = level[count - 1];
+        count = next;
+    }
+    t->root = level[0];
+    free(level);
+    return 0;
+}
+
+/* ---- incremental: insert one by one --------------------------------------
+ * Each sphere becomes a leaf of its own. From the root, descend into the
+ * child whose sphere would grow least by taking the new one in, growing the
+ * spheres on the way so they keep containing it; at a leaf, replace it by a
+ * new node holding the old leaf and the new one. */
+static void merge_spheres(const double *ca, double ra, const double *cb, double rb, int dim, double *c, double *r)
+{
+    double d[3] = {0, 0, 0}, l2 = 0.0;
+    for (int k = 0; k < dim; ++k) {
+        d[k] = cb[k] - ca[k];
+        l2 += d[k] * d[k];
+    }
+    const double l = sqrt(l2);
+    if (l + rb <= ra) { /* b inside a */
+        for (int k = 0; k < 3; ++k)
+            c[k] = ca[k];
+        *r = ra;
+        return;
+    }
+    if (l + ra <= rb) {
+        for (int k = 0; k < 3; ++k)
+            c[k] = cb[k];
+        *r = rb;
+        return;
+    }
+    const double radius = 0.5 * (l + ra + rb);
+    for (int k = 0; k < 3; ++k)
+        c[k] = k < dim ? ca[k] + (l > 0.0 ? (radius - ra) / l * d[k] : 0.0) : 0.0;
+    *r = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
+}
+
+static int build_incremental(sb_sphere_tree *t)
+{
+    const int dim = t->dim;
+    uint32_t *parent = malloc(sizeof(uint32_t) * 2 * t->n);
+    if (!parent)
+        return -1;
+    for (size_t i = 0; i < t->n; ++i) {
+        t->order[i] = (uint32_t)i;
+        const uint32_t leaf = (uint32_t)t->node_count++;
+        sb_tree_node *L = &t->nodes[leaf];
+        L->first = (uint32_t)i;
+        L->count = 1;
+        L->left = L->right = 0;
+        for (int k = 0; k < 3; ++k)
+            L->center[k] = k < dim ? t->centers[i * (size_t)dim + (size_t)k] : 0.0;
+        L->radius = t->radii[i] * (1.0 + RADIUS_MARGIN) + 1e-300;
+        if (i == 0) {
+            t->root = leaf;
+            parent[leaf] = UINT32_MAX;
+            continue;
+        }
+        uint32_t cur = t->root;
+        while (t->nodes[cur].count == 0) {
+            sb_tree_node *node = &t->nodes[cur];
+            merge_spheres(node->center, node->radius, L->center, L->radius, dim, node->center, &node->radius);
+            double growth[2];
+            for (int c = 0; c < 2; ++c) {
+                const sb_tree_node *ch = &t->nodes[c ? node->right : node->left];
+                double mc[3], mr;
+                merge_spheres(ch->center, ch->radius, L->center, L->radius, dim, mc, &mr);
+                growth[c] = mr - ch->radius;
+            }
+            cur = growth[1] < growth[0] ? node->right : node->left;
+        }
+        const uint32_t joined = (uint32_t)t->node_count++;
+        sb_tree_node *P = &t->nodes[joined];
+        sb_tree_node *X = &t->nodes[cur];
+        L = &t->nodes[leaf];
+        merge_spheres(X->center, X->radius, L->center, L->radius, dim, P->center, &P->radius);
+        P->count = 0;
+        P->left = cur;
+        P->right = leaf;
+        const uint32_t up = parent[cur];
+        parent[joined] = up;
+        parent[cur] = joined;
+        parent[leaf] = joined;
+        if (up == UINT32_MAX) {
+            t->root = joined;
+        } else if (t->nodes[up].left == cur) {
+            t->nodes[up].left = joined;
+        } else {
+            t->nodes[up].right = joined;
+        }
+    }
+    free(parent);
+    return 0;
+}
+
+int sb_sphere_tree_build_with(sb_sphere_tree *t, sb_tree_strategy strategy, int dim, size_t n, const double *centers,
+                              const double *radii)
+{
+    if (strategy == SB_TREE_TOP_DOWN)
+        return sb_sphere_tree_build(t, dim, n, centers, radii);
+    memset(t, 0, sizeof *t);
+    t->dim = dim;
+    t->n = n;
+    t->centers = centers;
+    t->radii = radii;
+    if (n == 0)
+        return 0;
+    t->nodes = malloc(sizeof(sb_tree_node) * 2 * n);
+    t->order = malloc(sizeof(uint32_t) * n);
+    if (!t->nodes || !t->order || (strategy == SB_TREE_BOTTOM_UP ? build_bottom_up(t) : build_incremental(t)) != 0) {
+        sb_sphere_tree_free(t);
+        return -1;
+    }
+    t->built_radius_sum = 0.0;
+    t->built_radius_sum = sb_sphere_tree_refit_sum(t);
+    return 0;
 }

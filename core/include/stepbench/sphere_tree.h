@@ -4,9 +4,11 @@
  * longest axis of their bounding box (at the median when one side would be
  * empty). A leaf's sphere is centred at its primitives' box centre with the
  * smallest radius containing them; an internal node's at the centre of its
- * children's box, radius tight over the children. Nodes live in one flat array
- * in depth-first order, children after their parent; traversals use an
- * explicit stack. Leaves hold up to SB_TREE_LEAF primitives.
+ * children's box, radius tight over the children. Nodes live in one flat
+ * array (top-down: depth-first, children after their parent); traversals
+ * use an explicit stack. Leaves hold up to SB_TREE_LEAF primitives (one,
+ * for the incremental strategy). Bottom-up and incremental builds are in
+ * sb_sphere_tree_build_with().
  *
  * Pairs overlap when |c_i - c_j| < r_i + r_j (touching is not overlapping).
  */
@@ -29,8 +31,16 @@ typedef struct sb_tree_node {
     uint32_t left, right;  ///< internal: child node indices (count == 0)
 } sb_tree_node;
 
+/// The lecture's three construction strategies.
+typedef enum sb_tree_strategy {
+    SB_TREE_TOP_DOWN = 0,    ///< split the longest axis at its middle (median fallback)
+    SB_TREE_BOTTOM_UP = 1,   ///< cluster neighbours: leaves in Morton order, adjacent nodes paired level by level
+    SB_TREE_INCREMENTAL = 2  ///< insert one by one, descending towards the child that grows least
+} sb_tree_strategy;
+
 typedef struct sb_sphere_tree {
     int dim;
+    uint32_t root;          ///< index of the root node
     size_t n;               ///< primitives
     const double *centers;  ///< borrowed: n * dim
     const double *radii;    ///< borrowed: n
@@ -55,8 +65,12 @@ typedef struct sb_tree_stats {
     unsigned long long primitive_tests;///< exact tests between primitives
 } sb_tree_stats;
 
-/// Builds over n spheres (centres dim-long each, radii); 0 on success.
+/// Builds over n spheres (centres dim-long each, radii) top-down; 0 on success.
 int sb_sphere_tree_build(sb_sphere_tree *tree, int dim, size_t n, const double *centers, const double *radii);
+/// The same with a chosen strategy. Whatever the strategy, node spheres end
+/// tight over their children (leaves: over their primitives).
+int sb_sphere_tree_build_with(sb_sphere_tree *tree, sb_tree_strategy strategy, int dim, size_t n,
+                              const double *centers, const double *radii);
 void sb_sphere_tree_free(sb_sphere_tree *tree);
 
 /// Recomputes every node's sphere for moved primitives (same topology).
