@@ -26,6 +26,7 @@ PACKAGES=(
   libjansson-dev                       # scene JSON
   libbullet-dev libode-dev libbox2d-dev # the engines
   libccd-dev libeigen3-dev             # mesh leaves, reference solvers
+  libtinyobjloader-dev                 # OBJ meshes
   libbenchmark-dev libgtest-dev        # benchmarks, tests
 )
 

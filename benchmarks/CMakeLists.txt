@@ -7,10 +7,13 @@ add_library(stepbench_harness STATIC
   harness/json_writer.c
   harness/run_json.c
   harness/atomic_file.c
-  harness/dir_list.c)
+  harness/dir_list.c
+  harness/mesh_io.cpp)
 target_include_directories(stepbench_harness PUBLIC harness)
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)
-target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS})
+find_package(tinyobjloader CONFIG REQUIRED)
+target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS}
+                      PRIVATE tinyobjloader::tinyobjloader_double)
 
 add_executable(stepbench
   cli/main.c
@@ -19,7 +22,8 @@ add_executable(stepbench
   cli/cmd_simulate.c
   cli/cmd_convergence.c
   cli/cmd_identify.c
-  cli/cmd_pairs.c)
+  cli/cmd_pairs.c
+  cli/cmd_mesh_query.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stepbench PRIVATE stepbench_harness)

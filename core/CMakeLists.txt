@@ -11,6 +11,7 @@ add_library(stepbench_core STATIC
   src/colliders.c
   src/contacts.c
   src/sphere_tree.c
+  src/mesh.c
   src/scene.c
   src/scene_load.c
   src/generators.c

@@ -450,9 +450,38 @@ TEST_F(Cli, PairsAreIdenticalForEveryEngineAndMethodOnA1e4Cloud)
                        "sphere_tree_incremental, brute)\n");
 }
 
+TEST_F(Cli, MeshQueryFindsTheSameTrianglePairsByTreeAndBruteForce)
+{
+    std::vector<std::string> answers;
+    for (const char *method : {"tree", "brute"}) {
+        const Result r = run({"mesh-query", "uv_sphere:radius=1", "torus:major=1,minor=0.3", "--translate", "1.5,0,0",
+                              "--rotate-z", "20", "--method", method});
+        ASSERT_EQ(r.status, 0) << r.err;
+        json_t *j = parse(r.out);
+        ASSERT_NE(j, nullptr);
+        EXPECT_TRUE(json_is_true(json_object_get(j, "intersect")));
+        EXPECT_GT(json_integer_value(json_object_get(j, "count")), 0);
+        EXPECT_EQ(json_array_size(json_object_get(j, "triangles")), 2u);
+        char *pairs = json_dumps(json_object_get(j, "pairs"), JSON_COMPACT);
+        answers.push_back(pairs);
+        std::free(pairs);
+        json_decref(j);
+    }
+    EXPECT_EQ(answers[0], answers[1]);
+    const Result apart = run({"mesh-query", "uv_sphere", "uv_sphere", "--translate", "2.1,0,0"});
+    ASSERT_EQ(apart.status, 0);
+    EXPECT_NE(apart.out.find("\"intersect\":false"), std::string::npos);
+    const Result bad = run({"mesh-query", "uv_sphere", "cube"});
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err, "stepbench: mesh \"cube\": expected FILE.obj, uv_sphere:..., torus:... or blob:...\n");
+    const Result other = run({"mesh-query", "uv_sphere", "uv_sphere", "--engine", "bullet"});
+    EXPECT_EQ(other.status, 1);
+    EXPECT_EQ(other.err, "stepbench: engine bullet answers no mesh queries (only core does so far)\n");
+}
+
 TEST_F(Cli, EveryCommandHasHelp)
 {
-    for (const char *cmd : {"list", "simulate", "convergence", "identify", "pairs"}) {
+    for (const char *cmd : {"list", "simulate", "convergence", "identify", "pairs", "mesh-query"}) {
         const Result r = run({cmd, "--help"});
         EXPECT_EQ(r.status, 0) << cmd;
         EXPECT_EQ(r.out.rfind(std::string("usage: stepbench ") + cmd, 0), 0u) << cmd;

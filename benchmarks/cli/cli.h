@@ -45,5 +45,6 @@ int sb_cmd_simulate(int argc, char **argv);
 int sb_cmd_convergence(int argc, char **argv);
 int sb_cmd_identify(int argc, char **argv);
 int sb_cmd_pairs(int argc, char **argv);
+int sb_cmd_mesh_query(int argc, char **argv);
 
 #endif
