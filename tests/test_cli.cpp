@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -474,9 +475,37 @@ TEST_F(Cli, MeshQueryFindsTheSameTrianglePairsByTreeAndBruteForce)
     const Result bad = run({"mesh-query", "uv_sphere", "cube"});
     EXPECT_EQ(bad.status, 1);
     EXPECT_EQ(bad.err, "stepbench: mesh \"cube\": expected FILE.obj, uv_sphere:..., torus:... or blob:...\n");
-    const Result other = run({"mesh-query", "uv_sphere", "uv_sphere", "--engine", "bullet"});
+    const Result other = run({"mesh-query", "uv_sphere", "uv_sphere", "--engine", "box2d"});
     EXPECT_EQ(other.status, 1);
-    EXPECT_EQ(other.err, "stepbench: engine bullet answers no mesh queries (only core does so far)\n");
+    EXPECT_EQ(other.err, "stepbench: engine box2d answers no mesh queries\n");
+}
+
+TEST_F(Cli, MeshQueriesInBulletAndOde)
+{
+    for (const char *translate : {"1.5,0,0", "2.05,0.2,0", "0.9,0.3,0.1", "3,0,0"}) {
+        auto query = [&](const char *engine) {
+            const Result r = run({"mesh-query", "uv_sphere:radius=1", "torus:major=1,minor=0.3", "--translate",
+                                  translate, "--rotate-z", "15", "--engine", engine});
+            EXPECT_EQ(r.status, 0) << engine << ": " << r.err;
+            json_t *j = parse(r.out);
+            std::set<std::pair<long long, long long>> pairs;
+            json_t *p = json_object_get(j, "pairs");
+            for (size_t k = 0; k < json_array_size(p); ++k)
+                pairs.insert({json_integer_value(json_array_get(json_array_get(p, k), 0)),
+                              json_integer_value(json_array_get(json_array_get(p, k), 1))});
+            json_decref(j);
+            return pairs;
+        };
+        const auto core = query("core"), bullet = query("bullet"), ode = query("ode");
+        // Bullet's GImpact boxes propose candidates, the exact test keeps
+        // them: the same set as the core.
+        EXPECT_EQ(bullet, core) << translate;
+        // ODE reports contacts, merging nearby ones: the triangle pairs they
+        // name are intersecting pairs (a subset), and there are some exactly
+        // when the meshes intersect.
+        EXPECT_TRUE(std::includes(core.begin(), core.end(), ode.begin(), ode.end())) << translate;
+        EXPECT_EQ(ode.empty(), core.empty()) << translate;
+    }
 }
 
 TEST_F(Cli, EveryCommandHasHelp)

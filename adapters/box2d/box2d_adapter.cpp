@@ -423,7 +423,8 @@ static sb_engine box2d_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "box2d", box2d_version,
     SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters,
-    (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, box2d_pairs};
+    (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, box2d_pairs,
+    0, nullptr, nullptr /* no mesh queries yet */};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

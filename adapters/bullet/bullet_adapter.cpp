@@ -40,6 +40,8 @@
 #include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 
 #include <BulletCollision/BroadphaseCollision/btAxisSweep3.h>
+#include <BulletCollision/Gimpact/btGImpactQuantizedBvh.h>
+#include <BulletCollision/Gimpact/btGImpactShape.h>
 #include <BulletCollision/BroadphaseCollision/btDbvt.h>
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 
@@ -52,6 +54,7 @@
 
 extern "C" {
 #include "adapter_common.h"
+#include "stepbench/mesh.h"
 }
 
 namespace {
@@ -423,9 +426,90 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
     return SB_OK;
 }
 
+// ---- mesh queries (ABI 1.2) ----------------------------------------------
+// Each mesh a btGImpactMeshShape; btGImpactQuantizedBvh::find_collision
+// gives the triangle pairs whose (quantised, margin-grown) boxes overlap,
+// and the exact triangle test filters them, so the answer is the same set
+// as the core's.
+const sb_method kMeshMethods[] = {
+    {"gimpact", "btGImpactMeshShape boxes (GImpact quantized BVH find_collision), exact triangle test on candidates",
+     0, SB_CAP_DIM3},
+};
+
+struct GImpactMesh {
+    std::vector<int> indices;
+    std::vector<btScalar> vertices;
+    std::unique_ptr<btTriangleIndexVertexArray> array;
+    std::unique_ptr<btGImpactMeshShape> shape;
+    explicit GImpactMesh(const sb_mesh_view &m)
+        : indices(m.triangles, m.triangles + 3 * m.triangle_count), vertices(m.vertices, m.vertices + 3 * m.vertex_count)
+    {
+        array = std::make_unique<btTriangleIndexVertexArray>((int)m.triangle_count, indices.data(), 3 * (int)sizeof(int),
+                                                             (int)m.vertex_count, vertices.data(),
+                                                             3 * (int)sizeof(btScalar));
+        shape = std::make_unique<btGImpactMeshShape>(array.get());
+        shape->updateBound();
+    }
+    const btGImpactBoxSet *boxes() const { return shape->getMeshPart(0)->getBoxSet(); }
+};
+
+bool exact_triangles(const sb_mesh_view &a, size_t i, const sb_mesh_view &b, size_t j)
+{
+    const uint32_t *ta = a.triangles + 3 * i, *tb = b.triangles + 3 * j;
+    return sb_triangles_intersect(a.vertices + 3 * (size_t)ta[0], a.vertices + 3 * (size_t)ta[1],
+                                  a.vertices + 3 * (size_t)ta[2], b.vertices + 3 * (size_t)tb[0],
+                                  b.vertices + 3 * (size_t)tb[1], b.vertices + 3 * (size_t)tb[2]) != 0;
+}
+
+sb_status mesh_pairs(const char *method, const sb_mesh_view *a, const sb_mesh_view *b, sb_pair_output *out,
+                     char *err, size_t err_size)
+{
+    if (std::strcmp(method, "gimpact") != 0) {
+        std::snprintf(err, err_size, "engine bullet has no mesh method \"%s\" (gimpact)", method);
+        return SB_ERR_INVALID;
+    }
+    const uint64_t t0 = sb_adapter_now_ns();
+    GImpactMesh ma(*a), mb(*b);
+    const uint64_t t1 = sb_adapter_now_ns();
+    btPairSet candidates;
+    btTransform identity;
+    identity.setIdentity();
+    btGImpactQuantizedBvh::find_collision(ma.boxes(), identity, mb.boxes(), identity, candidates);
+    for (int k = 0; k < candidates.size(); ++k) {
+        const size_t i = (size_t)candidates[k].m_index1, j = (size_t)candidates[k].m_index2;
+        if (!exact_triangles(*a, i, *b, j))
+            continue;
+        if (out->count == out->capacity && out->grow(out, out->capacity ? 2 * out->capacity : 1024) != 0) {
+            std::snprintf(err, err_size, "out of memory for the triangle pairs");
+            return SB_ERR_NOMEM;
+        }
+        out->pairs[2 * out->count] = (uint32_t)i;
+        out->pairs[2 * out->count + 1] = (uint32_t)j;
+        out->count++;
+    }
+    const uint64_t t2 = sb_adapter_now_ns();
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 1;
+    out->counters[0].name = "candidates";
+    out->counters[0].value = candidates.size();
+    return SB_OK;
+}
+
 }  // namespace
 
 extern "C" {
+
+static sb_status bullet_mesh_pairs(const char *method, const sb_mesh_view *a, const sb_mesh_view *b,
+                                   sb_pair_output *out, char *err, size_t err_size)
+{
+    try {
+        return mesh_pairs(method, a, b, out, err, err_size);
+    } catch (...) {
+        std::snprintf(err, err_size, "Bullet raised an exception in its GImpact query");
+        return SB_ERR_INTERNAL;
+    }
+}
 
 static sb_status bullet_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
                               sb_pair_output *out, char *err, size_t err_size)
@@ -488,7 +572,8 @@ static sb_engine bullet_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "bullet", bullet_version,
     SB_PRECISION_DOUBLE, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr,
-    (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, bullet_pairs};
+    (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, bullet_pairs,
+    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, bullet_mesh_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

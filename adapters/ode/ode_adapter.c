@@ -306,6 +306,9 @@ static sb_status ode_step(sb_instance *inst, double h, char *err, size_t err_siz
 
 static char ode_version[64];
 static const sb_method ode_pair_methods[4];
+static const sb_method ode_mesh_methods[1];
+static sb_status ode_mesh_pairs(const char *method, const sb_mesh_view *a, const sb_mesh_view *b,
+                                sb_pair_output *out, char *err, size_t err_size);
 static sb_status ode_pairs(const char *method, size_t n, int dim, const double *centers, const double *radii,
                            sb_pair_output *out, char *err, size_t err_size);
 
@@ -313,7 +316,8 @@ static sb_engine ode_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "ode", ode_version,
     SB_PRECISION_DOUBLE, ODE_CAPS, (uint32_t)(sizeof ode_methods / sizeof ode_methods[0]), ode_methods,
     ode_create, ode_step, ode_read_state, ode_destroy, NULL,
-    4, ode_pair_methods, ode_pairs};
+    4, ode_pair_methods, ode_pairs,
+    1, ode_mesh_methods, ode_mesh_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {
@@ -424,5 +428,105 @@ static sb_status ode_pairs(const char *method, size_t n, int dim, const double *
     out->counter_count = 1;
     out->counters[0].name = "candidates";
     out->counters[0].value = q.candidates;
+    return SB_OK;
+}
+
+/* ---- mesh queries (ABI 1.2) ---------------------------------------------
+ * Both meshes dTriMesh geoms (OPCODE trees); dCollide's contacts name the
+ * triangles they come from (side1, side2). ODE reports contacts, not the
+ * pair set: it merges and culls nearby contacts, so its pairs are a subset
+ * of the intersecting ones, which the counters and tests show. */
+static const sb_method ode_mesh_methods[] = {
+    {"trimesh", "dTriMesh against dTriMesh: the triangle pairs ODE's contacts name (a subset: ODE culls contacts)",
+     0, SB_CAP_DIM3},
+};
+
+static dGeomID make_trimesh(const sb_mesh_view *m, dTriMeshDataID *data, int **indices)
+{
+    *indices = malloc(sizeof(int) * 3 * (m->triangle_count ? m->triangle_count : 1));
+    if (!*indices)
+        return NULL;
+    for (size_t k = 0; k < 3 * m->triangle_count; ++k)
+        (*indices)[k] = (int)m->triangles[k];
+    *data = dGeomTriMeshDataCreate();
+    dGeomTriMeshDataBuildDouble(*data, m->vertices, 3 * (int)sizeof(double), (int)m->vertex_count, *indices,
+                                3 * (int)m->triangle_count, 3 * (int)sizeof(int));
+    return dCreateTriMesh(0, *data, NULL, NULL, NULL);
+}
+
+static int compare_pair(const void *a, const void *b)
+{
+    const uint32_t *p = a, *q = b;
+    return p[0] != q[0] ? (p[0] < q[0] ? -1 : 1) : (p[1] < q[1] ? -1 : (p[1] > q[1] ? 1 : 0));
+}
+
+static sb_status ode_mesh_pairs(const char *method, const sb_mesh_view *a, const sb_mesh_view *b,
+                                sb_pair_output *out, char *err, size_t err_size)
+{
+    if (strcmp(method, "trimesh") != 0) {
+        snprintf(err, err_size, "engine ode has no mesh method \"%s\" (trimesh)", method);
+        return SB_ERR_INVALID;
+    }
+    if (!ode_initialised) {
+        dInitODE2(0);
+        ode_initialised = 1;
+    }
+    const uint64_t t0 = sb_adapter_now_ns();
+    dTriMeshDataID da = NULL, db = NULL;
+    int *ia = NULL, *ib = NULL;
+    dGeomID ga = make_trimesh(a, &da, &ia), gb = make_trimesh(b, &db, &ib);
+    const uint64_t t1 = sb_adapter_now_ns();
+    enum { MAX_CONTACTS = 65535 };
+    dContactGeom *contacts = malloc(sizeof(dContactGeom) * MAX_CONTACTS);
+    int n = 0;
+    if (ga && gb && contacts)
+        n = dCollide(ga, gb, MAX_CONTACTS, contacts, sizeof(dContactGeom));
+    const uint64_t t2 = sb_adapter_now_ns();
+    int rc = ga && gb && contacts ? 0 : -1;
+    if (rc == 0 && (size_t)n > out->capacity && out->grow(out, (size_t)n) != 0)
+        rc = -1;
+    out->count = 0;
+    int unattributed = 0;
+    for (int k = 0; rc == 0 && k < n; ++k) {
+        if (contacts[k].side1 < 0 || contacts[k].side2 < 0) {
+            unattributed++; /* ODE could not say which triangles */
+            continue;
+        }
+        out->pairs[2 * out->count] = (uint32_t)contacts[k].side1;
+        out->pairs[2 * out->count + 1] = (uint32_t)contacts[k].side2;
+        out->count++;
+    }
+    /* one entry per triangle pair */
+    if (rc == 0 && out->count > 1) {
+        qsort(out->pairs, out->count, 2 * sizeof(uint32_t), compare_pair);
+        size_t kept = 1;
+        for (size_t k = 1; k < out->count; ++k)
+            if (compare_pair(out->pairs + 2 * k, out->pairs + 2 * (kept - 1)) != 0) {
+                out->pairs[2 * kept] = out->pairs[2 * k];
+                out->pairs[2 * kept + 1] = out->pairs[2 * k + 1];
+                kept++;
+            }
+        out->count = kept;
+    }
+    if (ga)
+        dGeomDestroy(ga);
+    if (gb)
+        dGeomDestroy(gb);
+    if (da)
+        dGeomTriMeshDataDestroy(da);
+    if (db)
+        dGeomTriMeshDataDestroy(db);
+    free(ia), free(ib), free(contacts);
+    if (rc != 0) {
+        snprintf(err, err_size, "out of memory in ODE's trimesh query");
+        return SB_ERR_NOMEM;
+    }
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 2;
+    out->counters[0].name = "contacts";
+    out->counters[0].value = n;
+    out->counters[1].name = "unattributed_contacts";
+    out->counters[1].value = unattributed;
     return SB_OK;
 }

@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "cli.h"
 #include "json_writer.h"
@@ -20,22 +19,34 @@ static const char help[] =
     "intersect and every intersecting triangle pair (index in A, index in B),\n"
     "sorted, with build and query times. Triangles intersect when they share a\n"
     "point; `tree` finds candidates with the sphere tree (tree against tree) and\n"
-    "tests them exactly, `brute` tests every pair. Only the core answers mesh\n"
-    "queries so far.\n";
+    "tests them exactly, `brute` tests every pair (the core's methods). Other\n"
+    "engines report the pairs their own mesh collision finds (see --help of\n"
+    "list methods).\n"
+    "\n"
+    "  --engine E   default core; --method M default: the engine's first mesh method\n";
 
-static uint64_t now_ns(void)
+static int grow_output(sb_pair_output *out, size_t capacity)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
+    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
+    if (!p)
+        return -1;
+    out->pairs = p;
+    out->capacity = capacity;
+    return 0;
 }
 
 int sb_cmd_mesh_query(int argc, char **argv)
 {
-    const char *spec_a = NULL, *spec_b = NULL, *engine = "core", *method = "tree";
+    const char *spec_a = NULL, *spec_b = NULL, *engine = "core", *method = NULL;
+    sb_cli_plugins plugins = {0};
     double translate[3] = {0, 0, 0}, rotate = 0.0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
+        const int pr = sb_cli_plugin_arg("mesh-query", argc, argv, &i, &plugins);
+        if (pr < 0)
+            return SB_EXIT_USAGE;
+        if (pr > 0)
+            continue;
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             fputs(help, stdout);
             return SB_EXIT_OK;
@@ -74,40 +85,43 @@ int sb_cmd_mesh_query(int argc, char **argv)
     }
     if (!spec_a || !spec_b)
         return sb_cli_usage("mesh-query", "needs two meshes A and B");
-    if (strcmp(engine, "core") != 0)
-        return sb_cli_fail("engine %s answers no mesh queries (only core does so far)", engine);
-    const int tree = strcmp(method, "tree") == 0;
-    if (!tree && strcmp(method, "brute") != 0)
-        return sb_cli_usage("mesh-query", "--method: expected tree or brute, got \"%s\"", method);
     char err[512];
+    sb_host host = {0};
+    sb_cli_load_plugins(&plugins, &host);
+    const sb_loaded_engine *le = sb_cli_engine(&host, engine);
+    if (!le) {
+        sb_host_close(&host);
+        return SB_EXIT_FAIL;
+    }
+    if (!le->engine.mesh_pairs || le->engine.mesh_method_count == 0) {
+        sb_host_close(&host);
+        return sb_cli_fail("engine %s answers no mesh queries", engine);
+    }
+    if (!method)
+        method = le->engine.mesh_methods[0].name;
     sb_mesh a, b;
-    if (sb_mesh_from_spec(spec_a, &a, err, sizeof err) != 0)
+    if (sb_mesh_from_spec(spec_a, &a, err, sizeof err) != 0) {
+        sb_host_close(&host);
         return sb_cli_fail("%s", err);
+    }
     if (sb_mesh_from_spec(spec_b, &b, err, sizeof err) != 0) {
         sb_mesh_free(&a);
+        sb_host_close(&host);
         return sb_cli_fail("%s", err);
     }
     sb_mesh_transform(&b, rotate * 3.14159265358979323846 / 180.0, translate);
-    sb_pair_list pairs = {0};
-    sb_mesh_tree ta, tb;
-    double candidates = (double)a.triangle_count * (double)b.triangle_count;
-    int rc = 0;
-    const uint64_t t0 = now_ns();
-    if (tree)
-        rc = sb_mesh_tree_build(&ta, &a) || sb_mesh_tree_build(&tb, &b);
-    const uint64_t t1 = now_ns();
-    if (rc == 0)
-        rc = tree ? sb_mesh_intersections(&ta, &tb, &pairs, &candidates) : sb_mesh_intersections_brute(&a, &b, &pairs);
-    const uint64_t t2 = now_ns();
-    if (tree) {
-        sb_mesh_tree_free(&ta);
-        sb_mesh_tree_free(&tb);
-    }
-    if (rc != 0) {
-        sb_pair_list_free(&pairs);
+    const sb_mesh_view va = {a.vertex_count, a.triangle_count, a.vertices, a.triangles};
+    const sb_mesh_view vb = {b.vertex_count, b.triangle_count, b.vertices, b.triangles};
+    sb_pair_output out = {NULL, 0, 0, grow_output, 0, 0, 0, {{0}}};
+    const sb_status st = le->engine.mesh_pairs(method, &va, &vb, &out, err, sizeof err);
+    if (st != SB_OK) {
+        free(out.pairs);
         sb_mesh_free(&a), sb_mesh_free(&b);
-        return sb_cli_fail("out of memory in the mesh query");
+        sb_host_close(&host);
+        return sb_cli_fail("%s", err);
     }
+    sb_pair_list pairs = {out.pairs, out.count, out.capacity};
+    const uint64_t t0 = 0, t1 = out.build_ns, t2 = out.build_ns + out.query_ns;
     sb_pair_list_sort(&pairs);
     sb_json j;
     sb_json_begin(&j, stdout);
@@ -129,8 +143,10 @@ int sb_cmd_mesh_query(int argc, char **argv)
     sb_json_integer(&j, (long long)(t2 - t1));
     sb_json_key(&j, "counters");
     sb_json_object(&j);
-    sb_json_key(&j, "exact_tests");
-    sb_json_number(&j, candidates);
+    for (size_t c = 0; c < out.counter_count && c < 8; ++c) {
+        sb_json_key(&j, out.counters[c].name);
+        sb_json_number(&j, out.counters[c].value);
+    }
     sb_json_end_object(&j);
     sb_json_key(&j, "count");
     sb_json_integer(&j, (long long)pairs.count);
@@ -149,5 +165,6 @@ int sb_cmd_mesh_query(int argc, char **argv)
     fputc('\n', stdout);
     sb_pair_list_free(&pairs);
     sb_mesh_free(&a), sb_mesh_free(&b);
+    sb_host_close(&host);
     return SB_EXIT_OK;
 }

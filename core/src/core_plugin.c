@@ -11,6 +11,7 @@
 #include "stepbench/eigen_solvers.h"
 #include "stepbench/implicit.h"
 #include "stepbench/plugin.h"
+#include "stepbench/mesh.h"
 #include "stepbench/sphere_tree.h"
 #include "stepbench/stepper.h"
 #include "stepbench/system.h"
@@ -361,11 +362,61 @@ static sb_status core_pairs(const char *method, size_t n, int dim, const double 
     return SB_OK;
 }
 
+/* ---- mesh queries (ABI 1.2) --------------------------------------------- */
+
+static const sb_method core_mesh_methods[] = {
+    {"tree", "sphere trees over both meshes' triangles, tree against tree, exact triangle tests at the leaves", 0,
+     SB_CAP_DIM3},
+    {"brute", "the exact triangle test on every pair: the reference", 0, SB_CAP_DIM3},
+};
+
+static sb_status core_mesh_pairs(const char *method, const sb_mesh_view *va, const sb_mesh_view *vb,
+                                 sb_pair_output *out, char *err, size_t err_size)
+{
+    const int tree = strcmp(method, "tree") == 0;
+    if (!tree && strcmp(method, "brute") != 0) {
+        snprintf(err, err_size, "engine core has no mesh method \"%s\" (tree, brute)", method);
+        return SB_ERR_INVALID;
+    }
+    /* the core's functions take a mesh; a view has the same fields */
+    const sb_mesh a = {va->vertex_count, va->triangle_count, (double *)va->vertices, (uint32_t *)va->triangles};
+    const sb_mesh b = {vb->vertex_count, vb->triangle_count, (double *)vb->vertices, (uint32_t *)vb->triangles};
+    sb_pair_list list = {0};
+    sb_mesh_tree ta, tb;
+    double tests = (double)a.triangle_count * (double)b.triangle_count;
+    const uint64_t t0 = now_ns();
+    int rc = tree ? (sb_mesh_tree_build(&ta, &a) || sb_mesh_tree_build(&tb, &b)) : 0;
+    const uint64_t t1 = now_ns();
+    if (rc == 0)
+        rc = tree ? sb_mesh_intersections(&ta, &tb, &list, &tests) : sb_mesh_intersections_brute(&a, &b, &list);
+    const uint64_t t2 = now_ns();
+    if (tree) {
+        sb_mesh_tree_free(&ta);
+        sb_mesh_tree_free(&tb);
+    }
+    if (rc == 0 && list.count > out->capacity && out->grow(out, list.count) != 0)
+        rc = -1;
+    if (rc != 0) {
+        sb_pair_list_free(&list);
+        snprintf(err, err_size, "out of memory in the mesh query");
+        return SB_ERR_NOMEM;
+    }
+    memcpy(out->pairs, list.pairs, sizeof(uint32_t) * 2 * list.count);
+    out->count = list.count;
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 1;
+    out->counters[0] = (sb_counter){"exact_tests", tests};
+    sb_pair_list_free(&list);
+    return SB_OK;
+}
+
 static sb_engine core_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "core", STEPBENCH_VERSION,
     SB_PRECISION_DOUBLE, CORE_CAPS, 0, core_methods,
     core_create, core_step, core_read_state, core_destroy, core_counters,
-    (uint32_t)(sizeof core_pair_methods / sizeof core_pair_methods[0]), core_pair_methods, core_pairs};
+    (uint32_t)(sizeof core_pair_methods / sizeof core_pair_methods[0]), core_pair_methods, core_pairs,
+    (uint32_t)(sizeof core_mesh_methods / sizeof core_mesh_methods[0]), core_mesh_methods, core_mesh_pairs};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

@@ -16,6 +16,7 @@
  * Minor version history:
  *   1.0  descriptor, create/step/read_state/destroy, counters
  *   1.1  optional pair queries: pair_method_count, pair_methods, pairs
+ *   1.2  optional mesh queries: mesh_method_count, mesh_methods, mesh_pairs
  */
 #ifndef STEPBENCH_PLUGIN_H
 #define STEPBENCH_PLUGIN_H
@@ -31,7 +32,7 @@ extern "C" {
 
 #define SB_ABI_MAJOR 1
 #ifndef SB_ABI_MINOR /* overridable only so a test can build an "older/newer" host */
-#define SB_ABI_MINOR 1
+#define SB_ABI_MINOR 2
 #endif
 
 #define SB_PLUGIN_ENTRY_NAME "sb_plugin_entry"
@@ -94,10 +95,17 @@ typedef struct sb_method {
 
 typedef struct sb_instance sb_instance;  ///< opaque, owned by the plugin
 
+/// A triangle mesh as a mesh query sees it (ABI 1.2), borrowed.
+typedef struct sb_mesh_view {
+    size_t vertex_count, triangle_count;
+    const double *vertices;     ///< 3 per vertex, m
+    const uint32_t *triangles;  ///< 3 vertex indices per triangle
+} sb_mesh_view;
+
 /// Where a pair query writes its answer (ABI 1.1). The host owns the
 /// buffer; the plugin calls grow() before writing beyond capacity.
 typedef struct sb_pair_output {
-    uint32_t *pairs;          ///< 2 * count indices, each pair (i, j) with i < j
+    uint32_t *pairs;          ///< 2 * count indices: pair queries (i, j) with i < j; mesh queries (i in a, j in b)
     size_t count, capacity;   ///< pairs written, pairs the buffer holds
     int (*grow)(struct sb_pair_output *out, size_t capacity); ///< 0 on success
     uint64_t build_ns;        ///< time to build the structure
@@ -140,7 +148,15 @@ typedef struct sb_engine {
     /// spheres with `method`, unsorted, with its build and query times.
     sb_status (*pairs)(const char *method, size_t n, int dim, const double *centers, const double *radii,
                        sb_pair_output *out, char *err, size_t err_size);
-    /* ABI 1.2+: append new fields here, never reorder. */
+
+    /* ---- ABI 1.2 ---- */
+    uint32_t mesh_method_count;     ///< 0: no mesh queries
+    const sb_method *mesh_methods;
+    /// Optional: triangle pairs (index in a, index in b) of two meshes that
+    /// intersect, as the method finds them, with build and query times.
+    sb_status (*mesh_pairs)(const char *method, const sb_mesh_view *a, const sb_mesh_view *b, sb_pair_output *out,
+                            char *err, size_t err_size);
+    /* ABI 1.3+: append new fields here, never reorder. */
 } sb_engine;
 
 /// The one symbol each plugin module exports. The host passes its own
