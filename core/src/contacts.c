@@ -30,9 +30,16 @@
  * and the overlap is removed by moving both apart in proportion to their
  * inverse masses. For equal masses and e = 1 the normal velocities
  * exchange; momentum is conserved exactly (up to round-off) for any masses.
- * Pinned particles have infinite mass. The broad phase is the sphere tree,
- * built each step over the current positions; pairs are handled in sorted
- * order, so the result does not depend on the traversal. As separating a
+ * Pinned particles have infinite mass. The broad phase is the sphere tree
+ * over the particles, refitted each step and rebuilt when refitting has
+ * grown its node spheres past SB_TREE_REBUILD_RATIO (1.5) of their sum at
+ * the last build; pairs are handled in sorted order, so the result does
+ * not depend on the tree.
+ *
+ * Static colliders live in a tree of their own, built once (the lecture's
+ * separate static objects): spheres and boxes by their bounding spheres;
+ * planes are unbounded and always tested. Each particle's sphere, grown by
+ * how far it moved in the step, queries it for the colliders to test. As separating a
  * pair can push one into a collider, the colliders are projected once more
  * after the pairs. */
 #include "stepbench/contacts.h"
@@ -52,6 +59,14 @@ struct sb_contacts {
     double *x0, *v0;
     double *radii;
     sb_pair_list pairs;
+    sb_sphere_tree tree;        /* particles, for sphere pairs */
+    int have_tree;
+    /* static colliders: bounding spheres of the bounded ones, and a tree */
+    double *static_centers, *static_radii;
+    uint32_t *static_index;     /* tree primitive -> collider index */
+    size_t static_count;
+    sb_sphere_tree static_tree;
+    sb_pair_list hits;
     sb_contact_counters counters;
 };
 
@@ -71,6 +86,42 @@ sb_contacts *sb_contacts_create(const sb_scene *scene)
     }
     for (size_t i = 0; i < scene->particle_count; ++i)
         c->radii[i] = scene->particles[i].radius;
+    /* the static tree, built once */
+    const size_t nc = scene->collider_count ? scene->collider_count : 1;
+    c->static_centers = malloc(sizeof(double) * 3 * nc);
+    c->static_radii = malloc(sizeof(double) * nc);
+    c->static_index = malloc(sizeof(uint32_t) * nc);
+    if (!c->static_centers || !c->static_radii || !c->static_index) {
+        sb_contacts_destroy(c);
+        return NULL;
+    }
+    for (size_t k = 0; k < scene->collider_count; ++k) {
+        const sb_collider *col = &scene->colliders[k];
+        double *centre = c->static_centers + 3 * c->static_count;
+        if (col->type == SB_COLLIDER_PLANE)
+            continue;
+        if (col->type == SB_COLLIDER_SPHERE && col->inside)
+            continue; /* the inside of a sphere: everything is near it */
+        if (col->type == SB_COLLIDER_SPHERE) {
+            for (int d = 0; d < 3; ++d)
+                centre[d] = col->center[d];
+            c->static_radii[c->static_count] = col->radius;
+        } else {
+            double r2 = 0.0;
+            for (int d = 0; d < 3; ++d) {
+                const int flat = !isfinite(col->min[d]); /* a 2-D box */
+                centre[d] = flat ? 0.0 : 0.5 * (col->min[d] + col->max[d]);
+                const double half = flat ? 0.0 : 0.5 * (col->max[d] - col->min[d]);
+                r2 += half * half;
+            }
+            c->static_radii[c->static_count] = sqrt(r2) * (1.0 + 1e-9) + 1e-12;
+        }
+        c->static_index[c->static_count++] = (uint32_t)k;
+    }
+    if (sb_sphere_tree_build(&c->static_tree, 3, c->static_count, c->static_centers, c->static_radii) != 0) {
+        sb_contacts_destroy(c);
+        return NULL;
+    }
     return c;
 }
 
@@ -82,6 +133,13 @@ void sb_contacts_destroy(sb_contacts *c)
     free(c->v0);
     free(c->radii);
     sb_pair_list_free(&c->pairs);
+    sb_pair_list_free(&c->hits);
+    if (c->have_tree)
+        sb_sphere_tree_free(&c->tree);
+    sb_sphere_tree_free(&c->static_tree);
+    free(c->static_centers);
+    free(c->static_radii);
+    free(c->static_index);
     free(c);
 }
 
@@ -142,13 +200,46 @@ static int project(sb_contacts *cw, const sb_collider *c, size_t i, double *x, d
     return 1;
 }
 
+/* Colliders particle i may touch: the unbounded ones (planes, sphere
+ * insides) always, the others as the static tree finds them. Calls
+ * visit(collider index) for each. */
+static void near_colliders(sb_contacts *cw, size_t i, const double *x, double reach,
+                           void (*visit)(sb_contacts *, size_t collider, size_t i, double *x, double *v), double *xs,
+                           double *vs)
+{
+    const sb_scene *s = cw->scene;
+    for (size_t c = 0; c < s->collider_count; ++c) {
+        const sb_collider *col = &s->colliders[c];
+        if (col->type == SB_COLLIDER_PLANE || (col->type == SB_COLLIDER_SPHERE && col->inside))
+            visit(cw, c, i, xs, vs);
+    }
+    if (cw->static_count == 0)
+        return;
+    double p[3];
+    get3(x, i, s->dim, p);
+    cw->hits.count = 0;
+    if (sb_sphere_tree_query_sphere(&cw->static_tree, p, reach, &cw->hits, NULL) != 0) {
+        /* out of memory: test every bounded collider instead */
+        for (size_t k = 0; k < cw->static_count; ++k)
+            visit(cw, cw->static_index[k], i, xs, vs);
+        return;
+    }
+    /* a query's hits are (primitive, 0); copy them out first: visit may not recurse, but keep it simple */
+    for (size_t h = 0; h < cw->hits.count; ++h)
+        visit(cw, cw->static_index[cw->hits.pairs[2 * h]], i, xs, vs);
+}
+
+static void visit_project(sb_contacts *cw, size_t collider, size_t i, double *x, double *v)
+{
+    project(cw, &cw->scene->colliders[collider], i, x, v);
+}
+
 static void project_all(sb_contacts *cw, double *x, double *v)
 {
     const sb_scene *s = cw->scene;
     for (size_t i = 0; i < s->particle_count; ++i)
         if (!s->particles[i].fixed)
-            for (size_t c = 0; c < s->collider_count; ++c)
-                project(cw, &s->colliders[c], i, x, v);
+            near_colliders(cw, i, x, s->particles[i].radius * (1.0 + 1e-9) + 1e-12, visit_project, x, v);
 }
 
 static int pair_impulses(sb_contacts *cw, double *x, double *v)
@@ -156,13 +247,18 @@ static int pair_impulses(sb_contacts *cw, double *x, double *v)
     const sb_scene *s = cw->scene;
     const int dim = s->dim;
     const double e = s->contact.restitution;
-    sb_sphere_tree tree;
     cw->pairs.count = 0;
-    if (sb_sphere_tree_build(&tree, dim, s->particle_count, x, cw->radii) != 0)
-        return -1;
-    const int rc = sb_sphere_tree_self_pairs(&tree, &cw->pairs, NULL);
-    sb_sphere_tree_free(&tree);
-    if (rc != 0)
+    /* refit the tree over the moved particles; rebuild when it degraded */
+    if (!cw->have_tree || cw->tree.centers != x || sb_sphere_tree_refit(&cw->tree) > SB_TREE_REBUILD_RATIO) {
+        if (cw->have_tree)
+            sb_sphere_tree_free(&cw->tree);
+        cw->have_tree = 0;
+        if (sb_sphere_tree_build(&cw->tree, dim, s->particle_count, x, cw->radii) != 0)
+            return -1;
+        cw->have_tree = 1;
+        cw->counters.tree_rebuilds++;
+    }
+    if (sb_sphere_tree_self_pairs(&cw->tree, &cw->pairs, NULL) != 0)
         return -1;
     sb_pair_list_sort(&cw->pairs);
     for (size_t p = 0; p < cw->pairs.count; ++p) {
@@ -214,9 +310,37 @@ static double earliest_touch(const sb_contacts *cw, const double *x)
         get3(cw->x0, i, s->dim, a);
         get3(x, i, s->dim, b);
         for (size_t c = 0; c < s->collider_count; ++c) {
-            const double f = sb_collider_first_touch(&s->colliders[c], a, b, s->particles[i].radius);
+            const sb_collider *col = &s->colliders[c];
+            if (col->type != SB_COLLIDER_PLANE && !(col->type == SB_COLLIDER_SPHERE && col->inside) &&
+                cw->static_count > 0) {
+                /* bounded: only if its bounding sphere is within the
+                 * segment's reach (the static tree's test, by hand for one) */
+                continue;
+            }
+            const double f = sb_collider_first_touch(col, a, b, s->particles[i].radius);
             if (f > 0.0 && (best < 0.0 || f < best))
                 best = f;
+        }
+        if (cw->static_count > 0) {
+            /* the sphere around the segment: its midpoint, half its length
+             * plus the particle's radius */
+            double mid[3], half = 0.0;
+            for (int d = 0; d < 3; ++d) {
+                mid[d] = 0.5 * (a[d] + b[d]);
+                half += (b[d] - a[d]) * (b[d] - a[d]);
+            }
+            half = 0.5 * sqrt(half);
+            sb_contacts *mutable_cw = (sb_contacts *)cw;
+            mutable_cw->hits.count = 0;
+            if (sb_sphere_tree_query_sphere(&cw->static_tree, mid, half + s->particles[i].radius * (1.0 + 1e-9) + 1e-12,
+                                            &mutable_cw->hits, NULL) == 0) {
+                for (size_t h = 0; h < cw->hits.count; ++h) {
+                    const sb_collider *col = &s->colliders[cw->static_index[cw->hits.pairs[2 * h]]];
+                    const double f = sb_collider_first_touch(col, a, b, s->particles[i].radius);
+                    if (f > 0.0 && (best < 0.0 || f < best))
+                        best = f;
+                }
+            }
         }
     }
     return best;

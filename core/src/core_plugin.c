@@ -268,7 +268,7 @@ static sb_status core_read_state(sb_instance *inst, double *positions, double *v
 
 static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
 {
-    sb_counter all[16];
+    sb_counter all[20];
     size_t n = 0;
     all[n++] = (sb_counter){"force_evals", (double)sb_system_force_evals(inst->system)};
     if (inst->implicit) {
@@ -287,6 +287,7 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
         all[n++] = (sb_counter){"contact_bounces", (double)c->bounces};
         all[n++] = (sb_counter){"pair_impulses", (double)c->pair_impulses};
         all[n++] = (sb_counter){"backup_capped_steps", (double)c->capped_steps};
+        all[n++] = (sb_counter){"pair_tree_rebuilds", (double)c->tree_rebuilds};
     }
     for (size_t i = 0; i < n && i < capacity; ++i)
         out[i] = all[i];

@@ -24,6 +24,7 @@ typedef struct sb_contact_counters {
     unsigned long long bounces;         ///< velocity responses at static colliders
     unsigned long long pair_impulses;   ///< sphere-sphere impulses
     unsigned long long capped_steps;    ///< steps that hit the back-up cap and projected the rest
+    unsigned long long tree_rebuilds;   ///< sphere-pair tree builds (first, and when refits degraded it)
 } sb_contact_counters;
 
 typedef struct sb_contacts sb_contacts;
