@@ -8,6 +8,7 @@
 #include <string>
 
 extern "C" {
+#include "stepbench/mesh.h"
 #include "stepbench/scene_load.h"
 #include "stepbench/sphere_tree.h"
 }
@@ -78,7 +79,32 @@ void brute(benchmark::State &state)
     sb_pair_list_free(&pairs);
 }
 
+// Mesh against mesh: a 64 x 32 UV sphere (3968 triangles) and a 96 x 48
+// torus (9216) at centre distances range(0) / 100 m, trees built once.
+void mesh_query(benchmark::State &state)
+{
+    sb_mesh a, b;
+    sb_mesh_uv_sphere(&a, 1.0, 64, 32);
+    sb_mesh_torus(&b, 1.0, 0.3, 96, 48);
+    const double move[3] = {(double)state.range(0) / 100.0, 0.0, 0.0};
+    sb_mesh_transform(&b, 0.3, move);
+    sb_mesh_tree ta, tb;
+    sb_mesh_tree_build(&ta, &a);
+    sb_mesh_tree_build(&tb, &b);
+    sb_pair_list pairs{};
+    double tests = 0;
+    for (auto _ : state)
+        sb_mesh_intersections(&ta, &tb, &pairs, &tests);
+    state.counters["triangle_pairs"] = (double)pairs.count;
+    state.counters["exact_tests"] = tests;
+    sb_pair_list_free(&pairs);
+    sb_mesh_tree_free(&ta), sb_mesh_tree_free(&tb);
+    sb_mesh_free(&a), sb_mesh_free(&b);
+}
+
 }  // namespace
+
+BENCHMARK(mesh_query)->Arg(50)->Arg(100)->Arg(150)->Arg(205)->Arg(300)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_CAPTURE(tree_build, uniform, false)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(tree_query, uniform, false)->RangeMultiplier(10)->Range(1000, 1000000)->Complexity()->Unit(benchmark::kMillisecond);
