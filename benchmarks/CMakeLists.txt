@@ -8,7 +8,9 @@ add_library(stepbench_harness STATIC
   harness/run_json.c
   harness/atomic_file.c
   harness/dir_list.c
-  harness/mesh_io.cpp)
+  harness/mesh_io.cpp
+  harness/suite.c
+  harness/case_run.c)
 target_include_directories(stepbench_harness PUBLIC harness)
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)
 find_package(tinyobjloader CONFIG REQUIRED)
@@ -23,7 +25,8 @@ add_executable(stepbench
   cli/cmd_convergence.c
   cli/cmd_identify.c
   cli/cmd_pairs.c
-  cli/cmd_mesh_query.c)
+  cli/cmd_mesh_query.c
+  cli/cmd_run.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stepbench PRIVATE stepbench_harness)

@@ -4,7 +4,7 @@ include(GoogleTest)
 
 # Deliberately broken plugin modules, kept out of the real plugin directory.
 set(STEPBENCH_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
-foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error)
+foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error crash_step hang_step)
   add_library(${broken} MODULE broken_plugins/${broken}.c)
   target_link_libraries(${broken} PRIVATE stepbench_core)
   set_target_properties(${broken} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}
@@ -35,7 +35,8 @@ add_executable(stepbench_tests
   test_contacts.cpp
   test_sphere_tree.cpp
   test_pair_engines.cpp
-  test_mesh.cpp)
+  test_mesh.cpp
+  test_run.cpp)
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
 target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
 add_dependencies(stepbench_tests stepbench stepbench_engine_core ${STEPBENCH_BROKEN_PLUGINS})

@@ -1,0 +1,368 @@
+/* One suite case: accuracy, convergence, stability or pairs. */
+#define _POSIX_C_SOURCE 200809L
+#include "case_run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/utsname.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "convergence.h"
+#include "json_writer.h"
+#include "simulate.h"
+#include "stepbench/scene_load.h"
+
+int sb_case_grow(sb_pair_output *out, size_t capacity);
+
+static int compare_u64(const void *a, const void *b)
+{
+    const uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : (x > y ? 1 : 0);
+}
+
+static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char *scene_name)
+{
+    sb_json_key(j, "case");
+    sb_json_string(j, c->id);
+    sb_json_key(j, "kind");
+    sb_json_string(j, sb_case_kind_name(c->kind));
+    sb_json_key(j, "scene");
+    sb_json_string(j, scene_name);
+    sb_json_key(j, "engine");
+    sb_json_string(j, c->engine);
+    sb_json_key(j, "engine_version");
+    sb_json_string(j, e ? e->version : "");
+    sb_json_key(j, "precision");
+    sb_json_string(j, e && e->precision == SB_PRECISION_FLOAT ? "float" : "double");
+    sb_json_key(j, "method");
+    sb_json_string(j, c->method);
+}
+
+static void status(sb_json *j, const char *s, const char *detail)
+{
+    sb_json_key(j, "status");
+    sb_json_string(j, s);
+    sb_json_key(j, "status_detail");
+    sb_json_string(j, detail ? detail : "");
+}
+
+/* dt made to divide the duration: duration / round(duration / dt). */
+static double whole_step(double duration, double dt)
+{
+    const double steps = fmax(1.0, nearbyint(duration / dt));
+    return duration / steps;
+}
+
+/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no. */
+static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, char *why, size_t why_size)
+{
+    const double steps = fmax(2000.0, ceil(s->duration / dt));
+    sb_run_config cfg = sb_run_config_default();
+    cfg.dt = dt;
+    cfg.duration = steps * dt;
+    cfg.samples = 0;
+    sb_run_result r;
+    char err[256];
+    if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0) {
+        snprintf(why, why_size, "%s", err);
+        return -1;
+    }
+    const int ok = r.status == SB_RUN_OK;
+    if (r.status == SB_RUN_SKIPPED || r.status == SB_RUN_FAILED)
+        snprintf(why, why_size, "%s", r.detail);
+    sb_run_result_free(&r);
+    return r.status == SB_RUN_SKIPPED || r.status == SB_RUN_FAILED ? -1 : ok;
+}
+
+int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
+{
+    sb_json j;
+    sb_json_begin(&j, out);
+    sb_json_object(&j);
+    const sb_loaded_engine *le = sb_host_find(host, c->engine);
+    const sb_engine *e = le ? &le->engine : NULL;
+    char err[1024] = "";
+    if (c->kind == SB_CASE_PAIRS) {
+        header(&j, c, e, "sphere_cloud");
+        sb_json_key(&j, "n");
+        sb_json_integer(&j, c->n);
+        sb_json_key(&j, "dim");
+        sb_json_integer(&j, c->dim);
+        char json[256];
+        snprintf(json, sizeof json,
+                 "{\"dim\": %d, \"duration\": 1, \"generator\": \"sphere_cloud\", \"params\": {\"n\": %lld}}", c->dim, c->n);
+        sb_scene s;
+        if (!e || !e->pairs || sb_scene_parse(json, strlen(json), "pairs", &s, err, sizeof err) != 0) {
+            status(&j, "failed", e ? err : "engine not loaded");
+            sb_json_end_object(&j);
+            return 0;
+        }
+        double *centers = malloc(sizeof(double) * (size_t)c->n * (size_t)c->dim), *radii = malloc(sizeof(double) * (size_t)c->n);
+        for (long long i = 0; centers && radii && i < c->n; ++i) {
+            for (int d = 0; d < c->dim; ++d)
+                centers[i * c->dim + d] = s.particles[i].x[d];
+            radii[i] = s.particles[i].radius;
+        }
+        sb_scene_free(&s);
+        uint64_t build[1000], query[1000];
+        sb_pair_output po = {NULL, 0, 0, NULL, 0, 0, 0, {{0}}};
+        po.grow = sb_case_grow;
+        sb_status st = SB_OK;
+        for (int r = 0; r < c->repeats && st == SB_OK; ++r) {
+            po.count = 0;
+            st = e->pairs(c->method, (size_t)c->n, c->dim, centers, radii, &po, err, sizeof err);
+            build[r] = po.build_ns;
+            query[r] = po.query_ns;
+        }
+        free(centers), free(radii);
+        if (st != SB_OK) {
+            status(&j, st == SB_ERR_UNSUPPORTED ? "skipped" : "failed", err);
+        } else {
+            qsort(build, (size_t)c->repeats, sizeof(uint64_t), compare_u64);
+            qsort(query, (size_t)c->repeats, sizeof(uint64_t), compare_u64);
+            status(&j, "ok", "");
+            sb_json_key(&j, "build_ns");
+            sb_json_integer(&j, (long long)build[c->repeats / 2]);
+            sb_json_key(&j, "query_ns");
+            sb_json_integer(&j, (long long)query[c->repeats / 2]);
+            sb_json_key(&j, "pairs");
+            sb_json_integer(&j, (long long)po.count);
+            sb_json_key(&j, "repeats");
+            sb_json_integer(&j, c->repeats);
+        }
+        free(po.pairs);
+        sb_json_end_object(&j);
+        return 0;
+    }
+    sb_scene s;
+    if (sb_scene_load(c->scene, &s, err, sizeof err) != 0) {
+        header(&j, c, e, c->scene);
+        status(&j, "failed", err);
+        sb_json_end_object(&j);
+        return 0;
+    }
+    header(&j, c, e, s.name);
+    if (!e) {
+        status(&j, "failed", "engine not loaded");
+    } else if (c->kind == SB_CASE_ACCURACY) {
+        const double dt = whole_step(s.duration, c->dt);
+        uint64_t walls[1000];
+        sb_run_result r;
+        int rc = 0, runs = 0;
+        for (int k = 0; k < c->repeats && rc == 0; ++k) {
+            sb_run_config cfg = sb_run_config_default();
+            cfg.dt = dt;
+            cfg.samples = 0;
+            if (k > 0)
+                sb_run_result_free(&r);
+            rc = sb_simulate(e, c->method, &s, &cfg, &r, err, sizeof err);
+            if (rc == 0)
+                walls[runs++] = r.wall_ns;
+            if (rc == 0 && r.status != SB_RUN_OK)
+                break; /* no point timing a run that ends early */
+        }
+        if (rc != 0) {
+            status(&j, "failed", err);
+        } else {
+            qsort(walls, (size_t)runs, sizeof(uint64_t), compare_u64);
+            status(&j, sb_run_status_name(r.status), r.detail);
+            sb_json_key(&j, "dt");
+            sb_json_number(&j, dt);
+            sb_json_key(&j, "steps");
+            sb_json_integer(&j, (long long)r.steps);
+            sb_json_key(&j, "wall_ns");
+            sb_json_integer(&j, (long long)walls[runs / 2]);
+            sb_json_key(&j, "wall_ns_min");
+            sb_json_integer(&j, (long long)walls[0]);
+            sb_json_key(&j, "wall_ns_max");
+            sb_json_integer(&j, (long long)walls[runs - 1]);
+            sb_json_key(&j, "repeats");
+            sb_json_integer(&j, runs);
+            sb_json_key(&j, "setup_ns");
+            sb_json_integer(&j, (long long)r.setup_ns);
+            sb_json_key(&j, "duration");
+            sb_json_number(&j, r.duration);
+            if (r.has_reference && r.status != SB_RUN_SKIPPED) {
+                sb_json_key(&j, "max_pos");
+                sb_json_number(&j, r.max_pos);
+                sb_json_key(&j, "rms_pos");
+                sb_json_number(&j, r.rms_pos);
+                sb_json_key(&j, "energy_drift");
+                if (r.has_energy)
+                    sb_json_number(&j, r.energy_drift);
+                else
+                    sb_json_null(&j);
+            }
+            sb_run_result_free(&r);
+        }
+    } else if (c->kind == SB_CASE_CONVERGENCE) {
+        sb_sweep sw;
+        if (sb_convergence_sweep(e, c->method, &s, c->base_steps, (size_t)c->levels, &sw, err, sizeof err) != 0) {
+            status(&j, strstr(err, "cannot express") ? "skipped" : "failed", err);
+        } else {
+            const sb_method *m = sb_engine_find_method(e, c->method);
+            status(&j, "ok", "");
+            sb_json_key(&j, "theoretical_order");
+            sb_json_integer(&j, m ? m->order : 0);
+            sb_json_key(&j, "measured_order");
+            if (sw.fit.ok)
+                sb_json_number(&j, sw.fit.order);
+            else
+                sb_json_null(&j);
+            sb_json_key(&j, "exact");
+            sb_json_bool(&j, sw.fit.exact);
+            sb_json_key(&j, "fit_first");
+            sb_json_integer(&j, (long long)sw.fit.first);
+            sb_json_key(&j, "fit_count");
+            sb_json_integer(&j, (long long)sw.fit.count);
+            sb_json_key(&j, "dt");
+            sb_json_array(&j);
+            for (size_t k = 0; k < sw.count; ++k)
+                sb_json_number(&j, sw.dt[k]);
+            sb_json_end_array(&j);
+            sb_json_key(&j, "max_pos");
+            sb_json_array(&j);
+            for (size_t k = 0; k < sw.count; ++k)
+                sb_json_number(&j, sw.max_pos[k]);
+            sb_json_end_array(&j);
+            sb_json_key(&j, "wall_ns");
+            sb_json_array(&j);
+            for (size_t k = 0; k < sw.count; ++k)
+                sb_json_number(&j, sw.wall_ns[k]);
+            sb_json_end_array(&j);
+        }
+    } else { /* stability: bracket from dt_max down by halves, then bisect to 1 % */
+        double hi = whole_step(s.duration, c->dt_max), lo = 0.0;
+        int b = bounded(e, c->method, &s, hi, err, sizeof err);
+        if (b < 0) {
+            status(&j, strstr(err, "cannot express") ? "skipped" : "failed", err);
+        } else if (b == 1) {
+            status(&j, "ok", "bounded at dt_max: the limit is above it");
+            sb_json_key(&j, "limit_dt");
+            sb_json_null(&j);
+            sb_json_key(&j, "bounded_at");
+            sb_json_number(&j, hi);
+        } else {
+            int runs = 1;
+            for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
+                b = bounded(e, c->method, &s, lo, err, sizeof err);
+                if (b != 0)
+                    break;
+                hi = lo;
+            }
+            while (b == 1 && (hi - lo) > 0.01 * lo) {
+                const double mid = 0.5 * (lo + hi);
+                const int bm = bounded(e, c->method, &s, mid, err, sizeof err);
+                ++runs;
+                if (bm < 0) {
+                    b = -1;
+                    break;
+                }
+                if (bm)
+                    lo = mid;
+                else
+                    hi = mid;
+            }
+            if (b != 1) {
+                status(&j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
+            } else {
+                sb_reference ref;
+                const int has_ref = sb_reference_detect(&s, &ref, NULL, 0) != SB_FORM_NONE;
+                status(&j, "ok", "");
+                sb_json_key(&j, "limit_dt");
+                sb_json_number(&j, lo);
+                sb_json_key(&j, "unbounded_dt");
+                sb_json_number(&j, hi);
+                sb_json_key(&j, "criterion");
+                sb_json_string(&j, has_ref ? "finite and within 10 x the scene size of the closed form"
+                                           : "finite (no closed form: divergence only)");
+                sb_json_key(&j, "runs");
+                sb_json_integer(&j, runs);
+            }
+        }
+    }
+    sb_scene_free(&s);
+    sb_json_end_object(&j);
+    return 0;
+}
+
+int sb_case_grow(sb_pair_output *out, size_t capacity)
+{
+    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
+    if (!p)
+        return -1;
+    out->pairs = p;
+    out->capacity = capacity;
+    return 0;
+}
+
+void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir)
+{
+    char cpu[256] = "unknown", commit[64] = "unknown", line[512];
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    while (f && fgets(line, sizeof line, f)) {
+        if (strncmp(line, "model name", 10) == 0) {
+            const char *colon = strchr(line, ':');
+            snprintf(cpu, sizeof cpu, "%s", colon ? colon + 2 : line);
+            cpu[strcspn(cpu, "\n")] = '\0';
+            break;
+        }
+    }
+    if (f)
+        fclose(f);
+    char command[1200];
+    snprintf(command, sizeof command, "git -C '%s' rev-parse HEAD 2>/dev/null", source_dir);
+    FILE *g = popen(command, "r");
+    if (g) {
+        if (fgets(commit, sizeof commit, g))
+            commit[strcspn(commit, "\n")] = '\0';
+        pclose(g);
+    }
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    char date[64];
+    const time_t now = time(NULL);
+    strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", gmtime(&now));
+    struct utsname u;
+    uname(&u);
+    sb_json j;
+    sb_json_begin(&j, out);
+    sb_json_object(&j);
+    sb_json_key(&j, "record");
+    sb_json_string(&j, "machine");
+    sb_json_key(&j, "suite");
+    sb_json_string(&j, suite);
+    sb_json_key(&j, "cpu");
+    sb_json_string(&j, cpu);
+    sb_json_key(&j, "cores");
+    sb_json_integer(&j, sysconf(_SC_NPROCESSORS_ONLN));
+    sb_json_key(&j, "memory_bytes");
+    sb_json_number(&j, (double)pages * (double)page);
+    sb_json_key(&j, "kernel");
+    sb_json_string(&j, u.release);
+#ifdef __VERSION__
+    sb_json_key(&j, "compiler");
+    sb_json_string(&j, "gcc " __VERSION__);
+#endif
+    sb_json_key(&j, "commit");
+    sb_json_string(&j, commit);
+    sb_json_key(&j, "date");
+    sb_json_string(&j, date);
+    sb_json_key(&j, "engines");
+    sb_json_array(&j);
+    for (size_t i = 0; i < host->count; ++i) {
+        if (!host->engines[i].ok)
+            continue;
+        sb_json_object(&j);
+        sb_json_key(&j, "name");
+        sb_json_string(&j, host->engines[i].engine.name);
+        sb_json_key(&j, "version");
+        sb_json_string(&j, host->engines[i].engine.version);
+        sb_json_key(&j, "precision");
+        sb_json_string(&j, host->engines[i].engine.precision == SB_PRECISION_FLOAT ? "float" : "double");
+        sb_json_end_object(&j);
+    }
+    sb_json_end_array(&j);
+    sb_json_end_object(&j);
+}

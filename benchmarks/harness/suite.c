@@ -1,0 +1,338 @@
+/* Reading, validating and expanding suite files. */
+#define _POSIX_C_SOURCE 200809L
+#include "suite.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *sb_case_kind_name(sb_case_kind k)
+{
+    static const char *const names[] = {"accuracy", "convergence", "stability", "pairs"};
+    return (unsigned)k < 4 ? names[k] : "unknown";
+}
+
+typedef struct ctx {
+    const char *file;
+    char *err;
+    size_t err_size;
+} ctx;
+
+static int fail(ctx *c, const char *path, const char *fmt, ...)
+{
+    char msg[384];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    snprintf(c->err, c->err_size, "%s: %s: %s", c->file, path, msg);
+    return -1;
+}
+
+static const char *type_name(const json_t *j)
+{
+    switch (json_typeof(j)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: return "a string";
+    case JSON_INTEGER: return "an integer";
+    case JSON_REAL: return "a number";
+    case JSON_TRUE:
+    case JSON_FALSE: return "a boolean";
+    default: return "null";
+    }
+}
+
+static int check_keys(ctx *c, json_t *o, const char *path, const char *const *allowed)
+{
+    const char *key;
+    json_t *v;
+    json_object_foreach(o, key, v) {
+        int ok = 0;
+        for (const char *const *a = allowed; *a; ++a)
+            ok |= strcmp(*a, key) == 0;
+        if (!ok) {
+            char list[256] = "", p[256];
+            for (const char *const *a = allowed; *a; ++a) {
+                if (a != allowed)
+                    strncat(list, ", ", sizeof list - strlen(list) - 1);
+                strncat(list, *a, sizeof list - strlen(list) - 1);
+            }
+            snprintf(p, sizeof p, "%s%s%s", path, *path ? "." : "", key);
+            return fail(c, p, "unknown field; expected one of %s", list);
+        }
+    }
+    return 0;
+}
+
+static int push_case(sb_suite *s, size_t *cap, const sb_case *k)
+{
+    for (size_t i = 0; i < s->count; ++i)
+        if (strcmp(s->cases[i].id, k->id) == 0)
+            return 0; /* the same case twice: once is enough */
+    if (s->count == *cap) {
+        *cap = *cap ? 2 * *cap : 64;
+        sb_case *p = realloc(s->cases, sizeof(sb_case) * *cap);
+        if (!p)
+            return -1;
+        s->cases = p;
+    }
+    s->cases[s->count++] = *k;
+    return 0;
+}
+
+/* A positive number at o[key] (or the default when absent and allowed). */
+static int positive(ctx *c, json_t *o, const char *path, const char *key, int required, double def, double *out)
+{
+    char p[256];
+    snprintf(p, sizeof p, "%s.%s", path, key);
+    json_t *j = json_object_get(o, key);
+    if (!j) {
+        if (required)
+            return fail(c, p, "missing; expected a number > 0");
+        *out = def;
+        return 0;
+    }
+    if (!json_is_number(j) || !(json_number_value(j) > 0.0) || !isfinite(json_number_value(j)))
+        return json_is_number(j) ? fail(c, p, "expected a number > 0, got %g", json_number_value(j))
+                                 : fail(c, p, "expected a number > 0, got %s", type_name(j));
+    *out = json_number_value(j);
+    return 0;
+}
+
+static int integer(ctx *c, json_t *o, const char *path, const char *key, long long lo, long long hi, long long def,
+                   long long *out)
+{
+    char p[256];
+    snprintf(p, sizeof p, "%s.%s", path, key);
+    json_t *j = json_object_get(o, key);
+    if (!j) {
+        *out = def;
+        return 0;
+    }
+    if (!json_is_integer(j) || json_integer_value(j) < lo || json_integer_value(j) > hi)
+        return json_is_integer(j) ? fail(c, p, "expected an integer in [%lld, %lld], got %lld", lo, hi,
+                                         (long long)json_integer_value(j))
+                                  : fail(c, p, "expected an integer in [%lld, %lld], got %s", lo, hi, type_name(j));
+    *out = json_integer_value(j);
+    return 0;
+}
+
+/* The dt list of an accuracy group: [h, ...] or {"from", "to", "count"}. */
+static int dt_list(ctx *c, json_t *g, const char *path, double *dts, size_t *count)
+{
+    char p[256];
+    snprintf(p, sizeof p, "%s.dt", path);
+    json_t *j = json_object_get(g, "dt");
+    if (!j)
+        return fail(c, p, "missing; expected a list of steps or {\"from\", \"to\", \"count\"}");
+    if (json_is_array(j)) {
+        if (json_array_size(j) == 0 || json_array_size(j) > 64)
+            return fail(c, p, "expected 1 to 64 steps, got %zu", json_array_size(j));
+        for (size_t i = 0; i < json_array_size(j); ++i) {
+            json_t *e = json_array_get(j, i);
+            if (!json_is_number(e) || !(json_number_value(e) > 0.0) || !isfinite(json_number_value(e))) {
+                char pi[300];
+                snprintf(pi, sizeof pi, "%s[%zu]", p, i);
+                return fail(c, pi, "expected a number > 0, got %s", type_name(e));
+            }
+            dts[i] = json_number_value(e);
+        }
+        *count = json_array_size(j);
+        return 0;
+    }
+    if (!json_is_object(j))
+        return fail(c, p, "expected a list of steps or {\"from\", \"to\", \"count\"}, got %s", type_name(j));
+    static const char *const keys[] = {"from", "to", "count", NULL};
+    double from, to;
+    long long n;
+    if (check_keys(c, j, p, keys) || positive(c, j, p, "from", 1, 0, &from) || positive(c, j, p, "to", 1, 0, &to) ||
+        integer(c, j, p, "count", 2, 64, 5, &n))
+        return -1;
+    for (long long k = 0; k < n; ++k)
+        dts[k] = from * pow(to / from, (double)k / (double)(n - 1));
+    *count = (size_t)n;
+    return 0;
+}
+
+static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, const char *scenes_dir, sb_suite *s,
+                        size_t *cap)
+{
+    char path[64];
+    snprintf(path, sizeof path, "groups[%zu]", index);
+    if (!json_is_object(g))
+        return fail(c, path, "expected an object, got %s", type_name(g));
+    static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", NULL};
+    static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
+                                       "dt_max", "n", "dim", NULL};
+    json_t *jk = json_object_get(g, "kind");
+    char p[256];
+    snprintf(p, sizeof p, "%s.kind", path);
+    int kind = -1;
+    if (!json_is_string(jk))
+        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"pairs\", got %s",
+                    jk ? type_name(jk) : "nothing");
+    for (int k = 0; kinds[k]; ++k)
+        if (strcmp(json_string_value(jk), kinds[k]) == 0)
+            kind = k;
+    if (kind < 0)
+        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"pairs\", got \"%s\"",
+                    json_string_value(jk));
+    if (check_keys(c, g, path, keys))
+        return -1;
+    long long repeats, base_steps, levels, dim;
+    double dt_max, dts[64];
+    size_t dt_count = 0;
+    if (integer(c, g, path, "repeats", 1, 1000, kind == SB_CASE_PAIRS ? 3 : 1, &repeats) ||
+        integer(c, g, path, "base_steps", 1, 100000000, 100, &base_steps) ||
+        integer(c, g, path, "levels", 4, 32, 12, &levels) || positive(c, g, path, "dt_max", 0, 1.0, &dt_max) ||
+        integer(c, g, path, "dim", 2, 3, 3, &dim))
+        return -1;
+    if (kind == SB_CASE_ACCURACY && dt_list(c, g, path, dts, &dt_count))
+        return -1;
+    /* scenes (or sizes, for pairs) */
+    json_t *items = json_object_get(g, kind == SB_CASE_PAIRS ? "n" : "scenes");
+    snprintf(p, sizeof p, "%s.%s", path, kind == SB_CASE_PAIRS ? "n" : "scenes");
+    if (!json_is_array(items) || json_array_size(items) == 0)
+        return fail(c, p, "expected a non-empty list of %s, got %s", kind == SB_CASE_PAIRS ? "sizes" : "scene names",
+                    items ? type_name(items) : "nothing");
+    /* engines: {"engine": ["method", ...] or ["*"]} */
+    json_t *engines = json_object_get(g, "engines");
+    char pe[256];
+    snprintf(pe, sizeof pe, "%s.engines", path);
+    if (!json_is_object(engines) || json_object_size(engines) == 0)
+        return fail(c, pe, "expected an object of engine: [methods], got %s", engines ? type_name(engines) : "nothing");
+    for (size_t it = 0; it < json_array_size(items); ++it) {
+        json_t *item = json_array_get(items, it);
+        char pi[300];
+        snprintf(pi, sizeof pi, "%s[%zu]", p, it);
+        sb_case k;
+        memset(&k, 0, sizeof k);
+        k.kind = (sb_case_kind)kind;
+        k.repeats = (int)repeats;
+        k.base_steps = base_steps;
+        k.levels = (int)levels;
+        k.dt_max = dt_max;
+        k.dim = (int)dim;
+        if (kind == SB_CASE_PAIRS) {
+            if (!json_is_integer(item) || json_integer_value(item) < 1 || json_integer_value(item) > 100000000)
+                return fail(c, pi, "expected a number of spheres in [1, 100000000], got %s", type_name(item));
+            k.n = json_integer_value(item);
+        } else {
+            if (!json_is_string(item) || !*json_string_value(item))
+                return fail(c, pi, "expected a scene name, got %s", type_name(item));
+            const char *name = json_string_value(item);
+            snprintf(k.scene_name, sizeof k.scene_name, "%s", name);
+            if (strchr(name, '/'))
+                snprintf(k.scene, sizeof k.scene, "%s", name);
+            else
+                snprintf(k.scene, sizeof k.scene, "%s/%s.json", scenes_dir, name);
+            FILE *f = fopen(k.scene, "rb");
+            if (!f)
+                return fail(c, pi, "no scene \"%s\" (looked for %s)", name, k.scene);
+            fclose(f);
+        }
+        const char *engine;
+        json_t *methods;
+        json_object_foreach(engines, engine, methods) {
+            char pm[320];
+            snprintf(pm, sizeof pm, "%s.%s", pe, engine);
+            const sb_loaded_engine *le = sb_host_find(host, engine);
+            if (!le)
+                return fail(c, pm, "engine \"%s\" is not loaded", engine);
+            if (!json_is_array(methods) || json_array_size(methods) == 0)
+                return fail(c, pm, "expected a non-empty list of methods (or [\"*\"]), got %s", type_name(methods));
+            const sb_engine *e = &le->engine;
+            const uint32_t count = kind == SB_CASE_PAIRS ? e->pair_method_count : e->method_count;
+            const sb_method *list = kind == SB_CASE_PAIRS ? e->pair_methods : e->methods;
+            for (size_t mi = 0; mi < json_array_size(methods); ++mi) {
+                json_t *jm = json_array_get(methods, mi);
+                char pmi[340];
+                snprintf(pmi, sizeof pmi, "%s[%zu]", pm, mi);
+                if (!json_is_string(jm))
+                    return fail(c, pmi, "expected a method name, got %s", type_name(jm));
+                const char *want = json_string_value(jm);
+                int found = 0;
+                for (uint32_t m = 0; m < count; ++m) {
+                    if (strcmp(want, "*") != 0 && strcmp(want, list[m].name) != 0)
+                        continue;
+                    found = 1;
+                    snprintf(k.engine, sizeof k.engine, "%s", engine);
+                    snprintf(k.method, sizeof k.method, "%s", list[m].name);
+                    if (kind == SB_CASE_ACCURACY) {
+                        for (size_t d = 0; d < dt_count; ++d) {
+                            k.dt = dts[d];
+                            snprintf(k.id, sizeof k.id, "accuracy|%s|%s|%s|dt=%.6g", k.scene_name, engine, k.method, k.dt);
+                            if (push_case(s, cap, &k))
+                                return fail(c, pmi, "out of memory");
+                        }
+                        continue;
+                    }
+                    if (kind == SB_CASE_PAIRS)
+                        snprintf(k.id, sizeof k.id, "pairs|%lldd|%s|%s|n=%lld", (long long)dim, engine, k.method, k.n);
+                    else if (kind == SB_CASE_CONVERGENCE)
+                        snprintf(k.id, sizeof k.id, "convergence|%s|%s|%s|%lldx%d", k.scene_name, engine, k.method,
+                                 k.base_steps, k.levels);
+                    else
+                        snprintf(k.id, sizeof k.id, "stability|%s|%s|%s|max=%.6g", k.scene_name, engine, k.method, k.dt_max);
+                    if (push_case(s, cap, &k))
+                        return fail(c, pmi, "out of memory");
+                }
+                if (!found)
+                    return fail(c, pmi, "engine %s has no %smethod \"%s\"", engine, kind == SB_CASE_PAIRS ? "pair " : "",
+                                want);
+            }
+        }
+    }
+    return 0;
+}
+
+int sb_suite_load(const char *path, const sb_host *host, const char *scenes_dir, sb_suite *s, char *err,
+                  size_t err_size)
+{
+    memset(s, 0, sizeof *s);
+    ctx c = {path, err, err_size};
+    json_error_t jerr;
+    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &jerr);
+    if (!root) {
+        if (jerr.line < 0)
+            snprintf(err, err_size, "%s: cannot read: %s", path, jerr.text);
+        else
+            snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", path, jerr.line, jerr.column, jerr.text);
+        return -1;
+    }
+    int rc = 0;
+    static const char *const keys[] = {"name", "description", "groups", NULL};
+    if (!json_is_object(root)) {
+        snprintf(err, err_size, "%s: expected a JSON object at the top level, got %s", path, type_name(root));
+        rc = -1;
+    } else if (check_keys(&c, root, "", keys)) {
+        rc = -1;
+    }
+    json_t *name = rc ? NULL : json_object_get(root, "name");
+    if (!rc && name && !json_is_string(name))
+        rc = fail(&c, "name", "expected a string, got %s", type_name(name));
+    if (!rc) {
+        const char *base = strrchr(path, '/');
+        snprintf(s->name, sizeof s->name, "%s", name ? json_string_value(name) : (base ? base + 1 : path));
+    }
+    json_t *groups = rc ? NULL : json_object_get(root, "groups");
+    if (!rc && (!json_is_array(groups) || json_array_size(groups) == 0))
+        rc = fail(&c, "groups", "expected a non-empty list of case groups, got %s", groups ? type_name(groups) : "nothing");
+    size_t cap = 0;
+    for (size_t g = 0; !rc && g < json_array_size(groups); ++g)
+        rc = expand_group(&c, json_array_get(groups, g), g, host, scenes_dir, s, &cap);
+    json_decref(root);
+    if (rc)
+        sb_suite_free(s);
+    return rc;
+}
+
+void sb_suite_free(sb_suite *s)
+{
+    free(s->cases);
+    memset(s, 0, sizeof *s);
+}

@@ -1,0 +1,60 @@
+/* stepbench harness — benchmark suites: a JSON file of case groups, each
+ * a kind (accuracy, convergence, stability, pairs) over scenes x engines x
+ * methods x a dt sweep (or sizes), expanded into single cases with stable
+ * ids so a results file can be resumed. */
+#ifndef STEPBENCH_SUITE_H
+#define STEPBENCH_SUITE_H
+
+#include <stddef.h>
+
+#include "plugin_host.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum sb_case_kind {
+    SB_CASE_ACCURACY = 0,    ///< one run at one dt: error, run time
+    SB_CASE_CONVERGENCE = 1, ///< a dt sweep and its fitted order
+    SB_CASE_STABILITY = 2,   ///< the largest stable dt, bracketed and bisected to 1 %
+    SB_CASE_PAIRS = 3        ///< pair-query build and query time at one n
+} sb_case_kind;
+
+const char *sb_case_kind_name(sb_case_kind kind);
+
+typedef struct sb_case {
+    sb_case_kind kind;
+    char id[512];          ///< unique in the suite: kind|scene|engine|method|dt or n
+    char scene[512];       ///< scene file (path), or "" for pairs
+    char scene_name[256];  ///< the scene as the suite names it (in the id: portable)
+    char engine[64];
+    char method[64];
+    double dt;             ///< accuracy
+    int repeats;           ///< accuracy, pairs: runs whose median time is kept
+    long long base_steps;  ///< convergence: steps at the coarsest dt
+    int levels;            ///< convergence: dt values, each half the previous
+    double dt_max;         ///< stability: the largest dt tried
+    long long n;           ///< pairs: spheres
+    int dim;               ///< pairs: 2 or 3
+} sb_case;
+
+typedef struct sb_suite {
+    char name[128];
+    sb_case *cases;
+    size_t count;
+} sb_suite;
+
+/// Reads and validates a suite file and expands it against the loaded
+/// engines (a method list of ["*"] means every method of the engine; a
+/// listed engine that is not loaded is an error). Scene names resolve to
+/// `scenes_dir`/NAME.json unless they contain a '/'. 0, or a one-line
+/// message "FILE: json.path: expected ..." in err.
+int sb_suite_load(const char *path, const sb_host *host, const char *scenes_dir, sb_suite *suite, char *err,
+                  size_t err_size);
+void sb_suite_free(sb_suite *suite);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
