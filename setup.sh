@@ -3,7 +3,7 @@
 # those missing), configures and builds, then runs what was asked for.
 #
 #   ./setup.sh          install dependencies and build
-#   ./setup.sh main     ... then run the main job (the convergence tables)
+#   ./setup.sh main     ... then run the default suite and write its report (reports/default)
 #   ./setup.sh test     ... then run the tests (CTest)
 #
 # Idempotent: with everything present it installs nothing and the build is
@@ -28,6 +28,7 @@ PACKAGES=(
   libccd-dev libeigen3-dev             # mesh leaves, reference solvers
   libtinyobjloader-dev                 # OBJ meshes
   libbenchmark-dev libgtest-dev        # benchmarks, tests
+  python3-venv                         # the reports' virtual environment
 )
 
 missing=()
@@ -44,14 +45,21 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
+# Reports: matplotlib in a virtual environment of Debian's python3 (the
+# machine's default python3 may be another one).
+if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import matplotlib" 2>/dev/null; then
+  echo "setup.sh: making the reports' virtual environment (.venv)" >&2
+  /usr/bin/python3 -m venv .venv >&2
+  .venv/bin/pip install -q --disable-pip-version-check "matplotlib==3.11.2" >&2
+fi
+
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$BUILD_DIR" -j 2 >&2
 
 case "$MODE" in
   main)
-    "$BUILD_DIR/bin/stepbench" convergence benchmarks/scenes/spring_oscillator.json
-    echo
-    "$BUILD_DIR/bin/stepbench" convergence benchmarks/scenes/damped_oscillator.json ;;
+    "$BUILD_DIR/bin/stepbench" run default --out "$BUILD_DIR/default.jsonl"
+    "$BUILD_DIR/bin/stepbench" report "$BUILD_DIR/default.jsonl" -o reports/default ;;
   test)
     ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 ;;
 esac

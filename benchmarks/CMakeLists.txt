@@ -26,7 +26,8 @@ add_executable(stepbench
   cli/cmd_identify.c
   cli/cmd_pairs.c
   cli/cmd_mesh_query.c
-  cli/cmd_run.c)
+  cli/cmd_run.c
+  cli/cmd_report.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stepbench PRIVATE stepbench_harness)

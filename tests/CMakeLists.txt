@@ -36,7 +36,8 @@ add_executable(stepbench_tests
   test_sphere_tree.cpp
   test_pair_engines.cpp
   test_mesh.cpp
-  test_run.cpp)
+  test_run.cpp
+  test_report.cpp)
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
 target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
 add_dependencies(stepbench_tests stepbench stepbench_engine_core ${STEPBENCH_BROKEN_PLUGINS})

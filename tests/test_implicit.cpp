@@ -170,6 +170,31 @@ TEST(ImplicitMatrix, PcgAgreesWithEigenLdltOnTheClothSystem)
     }
 }
 
+// A Newton correction for a particle that has come to rest is ~1e-160:
+// its squares underflow, and unscaled CG read p.Ap = 0 as "not positive
+// definite" (found by the default suite on drag_decay). CG is linear in b,
+// so the solution for b * 2^-540 must be the solution for b, scaled exactly.
+TEST(ImplicitMatrix, PcgSolvesRightHandSidesWhoseSquaresUnderflow)
+{
+    sbtest::Parsed p(R"({"duration": 1, "generator": "cloth", "params": {"n": 6, "k": 1000, "damping": 0.1}})");
+    ASSERT_EQ(p.error, "");
+    System s(p.s);
+    Matrix m(s);
+    const double h = 1.0 / 60.0;
+    sb_system_assemble(s.sys, sb_system_positions(s.sys), sb_system_velocities(s.sys), h * h, h, &m.A);
+    std::vector<double> b(s.dof()), tiny(s.dof()), x(s.dof()), x_tiny(s.dof());
+    for (size_t i = 0; i < b.size(); ++i) {
+        b[i] = sb_system_fixed(s.sys)[i / 3] ? 0.0 : std::sin(1.0 + (double)i);
+        tiny[i] = std::ldexp(b[i], -540);  // ~1e-163: b_i^2 is below the smallest double
+    }
+    ASSERT_EQ(tiny[3] * tiny[3], 0.0);
+    sb_solve_stats st;
+    ASSERT_EQ(sb_pcg_solve(&m.A, b.data(), x.data(), 1e-12, 1000, &st), 0) << st.message;
+    ASSERT_EQ(sb_pcg_solve(&m.A, tiny.data(), x_tiny.data(), 1e-12, 1000, &st), 0) << st.message;
+    for (size_t i = 0; i < b.size(); ++i)
+        EXPECT_EQ(std::ldexp(x_tiny[i], 540), x[i]) << "component " << i;
+}
+
 TEST(ImplicitMatrix, CompressedSpringsMakeItIndefiniteUnlessClamped)
 {
     sbtest::Scene scene_file(sbtest::test_scene_path("compressed_chain"));

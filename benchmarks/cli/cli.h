@@ -47,5 +47,6 @@ int sb_cmd_identify(int argc, char **argv);
 int sb_cmd_pairs(int argc, char **argv);
 int sb_cmd_mesh_query(int argc, char **argv);
 int sb_cmd_run(int argc, char **argv);
+int sb_cmd_report(int argc, char **argv);
 
 #endif

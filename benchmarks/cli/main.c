@@ -24,6 +24,7 @@ static const char usage[] =
     "  pairs SCENE [--engine E] [--method M]  the exact overlapping pairs of a sphere set\n"
     "  mesh-query A B [--translate X,Y,Z]     which triangle pairs of two meshes intersect\n"
     "  run SUITE [--out FILE] [--resume]      a benchmark suite, each case in its own worker\n"
+    "  report RESULTS... -o DIR               Markdown and HTML report with plots\n"
     "\n"
     "Run 'stepbench COMMAND --help' for a command's options.\n";
 
@@ -52,6 +53,8 @@ int main(int argc, char **argv)
         return sb_cmd_mesh_query(argc - 1, argv + 1);
     if (strcmp(argv[1], "run") == 0)
         return sb_cmd_run(argc - 1, argv + 1);
+    if (strcmp(argv[1], "report") == 0)
+        return sb_cmd_report(argc - 1, argv + 1);
     fprintf(stderr, "stepbench: unknown command \"%s\" (see stepbench --help)\n", argv[1]);
     return SB_EXIT_USAGE;
 }

@@ -187,18 +187,37 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
         z[i] = inv_diag[i] * r[i];
         p[i] = z[i];
     }
-    const double b_norm = sqrt(dot(b, b, N));
-    if (b_norm == 0.0) {
+    double b_max = 0.0;
+    for (size_t i = 0; i < N; ++i)
+        b_max = fmax(b_max, fabs(b[i]));
+    if (b_max == 0.0) {
         for (size_t i = 0; i < N; ++i)
             x[i] = 0.0;
         st->converged = 1;
         status = 0;
         goto done;
     }
+    /* CG is invariant under scaling b and x by the same factor, but its dot
+     * products are not invariant under underflow: a right-hand side near
+     * 1e-160 (a Newton correction for a particle at rest) squares to zero
+     * and p.Ap = 0 would read as "not positive definite". Solve for
+     * x / s with |b / s| ~ 1, s a power of two so the scaling is exact. */
+    int b_exponent;
+    frexp(b_max, &b_exponent);
+    for (size_t i = 0; i < N; ++i) {
+        x[i] = ldexp(x[i], -b_exponent);
+        r[i] = ldexp(r[i], -b_exponent);
+        z[i] = ldexp(z[i], -b_exponent);
+        p[i] = z[i];
+    }
+    double scaled_b_norm = 0.0;
+    for (size_t i = 0; i < N; ++i)
+        scaled_b_norm += ldexp(b[i], -b_exponent) * ldexp(b[i], -b_exponent);
+    scaled_b_norm = sqrt(scaled_b_norm);
     double rz = dot(r, z, N), rr = dot(r, r, N);
     for (int it = 0;; ++it) {
         st->iterations = it;
-        st->relative_residual = sqrt(rr) / b_norm;
+        st->relative_residual = sqrt(rr) / scaled_b_norm;
         if (st->relative_residual <= tol) {
             st->converged = 1;
             status = 0;
@@ -233,6 +252,8 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
         for (size_t i = 0; i < N; ++i)
             p[i] = z[i] + beta * p[i];
     }
+    for (size_t i = 0; i < N; ++i)
+        x[i] = ldexp(x[i], b_exponent);
 done:
     return status;
 }

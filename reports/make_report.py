@@ -1,0 +1,286 @@
+#!/usr/bin/env python3
+"""stepbench report: results (JSON lines from `stepbench run`) to a Markdown
+and an offline HTML report with plots (PNG and SVG), written atomically.
+
+    make_report.py RESULTS.jsonl... -o DIR
+
+Run by `stepbench report`, with the project's virtual environment (setup.sh
+makes it; matplotlib from PyPI)."""
+
+import argparse
+import base64
+import html
+import json
+import math
+import os
+import sys
+import tempfile
+from collections import defaultdict
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PROBLEMS = ("skipped", "crashed", "timeout", "failed")
+
+
+def load(paths):
+    """Machine records and case lines of every file; later lines for the
+    same case replace earlier ones (a resumed or merged run)."""
+    machines, cases = [], {}
+    for path in paths:
+        with open(path, encoding="utf-8") as f:
+            for number, line in enumerate(f, 1):
+                line = line.strip()
+                if not line:
+                    continue
+                try:
+                    record = json.loads(line)
+                except json.JSONDecodeError as e:
+                    sys.exit(f"stepbench report: {path}:{number}: not a JSON line ({e.msg})")
+                if record.get("record") == "machine":
+                    machines.append(record)
+                elif "case" in record:
+                    cases[record["case"]] = record
+                else:
+                    sys.exit(f"stepbench report: {path}:{number}: neither a machine record nor a case")
+    if not machines and not cases:
+        sys.exit("stepbench report: no results in " + ", ".join(paths))
+    return machines, list(cases.values())
+
+
+COLOURS = plt.get_cmap("tab20")  # more curves than tab10's ten colours
+MARKERS = {"core": "o-", "ode": "s-", "bullet": "^-", "box2d": "D-"}
+
+
+def style(name):
+    """Marker by engine, so a colour shared by two curves is still told apart."""
+    return MARKERS.get(name.split("/")[0], "o-")
+
+
+def label(c):
+    return f"{c['engine']}/{c['method']}"
+
+
+def pareto(points):
+    """The non-dominated (time, error) points: no other is both faster and
+    more accurate."""
+    front, best = [], math.inf
+    for t, e in sorted(points):
+        if e < best:
+            front.append((t, e))
+            best = e
+    return front
+
+
+def fit_slope(xs, ys):
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    n = len(lx)
+    mx, my = sum(lx) / n, sum(ly) / n
+    sxx = sum((x - mx) ** 2 for x in lx)
+    return sum((x - mx) * (y - my) for x, y in zip(lx, ly)) / sxx if sxx > 0 else float("nan")
+
+
+class Report:
+    def __init__(self, out):
+        self.out = out
+        self.md, self.html = [], []
+        self.files = {}
+
+    def heading(self, text, level=2):
+        self.md.append("#" * level + " " + text + "\n")
+        self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
+
+    def para(self, text):
+        self.md.append(text + "\n")
+        self.html.append(f"<p>{html.escape(text)}</p>")
+
+    def table(self, header, rows):
+        if not rows:
+            self.para("(none)")
+            return
+        self.md.append("| " + " | ".join(header) + " |")
+        self.md.append("|" + "---|" * len(header))
+        for r in rows:
+            self.md.append("| " + " | ".join(str(x).replace("|", "\\|") for x in r) + " |")  # case ids hold |
+        self.md.append("")
+        cells = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in r) + "</tr>" for r in rows)
+        self.html.append(f"<table><tr>{cells}</tr>{body}</table>")
+
+    def figure(self, fig, name, caption):
+        for ext in ("png", "svg"):
+            fd, tmp = tempfile.mkstemp(dir=self.out, suffix="." + ext)
+            os.close(fd)
+            fig.savefig(tmp, dpi=110, bbox_inches="tight")
+            self.files[f"{name}.{ext}"] = tmp
+        plt.close(fig)
+        self.md.append(f"![{caption}]({name}.png)\n")
+        with open(self.files[f"{name}.png"], "rb") as f:
+            data = base64.b64encode(f.read()).decode("ascii")
+        self.html.append(f'<figure><img src="data:image/png;base64,{data}" alt="{html.escape(caption)}">'
+                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+    def write(self, title):
+        def put(name, text):
+            fd, tmp = tempfile.mkstemp(dir=self.out, suffix=".tmp")
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(text)
+            self.files[name] = tmp
+
+        put("README.md", "\n".join(self.md) + "\n")
+        style = ("body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em}"
+                 "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.2em .5em}"
+                 "img{max-width:100%}figure{margin:1em 0}")
+        put("index.html", "<!doctype html><html><head><meta charset='utf-8'><title>" + html.escape(title)
+            + f"</title><style>{style}</style></head><body>" + "\n".join(self.html) + "</body></html>\n")
+        for name, tmp in self.files.items():  # every file appears whole or not at all
+            os.replace(tmp, os.path.join(self.out, name))
+        self.files.clear()
+
+    def discard(self):
+        """Remove the temporaries of a report that failed part-way."""
+        for tmp in self.files.values():
+            if os.path.exists(tmp):
+                os.remove(tmp)
+        self.files.clear()
+
+
+def main():
+    parser = argparse.ArgumentParser(prog="stepbench report", description=__doc__.split("\n\n")[0])
+    parser.add_argument("results", nargs="+", help="results files from stepbench run")
+    parser.add_argument("-o", "--out", required=True, help="output directory")
+    args = parser.parse_args()
+    machines, cases = load(args.results)
+    os.makedirs(args.out, exist_ok=True)
+    r = Report(args.out)
+    try:
+        render(r, machines, cases, args.out)
+    except BaseException:
+        r.discard()
+        raise
+
+
+def render(r, machines, cases, out):
+    """Every section of the report, in reading order."""
+    suite = machines[0].get("suite", "?") if machines else "?"
+    r.heading(f"stepbench report: suite {suite}", 1)
+
+    r.heading("Machine")
+    r.table(["cpu", "cores", "memory (GiB)", "compiler", "kernel", "commit", "date"],
+            [[m.get("cpu"), m.get("cores"), f"{m.get('memory_bytes', 0) / 2**30:.1f}", m.get("compiler"),
+              m.get("kernel"), m.get("commit", "")[:12], m.get("date")] for m in machines])
+    engines = {e["name"]: e for m in machines for e in m.get("engines", [])}
+    r.table(["engine", "version", "precision"], [[e["name"], e["version"], e["precision"]] for e in engines.values()])
+    ok = [c for c in cases if c.get("status") == "ok" or c.get("kind") == "stability" and c.get("status") == "ok"]
+
+    # accuracy: error against run time
+    acc = defaultdict(lambda: defaultdict(list))
+    for c in cases:
+        if c.get("kind") == "accuracy" and c.get("status") == "ok" and c.get("max_pos") is not None:
+            acc[c["scene"]][label(c)].append((c["wall_ns"] / 1e6, c["max_pos"], c["dt"]))
+    if acc:
+        r.heading("Error against run time")
+        r.para("Max position error against the closed form, against the wall time of the stepping loop (median "
+               "over repeats), one curve per engine/method traced by dt; the Pareto front (no other point both "
+               "faster and more accurate) is the dashed line.")
+        for scene, curves in sorted(acc.items()):
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            everything = []
+            for i, (name, pts) in enumerate(sorted(curves.items())):
+                pts.sort(key=lambda p: -p[2])
+                ax.loglog([p[0] for p in pts], [p[1] for p in pts], style(name), label=name, markersize=4,
+                          color=COLOURS(i % 20))
+                for t, e, dt in pts:
+                    ax.annotate(f"{dt:.2g}", (t, e), fontsize=6, alpha=0.6)
+                everything += [(p[0], p[1]) for p in pts]
+            front = pareto(everything)
+            ax.loglog([p[0] for p in front], [p[1] for p in front], "k--", linewidth=1, label="Pareto front")
+            ax.set_xlabel("wall time of the stepping loop (ms)")
+            ax.set_ylabel("max position error (m)")
+            ax.set_title(scene)
+            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+            r.figure(fig, f"accuracy_{scene}", f"{scene}: error against run time")
+        r.table(["scene", "engine/method", "dt (s)", "max error (m)", "wall (ms)", "spread (ms)"],
+                [[c["scene"], label(c), f"{c['dt']:.3g}", f"{c['max_pos']:.3e}", f"{c['wall_ns'] / 1e6:.3f}",
+                  f"{c['wall_ns_min'] / 1e6:.3f}–{c['wall_ns_max'] / 1e6:.3f}"]
+                 for c in sorted((c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"
+                                  and c.get("max_pos") is not None),
+                                 key=lambda c: (c["scene"], label(c), -c["dt"]))])
+
+    # convergence
+    conv = [c for c in cases if c.get("kind") == "convergence" and c.get("status") == "ok"]
+    if conv:
+        r.heading("Convergence")
+        by_scene = defaultdict(list)
+        for c in conv:
+            by_scene[c["scene"]].append(c)
+        for scene, cs in sorted(by_scene.items()):
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            for i, c in enumerate(sorted(cs, key=label)):
+                pts = [(h, e) for h, e in zip(c["dt"], c["max_pos"]) if e is not None and e > 0]
+                order = c.get("measured_order")
+                tag = f"{label(c)} (order {order:.2f})" if order is not None else f"{label(c)} (exact)" if c.get("exact") else label(c)
+                if pts:
+                    ax.loglog([p[0] for p in pts], [p[1] for p in pts], style(label(c)), markersize=3, label=tag,
+                              color=COLOURS(i % 20))
+            ax.set_xlabel("dt (s)")
+            ax.set_ylabel("max position error (m)")
+            ax.set_title(scene)
+            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+            r.figure(fig, f"convergence_{scene}", f"{scene}: error against dt")
+        r.table(["scene", "engine/method", "measured order", "theoretical order", "fit range dt (s)"],
+                [[c["scene"], label(c),
+                  f"{c['measured_order']:.3f}" if c.get("measured_order") is not None else ("exact" if c.get("exact") else "—"),
+                  c.get("theoretical_order", "—"),
+                  f"{c['dt'][c['fit_first']]:.3g} … {c['dt'][c['fit_first'] + c['fit_count'] - 1]:.3g}" if c.get("fit_count") else "—"]
+                 for c in sorted(conv, key=lambda c: (c["scene"], label(c)))])
+
+    # stability
+    stab = [c for c in cases if c.get("kind") == "stability" and c.get("status") == "ok"]
+    if stab:
+        r.heading("Stability limits")
+        r.para("The largest dt for which a run stays bounded (finite, and within 10 × the scene size of the closed "
+               "form where there is one), over the scene's duration or 2000 steps, whichever is longer; bracketed "
+               "by halving and bisected to 1 %.")
+        r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "criterion"],
+                [[c["scene"], label(c), f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at')}",
+                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", c.get("criterion", "")]
+                 for c in sorted(stab, key=lambda c: (c["scene"], label(c)))])
+
+    # pairs
+    pairs = defaultdict(list)
+    for c in cases:
+        if c.get("kind") == "pairs" and c.get("status") == "ok":
+            pairs[f"{label(c)} ({c['dim']}-D)"].append((c["n"], (c["build_ns"] + c["query_ns"]) / 1e6, c))
+    if pairs:
+        r.heading("Pair queries")
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        rows = []
+        for i, (name, pts) in enumerate(sorted(pairs.items())):
+            pts.sort()
+            slope = fit_slope([p[0] for p in pts], [p[1] for p in pts]) if len(pts) > 1 else float("nan")
+            ax.loglog([p[0] for p in pts], [p[1] for p in pts], style(name), markersize=4, color=COLOURS(i % 20),
+                      label=f"{name}, exponent {slope:.2f}" if not math.isnan(slope) else name)
+            for n, ms, c in pts:
+                rows.append([name, n, f"{c['build_ns'] / 1e6:.3f}", f"{c['query_ns'] / 1e6:.3f}", c["pairs"],
+                             f"{slope:.2f}" if not math.isnan(slope) else "—"])
+        ax.set_xlabel("spheres n")
+        ax.set_ylabel("build + query (ms)")
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+        r.figure(fig, "pairs", "pair-query time against n")
+        r.table(["engine/method", "n", "build (ms)", "query (ms)", "pairs", "fitted exponent"], rows)
+
+    # problems
+    r.heading("Skipped, crashed, timed-out, failed, diverged and unstable cases")
+    r.table(["case", "status", "reason"],
+            [[c["case"], c["status"], c.get("status_detail", "")] for c in sorted(cases, key=lambda c: c["case"])
+             if c.get("status") in PROBLEMS or c.get("status") in ("diverged", "unstable")])
+    r.write(f"stepbench report: {suite}")
+    print(f"stepbench report: {len(cases)} cases ({len(ok)} ok) -> {out}/README.md, {out}/index.html")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,91 @@
+// stepbench report: a results fixture with hand-picked numbers becomes a
+// Markdown and an HTML report holding exactly those numbers, the plots
+// beside them, every problem case with its reason; bad input is refused
+// with a one-line error and nothing written.
+#include "cli_support.h"
+
+#include <set>
+
+using namespace clitest;
+
+namespace {
+
+const std::string fixture = STEPBENCH_SOURCE_DIR "/tests/data/report_fixture.jsonl";
+
+std::set<std::string> files_in(const fs::path &d)
+{
+    std::set<std::string> names;
+    if (fs::exists(d))
+        for (const auto &e : fs::directory_iterator(d))
+            names.insert(e.path().filename().string());
+    return names;
+}
+
+bool has(const std::string &text, const std::string &needle) { return text.find(needle) != std::string::npos; }
+
+}  // namespace
+
+class Report : public Cli {};
+
+TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
+{
+    const fs::path out = dir / "report";
+    const Result r = run({"report", fixture, "-o", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    // every file whole, and nothing else (no temporaries left behind)
+    EXPECT_EQ(files_in(out), (std::set<std::string>{
+                                 "README.md", "index.html", "accuracy_spring_oscillator.png",
+                                 "accuracy_spring_oscillator.svg", "convergence_damped_oscillator.png",
+                                 "convergence_damped_oscillator.svg", "pairs.png", "pairs.svg"}));
+    const std::string md = slurp(out / "README.md");
+    EXPECT_TRUE(has(md, "| Test CPU 9000 | 2 | 24.0 | gcc 12.2.0 |")) << md;
+    EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.400–2.600 |")) << md;
+    EXPECT_TRUE(has(md, "| damped_oscillator | core/verlet | 1.987 | 2 | 0.1 … 0.025 |")) << md;
+    EXPECT_TRUE(has(md, "| drag_decay | core/euler | 1.992 | 2.012 |")) << md;
+    // 1 ms at n = 1000, 4 ms at n = 2000: the fitted exponent is log2(4) = 2
+    EXPECT_TRUE(has(md, "| core/sphere_tree (3-D) | 2000 | 1.000 | 3.000 | 3650 | 2.00 |")) << md;
+    // problem cases with their reasons; | in case ids escaped for Markdown
+    EXPECT_TRUE(has(md, "| accuracy\\|spring_oscillator\\|box2d\\|forces\\|dt=0.01 | skipped | box2d is 2-D; "
+                        "the scene is 3-D |")) << md;
+    EXPECT_TRUE(has(md, "| pairs\\|3d\\|ode\\|hash\\|n=1000 | crashed | worker killed by signal 11")) << md;
+    EXPECT_TRUE(has(md, "core\\|euler\\|dt=0.02 | unstable | position error 12 m")) << md;
+    // an unstable run is not a point on the error-against-time plot
+    EXPECT_FALSE(has(md, "| spring_oscillator | core/euler |")) << md;
+    const std::string page = slurp(out / "index.html");
+    EXPECT_TRUE(has(page, "<img src=\"data:image/png;base64,")) << "plots must be embedded: the page is offline";
+    EXPECT_TRUE(has(page, "<td>1.250e-07</td>"));
+    EXPECT_TRUE(has(page, "<td>box2d is 2-D; the scene is 3-D</td>"));
+    EXPECT_EQ(slurp(out / "pairs.png").substr(1, 3), "PNG");
+    EXPECT_TRUE(has(slurp(out / "pairs.svg"), "<svg"));
+}
+
+TEST_F(Report, ANonJsonLineIsNamedAndNothingIsWritten)
+{
+    const std::string bad = write_scene("bad.jsonl", slurp(fixture).substr(0, 40) + "\n");
+    const fs::path out = dir / "report";
+    const Result r = run({"report", bad, "-o", out.string()});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.err.rfind("stepbench report: " + bad + ":1: not a JSON line (", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_TRUE(files_in(out).empty());
+}
+
+TEST_F(Report, ALineThatIsNeitherMachineNorCaseIsNamed)
+{
+    const std::string bad = write_scene("bad.jsonl", "{\"record\":\"machine\"}\n{\"x\": 1}\n");
+    const Result r = run({"report", bad, "-o", (dir / "report").string()});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(r.err, "stepbench report: " + bad + ":2: neither a machine record nor a case\n");
+    EXPECT_TRUE(files_in(dir / "report").empty());
+}
+
+TEST_F(Report, UsageErrors)
+{
+    Result r = run({"report", fixture});
+    EXPECT_EQ(r.status, 2);
+    EXPECT_TRUE(has(r.err, "missing -o DIR")) << r.err;
+    r = run({"report", (dir / "absent.jsonl").string(), "-o", (dir / "report").string()});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_TRUE(has(r.err, (dir / "absent.jsonl").string() + ": cannot read the results file")) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "report"));
+}
