@@ -10,7 +10,8 @@ add_library(stepbench_harness STATIC
   harness/dir_list.c
   harness/mesh_io.cpp
   harness/suite.c
-  harness/case_run.c)
+  harness/case_run.c
+  harness/stability_theory.c)
 target_include_directories(stepbench_harness PUBLIC harness)
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)
 find_package(tinyobjloader CONFIG REQUIRED)

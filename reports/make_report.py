@@ -59,6 +59,14 @@ def style(name):
     return MARKERS.get(name.split("/")[0], "o-")
 
 
+def theory_cell(c):
+    """The stability theory of a case as a table cell."""
+    kind = c.get("theory")
+    if kind == "limit":
+        return f"{c['theory_dt']:.4g}"
+    return {"unconditional": "none (A-stable)", "never": "unstable undamped"}.get(kind, "—")
+
+
 def label(c):
     return f"{c['engine']}/{c['method']}"
 
@@ -172,6 +180,12 @@ def render(r, machines, cases, out):
     r.table(["cpu", "cores", "memory (GiB)", "compiler", "kernel", "commit", "date"],
             [[m.get("cpu"), m.get("cores"), f"{m.get('memory_bytes', 0) / 2**30:.1f}", m.get("compiler"),
               m.get("kernel"), m.get("commit", "")[:12], m.get("date")] for m in machines])
+    jobs = sorted({m.get("jobs", 1) for m in machines})
+    if jobs != [1]:
+        r.para(f"Cases ran {' or '.join(str(n) for n in jobs)} at a time (`--jobs`): their timings shared the "
+               "machine's cores and are noisier than one-at-a-time runs.")
+    else:
+        r.para("Cases ran one at a time (`--jobs 1`), each in its own worker process.")
     engines = {e["name"]: e for m in machines for e in m.get("engines", [])}
     r.table(["engine", "version", "precision"], [[e["name"], e["version"], e["precision"]] for e in engines.values()])
     ok = [c for c in cases if c.get("status") == "ok" or c.get("kind") == "stability" and c.get("status") == "ok"]
@@ -245,10 +259,56 @@ def render(r, machines, cases, out):
         r.para("The largest dt for which a run stays bounded (finite, and within 10 × the scene size of the closed "
                "form where there is one), over the scene's duration or 2000 steps, whichever is longer; bracketed "
                "by halving and bisected to 1 %.")
-        r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "criterion"],
-                [[c["scene"], label(c), f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at')}",
-                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", c.get("criterion", "")]
+        r.para("Theory is the linear limit of DESIGN.md §2 from the scene's fastest rate: the largest "
+               "eigenvalue of M⁻¹K at the initial state (ω_max, computed by the harness), else the drag rate "
+               "c/m; the engines' `forces` methods step symplectic Euler. Damping along springs is left out of "
+               "the theory, so a damped scene can be stable somewhat beyond it.")
+        r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "theory (s)",
+                 "measured / theory", "theory basis", "criterion"],
+                [[c["scene"], label(c), f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at'):.4g}",
+                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c),
+                  f"{c['limit_dt'] / c['theory_dt']:.3f}" if c.get("limit_dt") and c.get("theory_dt") else "—",
+                  c.get("theory_basis", ""),
+                  c.get("criterion", "") + (f"; steps failed at larger dt (first {c['step_failure']})" if c.get("step_failure") else "")]
                  for c in sorted(stab, key=lambda c: (c["scene"], label(c)))])
+
+    # stability against stiffness
+    stiff = [c for c in cases if c.get("kind") == "stiffness" and c.get("status") == "ok"]
+    if stiff:
+        r.heading("Stability against stiffness")
+        r.para("The largest stable dt as every spring's k sweeps over decades (dt_max where none was found up "
+               "to it, drawn as an open marker); dashed: the linear theory of the same method "
+               "(2/ω_max for symplectic Euler and the engines' force stepping, 2√2/ω_max for RK4).")
+        by_scene = defaultdict(lambda: defaultdict(list))
+        for c in stiff:
+            by_scene[c["scene"]][label(c)].append(c)
+        for scene, curves in sorted(by_scene.items()):
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            for i, (name, cs) in enumerate(sorted(curves.items())):
+                cs.sort(key=lambda c: c["k"])
+                colour = COLOURS(i % 20)
+                found = [(c["k"], c["limit_dt"]) for c in cs if c.get("limit_dt")]
+                above = [(c["k"], c["bounded_at"]) for c in cs if not c.get("limit_dt") and c.get("bounded_at")]
+                if found:
+                    ax.loglog([p[0] for p in found], [p[1] for p in found], style(name), markersize=4,
+                              color=colour, label=name)
+                if above:
+                    ax.loglog([p[0] for p in above], [p[1] for p in above], style(name)[0], markersize=6,
+                              color=colour, markerfacecolor="none",
+                              label=f"{name} (stable at every dt tried)" if not found else None)
+                theory = [(c["k"], c["theory_dt"]) for c in cs if c.get("theory_dt")]
+                if theory:
+                    ax.loglog([p[0] for p in theory], [p[1] for p in theory], "--", linewidth=1, color=colour)
+            ax.set_xlabel("spring stiffness k (N/m)")
+            ax.set_ylabel("largest stable dt (s)")
+            ax.set_title(scene)
+            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+            r.figure(fig, f"stiffness_{scene}", f"{scene}: stability limit against stiffness")
+        r.table(["scene", "engine/method", "k (N/m)", "largest stable dt (s)", "theory (s)", "measured / theory"],
+                [[c["scene"], label(c), f"{c['k']:.4g}",
+                  f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at'):.4g}", theory_cell(c),
+                  f"{c['limit_dt'] / c['theory_dt']:.3f}" if c.get("limit_dt") and c.get("theory_dt") else "—"]
+                 for c in sorted(stiff, key=lambda c: (c["scene"], label(c), c["k"]))])
 
     # pairs
     pairs = defaultdict(list)

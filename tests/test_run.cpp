@@ -5,6 +5,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 #include <thread>
@@ -125,9 +126,11 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
     struct Case { std::string json, message; };
     const std::vector<Case> cases = {
         {R"({"groups": [{"kind": "speed"}]})",
-         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"pairs\", got \"speed\""},
+         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", got \"speed\""},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"core": ["rk4"]}, "dt": [0.1], "colour": 1}]})",
-         ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim"},
+         ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k"},
+        {R"({"groups": [{"kind": "stiffness", "scenes": ["damped_oscillator"], "engines": {"core": ["rk4"]}}]})",
+         ": groups[0].k: missing; expected a list of stiffnesses or {\"from\", \"to\", \"count\"}"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["nowhere"], "engines": {"core": ["rk4"]}, "dt": [0.1]}]})",
          ": groups[0].scenes[0]: no scene \"nowhere\" (looked for " STEPBENCH_SOURCE_DIR "/benchmarks/scenes/nowhere.json)"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"havok": ["rk4"]}, "dt": [0.1]}]})",
@@ -149,4 +152,53 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
         EXPECT_EQ(r.err, "stepbench: " + suite + c.message + "\n");
         EXPECT_FALSE(fs::exists(dir / "out.jsonl"));
     }
+}
+
+// A stiffness sweep on the undamped-theory oscillator: every spring gets
+// each k, the measured limit follows 2/omega = 2 sqrt(m/k) (so a 100-fold
+// k is a 10-fold smaller dt), and the theory the harness reports is that
+// formula with omega_max from its own eigenvalue estimate.
+TEST_F(Cli, StiffnessSweepFollowsTheLinearLimit)
+{
+    const std::string suite = write_scene("stiff.json", R"({"name": "stiff", "groups": [
+        {"kind": "stiffness", "scenes": ["spring_oscillator"], "engines": {"core": ["symplectic_euler", "implicit_euler"]},
+         "k": [100, 10000], "dt_max": 8}]})");
+    const fs::path out = dir / "out.jsonl";
+    const Result r = run({"run", suite, "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id;
+    std::istringstream in(slurp(out));
+    std::string line;
+    while (std::getline(in, line)) {
+        json_t *j = parse(line);
+        if (j && json_object_get(j, "case"))
+            by_id[json_string_value(json_object_get(j, "case"))] = j;
+        else if (j)
+            json_decref(j);
+    }
+    ASSERT_EQ(by_id.size(), 4u);
+    const char *se100 = "stiffness|spring_oscillator|core|symplectic_euler|k=100|max=8";
+    const char *se1e4 = "stiffness|spring_oscillator|core|symplectic_euler|k=10000|max=8";
+    ASSERT_TRUE(by_id.count(se100) && by_id.count(se1e4));
+    for (const char *id : {se100, se1e4}) {
+        json_t *c = by_id[id];
+        ASSERT_STREQ(json_string_value(json_object_get(c, "status")), "ok") << id;
+        const double k = json_number_value(json_object_get(c, "k"));
+        const double theory = json_number_value(json_object_get(c, "theory_dt"));
+        EXPECT_STREQ(json_string_value(json_object_get(c, "theory")), "limit");
+        EXPECT_NEAR(theory, 2.0 / std::sqrt(k), 1e-9 * theory) << id;  // m = 1 kg, anchor pinned
+        // undamped: symplectic Euler's limit is 2/omega itself, found to the search's 1 %
+        const double limit = json_number_value(json_object_get(c, "limit_dt"));
+        EXPECT_GT(limit, 0.98 * theory) << id;
+        EXPECT_LE(limit, theory * 1.0001) << id;
+    }
+    const double ratio = json_number_value(json_object_get(by_id[se100], "limit_dt")) /
+                         json_number_value(json_object_get(by_id[se1e4], "limit_dt"));
+    EXPECT_NEAR(ratio, 10.0, 0.2);
+    json_t *imp = by_id["stiffness|spring_oscillator|core|implicit_euler|k=10000|max=8"];
+    ASSERT_NE(imp, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(imp, "theory")), "unconditional");
+    EXPECT_TRUE(json_is_null(json_object_get(imp, "limit_dt")));  // bounded at every dt tried
+    for (auto &kv : by_id)
+        json_decref(kv.second);
 }

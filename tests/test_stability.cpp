@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 
+#include "stability_theory.h"
 #include "support.h"
 
 namespace {
@@ -76,4 +77,51 @@ TEST(Stability, OscillatorLimits)
     check_limit(scene, "verlet", 2.0 / w);
     check_limit(scene, "rk4", 2.0 * std::sqrt(2.0) / w);
     sb_scene_free(&scene);
+}
+
+// The harness's theory needs omega_max = sqrt(largest eigenvalue of M^-1 K).
+// Closed forms: a mass on a pinned spring, sqrt(k/m); two free masses m1,
+// m2 on one spring, sqrt(k (1/m1 + 1/m2)) (the reduced mass); a pinned chain
+// of n equal masses, 2 sqrt(k/m) sin((2n - 1) pi / (2 (2n + 1))).
+TEST(StabilityTheory, LargestModeMatchesClosedForms)
+{
+    auto omega = [](const std::string &json) {
+        sbtest::Parsed p(json);
+        EXPECT_EQ(p.error, "");
+        sb_linear_rates r;
+        char err[256];
+        EXPECT_EQ(sb_linear_rates_of(&p.s, &r, err, sizeof err), 0) << err;
+        return r.omega_max;
+    };
+    EXPECT_NEAR(omega(R"({"duration": 1, "gravity": [0, 0, 0], "particles": [
+        {"x": [0, 0, 0], "mass": 1, "fixed": true}, {"x": [1.5, 0, 0], "mass": 4}],
+        "springs": [{"a": 0, "b": 1, "k": 100, "rest": 1}]})"), 5.0, 1e-6);
+    EXPECT_NEAR(omega(R"({"duration": 1, "gravity": [0, 0, 0], "particles": [
+        {"x": [0, 0, 0], "mass": 1}, {"x": [1.2, 0, 0], "mass": 3}],
+        "springs": [{"a": 0, "b": 1, "k": 300, "rest": 1}]})"), std::sqrt(300.0 * (1.0 + 1.0 / 3.0)), 1e-6);
+    // pinned-free chain of 3 along x, each spring at its rest length: only
+    // the axial modes are stiff, eigenvalues (k/m) 4 sin^2((2j - 1) pi / 14)
+    const double expected = 2.0 * std::sqrt(50.0) * std::sin(5.0 * M_PI / 14.0);
+    EXPECT_NEAR(omega(R"({"duration": 1, "gravity": [0, 0, 0], "particles": [
+        {"x": [0, 0, 0], "mass": 1, "fixed": true}, {"x": [1, 0, 0], "mass": 1}, {"x": [2, 0, 0], "mass": 1},
+        {"x": [3, 0, 0], "mass": 1}],
+        "springs": [{"a": 0, "b": 1, "k": 50, "rest": 1}, {"a": 1, "b": 2, "k": 50, "rest": 1},
+                    {"a": 2, "b": 3, "k": 50, "rest": 1}]})"), expected, 1e-4 * expected);
+}
+
+TEST(StabilityTheory, LimitsFollowTheStabilityTable)
+{
+    const sb_linear_rates oscillator = {10.0, 0.0}, decay = {0.0, 4.0};
+    sb_stability_theory t = sb_stability_theory_for("core", "symplectic_euler", &oscillator);
+    EXPECT_EQ(t.kind, SB_THEORY_LIMIT);
+    EXPECT_DOUBLE_EQ(t.limit_dt, 0.2);
+    t = sb_stability_theory_for("core", "rk4", &oscillator);
+    EXPECT_DOUBLE_EQ(t.limit_dt, 2.0 * std::sqrt(2.0) / 10.0);
+    EXPECT_EQ(sb_stability_theory_for("core", "euler", &oscillator).kind, SB_THEORY_NEVER);
+    EXPECT_EQ(sb_stability_theory_for("core", "bdf2", &oscillator).kind, SB_THEORY_UNCONDITIONAL);
+    t = sb_stability_theory_for("bullet", "forces", &oscillator);  // Bullet steps symplectic Euler
+    EXPECT_DOUBLE_EQ(t.limit_dt, 0.2);
+    EXPECT_EQ(sb_stability_theory_for("ode", "dball", &oscillator).kind, SB_THEORY_NONE);
+    EXPECT_DOUBLE_EQ(sb_stability_theory_for("core", "euler", &decay).limit_dt, 0.5);
+    EXPECT_DOUBLE_EQ(sb_stability_theory_for("core", "rk4", &decay).limit_dt, 2.7853 / 4.0);
 }

@@ -35,7 +35,10 @@ static const char help[] =
     "  --engines a,b  only these engines\n"
     "  --timeout S    seconds per case (default 600)\n"
     "  --shard i/n    only every n-th case, starting at the i-th (1-based)\n"
-    "  --jobs N       workers at once (default 1: timing cases run alone)\n";
+    "  --jobs N       workers at once (default 1: timing cases run alone)\n"
+    "\n"
+    "Progress goes to stderr: a bar with counts and ETA on a terminal (cases\n"
+    "that are not ok get a line of their own), a line per case otherwise.\n";
 
 typedef struct worker {
     pid_t pid;
@@ -263,7 +266,7 @@ int sb_cmd_run(int argc, char **argv)
         char *buf = NULL;
         size_t len = 0;
         FILE *m = open_memstream(&buf, &len);
-        sb_write_machine_record(m, &host, suite.name, STEPBENCH_SOURCE_DIR);
+        sb_write_machine_record(m, &host, suite.name, STEPBENCH_SOURCE_DIR, (int)jobs);
         fputc('\n', m);
         fclose(m);
         append_line(fd, buf, len);
@@ -271,6 +274,7 @@ int sb_cmd_run(int argc, char **argv)
     }
     fprintf(stderr, "stepbench: suite %s: %zu cases to run (%zu already recorded), %lld at a time\n", suite.name,
             todo_count, skipped_done, jobs);
+    const int tty = isatty(STDERR_FILENO);
     worker *running = calloc((size_t)jobs, sizeof(worker));
     size_t next = 0, finished = 0;
     const double started = now_s();
@@ -367,9 +371,23 @@ int sb_cmd_run(int argc, char **argv)
             }
             ++finished;
             const double elapsed = now_s() - started;
-            fprintf(stderr, "[%zu/%zu] %s: %s (%.1f s; ETA %.0f s)\n", finished, todo_count, c->id,
-                    outcome ? outcome : line, now_s() - wk->start,
-                    elapsed / (double)finished * (double)(todo_count - finished));
+            const double eta = elapsed / (double)finished * (double)(todo_count - finished);
+            const char *result = outcome ? outcome : line;
+            if (tty) {
+                /* a terminal: one bar redrawn in place; anything but ok keeps its own line */
+                if (strcmp(result, "ok") != 0)
+                    fprintf(stderr, "\r\033[K%s: %s\n", c->id, result);
+                char bar[41];
+                const size_t filled = finished * 40 / (todo_count ? todo_count : 1);
+                for (size_t b = 0; b < 40; ++b)
+                    bar[b] = b < filled ? '#' : '.';
+                bar[40] = '\0';
+                fprintf(stderr, "\r\033[K[%s] %zu/%zu  ETA %.0f s%s", bar, finished, todo_count, eta,
+                        finished == todo_count ? "\n" : "");
+            } else {
+                fprintf(stderr, "[%zu/%zu] %s: %s (%.1f s; ETA %.0f s)\n", finished, todo_count, c->id, result,
+                        now_s() - wk->start, eta);
+            }
             close(wk->fd);
             free(wk->buffer);
             *wk = (worker){0, -1, 0, 0, NULL, 0, 0};

@@ -12,7 +12,37 @@
 #include "convergence.h"
 #include "json_writer.h"
 #include "simulate.h"
+#include "stability_theory.h"
 #include "stepbench/scene_load.h"
+
+/* The linear theory beside a measured limit: "theory" is "limit" (with
+ * theory_dt), "unconditional", "never" or null, and theory_basis says why. */
+static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
+{
+    sb_linear_rates rates;
+    char err[256];
+    sb_json_key(j, "theory");
+    if (sb_linear_rates_of(s, &rates, err, sizeof err) != 0) {
+        sb_json_null(j);
+        sb_json_key(j, "theory_basis");
+        sb_json_string(j, err);
+        return;
+    }
+    const sb_stability_theory t = sb_stability_theory_for(c->engine, c->method, &rates);
+    static const char *const names[] = {NULL, "limit", "unconditional", "never"};
+    if (names[t.kind])
+        sb_json_string(j, names[t.kind]);
+    else
+        sb_json_null(j);
+    if (t.kind == SB_THEORY_LIMIT) {
+        sb_json_key(j, "theory_dt");
+        sb_json_number(j, t.limit_dt);
+    }
+    sb_json_key(j, "theory_basis");
+    sb_json_string(j, t.basis);
+    sb_json_key(j, "omega_max");
+    sb_json_number(j, rates.omega_max);
+}
 
 int sb_case_grow(sb_pair_output *out, size_t capacity);
 
@@ -55,8 +85,13 @@ static double whole_step(double duration, double dt)
     return duration / steps;
 }
 
-/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no. */
-static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, char *why, size_t why_size)
+/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
+ * -1 when the case cannot run (why says so). A step that fails part-way
+ * (an implicit solve not converging at a large dt) means the method cannot
+ * take that step: not bounded, and the first such reason is kept in
+ * step_failure so the record says the limit was set by it. */
+static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, char *why, size_t why_size,
+                   char *step_failure, size_t step_failure_size)
 {
     const double steps = fmax(2000.0, ceil(s->duration / dt));
     sb_run_config cfg = sb_run_config_default();
@@ -69,11 +104,78 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
         snprintf(why, why_size, "%s", err);
         return -1;
     }
-    const int ok = r.status == SB_RUN_OK;
-    if (r.status == SB_RUN_SKIPPED || r.status == SB_RUN_FAILED)
+    const sb_run_status status = r.status;
+    int verdict = status == SB_RUN_OK;
+    if (status == SB_RUN_FAILED && strncmp(r.detail, "step ", 5) == 0) {
+        if (!*step_failure)
+            snprintf(step_failure, step_failure_size, "at dt = %.6g s: %s", dt, r.detail);
+    } else if (status == SB_RUN_SKIPPED || status == SB_RUN_FAILED) {
         snprintf(why, why_size, "%s", r.detail);
+        verdict = -1;
+    }
     sb_run_result_free(&r);
-    return r.status == SB_RUN_SKIPPED || r.status == SB_RUN_FAILED ? -1 : ok;
+    return verdict;
+}
+
+/* The largest stable dt of a case (stability and stiffness kinds): from
+ * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
+static void stability_search(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
+{
+    char err[512], step_failure[512] = "";
+    double hi = whole_step(s->duration, c->dt_max), lo = 0.0;
+    int b = bounded(e, c->method, s, hi, err, sizeof err, step_failure, sizeof step_failure);
+    if (b < 0) {
+        status(j, strstr(err, "cannot express") ? "skipped" : "failed", err);
+    } else if (b == 1) {
+        status(j, "ok", "bounded at dt_max: the limit is above it");
+        sb_json_key(j, "limit_dt");
+        sb_json_null(j);
+        sb_json_key(j, "bounded_at");
+        sb_json_number(j, hi);
+        write_theory(j, c, s);
+    } else {
+        int runs = 1;
+        for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
+            b = bounded(e, c->method, s, lo, err, sizeof err, step_failure, sizeof step_failure);
+            if (b != 0)
+                break;
+            hi = lo;
+        }
+        while (b == 1 && (hi - lo) > 0.01 * lo) {
+            const double mid = 0.5 * (lo + hi);
+            const int bm = bounded(e, c->method, s, mid, err, sizeof err, step_failure, sizeof step_failure);
+            ++runs;
+            if (bm < 0) {
+                b = -1;
+                break;
+            }
+            if (bm)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        if (b != 1) {
+            status(j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
+        } else {
+            sb_reference ref;
+            const int has_ref = sb_reference_detect(s, &ref, NULL, 0) != SB_FORM_NONE;
+            status(j, "ok", "");
+            sb_json_key(j, "limit_dt");
+            sb_json_number(j, lo);
+            sb_json_key(j, "unbounded_dt");
+            sb_json_number(j, hi);
+            sb_json_key(j, "criterion");
+            sb_json_string(j, has_ref ? "finite and within 10 x the scene size of the closed form"
+                                       : "finite (no closed form: divergence only)");
+            sb_json_key(j, "runs");
+            sb_json_integer(j, runs);
+            if (*step_failure) {
+                sb_json_key(j, "step_failure");  /* the limit is where steps stop succeeding */
+                sb_json_string(j, step_failure);
+            }
+            write_theory(j, c, s);
+        }
+    }
 }
 
 int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
@@ -233,55 +335,18 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 sb_json_number(&j, sw.wall_ns[k]);
             sb_json_end_array(&j);
         }
-    } else { /* stability: bracket from dt_max down by halves, then bisect to 1 % */
-        double hi = whole_step(s.duration, c->dt_max), lo = 0.0;
-        int b = bounded(e, c->method, &s, hi, err, sizeof err);
-        if (b < 0) {
-            status(&j, strstr(err, "cannot express") ? "skipped" : "failed", err);
-        } else if (b == 1) {
-            status(&j, "ok", "bounded at dt_max: the limit is above it");
-            sb_json_key(&j, "limit_dt");
-            sb_json_null(&j);
-            sb_json_key(&j, "bounded_at");
-            sb_json_number(&j, hi);
+    } else if (c->kind == SB_CASE_STIFFNESS) {
+        if (s.spring_count == 0) {
+            status(&j, "failed", "the scene has no springs for the stiffness sweep");
         } else {
-            int runs = 1;
-            for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
-                b = bounded(e, c->method, &s, lo, err, sizeof err);
-                if (b != 0)
-                    break;
-                hi = lo;
-            }
-            while (b == 1 && (hi - lo) > 0.01 * lo) {
-                const double mid = 0.5 * (lo + hi);
-                const int bm = bounded(e, c->method, &s, mid, err, sizeof err);
-                ++runs;
-                if (bm < 0) {
-                    b = -1;
-                    break;
-                }
-                if (bm)
-                    lo = mid;
-                else
-                    hi = mid;
-            }
-            if (b != 1) {
-                status(&j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
-            } else {
-                sb_reference ref;
-                const int has_ref = sb_reference_detect(&s, &ref, NULL, 0) != SB_FORM_NONE;
-                status(&j, "ok", "");
-                sb_json_key(&j, "limit_dt");
-                sb_json_number(&j, lo);
-                sb_json_key(&j, "unbounded_dt");
-                sb_json_number(&j, hi);
-                sb_json_key(&j, "criterion");
-                sb_json_string(&j, has_ref ? "finite and within 10 x the scene size of the closed form"
-                                           : "finite (no closed form: divergence only)");
-                sb_json_key(&j, "runs");
-                sb_json_integer(&j, runs);
-            }
+            for (size_t i = 0; i < s.spring_count; ++i)
+                s.springs[i].k = c->stiffness;
+            sb_json_key(&j, "k");
+            sb_json_number(&j, c->stiffness);
+            stability_search(&j, e, c, &s);
         }
+    } else {
+        stability_search(&j, e, c, &s);
     }
     sb_scene_free(&s);
     sb_json_end_object(&j);
@@ -298,7 +363,7 @@ int sb_case_grow(sb_pair_output *out, size_t capacity)
     return 0;
 }
 
-void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir)
+void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir, int jobs)
 {
     char cpu[256] = "unknown", commit[64] = "unknown", line[512];
     FILE *f = fopen("/proc/cpuinfo", "r");
@@ -333,6 +398,8 @@ void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, 
     sb_json_string(&j, "machine");
     sb_json_key(&j, "suite");
     sb_json_string(&j, suite);
+    sb_json_key(&j, "jobs");  /* cases at once: above 1, timings shared the cores */
+    sb_json_integer(&j, jobs);
     sb_json_key(&j, "cpu");
     sb_json_string(&j, cpu);
     sb_json_key(&j, "cores");

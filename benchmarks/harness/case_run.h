@@ -17,7 +17,7 @@ extern "C" {
 int sb_run_case(const sb_case *c, const sb_host *host, FILE *out);
 
 /// The machine record, the first line of a results file (no newline).
-void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir);
+void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir, int jobs);
 
 #ifdef __cplusplus
 }

@@ -11,8 +11,8 @@
 
 const char *sb_case_kind_name(sb_case_kind k)
 {
-    static const char *const names[] = {"accuracy", "convergence", "stability", "pairs"};
-    return (unsigned)k < 4 ? names[k] : "unknown";
+    static const char *const names[] = {"accuracy", "convergence", "stability", "pairs", "stiffness"};
+    return (unsigned)k < 5 ? names[k] : "unknown";
 }
 
 typedef struct ctx {
@@ -121,17 +121,19 @@ static int integer(ctx *c, json_t *o, const char *path, const char *key, long lo
     return 0;
 }
 
-/* The dt list of an accuracy group: [h, ...] or {"from", "to", "count"}. */
-static int dt_list(ctx *c, json_t *g, const char *path, double *dts, size_t *count)
+/* A sweep: the dt list of an accuracy group or the k list of a stiffness
+ * group, [v, ...] or a geometric {"from", "to", "count"}. */
+static int sweep_list(ctx *c, json_t *g, const char *path, const char *key, double *dts, size_t *count)
 {
     char p[256];
-    snprintf(p, sizeof p, "%s.dt", path);
-    json_t *j = json_object_get(g, "dt");
+    snprintf(p, sizeof p, "%s.%s", path, key);
+    json_t *j = json_object_get(g, key);
+    const char *noun = strcmp(key, "dt") == 0 ? "steps" : "stiffnesses";
     if (!j)
-        return fail(c, p, "missing; expected a list of steps or {\"from\", \"to\", \"count\"}");
+        return fail(c, p, "missing; expected a list of %s or {\"from\", \"to\", \"count\"}", noun);
     if (json_is_array(j)) {
         if (json_array_size(j) == 0 || json_array_size(j) > 64)
-            return fail(c, p, "expected 1 to 64 steps, got %zu", json_array_size(j));
+            return fail(c, p, "expected 1 to 64 %s, got %zu", noun, json_array_size(j));
         for (size_t i = 0; i < json_array_size(j); ++i) {
             json_t *e = json_array_get(j, i);
             if (!json_is_number(e) || !(json_number_value(e) > 0.0) || !isfinite(json_number_value(e))) {
@@ -145,7 +147,7 @@ static int dt_list(ctx *c, json_t *g, const char *path, double *dts, size_t *cou
         return 0;
     }
     if (!json_is_object(j))
-        return fail(c, p, "expected a list of steps or {\"from\", \"to\", \"count\"}, got %s", type_name(j));
+        return fail(c, p, "expected a list of %s or {\"from\", \"to\", \"count\"}, got %s", noun, type_name(j));
     static const char *const keys[] = {"from", "to", "count", NULL};
     double from, to;
     long long n;
@@ -165,21 +167,21 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     snprintf(path, sizeof path, "groups[%zu]", index);
     if (!json_is_object(g))
         return fail(c, path, "expected an object, got %s", type_name(g));
-    static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", NULL};
+    static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", NULL};
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
-                                       "dt_max", "n", "dim", NULL};
+                                       "dt_max", "n", "dim", "k", NULL};
     json_t *jk = json_object_get(g, "kind");
     char p[256];
     snprintf(p, sizeof p, "%s.kind", path);
     int kind = -1;
     if (!json_is_string(jk))
-        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"pairs\", got %s",
+        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", got %s",
                     jk ? type_name(jk) : "nothing");
     for (int k = 0; kinds[k]; ++k)
         if (strcmp(json_string_value(jk), kinds[k]) == 0)
             kind = k;
     if (kind < 0)
-        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"pairs\", got \"%s\"",
+        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", got \"%s\"",
                     json_string_value(jk));
     if (check_keys(c, g, path, keys))
         return -1;
@@ -191,7 +193,9 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         integer(c, g, path, "levels", 4, 32, 12, &levels) || positive(c, g, path, "dt_max", 0, 1.0, &dt_max) ||
         integer(c, g, path, "dim", 2, 3, 3, &dim))
         return -1;
-    if (kind == SB_CASE_ACCURACY && dt_list(c, g, path, dts, &dt_count))
+    if (kind == SB_CASE_ACCURACY && sweep_list(c, g, path, "dt", dts, &dt_count))
+        return -1;
+    if (kind == SB_CASE_STIFFNESS && sweep_list(c, g, path, "k", dts, &dt_count))
         return -1;
     /* scenes (or sizes, for pairs) */
     json_t *items = json_object_get(g, kind == SB_CASE_PAIRS ? "n" : "scenes");
@@ -262,10 +266,17 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", list[m].name);
-                    if (kind == SB_CASE_ACCURACY) {
+                    if (kind == SB_CASE_ACCURACY || kind == SB_CASE_STIFFNESS) {
                         for (size_t d = 0; d < dt_count; ++d) {
-                            k.dt = dts[d];
-                            snprintf(k.id, sizeof k.id, "accuracy|%s|%s|%s|dt=%.6g", k.scene_name, engine, k.method, k.dt);
+                            if (kind == SB_CASE_ACCURACY) {
+                                k.dt = dts[d];
+                                snprintf(k.id, sizeof k.id, "accuracy|%s|%s|%s|dt=%.6g", k.scene_name, engine, k.method,
+                                         k.dt);
+                            } else {
+                                k.stiffness = dts[d];
+                                snprintf(k.id, sizeof k.id, "stiffness|%s|%s|%s|k=%.6g|max=%.6g", k.scene_name, engine,
+                                         k.method, k.stiffness, k.dt_max);
+                            }
                             if (push_case(s, cap, &k))
                                 return fail(c, pmi, "out of memory");
                         }

@@ -1,5 +1,5 @@
 /* stepbench harness — benchmark suites: a JSON file of case groups, each
- * a kind (accuracy, convergence, stability, pairs) over scenes x engines x
+ * a kind (accuracy, convergence, stability, stiffness, pairs) over scenes x engines x
  * methods x a dt sweep (or sizes), expanded into single cases with stable
  * ids so a results file can be resumed. */
 #ifndef STEPBENCH_SUITE_H
@@ -17,7 +17,8 @@ typedef enum sb_case_kind {
     SB_CASE_ACCURACY = 0,    ///< one run at one dt: error, run time
     SB_CASE_CONVERGENCE = 1, ///< a dt sweep and its fitted order
     SB_CASE_STABILITY = 2,   ///< the largest stable dt, bracketed and bisected to 1 %
-    SB_CASE_PAIRS = 3        ///< pair-query build and query time at one n
+    SB_CASE_PAIRS = 3,       ///< pair-query build and query time at one n
+    SB_CASE_STIFFNESS = 4    ///< the stability limit with every spring's k set to one value of a sweep
 } sb_case_kind;
 
 const char *sb_case_kind_name(sb_case_kind kind);
@@ -33,7 +34,8 @@ typedef struct sb_case {
     int repeats;           ///< accuracy, pairs: runs whose median time is kept
     long long base_steps;  ///< convergence: steps at the coarsest dt
     int levels;            ///< convergence: dt values, each half the previous
-    double dt_max;         ///< stability: the largest dt tried
+    double dt_max;         ///< stability, stiffness: the largest dt tried
+    double stiffness;      ///< stiffness: k given to every spring, N/m
     long long n;           ///< pairs: spheres
     int dim;               ///< pairs: 2 or 3
 } sb_case;
