@@ -109,7 +109,7 @@ class Report:
         if not rows:
             self.para("(none)")
             return
-        self.md.append("| " + " | ".join(header) + " |")
+        self.md.append("| " + " | ".join(h.replace("|", "\\|") for h in header) + " |")
         self.md.append("|" + "---|" * len(header))
         for r in rows:
             self.md.append("| " + " | ".join(str(x).replace("|", "\\|") for x in r) + " |")  # case ids hold |
@@ -223,6 +223,39 @@ def render(r, machines, cases, out):
                  for c in sorted((c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"
                                   and c.get("max_pos") is not None),
                                  key=lambda c: (c["scene"], label(c), -c["dt"]))])
+
+    # energy against time (conservative scenes)
+    energy = defaultdict(list)
+    for c in cases:
+        if c.get("kind") == "accuracy" and c.get("status") == "ok" and c.get("energy_rel"):
+            energy[c["scene"]].append(c)
+    if energy:
+        r.heading("Energy against time")
+        r.para("Relative energy error (E(t) − E₀)/|E₀| of each engine/method on the scenes that conserve energy, "
+               "at one dt per scene (the middle of the sweep), from an extra untimed run sampled at 41 points. "
+               "Symplectic Euler and Verlet keep it bounded and oscillating; implicit midpoint conserves this "
+               "quadratic energy to round-off; RK4 and BDF2 lose it slowly, backward Euler fast; forward Euler "
+               "gains it.")
+        for scene, cs in sorted(energy.items()):
+            dts = sorted({c["dt"] for c in cs})
+            middle = dts[len(dts) // 2]
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+            chosen = sorted((c for c in cs if c["dt"] == middle), key=label)
+            for i, c in enumerate(chosen):
+                ax.plot(c["energy_t"], c["energy_rel"], style(label(c)), markersize=3, color=COLOURS(i % 20),
+                        label=label(c))
+            ax.set_yscale("symlog", linthresh=1e-8)
+            ax.set_xlabel("t (s)")
+            ax.set_ylabel("(E − E₀)/|E₀|")
+            ax.set_title(f"{scene}, dt = {middle:.3g} s")
+            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+            r.figure(fig, f"energy_{scene}", f"{scene}: energy against time at dt = {middle:.3g} s")
+        r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"],
+                [[c["scene"], label(c), f"{c['dt']:.3g}", f"{max(abs(x) for x in c['energy_rel']):.3e}",
+                  f"{c['energy_rel'][-1]:.3e}"]
+                 for scene, cs in sorted(energy.items())
+                 for c in sorted((c for c in cs if c["dt"] == sorted({x["dt"] for x in cs})[len({x["dt"] for x in cs}) // 2]),
+                                 key=label)])
 
     # convergence
     conv = [c for c in cases if c.get("kind") == "convergence" and c.get("status") == "ok"]

@@ -36,13 +36,16 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_EQ(files_in(out), (std::set<std::string>{
                                  "README.md", "index.html", "accuracy_spring_oscillator.png",
                                  "accuracy_spring_oscillator.svg", "convergence_damped_oscillator.png",
-                                 "convergence_damped_oscillator.svg", "stiffness_damped_oscillator.png",
+                                 "convergence_damped_oscillator.svg", "energy_spring_oscillator.png",
+                                 "energy_spring_oscillator.svg", "stiffness_damped_oscillator.png",
                                  "stiffness_damped_oscillator.svg", "pairs.png", "pairs.svg"}));
     const std::string md = slurp(out / "README.md");
     EXPECT_TRUE(has(md, "| Test CPU 9000 | 2 | 24.0 | gcc 12.2.0 |")) << md;
     EXPECT_TRUE(has(md, "Cases ran one at a time")) << md;  // the fixture's record has no --jobs above 1
     EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.400–2.600 |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/verlet | 1.987 | 2 | 0.1 … 0.025 |")) << md;
+    // energy at the sweep's middle dt: the largest |E - E0|/|E0| and the last value
+    EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.02 | 2.500e-06 | -2.500e-06 |")) << md;
     // measured beside theory: 1.9921875 / 2 = 0.996
     EXPECT_TRUE(has(md, "| drag_decay | core/euler | 1.992 | 2.012 | 2 | 0.996 | 2/k, k = c/m = 1 1/s |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/symplectic_euler | 1e+04 | 0.0195 | 0.02 | 0.975 |")) << md;

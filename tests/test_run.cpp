@@ -202,3 +202,35 @@ TEST_F(Cli, StiffnessSweepFollowsTheLinearLimit)
     for (auto &kv : by_id)
         json_decref(kv.second);
 }
+
+// The energy series of an accuracy case on a conservative scene, checked
+// against RK4's closed form on the oscillator: R(z) = 1 + z + z^2/2 + z^3/6 +
+// z^4/24 gives |R(i h w)|^2 = 1 - (h w)^6/72 + (h w)^8/576, so after n steps
+// E/E0 = |R|^(2n) exactly (spring_oscillator: linear along the spring, w = 10 rad/s).
+TEST_F(Cli, AccuracyCasesRecordEnergyAgainstTime)
+{
+    const fs::path out = dir / "out.jsonl";
+    ASSERT_EQ(run({"run", "smoke", "--out", out.string()}).status, 0);
+    std::istringstream in(slurp(out));
+    std::string line;
+    json_t *rk4 = nullptr;
+    while (std::getline(in, line)) {
+        json_t *j = parse(line);
+        const char *id = j ? json_string_value(json_object_get(j, "case")) : nullptr;
+        if (id && std::string(id) == "accuracy|spring_oscillator|core|rk4|dt=0.01")
+            rk4 = j;
+        else if (j)
+            json_decref(j);
+    }
+    ASSERT_NE(rk4, nullptr);
+    json_t *t = json_object_get(rk4, "energy_t"), *e = json_object_get(rk4, "energy_rel");
+    ASSERT_EQ(json_array_size(t), 41u);
+    ASSERT_EQ(json_array_size(e), 41u);
+    EXPECT_EQ(json_number_value(json_array_get(e, 0)), 0.0);
+    for (size_t k = 0; k < 41; ++k) {
+        const double steps = json_number_value(json_array_get(t, k)) / 0.01;
+        const double expected = std::pow(1.0 - std::pow(0.1, 6) / 72.0 + std::pow(0.1, 8) / 576.0, steps) - 1.0;
+        EXPECT_NEAR(json_number_value(json_array_get(e, k)), expected, 1e-6 * std::fabs(expected) + 1e-15) << k;
+    }
+    json_decref(rk4);
+}

@@ -13,6 +13,7 @@
 #include "json_writer.h"
 #include "simulate.h"
 #include "stability_theory.h"
+#include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
 
 /* The linear theory beside a measured limit: "theory" is "limit" (with
@@ -115,6 +116,34 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
     }
     sb_run_result_free(&r);
     return verdict;
+}
+
+/* Energy against time for a conservative scene: one more run, untimed,
+ * sampled at 41 points, (E(t) - E0) / |E0| at each — the report's energy
+ * plot. Omitted when E0 = 0 (no scale) or the run does not complete. */
+static void write_energy_series(sb_json *j, const sb_engine *e, const char *method, const sb_scene *s, double dt)
+{
+    sb_run_config cfg = sb_run_config_default();
+    cfg.dt = dt;
+    cfg.samples = 41;
+    sb_run_result r;
+    char err[256];
+    if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0)
+        return;
+    const double e0 = r.sample_count ? sb_scene_energy(s, r.x, r.v) : 0.0;
+    if (r.status == SB_RUN_OK && e0 != 0.0) {
+        sb_json_key(j, "energy_t");
+        sb_json_array(j);
+        for (size_t k = 0; k < r.sample_count; ++k)
+            sb_json_number(j, r.t[k]);
+        sb_json_end_array(j);
+        sb_json_key(j, "energy_rel");
+        sb_json_array(j);
+        for (size_t k = 0; k < r.sample_count; ++k)
+            sb_json_number(j, (sb_scene_energy(s, r.x + k * r.dof, r.v + k * r.dof) - e0) / fabs(e0));
+        sb_json_end_array(j);
+    }
+    sb_run_result_free(&r);
 }
 
 /* The largest stable dt of a case (stability and stiffness kinds): from
@@ -297,6 +326,8 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 else
                     sb_json_null(&j);
             }
+            if (r.status == SB_RUN_OK && sb_scene_conserves_energy(&s))
+                write_energy_series(&j, e, c->method, &s, dt);
             sb_run_result_free(&r);
         }
     } else if (c->kind == SB_CASE_CONVERGENCE) {
