@@ -13,9 +13,10 @@ static const char help[] =
     "\n"
     "Writes DIR/README.md and DIR/index.html (one offline page, plots embedded)\n"
     "with the plots beside them as PNG and SVG: error against run time with the\n"
-    "Pareto front, convergence with fitted orders, stability limits, pair-query\n"
-    "time against n with fitted exponents, the machine record, and every\n"
-    "skipped, crashed, timed-out or failed case with its reason. Several\n"
+    "Pareto front, energy against time, convergence with fitted orders,\n"
+    "stability limits beside their linear theory, stability against stiffness,\n"
+    "pair-query time against n with fitted exponents, the machine record, and\n"
+    "every skipped, crashed, timed-out or failed case with its reason. Several\n"
     "results files (shards) merge. Uses matplotlib in the project's virtual\n"
     "environment ($STEPBENCH_PYTHON, else .venv/bin/python, made by setup.sh).\n";
 
