@@ -59,6 +59,16 @@ def style(name):
     return MARKERS.get(name.split("/")[0], "o-")
 
 
+def limit_cell(c):
+    """A measured stability limit, or "> dt_max" when none was found below it."""
+    return f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at'):.4g}"
+
+
+def ratio_cell(c):
+    """Measured limit over the theoretical one, where both exist."""
+    return f"{c['limit_dt'] / c['theory_dt']:.3f}" if c.get("limit_dt") and c.get("theory_dt") else "—"
+
+
 def theory_cell(c):
     """The stability theory of a case as a table cell."""
     kind = c.get("theory")
@@ -236,11 +246,14 @@ def render(r, machines, cases, out):
                "Symplectic Euler and Verlet keep it bounded and oscillating; implicit midpoint conserves this "
                "quadratic energy to round-off; RK4 and BDF2 lose it slowly, backward Euler fast; forward Euler "
                "gains it.")
+        rows = []
         for scene, cs in sorted(energy.items()):
             dts = sorted({c["dt"] for c in cs})
             middle = dts[len(dts) // 2]
             fig, ax = plt.subplots(figsize=(7, 4.5))
             chosen = sorted((c for c in cs if c["dt"] == middle), key=label)
+            rows += [[scene, label(c), f"{c['dt']:.3g}", f"{max(abs(x) for x in c['energy_rel']):.3e}",
+                      f"{c['energy_rel'][-1]:.3e}"] for c in chosen]
             for i, c in enumerate(chosen):
                 ax.plot(c["energy_t"], c["energy_rel"], style(label(c)), markersize=3, color=COLOURS(i % 20),
                         label=label(c))
@@ -250,12 +263,7 @@ def render(r, machines, cases, out):
             ax.set_title(f"{scene}, dt = {middle:.3g} s")
             ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
             r.figure(fig, f"energy_{scene}", f"{scene}: energy against time at dt = {middle:.3g} s")
-        r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"],
-                [[c["scene"], label(c), f"{c['dt']:.3g}", f"{max(abs(x) for x in c['energy_rel']):.3e}",
-                  f"{c['energy_rel'][-1]:.3e}"]
-                 for scene, cs in sorted(energy.items())
-                 for c in sorted((c for c in cs if c["dt"] == sorted({x["dt"] for x in cs})[len({x["dt"] for x in cs}) // 2]),
-                                 key=label)])
+        r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"], rows)
 
     # convergence
     conv = [c for c in cases if c.get("kind") == "convergence" and c.get("status") == "ok"]
@@ -298,9 +306,8 @@ def render(r, machines, cases, out):
                "the theory, so a damped scene can be stable somewhat beyond it.")
         r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "theory (s)",
                  "measured / theory", "theory basis", "criterion"],
-                [[c["scene"], label(c), f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at'):.4g}",
-                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c),
-                  f"{c['limit_dt'] / c['theory_dt']:.3f}" if c.get("limit_dt") and c.get("theory_dt") else "—",
+                [[c["scene"], label(c), limit_cell(c),
+                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c), ratio_cell(c),
                   c.get("theory_basis", ""),
                   c.get("criterion", "") + (f"; steps failed at larger dt (first {c['step_failure']})" if c.get("step_failure") else "")]
                  for c in sorted(stab, key=lambda c: (c["scene"], label(c)))])
@@ -338,9 +345,7 @@ def render(r, machines, cases, out):
             ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
             r.figure(fig, f"stiffness_{scene}", f"{scene}: stability limit against stiffness")
         r.table(["scene", "engine/method", "k (N/m)", "largest stable dt (s)", "theory (s)", "measured / theory"],
-                [[c["scene"], label(c), f"{c['k']:.4g}",
-                  f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at'):.4g}", theory_cell(c),
-                  f"{c['limit_dt'] / c['theory_dt']:.3f}" if c.get("limit_dt") and c.get("theory_dt") else "—"]
+                [[c["scene"], label(c), f"{c['k']:.4g}", limit_cell(c), theory_cell(c), ratio_cell(c)]
                  for c in sorted(stiff, key=lambda c: (c["scene"], label(c), c["k"]))])
 
     # pairs

@@ -38,6 +38,23 @@ std::multimap<std::string, std::string> cases_of(const fs::path &results, int *m
     return out;
 }
 
+// Every case line of a results file, parsed, by id (the caller decrefs).
+std::map<std::string, json_t *> records_by_id(const fs::path &results)
+{
+    std::map<std::string, json_t *> by_id;
+    std::istringstream in(slurp(results));
+    std::string line;
+    while (std::getline(in, line)) {
+        json_t *j = parse(line);
+        const char *id = j ? json_string_value(json_object_get(j, "case")) : nullptr;
+        if (id)
+            by_id[id] = j;
+        else if (j)
+            json_decref(j);
+    }
+    return by_id;
+}
+
 }  // namespace
 
 TEST_F(Cli, CrashesAndHangsAreRecordedAndTheSuiteGoesOn)
@@ -166,16 +183,7 @@ TEST_F(Cli, StiffnessSweepFollowsTheLinearLimit)
     const fs::path out = dir / "out.jsonl";
     const Result r = run({"run", suite, "--out", out.string()});
     ASSERT_EQ(r.status, 0) << r.err;
-    std::map<std::string, json_t *> by_id;
-    std::istringstream in(slurp(out));
-    std::string line;
-    while (std::getline(in, line)) {
-        json_t *j = parse(line);
-        if (j && json_object_get(j, "case"))
-            by_id[json_string_value(json_object_get(j, "case"))] = j;
-        else if (j)
-            json_decref(j);
-    }
+    std::map<std::string, json_t *> by_id = records_by_id(out);
     ASSERT_EQ(by_id.size(), 4u);
     const char *se100 = "stiffness|spring_oscillator|core|symplectic_euler|k=100|max=8";
     const char *se1e4 = "stiffness|spring_oscillator|core|symplectic_euler|k=10000|max=8";
@@ -211,17 +219,8 @@ TEST_F(Cli, AccuracyCasesRecordEnergyAgainstTime)
 {
     const fs::path out = dir / "out.jsonl";
     ASSERT_EQ(run({"run", "smoke", "--out", out.string()}).status, 0);
-    std::istringstream in(slurp(out));
-    std::string line;
-    json_t *rk4 = nullptr;
-    while (std::getline(in, line)) {
-        json_t *j = parse(line);
-        const char *id = j ? json_string_value(json_object_get(j, "case")) : nullptr;
-        if (id && std::string(id) == "accuracy|spring_oscillator|core|rk4|dt=0.01")
-            rk4 = j;
-        else if (j)
-            json_decref(j);
-    }
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    json_t *rk4 = by_id["accuracy|spring_oscillator|core|rk4|dt=0.01"];
     ASSERT_NE(rk4, nullptr);
     json_t *t = json_object_get(rk4, "energy_t"), *e = json_object_get(rk4, "energy_rel");
     ASSERT_EQ(json_array_size(t), 41u);
@@ -232,5 +231,6 @@ TEST_F(Cli, AccuracyCasesRecordEnergyAgainstTime)
         const double expected = std::pow(1.0 - std::pow(0.1, 6) / 72.0 + std::pow(0.1, 8) / 576.0, steps) - 1.0;
         EXPECT_NEAR(json_number_value(json_array_get(e, k)), expected, 1e-6 * std::fabs(expected) + 1e-15) << k;
     }
-    json_decref(rk4);
+    for (auto &kv : by_id)
+        json_decref(kv.second);
 }

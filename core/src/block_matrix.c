@@ -180,13 +180,6 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
             inv_diag[i * d + c] = a > 0.0 ? 1.0 / a : 1.0;
         }
     }
-    /* r = b - A x0 from the caller's initial guess in x */
-    sb_block_matrix_apply(A, x, q);
-    for (size_t i = 0; i < N; ++i) {
-        r[i] = b[i] - q[i];
-        z[i] = inv_diag[i] * r[i];
-        p[i] = z[i];
-    }
     double b_max = 0.0;
     for (size_t i = 0; i < N; ++i)
         b_max = fmax(b_max, fabs(b[i]));
@@ -204,15 +197,18 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
      * x / s with |b / s| ~ 1, s a power of two so the scaling is exact. */
     int b_exponent;
     frexp(b_max, &b_exponent);
-    for (size_t i = 0; i < N; ++i) {
+    for (size_t i = 0; i < N; ++i)
         x[i] = ldexp(x[i], -b_exponent);
-        r[i] = ldexp(r[i], -b_exponent);
-        z[i] = ldexp(z[i], -b_exponent);
+    /* r = b/s - A x0/s from the caller's initial guess in x */
+    sb_block_matrix_apply(A, x, q);
+    double scaled_b_norm = 0.0;
+    for (size_t i = 0; i < N; ++i) {
+        const double scaled_b = ldexp(b[i], -b_exponent);
+        scaled_b_norm += scaled_b * scaled_b;
+        r[i] = scaled_b - q[i];
+        z[i] = inv_diag[i] * r[i];
         p[i] = z[i];
     }
-    double scaled_b_norm = 0.0;
-    for (size_t i = 0; i < N; ++i)
-        scaled_b_norm += ldexp(b[i], -b_exponent) * ldexp(b[i], -b_exponent);
     scaled_b_norm = sqrt(scaled_b_norm);
     double rz = dot(r, z, N), rr = dot(r, r, N);
     for (int it = 0;; ++it) {
