@@ -4,6 +4,7 @@ add_library(stepbench_harness STATIC
   harness/simulate.c
   harness/fit.c
   harness/convergence.c
+  harness/converged_reference.c
   harness/json_writer.c
   harness/run_json.c
   harness/atomic_file.c

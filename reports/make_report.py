@@ -207,9 +207,18 @@ def render(r, machines, cases, out):
             acc[c["scene"]][label(c)].append((c["wall_ns"] / 1e6, c["max_pos"], c["dt"]))
     if acc:
         r.heading("Error against run time")
-        r.para("Max position error against the closed form, against the wall time of the stepping loop (median "
-               "over repeats), one curve per engine/method traced by dt; the Pareto front (no other point both "
-               "faster and more accurate) is the dashed line.")
+        r.para("Max position error against the scene's reference (its closed form, or where it has none the "
+               "core's rk4 at a step that halving changes by less than 1e-10 of the scene size; the table below "
+               "says which), against the wall time of the stepping loop (median over repeats), one curve per "
+               "engine/method traced by dt; the Pareto front (no other point both faster and more accurate) is "
+               "the dashed line.")
+        references = {}
+        for c in cases:
+            if c.get("kind") == "accuracy" and c.get("reference"):
+                have = references.get(c["scene"])
+                if have is None or have.startswith("none") and not c["reference"].startswith("none"):
+                    references[c["scene"]] = c["reference"]
+        r.table(["scene", "reference"], [[scene, ref] for scene, ref in sorted(references.items())])
         for scene, curves in sorted(acc.items()):
             fig, ax = plt.subplots(figsize=(7, 4.5))
             everything = []

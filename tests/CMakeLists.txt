@@ -21,6 +21,7 @@ set(STEPBENCH_TEST_DEFS
 add_executable(stepbench_tests
   test_forces.cpp
   test_reference.cpp
+  test_converged_reference.cpp
   test_scene_load.cpp
   test_generators.cpp
   test_fit.cpp

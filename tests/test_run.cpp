@@ -234,3 +234,32 @@ TEST_F(Cli, AccuracyCasesRecordEnergyAgainstTime)
     for (auto &kv : by_id)
         json_decref(kv.second);
 }
+
+TEST_F(Cli, ScenesWithoutAClosedFormAreMeasuredAgainstTheConvergedReference)
+{
+    // chain has no closed form: its accuracy cases name the converged rk4
+    // reference, keep it in references/ beside the results (one file, for
+    // every case), and rk4's error falls 16x when dt halves.
+    const fs::path suite = dir / "chain.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "chain", "groups": [{"kind": "accuracy", "scenes": ["chain"],
+        "engines": {"core": ["rk4", "symplectic_euler"]}, "dt": [0.002, 0.001], "repeats": 1}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    ASSERT_EQ(by_id.size(), 4u);
+    for (auto &kv : by_id) {
+        const char *ref = json_string_value(json_object_get(kv.second, "reference"));
+        ASSERT_NE(ref, nullptr) << kv.first;
+        EXPECT_EQ(std::string(ref).rfind("converged: core rk4 at dt = ", 0), 0u) << ref;
+        EXPECT_EQ(json_integer_value(json_object_get(kv.second, "reference_times")), 21) << kv.first;
+    }
+    const double coarse = json_number_value(json_object_get(by_id["accuracy|chain|core|rk4|dt=0.002"], "max_pos"));
+    const double fine = json_number_value(json_object_get(by_id["accuracy|chain|core|rk4|dt=0.001"], "max_pos"));
+    EXPECT_NEAR(std::log2(coarse / fine), 4.0, 0.15) << coarse << " " << fine;
+    size_t files = 0;
+    for (const auto &f : fs::directory_iterator(dir / "references"))
+        files += f.path().extension() == ".json";
+    EXPECT_EQ(files, 1u);
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}

@@ -21,7 +21,7 @@
 
 static const char help[] =
     "usage: stepbench run SUITE [--out results.jsonl] [--resume] [--engines a,b]\n"
-    "                     [--timeout S] [--shard i/n] [--jobs N]\n"
+    "                     [--timeout S] [--shard i/n] [--jobs N] [--references DIR]\n"
     "\n"
     "Runs every case of SUITE (benchmarks/suites/*.json, or a path), each in\n"
     "its own worker process, and appends one JSON line per case to the results\n"
@@ -36,6 +36,9 @@ static const char help[] =
     "  --timeout S    seconds per case (default 600)\n"
     "  --shard i/n    only every n-th case, starting at the i-th (1-based)\n"
     "  --jobs N       workers at once (default 1: timing cases run alone)\n"
+    "  --references DIR\n"
+    "                 cache of converged rk4 references, one file per scene\n"
+    "                 content hash (default: references/ beside FILE)\n"
     "\n"
     "Progress goes to stderr: a bar with counts and ETA on a terminal (cases\n"
     "that are not ok get a line of their own), a line per case otherwise.\n";
@@ -167,7 +170,7 @@ static void outcome_line(const sb_case *c, const char *status, const char *detai
 
 int sb_cmd_run(int argc, char **argv)
 {
-    const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL;
+    const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL, *references = NULL;
     int resume = 0;
     long long timeout = 600, shard_i = 1, shard_n = 1, jobs = 1;
     sb_cli_plugins plugins = {0};
@@ -188,7 +191,7 @@ int sb_cmd_run(int argc, char **argv)
         }
         if (a[0] == '-') {
             if (strcmp(a, "--out") && strcmp(a, "--engines") && strcmp(a, "--timeout") && strcmp(a, "--shard") &&
-                strcmp(a, "--jobs"))
+                strcmp(a, "--jobs") && strcmp(a, "--references"))
                 return sb_cli_usage("run", "unknown option %s", a);
             if (i + 1 >= argc)
                 return sb_cli_usage("run", "%s needs a value", a);
@@ -197,6 +200,8 @@ int sb_cmd_run(int argc, char **argv)
                 out_path = v;
             } else if (strcmp(a, "--engines") == 0) {
                 engines = v;
+            } else if (strcmp(a, "--references") == 0) {
+                references = v;
             } else if (strcmp(a, "--timeout") == 0) {
                 if (sb_cli_integer(v, 1, 100000000, &timeout) != 0)
                     return sb_cli_usage("run", "--timeout: expected seconds >= 1, got \"%s\"", v);
@@ -225,6 +230,14 @@ int sb_cmd_run(int argc, char **argv)
                  strstr(suite_path, ".json") ? "" : ".json");
         suite_path = resolved;
     }
+    char reference_dir[1100];
+    if (!references) {
+        const char *slash = strrchr(out_path, '/');
+        snprintf(reference_dir, sizeof reference_dir, "%.*sreferences", slash ? (int)(slash - out_path + 1) : 0,
+                 out_path);
+        references = reference_dir;
+    }
+    sb_case_set_reference_cache(references);
     sb_host host = {0};
     sb_cli_load_plugins(&plugins, &host);
     char err[1024];

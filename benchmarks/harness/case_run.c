@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "convergence.h"
+#include "converged_reference.h"
 #include "json_writer.h"
 #include "simulate.h"
 #include "stability_theory.h"
@@ -46,6 +47,50 @@ static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
 }
 
 int sb_case_grow(sb_pair_output *out, size_t capacity);
+
+static const char *reference_cache_dir = NULL;
+
+void sb_case_set_reference_cache(const char *dir)
+{
+    reference_cache_dir = dir;
+}
+
+/* Errors of an accuracy case on a scene without a closed form, against the
+ * converged rk4 table (converged_reference.h); `reference` says which, or
+ * why there is none. */
+typedef struct converged_errors {
+    int ok;
+    char reference[384];
+    double max_pos, rms_pos, scene_size;
+    size_t times;
+} converged_errors;
+
+static converged_errors measure_converged(const sb_host *host, const sb_engine *e, const char *method,
+                                          const sb_scene *s, double dt)
+{
+    converged_errors out = {0};
+    const sb_loaded_engine *core = sb_host_find(host, "core");
+    sb_converged_reference ref;
+    char err[320];
+    if (s->reference == SB_REFERENCE_NONE) {
+        snprintf(out.reference, sizeof out.reference, "none: the scene turns references off");
+        return out;
+    }
+    if (sb_converged_reference_get(core ? &core->engine : NULL, s, reference_cache_dir, &ref, err, sizeof err) != 0) {
+        snprintf(out.reference, sizeof out.reference, "none: %s", err);
+        return out;
+    }
+    if (sb_converged_reference_compare(&ref, &core->engine, e, method, NULL, 0, s, dt, &out.max_pos, &out.rms_pos,
+                                       &out.times, err, sizeof err) != 0) {
+        snprintf(out.reference, sizeof out.reference, "none: %s", err);
+    } else {
+        out.ok = 1;
+        out.scene_size = sb_converged_reference_size(&ref, s);
+        sb_converged_reference_describe(&ref, out.reference, sizeof out.reference);
+    }
+    sb_converged_reference_free(&ref);
+    return out;
+}
 
 static int compare_u64(const void *a, const void *b)
 {
@@ -298,7 +343,19 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
             status(&j, "failed", err);
         } else {
             qsort(walls, (size_t)runs, sizeof(uint64_t), compare_u64);
-            status(&j, sb_run_status_name(r.status), r.detail);
+            converged_errors ce = {0};
+            if (!r.has_reference && r.status == SB_RUN_OK)
+                ce = measure_converged(host, e, c->method, &s, dt);
+            if (ce.ok && !(ce.max_pos <= 10.0 * ce.scene_size)) {
+                /* the bound of DESIGN.md §6, as sb_simulate applies it to closed forms */
+                char detail[256];
+                snprintf(detail, sizeof detail,
+                         "position error %.3g m exceeds 10 x the scene size (%.3g m) of the converged reference",
+                         ce.max_pos, ce.scene_size);
+                status(&j, "unstable", detail);
+            } else {
+                status(&j, sb_run_status_name(r.status), r.detail);
+            }
             sb_json_key(&j, "dt");
             sb_json_number(&j, dt);
             sb_json_key(&j, "steps");
@@ -316,6 +373,8 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
             sb_json_key(&j, "duration");
             sb_json_number(&j, r.duration);
             if (r.has_reference && r.status != SB_RUN_SKIPPED) {
+                sb_json_key(&j, "reference");
+                sb_json_string(&j, r.reference);
                 sb_json_key(&j, "max_pos");
                 sb_json_number(&j, r.max_pos);
                 sb_json_key(&j, "rms_pos");
@@ -325,6 +384,22 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                     sb_json_number(&j, r.energy_drift);
                 else
                     sb_json_null(&j);
+            } else if (r.status == SB_RUN_OK) {
+                sb_json_key(&j, "reference");
+                sb_json_string(&j, ce.reference);
+                if (ce.ok) {
+                    sb_json_key(&j, "max_pos");
+                    sb_json_number(&j, ce.max_pos);
+                    sb_json_key(&j, "rms_pos");
+                    sb_json_number(&j, ce.rms_pos);
+                    sb_json_key(&j, "reference_times");
+                    sb_json_integer(&j, (long long)ce.times);
+                    sb_json_key(&j, "energy_drift");
+                    if (r.has_energy)
+                        sb_json_number(&j, r.energy_drift);
+                    else
+                        sb_json_null(&j);
+                }
             }
             if (r.status == SB_RUN_OK && sb_scene_conserves_energy(&s))
                 write_energy_series(&j, e, c->method, &s, dt);

@@ -16,6 +16,10 @@ extern "C" {
 /// figures}. Returns 0 when a line was written (any status).
 int sb_run_case(const sb_case *c, const sb_host *host, FILE *out);
 
+/// Where accuracy cases keep converged references (converged_reference.h);
+/// NULL (the default): computed in memory for every case.
+void sb_case_set_reference_cache(const char *dir);
+
 /// The machine record, the first line of a results file (no newline).
 void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir, int jobs);
 

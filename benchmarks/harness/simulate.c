@@ -157,6 +157,14 @@ static int64_t replay_first_failure(const sb_engine *e, const char *method, cons
     return found;
 }
 
+/* The step of sample i: the configured list, or spread evenly over the run. */
+static int64_t sample_step_of(const sb_run_config *cfg, int64_t i, int64_t samples, int64_t steps)
+{
+    if (cfg->sample_steps)
+        return cfg->sample_steps[i];
+    return (int64_t)llround((double)i * (double)steps / (double)(samples - 1));
+}
+
 void sb_run_result_free(sb_run_result *r)
 {
     free(r->t);
@@ -186,12 +194,22 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     }
     const int64_t steps = (int64_t)steps_d;
     int64_t samples = cfg->samples >= 0 ? cfg->samples : scene->samples;
-    if (samples == 1) {
+    if (cfg->sample_steps) {
+        samples = (int64_t)cfg->sample_step_count;
+        for (size_t i = 0; i < cfg->sample_step_count; ++i) {
+            if (cfg->sample_steps[i] < 0 || cfg->sample_steps[i] > steps ||
+                (i > 0 && cfg->sample_steps[i] <= cfg->sample_steps[i - 1])) {
+                snprintf(err, err_size, "sample step %lld (index %zu) is not increasing within [0, %lld]",
+                         (long long)cfg->sample_steps[i], i, (long long)steps);
+                return -1;
+            }
+        }
+    } else if (samples == 1) {
         snprintf(err, err_size, "samples must be 0 or at least 2 (both ends included), got 1");
         return -1;
-    }
-    if (samples > steps + 1)
+    } else if (samples > steps + 1) {
         samples = steps + 1; /* a sample at every step is all there is */
+    }
     r->steps = steps;
     r->dt = dt;
     r->duration = duration;
@@ -292,8 +310,7 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
             r->steps_taken = at;
             break;
         }
-        const int64_t sample_step =
-            next_sample < samples ? (int64_t)llround((double)next_sample * (double)steps / (double)(samples - 1)) : -1;
+        const int64_t sample_step = next_sample < samples ? sample_step_of(cfg, next_sample, samples, steps) : -1;
         const int is_sample = sample_step == k;
         if (is_sample) {
             const size_t s = r->sample_count++;
@@ -320,8 +337,7 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         }
         /* Step, timed, up to the next checkpoint. */
         int64_t stop = k + interval;
-        const int64_t following = next_sample < samples
-            ? (int64_t)llround((double)next_sample * (double)steps / (double)(samples - 1)) : steps;
+        const int64_t following = next_sample < samples ? sample_step_of(cfg, next_sample, samples, steps) : steps;
         stop = following < stop ? following : stop;
         stop = steps < stop ? steps : stop;
         t0 = now_ns();

@@ -29,6 +29,10 @@ typedef struct sb_run_config {
     const sb_option *options;
     size_t option_count;
     int64_t check_interval;    ///< steps between finiteness/bound checks; default 256
+    /* Explicit sample steps (strictly increasing, each in [0, steps]);
+     * when set they replace the uniform `samples`. */
+    const int64_t *sample_steps;
+    size_t sample_step_count;
 } sb_run_config;
 
 sb_run_config sb_run_config_default(void);
