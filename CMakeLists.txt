@@ -23,6 +23,17 @@ option(STEPBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 if(STEPBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(SB_KEEP_PLUGINS_LOADED)
+endif()
+# libFuzzer targets for the loaders (tests/fuzz); needs clang. Everything is
+# instrumented for coverage and built with ASan and UBSan.
+option(STEPBENCH_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(STEPBENCH_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STEPBENCH_FUZZ needs clang (CC=clang CXX=clang++), not ${CMAKE_C_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 # Where things land: bin/stepbench, plugins/*.so (found as ../plugins).

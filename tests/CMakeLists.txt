@@ -38,6 +38,7 @@ add_executable(stepbench_tests
   test_pair_engines.cpp
   test_mesh.cpp
   test_run.cpp
+  test_refused_input.cpp
   test_report.cpp)
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
 target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
@@ -54,3 +55,48 @@ target_compile_definitions(abi_minor_host PRIVATE SB_ABI_MINOR=7 _POSIX_C_SOURCE
 target_link_libraries(abi_minor_host PRIVATE stepbench_core ${CMAKE_DL_LIBS})
 add_test(NAME abi.host_with_other_minor_loads_core
          COMMAND abi_minor_host ${STEPBENCH_PLUGIN_DIR}/sb_engine_core.so)
+
+# Memcheck: a short simulate on every engine, and a pair query, under
+# valgrind (label "valgrind", run apart by .ci/run: `ctest -L valgrind`).
+# Leaks count when definite; Debian's libraries' one-time allocations are
+# "still reachable" and do not. Not in sanitizer builds (ASan and valgrind
+# do not mix).
+find_program(VALGRIND valgrind)
+if(VALGRIND AND NOT STEPBENCH_SANITIZE)
+  set(SCENES ${PROJECT_SOURCE_DIR}/benchmarks/scenes)
+  set(MEMCHECK ${VALGRIND} --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite
+      --show-leak-kinds=definite --quiet)
+  set(MEMCHECK_CASES
+    "core|rk4|spring_oscillator|0.01"
+    "core|implicit_euler|cloth|0.01"
+    "core|implicit_euler_1step|stiff_chain|0.001"
+    "core|rk4|sphere_rain|0.01"
+    "ode|forces|chain|0.01"
+    "ode|dball|chain|0.01"
+    "ode|forces|bouncing_ball|0.01"
+    "bullet|forces|chain|0.01"
+    "bullet|spring6dof|chain|0.01"
+    "bullet|forces|bouncing_ball|0.01"
+    "box2d|forces|chain_2d|0.01"
+    "box2d|distance_joint|chain_2d|0.01"
+    "box2d|forces|bouncing_ball_2d|0.01")
+  foreach(spec IN LISTS MEMCHECK_CASES)
+    string(REPLACE "|" ";" parts "${spec}")
+    list(GET parts 0 engine)
+    list(GET parts 1 method)
+    list(GET parts 2 scene)
+    list(GET parts 3 dt)
+    if(engine STREQUAL "core" OR TARGET sb_engine_${engine})
+      add_test(NAME memcheck.simulate.${engine}.${method}.${scene}
+               COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> simulate ${SCENES}/${scene}.json
+                       --engine ${engine} --method ${method} --dt ${dt} --duration 0.2 --samples 3)
+      set_tests_properties(memcheck.simulate.${engine}.${method}.${scene} PROPERTIES LABELS valgrind TIMEOUT 600)
+    endif()
+  endforeach()
+  add_test(NAME memcheck.pairs.core.sphere_tree
+           COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> pairs ${SCENES}/sphere_cloud_1e4.json --engine core
+                   --method sphere_tree)
+  set_tests_properties(memcheck.pairs.core.sphere_tree PROPERTIES LABELS valgrind TIMEOUT 600)
+endif()
+
+add_subdirectory(fuzz)

@@ -395,10 +395,11 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
             broadphase = std::make_unique<btDbvtBroadphase>();
         btDefaultCollisionConfiguration configuration;
         btCollisionDispatcher dispatcher(&configuration);
+        std::vector<btBroadphaseProxy *> proxies(n);
         for (size_t i = 0; i < n; ++i) {
             const btVector3 centre = centre_of(c, dim, i), half(r[i], r[i], r[i]);
-            broadphase->createProxy(centre - half, centre + half, SPHERE_SHAPE_PROXYTYPE, (void *)(uintptr_t)i, 1, 1,
-                                    &dispatcher);
+            proxies[i] = broadphase->createProxy(centre - half, centre + half, SPHERE_SHAPE_PROXYTYPE,
+                                                 (void *)(uintptr_t)i, 1, 1, &dispatcher);
         }
         t1 = sb_adapter_now_ns();
         broadphase->calculateOverlappingPairs(&dispatcher);
@@ -409,6 +410,9 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
             filter.candidate((uint32_t)(uintptr_t)array[k].m_pProxy0->m_clientObject,
                              (uint32_t)(uintptr_t)array[k].m_pProxy1->m_clientObject);
         t2 = sb_adapter_now_ns();
+        // btDbvtBroadphase's destructor does not free its proxies.
+        for (btBroadphaseProxy *p : proxies)
+            broadphase->destroyProxy(p, &dispatcher);
     } else {
         std::snprintf(err, err_size, "engine bullet has no pair method \"%s\" (dbvt, dbvt_optimized, dbvt_broadphase, axis_sweep)",
                       method);

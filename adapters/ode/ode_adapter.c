@@ -65,6 +65,15 @@ struct sb_instance {
 
 static int ode_initialised;
 
+/* ODE keeps per-thread scratch memory after dWorldStep until dCloseODE;
+ * the module that initialised ODE closes it when it is unloaded, or the
+ * memory is lost with the module (valgrind and LeakSanitizer say so). */
+__attribute__((destructor)) static void ode_close_on_unload(void)
+{
+    if (ode_initialised)
+        dCloseODE();
+}
+
 static void set_joint_softness(sb_instance *inst, double h)
 {
     for (size_t k = 0; k < inst->scene->spring_count; ++k) {

@@ -173,7 +173,8 @@ int sb_cmd_pairs(int argc, char **argv)
         }
     }
     if (rc == SB_EXIT_OK) {
-        qsort(out.pairs, out.count, 2 * sizeof(uint32_t), compare_pairs);
+        if (out.count) /* a skipped query has no array */
+            qsort(out.pairs, out.count, 2 * sizeof(uint32_t), compare_pairs);
         qsort(build, (size_t)repeat, sizeof(uint64_t), compare_u64);
         qsort(query, (size_t)repeat, sizeof(uint64_t), compare_u64);
         const uint64_t b = build[repeat / 2], q = query[repeat / 2];

@@ -152,9 +152,12 @@ const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name
 
 void sb_host_close(sb_host *host)
 {
-    for (size_t i = 0; i < host->count; ++i)
+#ifndef SB_KEEP_PLUGINS_LOADED /* sanitizer builds keep them, so leak reports can name plugin frames */
+    for (size_t i = 0; i < host->count; ++i) {
         if (host->engines[i].handle)
             dlclose(host->engines[i].handle);
+    }
+#endif
     free(host->engines);
     memset(host, 0, sizeof *host);
 }

@@ -5,6 +5,7 @@
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -305,14 +306,51 @@ int sb_suite_load(const char *path, const sb_host *host, const char *scenes_dir,
                   size_t err_size)
 {
     memset(s, 0, sizeof *s);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, err_size, "%s: cannot read: %s", path, strerror(errno));
+        return -1;
+    }
+    char *text = NULL;
+    size_t length = 0, capacity = 0;
+    for (;;) {
+        if (length + 4096 > capacity) {
+            capacity = 2 * (length + 4096);
+            char *grown = realloc(text, capacity);
+            if (!grown) {
+                free(text);
+                fclose(f);
+                snprintf(err, err_size, "%s: cannot read: out of memory", path);
+                return -1;
+            }
+            text = grown;
+        }
+        const size_t got = fread(text + length, 1, capacity - length, f);
+        length += got;
+        if (got == 0)
+            break;
+    }
+    const int read_error = ferror(f);
+    fclose(f);
+    if (read_error) {
+        free(text);
+        snprintf(err, err_size, "%s: cannot read: read error", path);
+        return -1;
+    }
+    const int rc = sb_suite_parse(text, length, path, host, scenes_dir, s, err, err_size);
+    free(text);
+    return rc;
+}
+
+int sb_suite_parse(const char *text, size_t length, const char *path, const sb_host *host, const char *scenes_dir,
+                   sb_suite *s, char *err, size_t err_size)
+{
+    memset(s, 0, sizeof *s);
     ctx c = {path, err, err_size};
     json_error_t jerr;
-    json_t *root = json_load_file(path, JSON_REJECT_DUPLICATES, &jerr);
+    json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES, &jerr);
     if (!root) {
-        if (jerr.line < 0)
-            snprintf(err, err_size, "%s: cannot read: %s", path, jerr.text);
-        else
-            snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", path, jerr.line, jerr.column, jerr.text);
+        snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", path, jerr.line, jerr.column, jerr.text);
         return -1;
     }
     int rc = 0;

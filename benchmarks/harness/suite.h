@@ -53,6 +53,9 @@ typedef struct sb_suite {
 /// message "FILE: json.path: expected ..." in err.
 int sb_suite_load(const char *path, const sb_host *host, const char *scenes_dir, sb_suite *suite, char *err,
                   size_t err_size);
+/// The same from text in memory; `label` names it in messages.
+int sb_suite_parse(const char *text, size_t length, const char *label, const sb_host *host, const char *scenes_dir,
+                   sb_suite *suite, char *err, size_t err_size);
 void sb_suite_free(sb_suite *suite);
 
 #ifdef __cplusplus

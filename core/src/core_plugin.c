@@ -351,7 +351,8 @@ static sb_status core_pairs(const char *method, size_t n, int dim, const double 
         snprintf(err, err_size, "out of memory in the pair query of %zu spheres", n);
         return SB_ERR_NOMEM;
     }
-    memcpy(out->pairs, list.pairs, sizeof(uint32_t) * 2 * list.count);
+    if (list.count) /* no pairs: both may be NULL */
+        memcpy(out->pairs, list.pairs, sizeof(uint32_t) * 2 * list.count);
     out->count = list.count;
     out->build_ns = t1 - t0;
     out->query_ns = t2 - t1;
@@ -402,7 +403,8 @@ static sb_status core_mesh_pairs(const char *method, const sb_mesh_view *va, con
         snprintf(err, err_size, "out of memory in the mesh query");
         return SB_ERR_NOMEM;
     }
-    memcpy(out->pairs, list.pairs, sizeof(uint32_t) * 2 * list.count);
+    if (list.count) /* no pairs: both may be NULL */
+        memcpy(out->pairs, list.pairs, sizeof(uint32_t) * 2 * list.count);
     out->count = list.count;
     out->build_ns = t1 - t0;
     out->query_ns = t2 - t1;

@@ -35,6 +35,21 @@ int sb_scene_fits_memory(size_t particles, size_t springs, char *err, size_t err
                          + (double)springs * (double)sizeof(sb_spring);
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     const double have = pages > 0 && page > 0 ? (double)pages * (double)page : 0.0;
+    /* STEPBENCH_MEMORY_LIMIT (bytes) lowers the bound, so fuzzing and
+     * tests can hold scenes to what their process may allocate. */
+    const char *limit_text = getenv("STEPBENCH_MEMORY_LIMIT");
+    char *end = NULL;
+    const double limit = limit_text ? strtod(limit_text, &end) : 0.0;
+    if (limit_text && end != limit_text && *end == '\0' && limit > 0.0 && (have <= 0.0 || limit < have)) {
+        if (bytes > limit) {
+            snprintf(err, err_size,
+                     "%zu particles and %zu springs need about %.3g GiB, more than the %.3g GiB "
+                     "STEPBENCH_MEMORY_LIMIT allows",
+                     particles, springs, bytes / 1073741824.0, limit / 1073741824.0);
+            return -1;
+        }
+        return 0;
+    }
     if (have > 0.0 && bytes > have) {
         snprintf(err, err_size,
                  "%zu particles and %zu springs need about %.3g GiB, more than this machine's "

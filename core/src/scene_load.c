@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "generators.h"
 #include "stepbench/reference.h"
@@ -682,6 +683,14 @@ int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene 
                  strstr(jerr.text, "invalid token near '-Inf") ||
                  strstr(jerr.text, "invalid token near '-inf"))
             reason = "NaN and Infinity are not numbers in JSON (numbers must be finite)";
+        else if (strstr(jerr.text, "invalid token near '-'") && jerr.position > 0) {
+            /* "-Infinity": jansson stops at the sign */
+            for (size_t at = (size_t)jerr.position > 2 ? (size_t)jerr.position - 2 : 0;
+                 at < (size_t)jerr.position + 1 && at + 4 <= length; ++at) {
+                if (text[at] == '-' && (strncasecmp(text + at + 1, "inf", 3) == 0 || strncasecmp(text + at + 1, "nan", 3) == 0))
+                    reason = "NaN and Infinity are not numbers in JSON (numbers must be finite)";
+            }
+        }
         snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", label, jerr.line, jerr.column, reason);
         return -1;
     }
