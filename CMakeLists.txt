@@ -17,7 +17,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the core is linked into plugin module
 # the same whatever the compiler decides to fuse.
 add_compile_options(-Wall -Wextra -pedantic -ffp-contract=off)
 # Messages are cut to their buffers on purpose.
-add_compile_options($<$<COMPILE_LANGUAGE:C>:-Wno-format-truncation>)
+add_compile_options($<$<AND:$<COMPILE_LANGUAGE:C>,$<C_COMPILER_ID:GNU>>:-Wno-format-truncation>)
 
 option(STEPBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(STEPBENCH_SANITIZE)

@@ -2,12 +2,16 @@
 # stepbench set-up: installs the Debian packages the project needs (only
 # those missing), configures and builds, then runs what was asked for.
 #
-#   ./setup.sh          install dependencies and build
-#   ./setup.sh main     ... then run the default suite and write its report (reports/default)
-#   ./setup.sh test     ... then run the tests (CTest)
+#   ./setup.sh           install dependencies and build
+#   ./setup.sh main      ... then run the default suite and write its report (reports/default)
+#   ./setup.sh test      ... then run the tests (CTest, the valgrind memcheck label included)
+#   ./setup.sh sanitize  build with ASan + UBSan in build-sanitize and run CTest there
+#   ./setup.sh fuzz      build the loader fuzzers with clang in build-fuzz and fuzz each
+#                        for FUZZ_SECONDS (default 60); a crash fails with its input's path
 #
 # Idempotent: with everything present it installs nothing and the build is
-# incremental. BUILD_DIR (default: build) chooses the build directory.
+# incremental. BUILD_DIR (default: build) chooses the build directory of
+# build, main and test.
 set -euo pipefail
 
 cd "$(dirname "$0")"
@@ -15,9 +19,9 @@ BUILD_DIR=${BUILD_DIR:-build}
 MODE=${1:-build}
 
 case "$MODE" in
-  build|main|test) ;;
-  -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
-  *) echo "setup.sh: unknown mode \"$MODE\" (expected build, main or test)" >&2; exit 2 ;;
+  build|main|test|sanitize|fuzz) ;;
+  -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+  *) echo "setup.sh: unknown mode \"$MODE\" (expected build, main, test, sanitize or fuzz)" >&2; exit 2 ;;
 esac
 
 # Every package comes from Debian 12 (DESIGN.md §8).
@@ -29,6 +33,8 @@ PACKAGES=(
   libtinyobjloader-dev                 # OBJ meshes
   libbenchmark-dev libgtest-dev        # benchmarks, tests
   python3-venv                         # the reports' virtual environment
+  valgrind                             # the memcheck tests
+  clang libclang-rt-14-dev             # libFuzzer (setup.sh fuzz)
 )
 
 missing=()
@@ -52,6 +58,44 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import matplotlib" 2>/dev
   /usr/bin/python3 -m venv .venv >&2
   .venv/bin/pip install -q --disable-pip-version-check "matplotlib==3.11.2" >&2
 fi
+
+case "$MODE" in
+  sanitize)
+    # Plugins stay loaded in this build so leak reports can name their
+    # frames; handle_segv=0 lets the crash tests see their plugin's SIGSEGV.
+    cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTEPBENCH_SANITIZE=ON \
+          -DSTEPBENCH_BENCHMARKS=OFF >&2
+    cmake --build build-sanitize -j 2 >&2
+    ASAN_OPTIONS=handle_segv=0:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build-sanitize --output-on-failure -j 2
+    exit 0 ;;
+  fuzz)
+    CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+          -DSTEPBENCH_FUZZ=ON -DSTEPBENCH_BENCHMARKS=OFF >&2
+    cmake --build build-fuzz -j 2 --target fuzz_scene_loader fuzz_suite_loader >&2
+    seconds=${FUZZ_SECONDS:-60}
+    mkdir -p build-fuzz/artifacts
+    for target in scene suite; do
+      if [ "$target" = scene ]; then seeds=(benchmarks/scenes tests/scenes tests/fuzz/regressions/scene)
+      else seeds=(benchmarks/suites tests/fuzz/regressions/suite); fi
+      corpus=$(mktemp -d)  # new inputs go here, not into the source tree
+      echo "setup.sh: fuzzing the $target loader for $seconds s" >&2
+      # Scenes are held to 256 MiB so a huge generator is refused, not an out-of-memory "crash".
+      if ! STEPBENCH_MEMORY_LIMIT=268435456 "build-fuzz/bin/fuzz_${target}_loader" "$corpus" "${seeds[@]}" \
+             -dict=tests/fuzz/scene.dict -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 \
+             -malloc_limit_mb=1024 -artifact_prefix="build-fuzz/artifacts/$target-" -print_final_stats=1 \
+             > "build-fuzz/fuzz_$target.log" 2>&1; then
+        tail -40 "build-fuzz/fuzz_$target.log" >&2
+        echo "setup.sh: the $target loader fuzzer found a crash: $(ls -t build-fuzz/artifacts/$target-* | head -1);" \
+             "copy it into tests/fuzz/regressions/$target/ and fix it" >&2
+        rm -rf "$corpus"
+        exit 1
+      fi
+      grep -E "stat::number_of_executed_units|stat::new_units_added" "build-fuzz/fuzz_$target.log" >&2 || true
+      rm -rf "$corpus"
+    done
+    exit 0 ;;
+esac
 
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
 cmake --build "$BUILD_DIR" -j 2 >&2

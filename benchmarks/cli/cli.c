@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
+#include "stepbench/scene_load.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -11,12 +13,13 @@
 
 int sb_cli_fail(const char *fmt, ...)
 {
+    char msg[2048];
     va_list ap;
     va_start(ap, fmt);
-    fputs("stepbench: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
+    sb_one_line(msg, sizeof msg); /* file names and values may hold line breaks */
+    fprintf(stderr, "stepbench: %s\n", msg);
     return SB_EXIT_FAIL;
 }
 

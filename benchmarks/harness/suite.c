@@ -1,6 +1,7 @@
 /* Reading, validating and expanding suite files. */
 #define _POSIX_C_SOURCE 200809L
 #include "suite.h"
+#include "stepbench/scene_load.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -30,6 +31,7 @@ static int fail(ctx *c, const char *path, const char *fmt, ...)
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
     snprintf(c->err, c->err_size, "%s: %s: %s", c->file, path, msg);
+    sb_one_line(c->err, c->err_size);
     return -1;
 }
 
@@ -351,6 +353,7 @@ int sb_suite_parse(const char *text, size_t length, const char *path, const sb_h
     json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES, &jerr);
     if (!root) {
         snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", path, jerr.line, jerr.column, jerr.text);
+        sb_one_line(err, err_size);
         return -1;
     }
     int rc = 0;

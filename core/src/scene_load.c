@@ -27,6 +27,26 @@ typedef struct loader {
 
 #define PATH_MAX_LEN 256
 
+void sb_one_line(char *msg, size_t size)
+{
+    if (size == 0)
+        return;
+    char out[2048];
+    size_t o = 0;
+    for (const unsigned char *p = (const unsigned char *)msg; *p && o + 5 < sizeof out; ++p) {
+        if (*p >= 0x20 && *p != 0x7f) {
+            out[o++] = (char)*p;
+        } else if (*p == '\n' || *p == '\t' || *p == '\r') {
+            out[o++] = '\\';
+            out[o++] = *p == '\n' ? 'n' : (*p == '\t' ? 't' : 'r');
+        } else {
+            o += (size_t)snprintf(out + o, sizeof out - o, "\\x%02x", *p);
+        }
+    }
+    out[o] = '\0';
+    snprintf(msg, size, "%s", out);
+}
+
 static int fail(loader *L, const char *path, const char *fmt, ...)
 {
     char msg[512];
@@ -38,6 +58,7 @@ static int fail(loader *L, const char *path, const char *fmt, ...)
         snprintf(L->err, L->err_size, "%s: %s: %s", L->label, path, msg);
     else
         snprintf(L->err, L->err_size, "%s: %s", L->label, msg);
+    sb_one_line(L->err, L->err_size); /* keys and values quote the input */
     return -1;
 }
 
@@ -692,6 +713,7 @@ int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene 
             }
         }
         snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", label, jerr.line, jerr.column, reason);
+        sb_one_line(err, err_size);
         return -1;
     }
     const int rc = read_scene(&L, root, scene);
