@@ -166,6 +166,47 @@ class Report:
         self.files.clear()
 
 
+def extreme_detail(c):
+    """The detail column: the reason, and the digits an offset cost."""
+    text = c.get("status_detail", "")
+    if c.get("digits_lost") is not None:
+        lost = f"{c['digits_lost']:.1f} digits lost against the origin ({c['baseline_max_pos']:.2e} m there)"
+        text = f"{text}; {lost}" if text else lost
+    return text
+
+
+def extreme_summary(members):
+    """One sentence on what the case showed, from its outcomes."""
+    by = defaultdict(list)
+    for c in members:
+        by[c["status"]].append(c)
+    parts = []
+    if by.get("ok"):
+        ok = by["ok"]
+        errors = [c for c in ok if c.get("max_pos") is not None]
+        part = f"{len(ok)} of {len(members)} ran to the end"
+        if errors:
+            best = min(errors, key=lambda c: c["max_pos"])
+            worst = max(errors, key=lambda c: c["max_pos"])
+            part += (f" (error from {best['max_pos']:.1e} m, {label(best)}, to {worst['max_pos']:.1e} m, "
+                     f"{label(worst)})")
+        parts.append(part)
+    for status in ("diverged", "unstable", "failed"):
+        if by.get(status):
+            first = min(by[status], key=lambda c: c.get("steps_taken", 0))
+            names = ", ".join(sorted(label(c) for c in by[status]))
+            parts.append(f"{len(by[status])} {status} ({names}; the first at step {first.get('steps_taken', '?')})")
+    if by.get("rejected"):
+        parts.append(f"{len(by['rejected'])} rejected ({', '.join(sorted(label(c) for c in by['rejected']))})")
+    for status in ("crashed", "timeout"):
+        if by.get(status):
+            parts.append(f"{len(by[status])} {status}")
+    digits = [c["digits_lost"] for c in members if c.get("digits_lost") is not None]
+    if digits:
+        parts.append(f"the offset cost {min(digits):.1f} to {max(digits):.1f} digits")
+    return "Outcome: " + "; ".join(parts) + "."
+
+
 def main():
     parser = argparse.ArgumentParser(prog="stepbench report", description=__doc__.split("\n\n")[0])
     parser.add_argument("results", nargs="+", help="results files from stepbench run")
@@ -380,11 +421,34 @@ def render(r, machines, cases, out):
         r.figure(fig, "pairs", "pair-query time against n")
         r.table(["engine/method", "n", "build (ms)", "query (ms)", "pairs", "fitted exponent"], rows)
 
-    # problems
+    # extreme cases: every outcome is a result
+    extreme = [c for c in cases if c.get("kind") == "extreme"]
+    if extreme:
+        r.heading("Extreme cases")
+        r.para("Each stiff or extreme case on every engine/method that can express it, run once: `ok` with its "
+               "error against the closed form where the scene has one (else the largest displacement from the "
+               "start and the final position), `diverged` or `unstable` at the step it happened, `rejected` with "
+               "the reason the engine or the harness refused it.")
+        groups = defaultdict(list)
+        for c in extreme:
+            groups[(c.get("shows", ""), c["scene"])].append(c)
+        for (shows, scene), members in sorted(groups.items(), key=lambda kv: kv[0][1]):
+            r.para(f"**{scene}** — {shows}. {extreme_summary(members)}")
+            r.table(["engine/method", "dt (s)", "outcome", "max error (m)", "max displacement (m)", "final position",
+                     "detail"],
+                    [[label(c), f"{c['dt']:.3g}" if "dt" in c else "—", c["status"],
+                      f"{c['max_pos']:.3e}" if c.get("max_pos") is not None else "—",
+                      f"{c['max_displacement']:.3e}" if c.get("max_displacement") is not None else "—",
+                      ", ".join(f"{x:.6g}" for x in c["final_x"]) if c.get("final_x") else "—",
+                      extreme_detail(c)]
+                     for c in sorted(members, key=lambda c: (label(c), -c.get("dt", 0)))])
+
+    # problems (an extreme case's diverging is its result, not a problem)
     r.heading("Skipped, crashed, timed-out, failed, diverged and unstable cases")
     r.table(["case", "status", "reason"],
             [[c["case"], c["status"], c.get("status_detail", "")] for c in sorted(cases, key=lambda c: c["case"])
-             if c.get("status") in PROBLEMS or c.get("status") in ("diverged", "unstable")])
+             if c.get("status") in PROBLEMS and c.get("status") != "rejected"
+             or c.get("status") in ("diverged", "unstable") and c.get("kind") != "extreme"])
     r.write(f"stepbench report: {suite}")
     print(f"stepbench report: {len(cases)} cases ({len(ok)} ok) -> {out}/README.md, {out}/index.html")
 

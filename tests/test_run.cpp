@@ -263,3 +263,67 @@ TEST_F(Cli, ScenesWithoutAClosedFormAreMeasuredAgainstTheConvergedReference)
     for (auto &kv : by_id)
         json_decref(kv.second);
 }
+
+TEST_F(Cli, ExtremeCasesRecordEveryOutcome)
+{
+    // Coincident spring ends must not make NaN; k = 1e9 at dt = 1e-3 kills
+    // symplectic Euler (limit 2/omega = 6.3e-5 s) but not backward Euler;
+    // a 2-D engine rejects a 3-D scene with its reason.
+    const fs::path suite = dir / "extreme.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "x", "groups": [
+        {"kind": "extreme", "scenes": ["extreme_coincident_ends"], "engines": {"core": ["rk4", "implicit_euler"]},
+         "dt": [0.01], "shows": "coincident"},
+        {"kind": "extreme", "scenes": ["extreme_stiff_spring"], "engines": {"core": ["symplectic_euler", "implicit_euler"],
+         "box2d": ["forces"]}, "dt": [0.001], "shows": "stiff"},
+        {"kind": "extreme", "scenes": ["extreme_offset"], "engines": {"core": ["rk4"]}, "dt": [0.001],
+         "baseline": "spring_oscillator", "shows": "offset"},
+        {"kind": "extreme", "scenes": ["extreme_offset_2d"], "engines": {"box2d": ["forces"]}, "dt": [0.001],
+         "baseline": "spring_oscillator_2d", "shows": "offset in float"}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    auto status_of = [&](const std::string &id) {
+        json_t *j = by_id[id];
+        return j ? std::string(json_string_value(json_object_get(j, "status"))) : std::string("missing");
+    };
+    for (const char *m : {"rk4", "implicit_euler"}) {
+        const std::string id = std::string("extreme|extreme_coincident_ends|core|") + m + "|dt=0.01";
+        ASSERT_EQ(status_of(id), "ok") << id;
+        json_t *x = json_object_get(by_id[id], "final_x");
+        ASSERT_EQ(json_array_size(x), 3u);
+        for (size_t d = 0; d < 3; ++d)
+            EXPECT_TRUE(std::isfinite(json_number_value(json_array_get(x, d)))) << id;
+        // with no direction the spring has no force: the ends stay exactly put
+        EXPECT_EQ(json_number_value(json_object_get(by_id[id], "max_displacement")), 0.0) << id;
+    }
+    const std::string blown = status_of("extreme|extreme_stiff_spring|core|symplectic_euler|dt=0.001");
+    EXPECT_TRUE(blown == "diverged" || blown == "unstable") << blown;
+    EXPECT_NE(std::string(json_string_value(json_object_get(
+                  by_id["extreme|extreme_stiff_spring|core|symplectic_euler|dt=0.001"], "status_detail")))
+                  .find("at step"),
+              std::string::npos);
+    EXPECT_EQ(status_of("extreme|extreme_stiff_spring|core|implicit_euler|dt=0.001"), "ok");
+    EXPECT_EQ(status_of("extreme|extreme_stiff_spring|box2d|forces|dt=0.001"), "rejected");
+    EXPECT_NE(std::string(json_string_value(json_object_get(by_id["extreme|extreme_stiff_spring|box2d|forces|dt=0.001"],
+                                                            "status_detail")))
+                  .find("cannot express"),
+              std::string::npos);
+    // The 1e6 m offset costs digits, recorded against the run at the origin:
+    // a little in double, where rk4's own error is near the 1e-10 m that
+    // double resolves at 1e6 m; most of them in Box2D's float (a float step
+    // at 1e6 m is 0.0625 m, against a 0.1 m amplitude).
+    for (const char *id : {"extreme|extreme_offset|core|rk4|dt=0.001", "extreme|extreme_offset_2d|box2d|forces|dt=0.001"}) {
+        json_t *offset = by_id[id];
+        ASSERT_NE(offset, nullptr) << id;
+        EXPECT_EQ(status_of(id), "ok") << id;
+        const double lost = json_number_value(json_object_get(offset, "digits_lost"));
+        const double here = json_number_value(json_object_get(offset, "max_pos"));
+        const double origin = json_number_value(json_object_get(offset, "baseline_max_pos"));
+        EXPECT_NEAR(lost, std::log10(here / origin), 1e-12) << id;
+        EXPECT_GT(lost, 0.0) << id;
+    }
+    EXPECT_GT(json_number_value(json_object_get(by_id["extreme|extreme_offset_2d|box2d|forces|dt=0.001"], "max_pos")),
+              1e-2);
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}

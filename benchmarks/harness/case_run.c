@@ -191,6 +191,93 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
     sb_run_result_free(&r);
 }
 
+/* Max over samples and particles of |x(t) - x(0)|: drift and jitter of a
+ * body at rest, how far a deep penetration is pushed out. */
+static double max_displacement(const sb_run_result *r, const sb_scene *s)
+{
+    double worst = 0.0;
+    for (size_t k = 1; k < r->sample_count; ++k) {
+        const double e = sb_max_particle_error(r->x + k * r->dof, r->x, s->particle_count, s->dim);
+        worst = e > worst || e != e ? e : worst;
+    }
+    return worst;
+}
+
+/* One run of a stiff or extreme case, whatever comes of it: ok with its
+ * error, diverged or unstable at a step, rejected (the engine or the
+ * harness refuses the case) with the reason, or a step that failed. */
+static void run_extreme(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
+{
+    const double dt = whole_step(s->duration, c->dt);
+    sb_run_config cfg = sb_run_config_default();
+    cfg.dt = dt;
+    cfg.samples = 101;
+    sb_run_result r;
+    char err[512];
+    sb_json_key(j, "shows");
+    sb_json_string(j, c->shows);
+    if (sb_simulate(e, c->method, s, &cfg, &r, err, sizeof err) != 0) {
+        status(j, "rejected", err);
+        return;
+    }
+    if (r.status == SB_RUN_SKIPPED || (r.status == SB_RUN_FAILED && strncmp(r.detail, "step ", 5) != 0)) {
+        status(j, "rejected", r.detail);
+        sb_run_result_free(&r);
+        return;
+    }
+    status(j, sb_run_status_name(r.status), r.detail);
+    sb_json_key(j, "dt");
+    sb_json_number(j, dt);
+    sb_json_key(j, "steps");
+    sb_json_integer(j, (long long)r.steps);
+    sb_json_key(j, "steps_taken");
+    sb_json_integer(j, (long long)r.steps_taken);
+    sb_json_key(j, "wall_ns");
+    sb_json_integer(j, (long long)r.wall_ns);
+    sb_json_key(j, "reference");
+    sb_json_string(j, r.reference);
+    if (r.has_reference && r.status == SB_RUN_OK) {
+        sb_json_key(j, "max_pos");
+        sb_json_number(j, r.max_pos);
+    }
+    sb_json_key(j, "max_displacement");
+    sb_json_number(j, max_displacement(&r, s));
+    if (r.sample_count > 0) {
+        size_t first = 0; /* the first particle that moves */
+        while (first + 1 < s->particle_count && s->particles[first].fixed)
+            ++first;
+        const double *x = r.x + (r.sample_count - 1) * r.dof + first * (size_t)s->dim;
+        sb_json_key(j, "final_t");
+        sb_json_number(j, r.t[r.sample_count - 1]);
+        sb_json_key(j, "final_x");
+        sb_json_array(j);
+        for (int d = 0; d < s->dim; ++d)
+            sb_json_number(j, x[d]);
+        sb_json_end_array(j);
+    }
+    const double max_pos = r.has_reference && r.status == SB_RUN_OK ? r.max_pos : -1.0;
+    sb_run_result_free(&r);
+    if (c->baseline[0]) {
+        /* the same engine, method and dt on the ordinary scene: how many
+         * digits the extreme version costs */
+        sb_scene b;
+        if (sb_scene_load(c->baseline, &b, err, sizeof err) == 0) {
+            if (sb_simulate(e, c->method, &b, &cfg, &r, err, sizeof err) == 0) {
+                if (r.status == SB_RUN_OK && r.has_reference) {
+                    sb_json_key(j, "baseline_max_pos");
+                    sb_json_number(j, r.max_pos);
+                    if (max_pos > 0.0 && r.max_pos > 0.0) {
+                        sb_json_key(j, "digits_lost");
+                        sb_json_number(j, log10(max_pos / r.max_pos));
+                    }
+                }
+                sb_run_result_free(&r);
+            }
+            sb_scene_free(&b);
+        }
+    }
+}
+
 /* The largest stable dt of a case (stability and stiffness kinds): from
  * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
 static void stability_search(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
@@ -314,8 +401,8 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
     }
     sb_scene s;
     if (sb_scene_load(c->scene, &s, err, sizeof err) != 0) {
-        header(&j, c, e, c->scene);
-        status(&j, "failed", err);
+        header(&j, c, e, c->scene_name);
+        status(&j, c->kind == SB_CASE_EXTREME ? "rejected" : "failed", err);
         sb_json_end_object(&j);
         return 0;
     }
@@ -441,6 +528,8 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 sb_json_number(&j, sw.wall_ns[k]);
             sb_json_end_array(&j);
         }
+    } else if (c->kind == SB_CASE_EXTREME) {
+        run_extreme(&j, e, c, &s);
     } else if (c->kind == SB_CASE_STIFFNESS) {
         if (s.spring_count == 0) {
             status(&j, "failed", "the scene has no springs for the stiffness sweep");

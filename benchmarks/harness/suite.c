@@ -10,11 +10,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 const char *sb_case_kind_name(sb_case_kind k)
 {
-    static const char *const names[] = {"accuracy", "convergence", "stability", "pairs", "stiffness"};
-    return (unsigned)k < 5 ? names[k] : "unknown";
+    static const char *const names[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", "extreme"};
+    return (unsigned)k < 6 ? names[k] : "unknown";
 }
 
 typedef struct ctx {
@@ -170,21 +171,21 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     snprintf(path, sizeof path, "groups[%zu]", index);
     if (!json_is_object(g))
         return fail(c, path, "expected an object, got %s", type_name(g));
-    static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", NULL};
+    static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", "extreme", NULL};
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
-                                       "dt_max", "n", "dim", "k", NULL};
+                                       "dt_max", "n", "dim", "k", "shows", "baseline", NULL};
     json_t *jk = json_object_get(g, "kind");
     char p[256];
     snprintf(p, sizeof p, "%s.kind", path);
     int kind = -1;
     if (!json_is_string(jk))
-        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", got %s",
+        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got %s",
                     jk ? type_name(jk) : "nothing");
     for (int k = 0; kinds[k]; ++k)
         if (strcmp(json_string_value(jk), kinds[k]) == 0)
             kind = k;
     if (kind < 0)
-        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", got \"%s\"",
+        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"%s\"",
                     json_string_value(jk));
     if (check_keys(c, g, path, keys))
         return -1;
@@ -196,8 +197,28 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         integer(c, g, path, "levels", 4, 32, 12, &levels) || positive(c, g, path, "dt_max", 0, 1.0, &dt_max) ||
         integer(c, g, path, "dim", 2, 3, 3, &dim))
         return -1;
-    if (kind == SB_CASE_ACCURACY && sweep_list(c, g, path, "dt", dts, &dt_count))
+    if ((kind == SB_CASE_ACCURACY || kind == SB_CASE_EXTREME) && sweep_list(c, g, path, "dt", dts, &dt_count))
         return -1;
+    char shows[512] = "", baseline[256] = "";
+    for (int t = 0; t < 2; ++t) {
+        const char *key = t ? "baseline" : "shows";
+        json_t *v = json_object_get(g, key);
+        snprintf(p, sizeof p, "%s.%s", path, key);
+        if (v && (kind != SB_CASE_EXTREME || !json_is_string(v)))
+            return fail(c, p, kind != SB_CASE_EXTREME ? "only extreme groups take it" : "expected a string, got %s",
+                        type_name(v));
+        if (v && !t)
+            snprintf(shows, sizeof shows, "%s", json_string_value(v));
+        if (v && t) {
+            const char *name = json_string_value(v);
+            if (strchr(name, '/'))
+                snprintf(baseline, sizeof baseline, "%s", name);
+            else
+                snprintf(baseline, sizeof baseline, "%s/%s.json", scenes_dir, name);
+            if (access(baseline, R_OK) != 0)
+                return fail(c, p, "no scene \"%s\" (looked for %s)", name, baseline);
+        }
+    }
     if (kind == SB_CASE_STIFFNESS && sweep_list(c, g, path, "k", dts, &dt_count))
         return -1;
     /* scenes (or sizes, for pairs) */
@@ -224,6 +245,8 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         k.levels = (int)levels;
         k.dt_max = dt_max;
         k.dim = (int)dim;
+        snprintf(k.shows, sizeof k.shows, "%s", shows);
+        snprintf(k.baseline, sizeof k.baseline, "%s", baseline);
         if (kind == SB_CASE_PAIRS) {
             if (!json_is_integer(item) || json_integer_value(item) < 1 || json_integer_value(item) > 100000000)
                 return fail(c, pi, "expected a number of spheres in [1, 100000000], got %s", type_name(item));
@@ -269,12 +292,12 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", list[m].name);
-                    if (kind == SB_CASE_ACCURACY || kind == SB_CASE_STIFFNESS) {
+                    if (kind == SB_CASE_ACCURACY || kind == SB_CASE_STIFFNESS || kind == SB_CASE_EXTREME) {
                         for (size_t d = 0; d < dt_count; ++d) {
-                            if (kind == SB_CASE_ACCURACY) {
+                            if (kind != SB_CASE_STIFFNESS) {
                                 k.dt = dts[d];
-                                snprintf(k.id, sizeof k.id, "accuracy|%s|%s|%s|dt=%.6g", k.scene_name, engine, k.method,
-                                         k.dt);
+                                snprintf(k.id, sizeof k.id, "%s|%s|%s|%s|dt=%.6g", kinds[kind], k.scene_name, engine,
+                                         k.method, k.dt);
                             } else {
                                 k.stiffness = dts[d];
                                 snprintf(k.id, sizeof k.id, "stiffness|%s|%s|%s|k=%.6g|max=%.6g", k.scene_name, engine,

@@ -18,7 +18,8 @@ typedef enum sb_case_kind {
     SB_CASE_CONVERGENCE = 1, ///< a dt sweep and its fitted order
     SB_CASE_STABILITY = 2,   ///< the largest stable dt, bracketed and bisected to 1 %
     SB_CASE_PAIRS = 3,       ///< pair-query build and query time at one n
-    SB_CASE_STIFFNESS = 4    ///< the stability limit with every spring's k set to one value of a sweep
+    SB_CASE_STIFFNESS = 4,   ///< the stability limit with every spring's k set to one value of a sweep
+    SB_CASE_EXTREME = 5      ///< one run at one dt of a stiff or extreme case: its outcome, whatever it is
 } sb_case_kind;
 
 const char *sb_case_kind_name(sb_case_kind kind);
@@ -36,6 +37,8 @@ typedef struct sb_case {
     int levels;            ///< convergence: dt values, each half the previous
     double dt_max;         ///< stability, stiffness: the largest dt tried
     double stiffness;      ///< stiffness: k given to every spring, N/m
+    char shows[512];       ///< extreme: what the case tests, one sentence
+    char baseline[256];    ///< extreme: the ordinary scene it is compared with ("" for none)
     long long n;           ///< pairs: spheres
     int dim;               ///< pairs: 2 or 3
 } sb_case;
