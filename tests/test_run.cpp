@@ -143,9 +143,9 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
     struct Case { std::string json, message; };
     const std::vector<Case> cases = {
         {R"({"groups": [{"kind": "speed"}]})",
-         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", got \"speed\""},
+         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"speed\""},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"core": ["rk4"]}, "dt": [0.1], "colour": 1}]})",
-         ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k"},
+         ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k, shows, baseline"},
         {R"({"groups": [{"kind": "stiffness", "scenes": ["damped_oscillator"], "engines": {"core": ["rk4"]}}]})",
          ": groups[0].k: missing; expected a list of stiffnesses or {\"from\", \"to\", \"count\"}"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["nowhere"], "engines": {"core": ["rk4"]}, "dt": [0.1]}]})",
