@@ -78,7 +78,8 @@ def theory_cell(c):
 
 
 def label(c):
-    return f"{c['engine']}/{c['method']}"
+    options = "".join(f" {k}={v}" for k, v in (c.get("options") or {}).items())
+    return f"{c['engine']}/{c['method']}{options}"
 
 
 def pareto(points):
@@ -180,6 +181,10 @@ def extreme_summary(members):
     by = defaultdict(list)
     for c in members:
         by[c["status"]].append(c)
+    several_dt = len({c.get("dt") for c in members}) > 1
+
+    def named(c):  # the table's label, with the step when the group has several
+        return f"{label(c)} at {c['dt']:.3g} s" if several_dt and "dt" in c else label(c)
     parts = []
     if by.get("ok"):
         ok = by["ok"]
@@ -188,16 +193,29 @@ def extreme_summary(members):
         if errors:
             best = min(errors, key=lambda c: c["max_pos"])
             worst = max(errors, key=lambda c: c["max_pos"])
-            part += (f" (error from {best['max_pos']:.1e} m, {label(best)}, to {worst['max_pos']:.1e} m, "
-                     f"{label(worst)})")
+            part += (f" (error from {best['max_pos']:.1e} m, {named(best)}, to {worst['max_pos']:.1e} m, "
+                     f"{named(worst)})")
+        finals = [c for c in ok if c.get("final_x")]
+        if not errors and finals:
+            # no closed form: where the runs ended, on the axis they disagree most
+            axis = max(range(len(finals[0]["final_x"])),
+                       key=lambda d: max(c["final_x"][d] for c in finals) - min(c["final_x"][d] for c in finals))
+            lo = min(finals, key=lambda c: c["final_x"][axis])
+            hi = max(finals, key=lambda c: c["final_x"][axis])
+            name = "xyz"[axis]
+            if hi["final_x"][axis] - lo["final_x"][axis] > 1e-9 * max(1.0, abs(hi["final_x"][axis])):
+                part += (f"; final {name} from {lo['final_x'][axis]:.4g} m ({named(lo)}) to "
+                         f"{hi['final_x'][axis]:.4g} m ({named(hi)})")
+            else:
+                part += "; every one ends at (" + ", ".join(f"{x:.6g}" for x in lo["final_x"]) + ") m"
         parts.append(part)
     for status in ("diverged", "unstable", "failed"):
         if by.get(status):
             first = min(by[status], key=lambda c: c.get("steps_taken", 0))
-            names = ", ".join(sorted(label(c) for c in by[status]))
+            names = ", ".join(sorted(named(c) for c in by[status]))
             parts.append(f"{len(by[status])} {status} ({names}; the first at step {first.get('steps_taken', '?')})")
     if by.get("rejected"):
-        parts.append(f"{len(by['rejected'])} rejected ({', '.join(sorted(label(c) for c in by['rejected']))})")
+        parts.append(f"{len(by['rejected'])} rejected ({', '.join(sorted(named(c) for c in by['rejected']))})")
     for status in ("crashed", "timeout"):
         if by.get(status):
             parts.append(f"{len(by[status])} {status}")

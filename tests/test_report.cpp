@@ -59,6 +59,16 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_TRUE(has(md, "core\\|euler\\|dt=0.02 | unstable | position error 12 m")) << md;
     // an unstable run is not a point on the error-against-time plot
     EXPECT_FALSE(has(md, "| spring_oscillator | core/euler |")) << md;
+    // Extreme cases: their table and sentence, every outcome a result (a
+    // diverging extreme case is not listed among the problems).
+    EXPECT_TRUE(has(md, "## Extreme cases")) << md;
+    EXPECT_TRUE(has(md, "| bullet/forces ccd=on | 0.001 | ok | — | 1.500e+00 | -2.001, 0, 0 |  |")) << md;
+    EXPECT_TRUE(has(md, "| ode/forces ccd=on | — | rejected | — | — | — | engine ode has no continuous collision "
+                        "detection (ccd=on) |")) << md;
+    EXPECT_TRUE(has(md, "**extreme_tunnelling** — a thin wall. Outcome: 1 of 2 ran to the end; every one ends at "
+                        "(-2.001, 0, 0) m; 1 rejected (ode/forces ccd=on).")) << md;
+    EXPECT_TRUE(has(md, "**extreme_stiff_spring** — k = 1e9. Outcome: 1 diverged (core/rk4; the first at step 7).")) << md;
+    EXPECT_FALSE(has(md, "| extreme\\|extreme_stiff_spring")) << md;
     const std::string page = slurp(out / "index.html");
     EXPECT_TRUE(has(page, "<img src=\"data:image/png;base64,")) << "plots must be embedded: the page is offline";
     EXPECT_TRUE(has(page, "<td>1.250e-07</td>"));

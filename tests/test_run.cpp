@@ -145,7 +145,7 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
         {R"({"groups": [{"kind": "speed"}]})",
          ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"speed\""},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"core": ["rk4"]}, "dt": [0.1], "colour": 1}]})",
-         ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k, shows, baseline"},
+         ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k, shows, baseline, options"},
         {R"({"groups": [{"kind": "stiffness", "scenes": ["damped_oscillator"], "engines": {"core": ["rk4"]}}]})",
          ": groups[0].k: missing; expected a list of stiffnesses or {\"from\", \"to\", \"count\"}"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["nowhere"], "engines": {"core": ["rk4"]}, "dt": [0.1]}]})",
@@ -326,4 +326,61 @@ TEST_F(Cli, ExtremeCasesRecordEveryOutcome)
               1e-2);
     for (auto &kv : by_id)
         json_decref(kv.second);
+}
+
+TEST_F(Cli, TunnellingWithAndWithoutContinuousCollisionDetection)
+{
+    // 1000 m/s at a thin wall, 1 m per step, no step landing in the wall:
+    // the core's back-up finds the crossing and projection does not; each
+    // engine tunnels without its continuous collision detection and bounces
+    // with it; ODE has none and rejects ccd=on with its reason.
+    const fs::path suite = dir / "tunnel.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "t", "groups": [
+        {"kind": "extreme", "scenes": ["extreme_tunnelling", "extreme_tunnelling_project"],
+         "engines": {"core": ["rk4"]}, "dt": [0.001]},
+        {"kind": "extreme", "scenes": ["extreme_tunnelling"], "engines": {"ode": ["forces"], "bullet": ["forces"]},
+         "dt": [0.001], "options": {"ccd": "off"}},
+        {"kind": "extreme", "scenes": ["extreme_tunnelling"], "engines": {"ode": ["forces"], "bullet": ["forces"]},
+         "dt": [0.001], "options": {"ccd": "on"}},
+        {"kind": "extreme", "scenes": ["extreme_tunnelling_2d"], "engines": {"box2d": ["forces"]},
+         "dt": [0.001], "options": {"ccd": "off"}},
+        {"kind": "extreme", "scenes": ["extreme_tunnelling_2d"], "engines": {"box2d": ["forces"]},
+         "dt": [0.001], "options": {"ccd": "on"}}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    auto final_x = [&](const std::string &id) {
+        json_t *j = by_id[id];
+        EXPECT_NE(j, nullptr) << id;
+        return j ? json_number_value(json_array_get(json_object_get(j, "final_x"), 0)) : NAN;
+    };
+    EXPECT_LT(final_x("extreme|extreme_tunnelling|core|rk4|dt=0.001"), 0.0);
+    EXPECT_GT(final_x("extreme|extreme_tunnelling_project|core|rk4|dt=0.001"), 0.01);
+    EXPECT_GT(final_x("extreme|extreme_tunnelling|ode|forces|dt=0.001|ccd=off"), 0.01);
+    EXPECT_GT(final_x("extreme|extreme_tunnelling|bullet|forces|dt=0.001|ccd=off"), 0.01);
+    EXPECT_LT(final_x("extreme|extreme_tunnelling|bullet|forces|dt=0.001|ccd=on"), 0.0);
+    EXPECT_GT(final_x("extreme|extreme_tunnelling_2d|box2d|forces|dt=0.001|ccd=off"), 0.05);
+    EXPECT_LT(final_x("extreme|extreme_tunnelling_2d|box2d|forces|dt=0.001|ccd=on"), 0.0);
+    json_t *ode_on = by_id["extreme|extreme_tunnelling|ode|forces|dt=0.001|ccd=on"];
+    ASSERT_NE(ode_on, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(ode_on, "status")), "rejected");
+    EXPECT_STREQ(json_string_value(json_object_get(ode_on, "status_detail")),
+                 "engine ode has no continuous collision detection (ccd=on)");
+    EXPECT_STREQ(json_string_value(json_object_get(json_object_get(ode_on, "options"), "ccd")), "on");
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+
+    // Options belong to accuracy and extreme groups only, and must be strings or numbers.
+    std::ofstream(suite, std::ios::trunc) << R"({"groups": [{"kind": "stability", "scenes": ["drag_decay"],
+        "engines": {"core": ["rk4"]}, "options": {"tol": 1e-6}}]})";
+    Result bad = run({"run", suite.string(), "--out", (dir / "bad.jsonl").string()});
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err, "stepbench: " + suite.string() + ": groups[0].options: only accuracy and extreme groups take options\n");
+    std::ofstream(suite, std::ios::trunc) << R"({"groups": [{"kind": "accuracy", "scenes": ["drag_decay"],
+        "engines": {"core": ["rk4"]}, "dt": [0.1], "options": {"tol": [1]}}]})";
+    bad = run({"run", suite.string(), "--out", (dir / "bad.jsonl").string()});
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err, "stepbench: " + suite.string() +
+                           ": groups[0].options.tol: expected a string (under 64 characters) or a number, got an array\n");
+    EXPECT_FALSE(fs::exists(dir / "bad.jsonl"));
 }

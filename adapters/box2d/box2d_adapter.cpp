@@ -6,7 +6,9 @@
 //     this adapter); pinned particles are static bodies; sleeping is off,
 //     damping 0;
 //   - gravity is the world's; one world.Step(h, velocity_iterations,
-//     position_iterations) per call (options, defaults 8 and 3);
+//     position_iterations) per call (options, defaults 8 and 3); option
+//     ccd=on|off: Box2D's continuous collision (time of impact against
+//     static bodies), on by default as in Box2D;
 //   - method `forces`: the adapter applies the scene's spring and drag
 //     forces (computed in double as the core computes them) before every
 //     step and Box2D integrates them: symplectic Euler, in float;
@@ -70,6 +72,7 @@ struct sb_instance {
     bool use_joints = false;
     int velocity_iterations = 8, position_iterations = 3;
     std::unique_ptr<b2World> world;
+    bool continuous = true;  // option ccd
     std::vector<b2Body *> bodies;  // owned by the world
     std::vector<double> x, v, f;
     double capped_steps = 0;  // steps in which a body moved more than b2_maxTranslation
@@ -101,10 +104,16 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         } else if (std::strcmp(o.name, "position_iterations") == 0) {
             if (sb_adapter_option_count(&o, &inst->position_iterations, err, err_size) != 0)
                 return SB_ERR_INVALID;
+        } else if (std::strcmp(o.name, "ccd") == 0) {
+            if (std::strcmp(o.value, "on") != 0 && std::strcmp(o.value, "off") != 0) {
+                std::snprintf(err, err_size, "option ccd: expected on or off, got \"%s\"", o.value);
+                return SB_ERR_INVALID;
+            }
+            inst->continuous = o.value[1] == 'n';
         } else {
             std::snprintf(err, err_size,
-                          "method %s has no option \"%s\" (options: velocity_iterations, position_iterations)", method,
-                          o.name);
+                          "method %s has no option \"%s\" (options: velocity_iterations, position_iterations, ccd)",
+                          method, o.name);
             return SB_ERR_INVALID;
         }
     }
@@ -135,6 +144,7 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
     }
     inst->world = std::make_unique<b2World>(b2Vec2((float)scene->gravity[0], (float)scene->gravity[1]));
     inst->world->SetAllowSleeping(false);
+    inst->world->SetContinuousPhysics(inst->continuous);
     const size_t n = scene->particle_count;
     inst->x.assign(2 * n, 0.0);
     inst->v.assign(2 * n, 0.0);

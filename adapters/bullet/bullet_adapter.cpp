@@ -19,7 +19,9 @@
 //     rotating spring with rest length is not reproduced. Drag is a force.
 //   - option solver=si (sequential impulse, default) with iterations=N
 //     (default 10), or solver=mlcp (btMLCPSolver with the Dantzig LCP
-//     solver, a direct solve of the contact LCP);
+//     solver, a direct solve of the contact LCP); option ccd=on|off
+//     (default off): swept-sphere continuous collision detection of each
+//     particle (motion threshold and swept radius = its radius);
 //   - contacts (only when the scene has colliders or sphere contacts): a
 //     btDbvtBroadphase; each free particle a btSphereShape of its radius
 //     (radius 0 cannot collide: skipped with that reason); plane, sphere
@@ -118,7 +120,7 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         return SB_ERR_INVALID;
     }
     int iterations = 10;
-    bool mlcp = false;
+    bool mlcp = false, ccd = false;
     for (size_t i = 0; i < option_count; ++i) {
         const sb_option &o = options[i];
         if (std::strcmp(o.name, "solver") == 0) {
@@ -130,8 +132,14 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         } else if (std::strcmp(o.name, "iterations") == 0) {
             if (sb_adapter_option_count(&o, &iterations, err, err_size) != 0)
                 return SB_ERR_INVALID;
+        } else if (std::strcmp(o.name, "ccd") == 0) {
+            if (std::strcmp(o.value, "on") != 0 && std::strcmp(o.value, "off") != 0) {
+                std::snprintf(err, err_size, "option ccd: expected on or off, got \"%s\"", o.value);
+                return SB_ERR_INVALID;
+            }
+            ccd = o.value[1] == 'n';
         } else {
-            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: solver, iterations)", method,
+            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: solver, iterations, ccd)", method,
                           o.name);
             return SB_ERR_INVALID;
         }
@@ -209,6 +217,12 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             body->setSleepingThresholds(0.0, 0.0);
         }
         body->setContactProcessingThreshold(0.0);
+        if (ccd && contacts && !p.fixed) {
+            // Swept-sphere CCD: a step longer than the radius is swept
+            // against static bodies and stopped at the first hit.
+            body->setCcdMotionThreshold(p.radius);
+            body->setCcdSweptSphereRadius(p.radius);
+        }
         if (contacts && !p.fixed)
             inst->world->addRigidBody(body.get(), kGroupParticle,
                                       kGroupStatic | (scene->contact.pairs ? kGroupParticle : 0));

@@ -155,8 +155,22 @@ static sb_status ode_create(const sb_scene *scene, const char *method, const sb_
                 ode_destroy(inst);
                 return SB_ERR_INVALID;
             }
+        } else if (strcmp(o->name, "ccd") == 0) {
+            /* ODE has no continuous collision detection: off is what it
+             * does anyway, on cannot be expressed. */
+            if (strcmp(o->value, "on") != 0 && strcmp(o->value, "off") != 0) {
+                snprintf(err, err_size, "option ccd: expected on or off, got \"%s\"", o->value);
+                ode_destroy(inst);
+                return SB_ERR_INVALID;
+            }
+            if (o->value[1] == 'n') {
+                snprintf(err, err_size, "engine ode has no continuous collision detection (ccd=on)");
+                ode_destroy(inst);
+                return SB_ERR_UNSUPPORTED;
+            }
         } else {
-            snprintf(err, err_size, "method %s has no option \"%s\" (options: solver, iterations)", method, o->name);
+            snprintf(err, err_size, "method %s has no option \"%s\" (options: solver, iterations, ccd)", method,
+                     o->name);
             ode_destroy(inst);
             return SB_ERR_INVALID;
         }

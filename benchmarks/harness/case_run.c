@@ -66,7 +66,7 @@ typedef struct converged_errors {
 } converged_errors;
 
 static converged_errors measure_converged(const sb_host *host, const sb_engine *e, const char *method,
-                                          const sb_scene *s, double dt)
+                                          const sb_option *options, size_t option_count, const sb_scene *s, double dt)
 {
     converged_errors out = {0};
     const sb_loaded_engine *core = sb_host_find(host, "core");
@@ -80,7 +80,7 @@ static converged_errors measure_converged(const sb_host *host, const sb_engine *
         snprintf(out.reference, sizeof out.reference, "none: %s", err);
         return out;
     }
-    if (sb_converged_reference_compare(&ref, &core->engine, e, method, NULL, 0, s, dt, &out.max_pos, &out.rms_pos,
+    if (sb_converged_reference_compare(&ref, &core->engine, e, method, options, option_count, s, dt, &out.max_pos, &out.rms_pos,
                                        &out.times, err, sizeof err) != 0) {
         snprintf(out.reference, sizeof out.reference, "none: %s", err);
     } else {
@@ -114,6 +114,15 @@ static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char 
     sb_json_string(j, e && e->precision == SB_PRECISION_FLOAT ? "float" : "double");
     sb_json_key(j, "method");
     sb_json_string(j, c->method);
+    if (c->option_count) {
+        sb_json_key(j, "options");
+        sb_json_object(j);
+        for (size_t i = 0; i < c->option_count; ++i) {
+            sb_json_key(j, c->option_name[i]);
+            sb_json_string(j, c->option_value[i]);
+        }
+        sb_json_end_object(j);
+    }
 }
 
 static void status(sb_json *j, const char *s, const char *detail)
@@ -166,10 +175,13 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
 /* Energy against time for a conservative scene: one more run, untimed,
  * sampled at 41 points, (E(t) - E0) / |E0| at each — the report's energy
  * plot. Omitted when E0 = 0 (no scale) or the run does not complete. */
-static void write_energy_series(sb_json *j, const sb_engine *e, const char *method, const sb_scene *s, double dt)
+static void write_energy_series(sb_json *j, const sb_engine *e, const char *method, const sb_option *options,
+                                size_t option_count, const sb_scene *s, double dt)
 {
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
+    cfg.options = options;
+    cfg.option_count = option_count;
     cfg.samples = 41;
     sb_run_result r;
     char err[256];
@@ -191,6 +203,14 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
     sb_run_result_free(&r);
 }
 
+/* The case's method options as the ABI takes them (pointing into the case). */
+static size_t case_options(const sb_case *c, sb_option *out)
+{
+    for (size_t i = 0; i < c->option_count; ++i)
+        out[i] = (sb_option){c->option_name[i], c->option_value[i]};
+    return c->option_count;
+}
+
 /* Max over samples and particles of |x(t) - x(0)|: drift and jitter of a
  * body at rest, how far a deep penetration is pushed out. */
 static double max_displacement(const sb_run_result *r, const sb_scene *s)
@@ -209,9 +229,12 @@ static double max_displacement(const sb_run_result *r, const sb_scene *s)
 static void run_extreme(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
 {
     const double dt = whole_step(s->duration, c->dt);
+    sb_option options[8];
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
     cfg.samples = 101;
+    cfg.option_count = case_options(c, options);
+    cfg.options = options;
     sb_run_result r;
     char err[512];
     sb_json_key(j, "shows");
@@ -414,10 +437,14 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
         uint64_t walls[1000];
         sb_run_result r;
         int rc = 0, runs = 0;
+        sb_option options[8];
+        const size_t option_count = case_options(c, options);
         for (int k = 0; k < c->repeats && rc == 0; ++k) {
             sb_run_config cfg = sb_run_config_default();
             cfg.dt = dt;
             cfg.samples = 0;
+            cfg.options = options;
+            cfg.option_count = option_count;
             if (k > 0)
                 sb_run_result_free(&r);
             rc = sb_simulate(e, c->method, &s, &cfg, &r, err, sizeof err);
@@ -432,7 +459,7 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
             qsort(walls, (size_t)runs, sizeof(uint64_t), compare_u64);
             converged_errors ce = {0};
             if (!r.has_reference && r.status == SB_RUN_OK)
-                ce = measure_converged(host, e, c->method, &s, dt);
+                ce = measure_converged(host, e, c->method, options, option_count, &s, dt);
             if (ce.ok && !(ce.max_pos <= 10.0 * ce.scene_size)) {
                 /* the bound of DESIGN.md §6, as sb_simulate applies it to closed forms */
                 char detail[256];
@@ -489,7 +516,7 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 }
             }
             if (r.status == SB_RUN_OK && sb_scene_conserves_energy(&s))
-                write_energy_series(&j, e, c->method, &s, dt);
+                write_energy_series(&j, e, c->method, options, option_count, &s, dt);
             sb_run_result_free(&r);
         }
     } else if (c->kind == SB_CASE_CONVERGENCE) {

@@ -173,7 +173,7 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         return fail(c, path, "expected an object, got %s", type_name(g));
     static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", "extreme", NULL};
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
-                                       "dt_max", "n", "dim", "k", "shows", "baseline", NULL};
+                                       "dt_max", "n", "dim", "k", "shows", "baseline", "options", NULL};
     json_t *jk = json_object_get(g, "kind");
     char p[256];
     snprintf(p, sizeof p, "%s.kind", path);
@@ -199,6 +199,36 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         return -1;
     if ((kind == SB_CASE_ACCURACY || kind == SB_CASE_EXTREME) && sweep_list(c, g, path, "dt", dts, &dt_count))
         return -1;
+    /* method options: {"name": "value" or number}, passed to the engine */
+    size_t option_count = 0;
+    char option_name[8][32], option_value[8][64], option_id[256] = "";
+    json_t *opts = json_object_get(g, "options");
+    snprintf(p, sizeof p, "%s.options", path);
+    if (opts && kind != SB_CASE_ACCURACY && kind != SB_CASE_EXTREME)
+        return fail(c, p, "only accuracy and extreme groups take options");
+    if (opts && !json_is_object(opts))
+        return fail(c, p, "expected an object of option: value, got %s", type_name(opts));
+    if (opts && json_object_size(opts) > 8)
+        return fail(c, p, "expected at most 8 options, got %zu", json_object_size(opts));
+    const char *oname;
+    json_t *ovalue;
+    json_object_foreach(opts, oname, ovalue) {
+        char po[320];
+        snprintf(po, sizeof po, "%s.%s", p, oname);
+        if (strlen(oname) == 0 || strlen(oname) >= sizeof option_name[0])
+            return fail(c, po, "expected an option name of 1 to %zu characters", sizeof option_name[0] - 1);
+        if (json_is_string(ovalue) && strlen(json_string_value(ovalue)) < sizeof option_value[0])
+            snprintf(option_value[option_count], sizeof option_value[0], "%s", json_string_value(ovalue));
+        else if (json_is_number(ovalue))
+            snprintf(option_value[option_count], sizeof option_value[0], "%.17g", json_number_value(ovalue));
+        else
+            return fail(c, po, "expected a string (under %zu characters) or a number, got %s", sizeof option_value[0],
+                        type_name(ovalue));
+        snprintf(option_name[option_count], sizeof option_name[0], "%s", oname);
+        const size_t used = strlen(option_id);
+        snprintf(option_id + used, sizeof option_id - used, "|%s=%s", oname, option_value[option_count]);
+        ++option_count;
+    }
     char shows[512] = "", baseline[256] = "";
     for (int t = 0; t < 2; ++t) {
         const char *key = t ? "baseline" : "shows";
@@ -245,6 +275,9 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         k.levels = (int)levels;
         k.dt_max = dt_max;
         k.dim = (int)dim;
+        k.option_count = option_count;
+        memcpy(k.option_name, option_name, sizeof option_name);
+        memcpy(k.option_value, option_value, sizeof option_value);
         snprintf(k.shows, sizeof k.shows, "%s", shows);
         snprintf(k.baseline, sizeof k.baseline, "%s", baseline);
         if (kind == SB_CASE_PAIRS) {
@@ -296,8 +329,8 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                         for (size_t d = 0; d < dt_count; ++d) {
                             if (kind != SB_CASE_STIFFNESS) {
                                 k.dt = dts[d];
-                                snprintf(k.id, sizeof k.id, "%s|%s|%s|%s|dt=%.6g", kinds[kind], k.scene_name, engine,
-                                         k.method, k.dt);
+                                snprintf(k.id, sizeof k.id, "%s|%s|%s|%s|dt=%.6g%s", kinds[kind], k.scene_name, engine,
+                                         k.method, k.dt, option_id);
                             } else {
                                 k.stiffness = dts[d];
                                 snprintf(k.id, sizeof k.id, "stiffness|%s|%s|%s|k=%.6g|max=%.6g", k.scene_name, engine,

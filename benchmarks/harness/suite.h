@@ -37,6 +37,9 @@ typedef struct sb_case {
     int levels;            ///< convergence: dt values, each half the previous
     double dt_max;         ///< stability, stiffness: the largest dt tried
     double stiffness;      ///< stiffness: k given to every spring, N/m
+    size_t option_count;   ///< accuracy, extreme: method options ("options" of the group)
+    char option_name[8][32];
+    char option_value[8][64];
     char shows[512];       ///< extreme: what the case tests, one sentence
     char baseline[256];    ///< extreme: the ordinary scene it is compared with ("" for none)
     long long n;           ///< pairs: spheres
