@@ -384,3 +384,26 @@ TEST_F(Cli, TunnellingWithAndWithoutContinuousCollisionDetection)
                            ": groups[0].options.tol: expected a string (under 64 characters) or a number, got an array\n");
     EXPECT_FALSE(fs::exists(dir / "bad.jsonl"));
 }
+
+TEST_F(Cli, StabilityWithoutAClosedFormIsBoundedByTheConvergedReference)
+{
+    // chain has no closed form: the search bounds the error against the
+    // converged rk4 table, and symplectic Euler's limit is the linear 2/omega_max.
+    const fs::path suite = dir / "st.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "st", "groups": [{"kind": "stability", "scenes": ["chain"],
+        "engines": {"core": ["symplectic_euler"]}, "dt_max": 1}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    json_t *c = by_id["stability|chain|core|symplectic_euler|max=1"];
+    ASSERT_NE(c, nullptr);
+    EXPECT_STREQ(json_string_value(json_object_get(c, "status")), "ok");
+    const std::string criterion = json_string_value(json_object_get(c, "criterion"));
+    EXPECT_EQ(criterion.rfind("finite, and within 10 x the scene size (", 0), 0u) << criterion;
+    EXPECT_NE(criterion.find(" m) of the converged rk4 reference over the scene's duration"), std::string::npos);
+    const double limit = json_number_value(json_object_get(c, "limit_dt"));
+    const double theory = json_number_value(json_object_get(c, "theory_dt"));
+    EXPECT_NEAR(limit / theory, 1.0, 0.02) << limit << " vs " << theory;
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}

@@ -145,8 +145,16 @@ static double whole_step(double duration, double dt)
  * (an implicit solve not converging at a large dt) means the method cannot
  * take that step: not bounded, and the first such reason is kept in
  * step_failure so the record says the limit was set by it. */
-static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, char *why, size_t why_size,
-                   char *step_failure, size_t step_failure_size)
+/* For a scene without a closed form: the converged rk4 table the bound is
+ * checked against over the scene's duration (NULL ref: finiteness only). */
+typedef struct converged_bound {
+    const sb_converged_reference *ref;
+    const sb_engine *core;
+    double bound;  /* 10 x the scene size of the table */
+} converged_bound;
+
+static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, const converged_bound *cb,
+                   char *why, size_t why_size, char *step_failure, size_t step_failure_size)
 {
     const double steps = fmax(2000.0, ceil(s->duration / dt));
     sb_run_config cfg = sb_run_config_default();
@@ -169,6 +177,17 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
         verdict = -1;
     }
     sb_run_result_free(&r);
+    if (verdict == 1 && cb->ref) {
+        /* finite throughout; and within the bound of the reference? */
+        double max_pos = 0.0, rms_pos = 0.0;
+        size_t times = 0;
+        if (sb_converged_reference_compare(cb->ref, cb->core, e, method, NULL, 0, s, dt, &max_pos, &rms_pos, &times, err,
+                                           sizeof err) != 0) {
+            snprintf(why, why_size, "comparison with the converged reference at dt = %.6g s: %s", dt, err);
+            return -1;
+        }
+        verdict = max_pos <= cb->bound;
+    }
     return verdict;
 }
 
@@ -303,11 +322,33 @@ static void run_extreme(sb_json *j, const sb_engine *e, const sb_case *c, const 
 
 /* The largest stable dt of a case (stability and stiffness kinds): from
  * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
-static void stability_search(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
+static void stability_search(sb_json *j, const sb_host *host, const sb_engine *e, const sb_case *c, const sb_scene *s)
 {
-    char err[512], step_failure[512] = "";
+    char err[512], step_failure[512] = "", criterion[640];
+    /* The bound of DESIGN.md §6: against the closed form (sb_simulate checks
+     * it), else against the converged reference over the scene's duration,
+     * else finiteness alone, and the criterion says which. */
+    sb_reference closed;
+    sb_converged_reference table;
+    converged_bound cb = {NULL, NULL, 0.0};
+    if (sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE) {
+        snprintf(criterion, sizeof criterion, "finite and within 10 x the scene size of the closed form");
+    } else if (s->reference == SB_REFERENCE_NONE) {
+        snprintf(criterion, sizeof criterion, "finite (the scene turns references off: divergence only)");
+    } else {
+        const sb_loaded_engine *core = sb_host_find(host, "core");
+        if (sb_converged_reference_get(core ? &core->engine : NULL, s, reference_cache_dir, &table, err, sizeof err) == 0) {
+            cb = (converged_bound){&table, &core->engine, 10.0 * sb_converged_reference_size(&table, s)};
+            snprintf(criterion, sizeof criterion,
+                     "finite, and within 10 x the scene size (%.3g m) of the converged rk4 reference over the "
+                     "scene's duration",
+                     cb.bound / 10.0);
+        } else {
+            snprintf(criterion, sizeof criterion, "finite (no closed form, no converged reference: %s)", err);
+        }
+    }
     double hi = whole_step(s->duration, c->dt_max), lo = 0.0;
-    int b = bounded(e, c->method, s, hi, err, sizeof err, step_failure, sizeof step_failure);
+    int b = bounded(e, c->method, s, hi, &cb, err, sizeof err, step_failure, sizeof step_failure);
     if (b < 0) {
         status(j, strstr(err, "cannot express") ? "skipped" : "failed", err);
     } else if (b == 1) {
@@ -320,14 +361,14 @@ static void stability_search(sb_json *j, const sb_engine *e, const sb_case *c, c
     } else {
         int runs = 1;
         for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
-            b = bounded(e, c->method, s, lo, err, sizeof err, step_failure, sizeof step_failure);
+            b = bounded(e, c->method, s, lo, &cb, err, sizeof err, step_failure, sizeof step_failure);
             if (b != 0)
                 break;
             hi = lo;
         }
         while (b == 1 && (hi - lo) > 0.01 * lo) {
             const double mid = 0.5 * (lo + hi);
-            const int bm = bounded(e, c->method, s, mid, err, sizeof err, step_failure, sizeof step_failure);
+            const int bm = bounded(e, c->method, s, mid, &cb, err, sizeof err, step_failure, sizeof step_failure);
             ++runs;
             if (bm < 0) {
                 b = -1;
@@ -341,16 +382,13 @@ static void stability_search(sb_json *j, const sb_engine *e, const sb_case *c, c
         if (b != 1) {
             status(j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
         } else {
-            sb_reference ref;
-            const int has_ref = sb_reference_detect(s, &ref, NULL, 0) != SB_FORM_NONE;
             status(j, "ok", "");
             sb_json_key(j, "limit_dt");
             sb_json_number(j, lo);
             sb_json_key(j, "unbounded_dt");
             sb_json_number(j, hi);
             sb_json_key(j, "criterion");
-            sb_json_string(j, has_ref ? "finite and within 10 x the scene size of the closed form"
-                                       : "finite (no closed form: divergence only)");
+            sb_json_string(j, criterion);
             sb_json_key(j, "runs");
             sb_json_integer(j, runs);
             if (*step_failure) {
@@ -360,6 +398,8 @@ static void stability_search(sb_json *j, const sb_engine *e, const sb_case *c, c
             write_theory(j, c, s);
         }
     }
+    if (cb.ref)
+        sb_converged_reference_free(&table);
 }
 
 int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
@@ -565,10 +605,10 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 s.springs[i].k = c->stiffness;
             sb_json_key(&j, "k");
             sb_json_number(&j, c->stiffness);
-            stability_search(&j, e, c, &s);
+            stability_search(&j, host, e, c, &s);
         }
     } else {
-        stability_search(&j, e, c, &s);
+        stability_search(&j, host, e, c, &s);
     }
     sb_scene_free(&s);
     sb_json_end_object(&j);

@@ -407,6 +407,8 @@ int sb_converged_reference_compare(const sb_converged_reference *ref, const sb_e
     }
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
+    /* the run ends at the step at or after the duration, so any dt will do */
+    cfg.duration = (double)steps[count - 1] * dt;
     cfg.options = options;
     cfg.option_count = option_count;
     cfg.sample_steps = steps;
