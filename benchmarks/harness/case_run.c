@@ -1,4 +1,6 @@
-/* One suite case: accuracy, convergence, stability or pairs. */
+/* One suite case: the dispatch, and the accuracy, convergence and pairs
+ * kinds; stability and stiffness in case_stability.c, extreme in
+ * case_extreme.c. */
 #define _POSIX_C_SOURCE 200809L
 #include "case_run.h"
 
@@ -9,42 +11,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "case_kinds.h"
 #include "convergence.h"
 #include "converged_reference.h"
 #include "json_writer.h"
 #include "simulate.h"
-#include "stability_theory.h"
 #include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
-
-/* The linear theory beside a measured limit: "theory" is "limit" (with
- * theory_dt), "unconditional", "never" or null, and theory_basis says why. */
-static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
-{
-    sb_linear_rates rates;
-    char err[256];
-    sb_json_key(j, "theory");
-    if (sb_linear_rates_of(s, &rates, err, sizeof err) != 0) {
-        sb_json_null(j);
-        sb_json_key(j, "theory_basis");
-        sb_json_string(j, err);
-        return;
-    }
-    const sb_stability_theory t = sb_stability_theory_for(c->engine, c->method, &rates);
-    static const char *const names[] = {NULL, "limit", "unconditional", "never"};
-    if (names[t.kind])
-        sb_json_string(j, names[t.kind]);
-    else
-        sb_json_null(j);
-    if (t.kind == SB_THEORY_LIMIT) {
-        sb_json_key(j, "theory_dt");
-        sb_json_number(j, t.limit_dt);
-    }
-    sb_json_key(j, "theory_basis");
-    sb_json_string(j, t.basis);
-    sb_json_key(j, "omega_max");
-    sb_json_number(j, rates.omega_max);
-}
 
 int sb_case_grow(sb_pair_output *out, size_t capacity);
 
@@ -53,6 +26,11 @@ static const char *reference_cache_dir = NULL;
 void sb_case_set_reference_cache(const char *dir)
 {
     reference_cache_dir = dir;
+}
+
+const char *sb_case_reference_cache(void)
+{
+    return reference_cache_dir;
 }
 
 /* Errors of an accuracy case on a scene without a closed form, against the
@@ -125,7 +103,7 @@ static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char 
     }
 }
 
-static void status(sb_json *j, const char *s, const char *detail)
+void sb_case_status(sb_json *j, const char *s, const char *detail)
 {
     sb_json_key(j, "status");
     sb_json_string(j, s);
@@ -134,61 +112,10 @@ static void status(sb_json *j, const char *s, const char *detail)
 }
 
 /* dt made to divide the duration: duration / round(duration / dt). */
-static double whole_step(double duration, double dt)
+double sb_case_whole_step(double duration, double dt)
 {
     const double steps = fmax(1.0, nearbyint(duration / dt));
     return duration / steps;
-}
-
-/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
- * -1 when the case cannot run (why says so). A step that fails part-way
- * (an implicit solve not converging at a large dt) means the method cannot
- * take that step: not bounded, and the first such reason is kept in
- * step_failure so the record says the limit was set by it. */
-/* For a scene without a closed form: the converged rk4 table the bound is
- * checked against over the scene's duration (NULL ref: finiteness only). */
-typedef struct converged_bound {
-    const sb_converged_reference *ref;
-    const sb_engine *core;
-    double bound;  /* 10 x the scene size of the table */
-} converged_bound;
-
-static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, const converged_bound *cb,
-                   char *why, size_t why_size, char *step_failure, size_t step_failure_size)
-{
-    const double steps = fmax(2000.0, ceil(s->duration / dt));
-    sb_run_config cfg = sb_run_config_default();
-    cfg.dt = dt;
-    cfg.duration = steps * dt;
-    cfg.samples = 0;
-    sb_run_result r;
-    char err[256];
-    if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0) {
-        snprintf(why, why_size, "%s", err);
-        return -1;
-    }
-    const sb_run_status status = r.status;
-    int verdict = status == SB_RUN_OK;
-    if (status == SB_RUN_FAILED && strncmp(r.detail, "step ", 5) == 0) {
-        if (!*step_failure)
-            snprintf(step_failure, step_failure_size, "at dt = %.6g s: %s", dt, r.detail);
-    } else if (status == SB_RUN_SKIPPED || status == SB_RUN_FAILED) {
-        snprintf(why, why_size, "%s", r.detail);
-        verdict = -1;
-    }
-    sb_run_result_free(&r);
-    if (verdict == 1 && cb->ref) {
-        /* finite throughout; and within the bound of the reference? */
-        double max_pos = 0.0, rms_pos = 0.0;
-        size_t times = 0;
-        if (sb_converged_reference_compare(cb->ref, cb->core, e, method, NULL, 0, s, dt, &max_pos, &rms_pos, &times, err,
-                                           sizeof err) != 0) {
-            snprintf(why, why_size, "comparison with the converged reference at dt = %.6g s: %s", dt, err);
-            return -1;
-        }
-        verdict = max_pos <= cb->bound;
-    }
-    return verdict;
 }
 
 /* Energy against time for a conservative scene: one more run, untimed,
@@ -223,183 +150,11 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
 }
 
 /* The case's method options as the ABI takes them (pointing into the case). */
-static size_t case_options(const sb_case *c, sb_option *out)
+size_t sb_case_options(const sb_case *c, sb_option *out)
 {
     for (size_t i = 0; i < c->option_count; ++i)
         out[i] = (sb_option){c->option_name[i], c->option_value[i]};
     return c->option_count;
-}
-
-/* Max over samples and particles of |x(t) - x(0)|: drift and jitter of a
- * body at rest, how far a deep penetration is pushed out. */
-static double max_displacement(const sb_run_result *r, const sb_scene *s)
-{
-    double worst = 0.0;
-    for (size_t k = 1; k < r->sample_count; ++k) {
-        const double e = sb_max_particle_error(r->x + k * r->dof, r->x, s->particle_count, s->dim);
-        worst = e > worst || e != e ? e : worst;
-    }
-    return worst;
-}
-
-/* One run of a stiff or extreme case, whatever comes of it: ok with its
- * error, diverged or unstable at a step, rejected (the engine or the
- * harness refuses the case) with the reason, or a step that failed. */
-static void run_extreme(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
-{
-    const double dt = whole_step(s->duration, c->dt);
-    sb_option options[8];
-    sb_run_config cfg = sb_run_config_default();
-    cfg.dt = dt;
-    cfg.samples = 101;
-    cfg.option_count = case_options(c, options);
-    cfg.options = options;
-    sb_run_result r;
-    char err[512];
-    sb_json_key(j, "shows");
-    sb_json_string(j, c->shows);
-    if (sb_simulate(e, c->method, s, &cfg, &r, err, sizeof err) != 0) {
-        status(j, "rejected", err);
-        return;
-    }
-    if (r.status == SB_RUN_SKIPPED || (r.status == SB_RUN_FAILED && strncmp(r.detail, "step ", 5) != 0)) {
-        status(j, "rejected", r.detail);
-        sb_run_result_free(&r);
-        return;
-    }
-    status(j, sb_run_status_name(r.status), r.detail);
-    sb_json_key(j, "dt");
-    sb_json_number(j, dt);
-    sb_json_key(j, "steps");
-    sb_json_integer(j, (long long)r.steps);
-    sb_json_key(j, "steps_taken");
-    sb_json_integer(j, (long long)r.steps_taken);
-    sb_json_key(j, "wall_ns");
-    sb_json_integer(j, (long long)r.wall_ns);
-    sb_json_key(j, "reference");
-    sb_json_string(j, r.reference);
-    if (r.has_reference && r.status == SB_RUN_OK) {
-        sb_json_key(j, "max_pos");
-        sb_json_number(j, r.max_pos);
-    }
-    sb_json_key(j, "max_displacement");
-    sb_json_number(j, max_displacement(&r, s));
-    if (r.sample_count > 0) {
-        size_t first = 0; /* the first particle that moves */
-        while (first + 1 < s->particle_count && s->particles[first].fixed)
-            ++first;
-        const double *x = r.x + (r.sample_count - 1) * r.dof + first * (size_t)s->dim;
-        sb_json_key(j, "final_t");
-        sb_json_number(j, r.t[r.sample_count - 1]);
-        sb_json_key(j, "final_x");
-        sb_json_array(j);
-        for (int d = 0; d < s->dim; ++d)
-            sb_json_number(j, x[d]);
-        sb_json_end_array(j);
-    }
-    const double max_pos = r.has_reference && r.status == SB_RUN_OK ? r.max_pos : -1.0;
-    sb_run_result_free(&r);
-    if (c->baseline[0]) {
-        /* the same engine, method and dt on the ordinary scene: how many
-         * digits the extreme version costs */
-        sb_scene b;
-        if (sb_scene_load(c->baseline, &b, err, sizeof err) == 0) {
-            if (sb_simulate(e, c->method, &b, &cfg, &r, err, sizeof err) == 0) {
-                if (r.status == SB_RUN_OK && r.has_reference) {
-                    sb_json_key(j, "baseline_max_pos");
-                    sb_json_number(j, r.max_pos);
-                    if (max_pos > 0.0 && r.max_pos > 0.0) {
-                        sb_json_key(j, "digits_lost");
-                        sb_json_number(j, log10(max_pos / r.max_pos));
-                    }
-                }
-                sb_run_result_free(&r);
-            }
-            sb_scene_free(&b);
-        }
-    }
-}
-
-/* The largest stable dt of a case (stability and stiffness kinds): from
- * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
-static void stability_search(sb_json *j, const sb_host *host, const sb_engine *e, const sb_case *c, const sb_scene *s)
-{
-    char err[512], step_failure[512] = "", criterion[640];
-    /* The bound of DESIGN.md §6: against the closed form (sb_simulate checks
-     * it), else against the converged reference over the scene's duration,
-     * else finiteness alone, and the criterion says which. */
-    sb_reference closed;
-    sb_converged_reference table;
-    converged_bound cb = {NULL, NULL, 0.0};
-    if (sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE) {
-        snprintf(criterion, sizeof criterion, "finite and within 10 x the scene size of the closed form");
-    } else if (s->reference == SB_REFERENCE_NONE) {
-        snprintf(criterion, sizeof criterion, "finite (the scene turns references off: divergence only)");
-    } else {
-        const sb_loaded_engine *core = sb_host_find(host, "core");
-        if (sb_converged_reference_get(core ? &core->engine : NULL, s, reference_cache_dir, &table, err, sizeof err) == 0) {
-            cb = (converged_bound){&table, &core->engine, 10.0 * sb_converged_reference_size(&table, s)};
-            snprintf(criterion, sizeof criterion,
-                     "finite, and within 10 x the scene size (%.3g m) of the converged rk4 reference over the "
-                     "scene's duration",
-                     cb.bound / 10.0);
-        } else {
-            snprintf(criterion, sizeof criterion, "finite (no closed form, no converged reference: %s)", err);
-        }
-    }
-    double hi = whole_step(s->duration, c->dt_max), lo = 0.0;
-    int b = bounded(e, c->method, s, hi, &cb, err, sizeof err, step_failure, sizeof step_failure);
-    if (b < 0) {
-        status(j, strstr(err, "cannot express") ? "skipped" : "failed", err);
-    } else if (b == 1) {
-        status(j, "ok", "bounded at dt_max: the limit is above it");
-        sb_json_key(j, "limit_dt");
-        sb_json_null(j);
-        sb_json_key(j, "bounded_at");
-        sb_json_number(j, hi);
-        write_theory(j, c, s);
-    } else {
-        int runs = 1;
-        for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
-            b = bounded(e, c->method, s, lo, &cb, err, sizeof err, step_failure, sizeof step_failure);
-            if (b != 0)
-                break;
-            hi = lo;
-        }
-        while (b == 1 && (hi - lo) > 0.01 * lo) {
-            const double mid = 0.5 * (lo + hi);
-            const int bm = bounded(e, c->method, s, mid, &cb, err, sizeof err, step_failure, sizeof step_failure);
-            ++runs;
-            if (bm < 0) {
-                b = -1;
-                break;
-            }
-            if (bm)
-                lo = mid;
-            else
-                hi = mid;
-        }
-        if (b != 1) {
-            status(j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
-        } else {
-            status(j, "ok", "");
-            sb_json_key(j, "limit_dt");
-            sb_json_number(j, lo);
-            sb_json_key(j, "unbounded_dt");
-            sb_json_number(j, hi);
-            sb_json_key(j, "criterion");
-            sb_json_string(j, criterion);
-            sb_json_key(j, "runs");
-            sb_json_integer(j, runs);
-            if (*step_failure) {
-                sb_json_key(j, "step_failure");  /* the limit is where steps stop succeeding */
-                sb_json_string(j, step_failure);
-            }
-            write_theory(j, c, s);
-        }
-    }
-    if (cb.ref)
-        sb_converged_reference_free(&table);
 }
 
 int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
@@ -421,7 +176,7 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                  "{\"dim\": %d, \"duration\": 1, \"generator\": \"sphere_cloud\", \"params\": {\"n\": %lld}}", c->dim, c->n);
         sb_scene s;
         if (!e || !e->pairs || sb_scene_parse(json, strlen(json), "pairs", &s, err, sizeof err) != 0) {
-            status(&j, "failed", e ? err : "engine not loaded");
+            sb_case_status(&j, "failed", e ? err : "engine not loaded");
             sb_json_end_object(&j);
             return 0;
         }
@@ -444,11 +199,11 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
         }
         free(centers), free(radii);
         if (st != SB_OK) {
-            status(&j, st == SB_ERR_UNSUPPORTED ? "skipped" : "failed", err);
+            sb_case_status(&j, st == SB_ERR_UNSUPPORTED ? "skipped" : "failed", err);
         } else {
             qsort(build, (size_t)c->repeats, sizeof(uint64_t), compare_u64);
             qsort(query, (size_t)c->repeats, sizeof(uint64_t), compare_u64);
-            status(&j, "ok", "");
+            sb_case_status(&j, "ok", "");
             sb_json_key(&j, "build_ns");
             sb_json_integer(&j, (long long)build[c->repeats / 2]);
             sb_json_key(&j, "query_ns");
@@ -465,20 +220,20 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
     sb_scene s;
     if (sb_scene_load(c->scene, &s, err, sizeof err) != 0) {
         header(&j, c, e, c->scene_name);
-        status(&j, c->kind == SB_CASE_EXTREME ? "rejected" : "failed", err);
+        sb_case_status(&j, c->kind == SB_CASE_EXTREME ? "rejected" : "failed", err);
         sb_json_end_object(&j);
         return 0;
     }
     header(&j, c, e, s.name);
     if (!e) {
-        status(&j, "failed", "engine not loaded");
+        sb_case_status(&j, "failed", "engine not loaded");
     } else if (c->kind == SB_CASE_ACCURACY) {
-        const double dt = whole_step(s.duration, c->dt);
+        const double dt = sb_case_whole_step(s.duration, c->dt);
         uint64_t walls[1000];
         sb_run_result r;
         int rc = 0, runs = 0;
         sb_option options[8];
-        const size_t option_count = case_options(c, options);
+        const size_t option_count = sb_case_options(c, options);
         for (int k = 0; k < c->repeats && rc == 0; ++k) {
             sb_run_config cfg = sb_run_config_default();
             cfg.dt = dt;
@@ -494,7 +249,7 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 break; /* no point timing a run that ends early */
         }
         if (rc != 0) {
-            status(&j, "failed", err);
+            sb_case_status(&j, "failed", err);
         } else {
             qsort(walls, (size_t)runs, sizeof(uint64_t), compare_u64);
             converged_errors ce = {0};
@@ -506,9 +261,9 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
                 snprintf(detail, sizeof detail,
                          "position error %.3g m exceeds 10 x the scene size (%.3g m) of the converged reference",
                          ce.max_pos, ce.scene_size);
-                status(&j, "unstable", detail);
+                sb_case_status(&j, "unstable", detail);
             } else {
-                status(&j, sb_run_status_name(r.status), r.detail);
+                sb_case_status(&j, sb_run_status_name(r.status), r.detail);
             }
             sb_json_key(&j, "dt");
             sb_json_number(&j, dt);
@@ -562,10 +317,10 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
     } else if (c->kind == SB_CASE_CONVERGENCE) {
         sb_sweep sw;
         if (sb_convergence_sweep(e, c->method, &s, c->base_steps, (size_t)c->levels, &sw, err, sizeof err) != 0) {
-            status(&j, strstr(err, "cannot express") ? "skipped" : "failed", err);
+            sb_case_status(&j, strstr(err, "cannot express") ? "skipped" : "failed", err);
         } else {
             const sb_method *m = sb_engine_find_method(e, c->method);
-            status(&j, "ok", "");
+            sb_case_status(&j, "ok", "");
             sb_json_key(&j, "theoretical_order");
             sb_json_integer(&j, m ? m->order : 0);
             sb_json_key(&j, "measured_order");
@@ -596,19 +351,19 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
             sb_json_end_array(&j);
         }
     } else if (c->kind == SB_CASE_EXTREME) {
-        run_extreme(&j, e, c, &s);
+        sb_case_extreme(&j, e, c, &s);
     } else if (c->kind == SB_CASE_STIFFNESS) {
         if (s.spring_count == 0) {
-            status(&j, "failed", "the scene has no springs for the stiffness sweep");
+            sb_case_status(&j, "failed", "the scene has no springs for the stiffness sweep");
         } else {
             for (size_t i = 0; i < s.spring_count; ++i)
                 s.springs[i].k = c->stiffness;
             sb_json_key(&j, "k");
             sb_json_number(&j, c->stiffness);
-            stability_search(&j, host, e, c, &s);
+            sb_case_stability(&j, host, e, c, &s);
         }
     } else {
-        stability_search(&j, host, e, c, &s);
+        sb_case_stability(&j, host, e, c, &s);
     }
     sb_scene_free(&s);
     sb_json_end_object(&j);

@@ -1,0 +1,175 @@
+/* The stability and stiffness kinds: the largest bounded dt, bracketed
+ * and bisected to 1 %, with the linear theory beside it. */
+#define _POSIX_C_SOURCE 200809L
+#include "case_kinds.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "converged_reference.h"
+#include "simulate.h"
+#include "stability_theory.h"
+#include "stepbench/reference.h"
+
+/* The linear theory beside a measured limit: "theory" is "limit" (with
+ * theory_dt), "unconditional", "never" or null, and theory_basis says why. */
+static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
+{
+    sb_linear_rates rates;
+    char err[256];
+    sb_json_key(j, "theory");
+    if (sb_linear_rates_of(s, &rates, err, sizeof err) != 0) {
+        sb_json_null(j);
+        sb_json_key(j, "theory_basis");
+        sb_json_string(j, err);
+        return;
+    }
+    const sb_stability_theory t = sb_stability_theory_for(c->engine, c->method, &rates);
+    static const char *const names[] = {NULL, "limit", "unconditional", "never"};
+    if (names[t.kind])
+        sb_json_string(j, names[t.kind]);
+    else
+        sb_json_null(j);
+    if (t.kind == SB_THEORY_LIMIT) {
+        sb_json_key(j, "theory_dt");
+        sb_json_number(j, t.limit_dt);
+    }
+    sb_json_key(j, "theory_basis");
+    sb_json_string(j, t.basis);
+    sb_json_key(j, "omega_max");
+    sb_json_number(j, rates.omega_max);
+}
+
+/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
+ * -1 when the case cannot run (why says so). A step that fails part-way
+ * (an implicit solve not converging at a large dt) means the method cannot
+ * take that step: not bounded, and the first such reason is kept in
+ * step_failure so the record says the limit was set by it. */
+/* For a scene without a closed form: the converged rk4 table the bound is
+ * checked against over the scene's duration (NULL ref: finiteness only). */
+typedef struct converged_bound {
+    const sb_converged_reference *ref;
+    const sb_engine *core;
+    double bound;  /* 10 x the scene size of the table */
+} converged_bound;
+
+static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, const converged_bound *cb,
+                   char *why, size_t why_size, char *step_failure, size_t step_failure_size)
+{
+    const double steps = fmax(2000.0, ceil(s->duration / dt));
+    sb_run_config cfg = sb_run_config_default();
+    cfg.dt = dt;
+    cfg.duration = steps * dt;
+    cfg.samples = 0;
+    sb_run_result r;
+    char err[256];
+    if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0) {
+        snprintf(why, why_size, "%s", err);
+        return -1;
+    }
+    const sb_run_status status = r.status;
+    int verdict = status == SB_RUN_OK;
+    if (status == SB_RUN_FAILED && strncmp(r.detail, "step ", 5) == 0) {
+        if (!*step_failure)
+            snprintf(step_failure, step_failure_size, "at dt = %.6g s: %s", dt, r.detail);
+    } else if (status == SB_RUN_SKIPPED || status == SB_RUN_FAILED) {
+        snprintf(why, why_size, "%s", r.detail);
+        verdict = -1;
+    }
+    sb_run_result_free(&r);
+    if (verdict == 1 && cb->ref) {
+        /* finite throughout; and within the bound of the reference? */
+        double max_pos = 0.0, rms_pos = 0.0;
+        size_t times = 0;
+        if (sb_converged_reference_compare(cb->ref, cb->core, e, method, NULL, 0, s, dt, &max_pos, &rms_pos, &times, err,
+                                           sizeof err) != 0) {
+            snprintf(why, why_size, "comparison with the converged reference at dt = %.6g s: %s", dt, err);
+            return -1;
+        }
+        verdict = max_pos <= cb->bound;
+    }
+    return verdict;
+}
+
+/* The largest stable dt of a case (stability and stiffness kinds): from
+ * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
+void sb_case_stability(sb_json *j, const sb_host *host, const sb_engine *e, const sb_case *c, const sb_scene *s)
+{
+    char err[512], step_failure[512] = "", criterion[640];
+    /* The bound of DESIGN.md §6: against the closed form (sb_simulate checks
+     * it), else against the converged reference over the scene's duration,
+     * else finiteness alone, and the criterion says which. */
+    sb_reference closed;
+    sb_converged_reference table;
+    converged_bound cb = {NULL, NULL, 0.0};
+    if (sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE) {
+        snprintf(criterion, sizeof criterion, "finite and within 10 x the scene size of the closed form");
+    } else if (s->reference == SB_REFERENCE_NONE) {
+        snprintf(criterion, sizeof criterion, "finite (the scene turns references off: divergence only)");
+    } else {
+        const sb_loaded_engine *core = sb_host_find(host, "core");
+        if (sb_converged_reference_get(core ? &core->engine : NULL, s, sb_case_reference_cache(), &table, err, sizeof err) == 0) {
+            cb = (converged_bound){&table, &core->engine, 10.0 * sb_converged_reference_size(&table, s)};
+            snprintf(criterion, sizeof criterion,
+                     "finite, and within 10 x the scene size (%.3g m) of the converged rk4 reference over the "
+                     "scene's duration",
+                     cb.bound / 10.0);
+        } else {
+            snprintf(criterion, sizeof criterion, "finite (no closed form, no converged reference: %s)", err);
+        }
+    }
+    double hi = sb_case_whole_step(s->duration, c->dt_max), lo = 0.0;
+    int b = bounded(e, c->method, s, hi, &cb, err, sizeof err, step_failure, sizeof step_failure);
+    if (b < 0) {
+        sb_case_status(j, strstr(err, "cannot express") ? "skipped" : "failed", err);
+    } else if (b == 1) {
+        sb_case_status(j, "ok", "bounded at dt_max: the limit is above it");
+        sb_json_key(j, "limit_dt");
+        sb_json_null(j);
+        sb_json_key(j, "bounded_at");
+        sb_json_number(j, hi);
+        write_theory(j, c, s);
+    } else {
+        int runs = 1;
+        for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
+            b = bounded(e, c->method, s, lo, &cb, err, sizeof err, step_failure, sizeof step_failure);
+            if (b != 0)
+                break;
+            hi = lo;
+        }
+        while (b == 1 && (hi - lo) > 0.01 * lo) {
+            const double mid = 0.5 * (lo + hi);
+            const int bm = bounded(e, c->method, s, mid, &cb, err, sizeof err, step_failure, sizeof step_failure);
+            ++runs;
+            if (bm < 0) {
+                b = -1;
+                break;
+            }
+            if (bm)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        if (b != 1) {
+            sb_case_status(j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
+        } else {
+            sb_case_status(j, "ok", "");
+            sb_json_key(j, "limit_dt");
+            sb_json_number(j, lo);
+            sb_json_key(j, "unbounded_dt");
+            sb_json_number(j, hi);
+            sb_json_key(j, "criterion");
+            sb_json_string(j, criterion);
+            sb_json_key(j, "runs");
+            sb_json_integer(j, runs);
+            if (*step_failure) {
+                sb_json_key(j, "step_failure");  /* the limit is where steps stop succeeding */
+                sb_json_string(j, step_failure);
+            }
+            write_theory(j, c, s);
+        }
+    }
+    if (cb.ref)
+        sb_converged_reference_free(&table);
+}
