@@ -6,7 +6,6 @@
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -171,7 +170,6 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     snprintf(path, sizeof path, "groups[%zu]", index);
     if (!json_is_object(g))
         return fail(c, path, "expected an object, got %s", type_name(g));
-    static const char *const kinds[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", "extreme", NULL};
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
                                        "dt_max", "n", "dim", "k", "shows", "baseline", "options", NULL};
     json_t *jk = json_object_get(g, "kind");
@@ -181,8 +179,8 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     if (!json_is_string(jk))
         return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got %s",
                     jk ? type_name(jk) : "nothing");
-    for (int k = 0; kinds[k]; ++k)
-        if (strcmp(json_string_value(jk), kinds[k]) == 0)
+    for (int k = 0; k <= SB_CASE_EXTREME; ++k)
+        if (strcmp(json_string_value(jk), sb_case_kind_name((sb_case_kind)k)) == 0)
             kind = k;
     if (kind < 0)
         return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"%s\"",
@@ -329,7 +327,7 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                         for (size_t d = 0; d < dt_count; ++d) {
                             if (kind != SB_CASE_STIFFNESS) {
                                 k.dt = dts[d];
-                                snprintf(k.id, sizeof k.id, "%s|%s|%s|%s|dt=%.6g%s", kinds[kind], k.scene_name, engine,
+                                snprintf(k.id, sizeof k.id, "%s|%s|%s|%s|dt=%.6g%s", sb_case_kind_name(k.kind), k.scene_name, engine,
                                          k.method, k.dt, option_id);
                             } else {
                                 k.stiffness = dts[d];
@@ -364,37 +362,10 @@ int sb_suite_load(const char *path, const sb_host *host, const char *scenes_dir,
                   size_t err_size)
 {
     memset(s, 0, sizeof *s);
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, err_size, "%s: cannot read: %s", path, strerror(errno));
+    char *text;
+    size_t length;
+    if (sb_read_text_file(path, &text, &length, err, err_size) != 0)
         return -1;
-    }
-    char *text = NULL;
-    size_t length = 0, capacity = 0;
-    for (;;) {
-        if (length + 4096 > capacity) {
-            capacity = 2 * (length + 4096);
-            char *grown = realloc(text, capacity);
-            if (!grown) {
-                free(text);
-                fclose(f);
-                snprintf(err, err_size, "%s: cannot read: out of memory", path);
-                return -1;
-            }
-            text = grown;
-        }
-        const size_t got = fread(text + length, 1, capacity - length, f);
-        length += got;
-        if (got == 0)
-            break;
-    }
-    const int read_error = ferror(f);
-    fclose(f);
-    if (read_error) {
-        free(text);
-        snprintf(err, err_size, "%s: cannot read: read error", path);
-        return -1;
-    }
     const int rc = sb_suite_parse(text, length, path, host, scenes_dir, s, err, err_size);
     free(text);
     return rc;

@@ -723,9 +723,10 @@ int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene 
     return rc;
 }
 
-int sb_scene_load(const char *path, sb_scene *scene, char *err, size_t err_size)
+int sb_read_text_file(const char *path, char **text_out, size_t *length, char *err, size_t err_size)
 {
-    *scene = sb_scene_default();
+    *text_out = NULL;
+    *length = 0;
     FILE *f = fopen(path, "rb");
     if (!f) {
         snprintf(err, err_size, "%s: cannot open: %s", path, strerror(errno));
@@ -734,9 +735,9 @@ int sb_scene_load(const char *path, sb_scene *scene, char *err, size_t err_size)
     size_t cap = 1 << 16, len = 0;
     char *text = malloc(cap);
     while (text) {
-        const size_t got = fread(text + len, 1, cap - len, f);
+        const size_t got = fread(text + len, 1, cap - 1 - len, f);
         len += got;
-        if (len < cap)
+        if (len < cap - 1)
             break;
         char *bigger = realloc(text, cap * 2);
         if (!bigger) {
@@ -750,10 +751,23 @@ int sb_scene_load(const char *path, sb_scene *scene, char *err, size_t err_size)
     const int read_error = ferror(f);
     fclose(f);
     if (!text || read_error) {
-        free(text);
         snprintf(err, err_size, "%s: cannot read: %s", path, text ? "read error" : "out of memory");
+        free(text);
         return -1;
     }
+    text[len] = '\0';
+    *text_out = text;
+    *length = len;
+    return 0;
+}
+
+int sb_scene_load(const char *path, sb_scene *scene, char *err, size_t err_size)
+{
+    *scene = sb_scene_default();
+    char *text;
+    size_t len;
+    if (sb_read_text_file(path, &text, &len, err, err_size) != 0)
+        return -1;
     const int rc = sb_scene_parse(text, len, path, scene, err, err_size);
     free(text);
     return rc;

@@ -24,6 +24,11 @@ int sb_scene_load(const char *path, sb_scene *scene, char *err, size_t err_size)
 int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene *scene,
                    char *err, size_t err_size);
 
+/// Reads a whole file into a NUL-terminated buffer the caller frees.
+/// 0, or non-zero with "PATH: cannot open: reason" or "PATH: cannot read:
+/// reason" in err.
+int sb_read_text_file(const char *path, char **text, size_t *length, char *err, size_t err_size);
+
 /// Rewrites control characters in `msg` (in place, cut to `size`) as
 /// \n, \t, \r or \xNN, so a message quoting input stays one line.
 void sb_one_line(char *msg, size_t size);
