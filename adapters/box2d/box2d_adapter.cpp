@@ -105,11 +105,10 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             if (sb_adapter_option_count(&o, &inst->position_iterations, err, err_size) != 0)
                 return SB_ERR_INVALID;
         } else if (std::strcmp(o.name, "ccd") == 0) {
-            if (std::strcmp(o.value, "on") != 0 && std::strcmp(o.value, "off") != 0) {
-                std::snprintf(err, err_size, "option ccd: expected on or off, got \"%s\"", o.value);
+            int on = 0;
+            if (sb_adapter_option_on_off(&o, &on, err, err_size) != 0)
                 return SB_ERR_INVALID;
-            }
-            inst->continuous = o.value[1] == 'n';
+            inst->continuous = on != 0;
         } else {
             std::snprintf(err, err_size,
                           "method %s has no option \"%s\" (options: velocity_iterations, position_iterations, ccd)",

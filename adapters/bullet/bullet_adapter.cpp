@@ -133,11 +133,10 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             if (sb_adapter_option_count(&o, &iterations, err, err_size) != 0)
                 return SB_ERR_INVALID;
         } else if (std::strcmp(o.name, "ccd") == 0) {
-            if (std::strcmp(o.value, "on") != 0 && std::strcmp(o.value, "off") != 0) {
-                std::snprintf(err, err_size, "option ccd: expected on or off, got \"%s\"", o.value);
+            int on = 0;
+            if (sb_adapter_option_on_off(&o, &on, err, err_size) != 0)
                 return SB_ERR_INVALID;
-            }
-            ccd = o.value[1] == 'n';
+            ccd = on != 0;
         } else {
             std::snprintf(err, err_size, "method %s has no option \"%s\" (options: solver, iterations, ccd)", method,
                           o.name);

@@ -59,6 +59,16 @@ int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_
     return 0;
 }
 
+int sb_adapter_option_on_off(const sb_option *o, int *out, char *err, size_t err_size)
+{
+    if (strcmp(o->value, "on") != 0 && strcmp(o->value, "off") != 0) {
+        snprintf(err, err_size, "option %s: expected on or off, got \"%s\"", o->name, o->value);
+        return -1;
+    }
+    *out = o->value[1] == 'n';
+    return 0;
+}
+
 int sb_adapter_spheres_overlap(const double *c, const double *r, int dim, uint32_t i, uint32_t j)
 {
     double d2 = 0.0;

@@ -22,6 +22,8 @@ void sb_adapter_scene_forces(const sb_scene *scene, const double *x, const doubl
 /// message "option NAME: expected ..., got \"VALUE\"" in err.
 int sb_adapter_option_positive(const sb_option *o, double *out, char *err, size_t err_size);
 int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_size);
+/// "on" (1) or "off" (0); else "option NAME: expected on or off, got \"VALUE\"".
+int sb_adapter_option_on_off(const sb_option *o, int *out, char *err, size_t err_size);
 
 /// The exact test every pair method filters its candidates with, the same
 /// arithmetic as the core's: |c_i - c_j|^2 < (r_i + r_j)^2.

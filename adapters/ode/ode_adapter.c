@@ -158,12 +158,12 @@ static sb_status ode_create(const sb_scene *scene, const char *method, const sb_
         } else if (strcmp(o->name, "ccd") == 0) {
             /* ODE has no continuous collision detection: off is what it
              * does anyway, on cannot be expressed. */
-            if (strcmp(o->value, "on") != 0 && strcmp(o->value, "off") != 0) {
-                snprintf(err, err_size, "option ccd: expected on or off, got \"%s\"", o->value);
+            int on = 0;
+            if (sb_adapter_option_on_off(o, &on, err, err_size) != 0) {
                 ode_destroy(inst);
                 return SB_ERR_INVALID;
             }
-            if (o->value[1] == 'n') {
+            if (on) {
                 snprintf(err, err_size, "engine ode has no continuous collision detection (ccd=on)");
                 ode_destroy(inst);
                 return SB_ERR_UNSUPPORTED;
