@@ -62,6 +62,14 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
     cfg.dt = dt;
     cfg.duration = steps * dt;
     cfg.samples = 0;
+    /* against a converged table: the same run, sampled where it meets the
+     * table (all within the scene's duration, so within this run) */
+    sb_reference_times times;
+    if (cb->ref) {
+        sb_converged_reference_times(s, dt, &times);
+        cfg.sample_steps = times.steps;
+        cfg.sample_step_count = times.count;
+    }
     sb_run_result r;
     char err[256];
     if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0) {
@@ -77,18 +85,18 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
         snprintf(why, why_size, "%s", r.detail);
         verdict = -1;
     }
-    sb_run_result_free(&r);
     if (verdict == 1 && cb->ref) {
         /* finite throughout; and within the bound of the reference? */
         double max_pos = 0.0, rms_pos = 0.0;
-        size_t times = 0;
-        if (sb_converged_reference_compare(cb->ref, cb->core, e, method, NULL, 0, s, dt, &max_pos, &rms_pos, &times, err,
-                                           sizeof err) != 0) {
+        if (sb_converged_reference_errors(cb->ref, cb->core, s, dt, &times, &r, &max_pos, &rms_pos, err, sizeof err) !=
+            0) {
             snprintf(why, why_size, "comparison with the converged reference at dt = %.6g s: %s", dt, err);
-            return -1;
+            verdict = -1;
+        } else {
+            verdict = max_pos <= cb->bound;
         }
-        verdict = max_pos <= cb->bound;
     }
+    sb_run_result_free(&r);
     return verdict;
 }
 

@@ -388,62 +388,77 @@ int sb_converged_reference_at(const sb_converged_reference *ref, const sb_engine
     return rc == 0 ? 0 : -1;
 }
 
+void sb_converged_reference_times(const sb_scene *s, double dt, sb_reference_times *t)
+{
+    /* The case's step at or after each table time; times that share a
+     * step (dt longer than a table interval) keep the first. */
+    t->count = 0;
+    for (size_t j = 0; j < TABLE_TIMES; ++j) {
+        const double tj = s->duration * (double)j / SB_REFERENCE_INTERVALS;
+        const int64_t k = (int64_t)ceil(tj / dt - 1e-9);
+        if (t->count == 0 || k > t->steps[t->count - 1]) {
+            t->steps[t->count] = k;
+            t->table_index[t->count++] = j;
+        }
+    }
+}
+
+int sb_converged_reference_errors(const sb_converged_reference *ref, const sb_engine *core, const sb_scene *s,
+                                  double dt, const sb_reference_times *t, const sb_run_result *r, double *max_pos,
+                                  double *rms_pos, char *err, size_t err_size)
+{
+    if (r->status != SB_RUN_OK || r->sample_count != t->count) {
+        snprintf(err, err_size, "the comparison run ended early: %s", r->detail);
+        return -1;
+    }
+    double *xref = malloc(sizeof(double) * (ref->dof ? ref->dof : 1));
+    if (!xref) {
+        snprintf(err, err_size, "out of memory");
+        return -1;
+    }
+    double worst = 0.0, sum2 = 0.0;
+    for (size_t c = 0; c < t->count; ++c) {
+        const size_t j = t->table_index[c];
+        const double delta = (double)t->steps[c] * dt - s->duration * (double)j / SB_REFERENCE_INTERVALS;
+        if (sb_converged_reference_at(ref, core, s, j, delta > 0.0 ? delta : 0.0, xref, err, err_size) != 0) {
+            free(xref);
+            return -1;
+        }
+        const double *x = r->x + c * r->dof;
+        const double e = sb_max_particle_error(x, xref, s->particle_count, s->dim);
+        worst = e > worst || e != e ? e : worst;
+        for (size_t i = 0; i < r->dof; ++i)
+            sum2 += (x[i] - xref[i]) * (x[i] - xref[i]);
+    }
+    free(xref);
+    *max_pos = worst;
+    *rms_pos = sqrt(sum2 / (double)(t->count * (s->particle_count ? s->particle_count : 1)));
+    return 0;
+}
+
 int sb_converged_reference_compare(const sb_converged_reference *ref, const sb_engine *core, const sb_engine *engine,
                                    const char *method, const sb_option *options, size_t option_count,
                                    const sb_scene *s, double dt, double *max_pos, double *rms_pos,
                                    size_t *compared, char *err, size_t err_size)
 {
-    /* The case's step at or after each table time; times that share a
-     * step (dt longer than a table interval) keep the first. */
-    int64_t steps[TABLE_TIMES];
-    size_t table_index[TABLE_TIMES], count = 0;
-    for (size_t j = 0; j < TABLE_TIMES; ++j) {
-        const double tj = s->duration * (double)j / SB_REFERENCE_INTERVALS;
-        const int64_t k = (int64_t)ceil(tj / dt - 1e-9);
-        if (count == 0 || k > steps[count - 1]) {
-            steps[count] = k;
-            table_index[count++] = j;
-        }
-    }
+    sb_reference_times t;
+    sb_converged_reference_times(s, dt, &t);
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
     /* the run ends at the step at or after the duration, so any dt will do */
-    cfg.duration = (double)steps[count - 1] * dt;
+    cfg.duration = (double)t.steps[t.count - 1] * dt;
     cfg.options = options;
     cfg.option_count = option_count;
-    cfg.sample_steps = steps;
-    cfg.sample_step_count = count;
+    cfg.sample_steps = t.steps;
+    cfg.sample_step_count = t.count;
     sb_run_result r;
     if (sb_simulate(engine, method, s, &cfg, &r, err, err_size) != 0)
         return -1;
-    int rc = 0;
-    if (r.status != SB_RUN_OK || r.sample_count != count) {
-        snprintf(err, err_size, "the comparison run ended early: %s", r.detail);
-        rc = -1;
-    }
-    double *xref = malloc(sizeof(double) * (ref->dof ? ref->dof : 1));
-    double worst = 0.0, sum2 = 0.0;
-    for (size_t c = 0; rc == 0 && c < count; ++c) {
-        const size_t j = table_index[c];
-        const double delta = (double)steps[c] * dt - s->duration * (double)j / SB_REFERENCE_INTERVALS;
-        if (!xref || sb_converged_reference_at(ref, core, s, j, delta > 0.0 ? delta : 0.0, xref, err, err_size) != 0) {
-            rc = -1;
-            break;
-        }
-        const double *x = r.x + c * r.dof;
-        const double e = sb_max_particle_error(x, xref, s->particle_count, s->dim);
-        worst = e > worst || e != e ? e : worst;
-        for (size_t i = 0; i < r.dof; ++i)
-            sum2 += (x[i] - xref[i]) * (x[i] - xref[i]);
-    }
-    free(xref);
+    const int rc = sb_converged_reference_errors(ref, core, s, dt, &t, &r, max_pos, rms_pos, err, err_size);
     sb_run_result_free(&r);
-    if (rc != 0)
-        return -1;
-    *max_pos = worst;
-    *rms_pos = sqrt(sum2 / (double)(count * (s->particle_count ? s->particle_count : 1)));
-    *compared = count;
-    return 0;
+    if (rc == 0)
+        *compared = t.count;
+    return rc;
 }
 
 double sb_converged_reference_size(const sb_converged_reference *ref, const sb_scene *s)

@@ -26,6 +26,7 @@
 
 #include "stepbench/plugin.h"
 #include "stepbench/scene.h"
+#include "simulate.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -61,6 +62,23 @@ int sb_converged_reference_get(const sb_engine *core, const sb_scene *scene, con
 /// a one-line reason.
 int sb_converged_reference_at(const sb_converged_reference *ref, const sb_engine *core, const sb_scene *scene,
                               size_t j, double delta, double *x, char *err, size_t err_size);
+
+/// Where a run at dt meets the table: its first step at or after each
+/// table time (times sharing a step keep the first).
+typedef struct sb_reference_times {
+    int64_t steps[SB_REFERENCE_INTERVALS + 1];
+    size_t table_index[SB_REFERENCE_INTERVALS + 1];
+    size_t count;
+} sb_reference_times;
+
+void sb_converged_reference_times(const sb_scene *scene, double dt, sb_reference_times *times);
+
+/// Errors of a run at dt sampled at `times` (sb_run_config.sample_steps),
+/// against the table: largest and RMS particle position error. 0, or
+/// non-zero with a reason (the run ended early, a carry-forward failed).
+int sb_converged_reference_errors(const sb_converged_reference *ref, const sb_engine *core, const sb_scene *scene,
+                                  double dt, const sb_reference_times *times, const sb_run_result *run,
+                                  double *max_pos, double *rms_pos, char *err, size_t err_size);
 
 /// Runs `method` of `engine` at dt (untimed) and compares it with the
 /// table at the first step at or after each table time: the largest and
