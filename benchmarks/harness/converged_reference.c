@@ -463,25 +463,11 @@ int sb_converged_reference_compare(const sb_converged_reference *ref, const sb_e
 
 double sb_converged_reference_size(const sb_converged_reference *ref, const sb_scene *s)
 {
-    const size_t dim = (size_t)s->dim;
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t j = 0; j < TABLE_TIMES; ++j) {
-        for (size_t i = 0; i < s->particle_count; ++i) {
-            for (size_t d = 0; d < dim; ++d) {
-                const double c = ref->x[j * ref->dof + i * dim + d];
-                lo[d] = c < lo[d] ? c : lo[d];
-                hi[d] = c > hi[d] ? c : hi[d];
-            }
-        }
-    }
-    double size = 0.0;
-    for (size_t d = 0; d < dim; ++d)
-        if (hi[d] >= lo[d])
-            size += (hi[d] - lo[d]) * (hi[d] - lo[d]);
-    size = sqrt(size);
-    for (size_t k = 0; k < s->spring_count; ++k)
-        size = s->springs[k].rest > size ? s->springs[k].rest : size;
-    return size > 1e-3 ? size : 1e-3;
+    sb_extent e;
+    sb_extent_init(&e);
+    for (size_t j = 0; j < TABLE_TIMES; ++j)
+        sb_extent_add(&e, ref->x + j * ref->dof, s->particle_count, s->dim);
+    return sb_extent_scene_size(&e, s);
 }
 
 void sb_converged_reference_describe(const sb_converged_reference *ref, char *out, size_t size)

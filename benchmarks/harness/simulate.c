@@ -57,34 +57,55 @@ double sb_max_particle_error(const double *x, const double *xref, size_t particl
     return worst;
 }
 
-double sb_scene_size(const sb_scene *s, const sb_reference *ref, double duration)
+void sb_extent_init(sb_extent *e)
 {
-    const size_t dim = (size_t)s->dim, dof = s->particle_count * dim;
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    double *x = malloc(sizeof(double) * (dof ? dof : 1)), *v = malloc(sizeof(double) * (dof ? dof : 1));
-    const int samples = ref && ref->form != SB_FORM_NONE && x && v ? 1001 : 1;
-    for (int k = 0; k < samples; ++k) {
-        if (samples > 1) {
-            sb_reference_eval(ref, duration * (double)k / (double)(samples - 1), x, v);
-        }
-        for (size_t i = 0; i < s->particle_count; ++i) {
-            for (size_t d = 0; d < dim; ++d) {
-                const double c = samples > 1 ? x[i * dim + d] : s->particles[i].x[d];
-                lo[d] = c < lo[d] ? c : lo[d];
-                hi[d] = c > hi[d] ? c : hi[d];
-            }
+    for (int d = 0; d < 3; ++d) {
+        e->lo[d] = INFINITY;
+        e->hi[d] = -INFINITY;
+    }
+}
+
+void sb_extent_add(sb_extent *e, const double *x, size_t particles, int dim)
+{
+    for (size_t i = 0; i < particles; ++i) {
+        for (int d = 0; d < dim; ++d) {
+            const double c = x[i * (size_t)dim + (size_t)d];
+            e->lo[d] = c < e->lo[d] ? c : e->lo[d];
+            e->hi[d] = c > e->hi[d] ? c : e->hi[d];
         }
     }
-    free(x);
-    free(v);
+}
+
+double sb_extent_scene_size(const sb_extent *e, const sb_scene *s)
+{
     double size = 0.0;
-    for (size_t d = 0; d < dim; ++d)
-        if (hi[d] >= lo[d])
-            size += (hi[d] - lo[d]) * (hi[d] - lo[d]);
+    for (int d = 0; d < s->dim; ++d)
+        if (e->hi[d] >= e->lo[d])
+            size += (e->hi[d] - e->lo[d]) * (e->hi[d] - e->lo[d]);
     size = sqrt(size);
     for (size_t k = 0; k < s->spring_count; ++k)
         size = s->springs[k].rest > size ? s->springs[k].rest : size;
     return size > 1e-3 ? size : 1e-3;
+}
+
+double sb_scene_size(const sb_scene *s, const sb_reference *ref, double duration)
+{
+    const size_t dim = (size_t)s->dim, dof = s->particle_count * dim;
+    double *x = malloc(sizeof(double) * (dof ? dof : 1)), *v = malloc(sizeof(double) * (dof ? dof : 1));
+    sb_extent e;
+    sb_extent_init(&e);
+    if (x && v && ref && ref->form != SB_FORM_NONE) {
+        for (int k = 0; k < 1001; ++k) {
+            sb_reference_eval(ref, duration * (double)k / 1000.0, x, v);
+            sb_extent_add(&e, x, s->particle_count, s->dim);
+        }
+    } else {
+        for (size_t i = 0; i < s->particle_count; ++i)
+            sb_extent_add(&e, s->particles[i].x, 1, s->dim);
+    }
+    free(x);
+    free(v);
+    return sb_extent_scene_size(&e, s);
 }
 
 static int all_finite(const double *a, size_t n)

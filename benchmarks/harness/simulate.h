@@ -83,6 +83,16 @@ void sb_run_result_free(sb_run_result *result);
 /// still has a bound).
 double sb_scene_size(const sb_scene *scene, const sb_reference *ref, double duration);
 
+/// A bounding box of positions, and the scene size of DESIGN.md §6 from it:
+/// its diagonal or the longest spring rest length, whichever is larger,
+/// and at least 1e-3 m.
+typedef struct sb_extent {
+    double lo[3], hi[3];
+} sb_extent;
+void sb_extent_init(sb_extent *extent);
+void sb_extent_add(sb_extent *extent, const double *x, size_t particles, int dim);
+double sb_extent_scene_size(const sb_extent *extent, const sb_scene *scene);
+
 /// Largest particle position error |x_i - xref_i| (dof-long arrays).
 double sb_max_particle_error(const double *x, const double *xref, size_t particles, int dim);
 
