@@ -24,6 +24,7 @@ target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS}
 add_executable(stepbench
   cli/main.c
   cli/cli.c
+  cli/options.c
   cli/cmd_list.c
   cli/cmd_simulate.c
   cli/cmd_convergence.c

@@ -510,13 +510,73 @@ TEST_F(Cli, MeshQueriesInBulletAndOde)
 
 TEST_F(Cli, EveryCommandHasHelp)
 {
-    for (const char *cmd : {"list", "simulate", "convergence", "identify", "pairs", "mesh-query"}) {
+    for (const char *cmd : {"list", "simulate", "convergence", "identify", "pairs", "mesh-query", "run", "report"}) {
         const Result r = run({cmd, "--help"});
         EXPECT_EQ(r.status, 0) << cmd;
         EXPECT_EQ(r.out.rfind(std::string("usage: stepbench ") + cmd, 0), 0u) << cmd;
+        // The usage line and the option list come from one table: every
+        // option the usage line names has its help line, and the usage
+        // line wraps inside 79 columns.
+        const std::string usage = r.out.substr(0, r.out.find("\n\n"));
+        std::istringstream lines(usage);
+        for (std::string line; std::getline(lines, line);)
+            EXPECT_LE(line.size(), 79u) << cmd << ": " << line;
+        for (size_t at = usage.find("[--"); at != std::string::npos; at = usage.find("[--", at + 1)) {
+            const std::string name = usage.substr(at + 1, usage.find_first_of(" ]", at) - at - 1);
+            EXPECT_NE(r.out.find("\n  " + name + " "), std::string::npos) << cmd << " lists no help for " << name;
+        }
     }
     const Result r = run({"--help"});
     EXPECT_EQ(r.status, 0);
+}
+
+TEST_F(Cli, EveryCommandRefusesBadArgumentsAlike)
+{
+    // One parser serves every command: the same refusal reads the same way
+    // wherever it happens, always with exit status 2.
+    const std::string osc = kScenes + "spring_oscillator.json";
+    std::vector<std::string> many_plugins = {"list", "engines"};
+    for (int k = 0; k < 17; ++k)
+        many_plugins.insert(many_plugins.end(), {"--plugin", "x.so"});
+    struct Case { std::vector<std::string> args; std::string err; };
+    const std::vector<Case> cases = {
+        {{"identify", "--engine", "ode", "--frobnicate"}, "identify: unknown option --frobnicate"},
+        {{"identify", "--engine", "ode", "stray"}, "identify: unexpected argument \"stray\""},
+        {{"identify", "--scene", osc}, "identify: missing --engine"},
+        {{"identify", "--engine", "ode"}, "identify: missing --scene"},
+        {{"identify", "--engine", "ode", "--scene", osc, "--dt", "0"},
+         "identify: --dt: expected a finite number > 0, got \"0\""},
+        {{"simulate", osc, "--method", "rk4", "--dt"}, "simulate: --dt needs a value"},
+        {{"simulate", osc, "--method", "rk4", "--dt", "0.1", "--option", "=1"},
+         "simulate: --option: expected NAME=VALUE, got \"=1\""},
+        {{"simulate", osc, "-x"}, "simulate: unknown option -x"},
+        {{"convergence", osc, "--levels", "3"}, "convergence: --levels: expected an integer in [4, 32], got \"3\""},
+        {{"convergence", osc, "--base-steps", "0"}, "convergence: --base-steps: expected an integer >= 1, got \"0\""},
+        {{"pairs", osc, "--repeat", "0"}, "pairs: --repeat: expected an integer in [1, 1000000], got \"0\""},
+        {{"pairs"}, "pairs: missing SCENE"},
+        {{"mesh-query", "uv_sphere"}, "mesh-query: needs two meshes A and B"},
+        {{"mesh-query", "uv_sphere", "torus", "--translate", "1,2"},
+         "mesh-query: --translate: expected X,Y,Z, got \"1,2\""},
+        {{"mesh-query", "uv_sphere", "torus", "--rotate-z", "abc"},
+         "mesh-query: --rotate-z: expected degrees, got \"abc\""},
+        {{"run", "smoke", "--jobs", "65"}, "run: --jobs: expected an integer in [1, 64], got \"65\""},
+        {{"run", "smoke", "--timeout", "0"}, "run: --timeout: expected seconds >= 1, got \"0\""},
+        {{"run", "smoke", "--shard", "3/2"}, "run: --shard: expected i/n with 1 <= i <= n, got \"3/2\""},
+        {{"run"}, "run: missing SUITE"},
+        {{"list"}, "list: say what to list: engines, methods or scenes"},
+        {{"list", "engines", "extra"}, "list: unexpected argument \"extra\""},
+        {many_plugins, "list: at most 16 --plugin"},
+        {{"report", "x.jsonl"}, "report: missing -o DIR"},
+        {{"report", "-o", "out"}, "report: missing RESULTS.jsonl"},
+        {{"report", "x.jsonl", "-o"}, "report: -o needs a value"},
+    };
+    for (const Case &c : cases) {
+        const Result r = run(c.args);
+        const std::string command = c.args[0];
+        EXPECT_EQ(r.status, 2) << c.err;
+        EXPECT_EQ(r.err, "stepbench " + c.err + " (see stepbench " + command + " --help)\n");
+        EXPECT_EQ(r.out, "") << c.err;
+    }
 }
 
 TEST_F(Cli, ConvergencePrintsMeasuredOrders)

@@ -16,16 +16,6 @@ extern "C" {
 
 namespace {
 
-int grow(sb_pair_output *out, size_t capacity)
-{
-    uint32_t *p = static_cast<uint32_t *>(std::realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1)));
-    if (!p)
-        return -1;
-    out->pairs = p;
-    out->capacity = capacity;
-    return 0;
-}
-
 std::vector<std::pair<uint32_t, uint32_t>> sorted(const uint32_t *p, size_t count)
 {
     std::vector<std::pair<uint32_t, uint32_t>> v;
@@ -73,7 +63,7 @@ TEST(PairEngines, EveryMethodEqualsBruteForce)
                         // bt32BitAxisSweep3 inserts in O(n^2): keep it to small sets
                         if (std::string(method) == "axis_sweep" && n > 300)
                             continue;
-                        sb_pair_output out{nullptr, 0, 0, grow, 0, 0, 0, {}};
+                        sb_pair_output out = sb_host_pair_output();
                         char err[256];
                         const sb_status st = e.pairs(method, n, dim, c.data(), r.data(), &out, err, sizeof err);
                         if (std::string(name) == "box2d" && dim == 3) {

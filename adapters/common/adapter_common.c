@@ -2,7 +2,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include "adapter_common.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +9,7 @@
 #include <time.h>
 
 #include "stepbench/forces.h"
+#include "stepbench/text_number.h"
 
 void sb_adapter_scene_forces(const sb_scene *s, const double *x, const double *v, double *force)
 {
@@ -35,23 +35,17 @@ void sb_adapter_scene_forces(const sb_scene *s, const double *x, const double *v
 
 int sb_adapter_option_positive(const sb_option *o, double *out, char *err, size_t err_size)
 {
-    char *end = NULL;
-    errno = 0;
-    const double x = strtod(o->value, &end);
-    if (!*o->value || *end || errno == ERANGE || !isfinite(x) || !(x > 0.0)) {
+    if (sb_text_to_number(o->value, 1, out) != 0) {
         snprintf(err, err_size, "option %s: expected a finite number > 0, got \"%s\"", o->name, o->value);
         return -1;
     }
-    *out = x;
     return 0;
 }
 
 int sb_adapter_option_count(const sb_option *o, int *out, char *err, size_t err_size)
 {
-    char *end = NULL;
-    errno = 0;
-    const long x = strtol(o->value, &end, 10);
-    if (!*o->value || *end || errno == ERANGE || x < 1 || x > 1000000) {
+    long long x;
+    if (sb_text_to_integer(o->value, 1, 1000000, &x) != 0) {
         snprintf(err, err_size, "option %s: expected an integer in [1, 1000000], got \"%s\"", o->name, o->value);
         return -1;
     }

@@ -4,8 +4,6 @@
 
 #include "stepbench/scene_load.h"
 
-#include <errno.h>
-#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -34,45 +32,19 @@ int sb_cli_usage(const char *command, const char *fmt, ...)
     return SB_EXIT_USAGE;
 }
 
-int sb_cli_positive(const char *text, double *out)
+int sb_cli_in_list(const char *list, const char *name)
 {
-    char *end = NULL;
-    errno = 0;
-    const double x = strtod(text, &end);
-    if (!*text || *end || errno == ERANGE || !isfinite(x) || !(x > 0.0))
-        return -1;
-    *out = x;
-    return 0;
-}
-
-int sb_cli_integer(const char *text, long long lo, long long hi, long long *out)
-{
-    char *end = NULL;
-    errno = 0;
-    const long long x = strtoll(text, &end, 10);
-    if (!*text || *end || errno == ERANGE || x < lo || x > hi)
-        return -1;
-    *out = x;
-    return 0;
-}
-
-int sb_cli_plugin_arg(const char *command, int argc, char **argv, int *i, sb_cli_plugins *p)
-{
-    const char *a = argv[*i];
-    const int is_dir = strcmp(a, "--plugin-dir") == 0, is_file = strcmp(a, "--plugin") == 0;
-    if (!is_dir && !is_file)
-        return 0;
-    if (*i + 1 >= argc) {
-        sb_cli_usage(command, "%s needs a value", a);
-        return -1;
+    if (!list)
+        return 1;
+    const size_t len = strlen(name);
+    for (const char *p = list; *p;) {
+        const char *comma = strchr(p, ',');
+        const size_t n = comma ? (size_t)(comma - p) : strlen(p);
+        if (n == len && strncmp(p, name, n) == 0)
+            return 1;
+        p += n + (comma ? 1 : 0);
     }
-    const char *value = argv[++*i];
-    if (is_dir) {
-        p->plugin_dir = value;
-    } else if (p->path_count < 16) {
-        p->paths[p->path_count++] = value;
-    }
-    return 1;
+    return 0;
 }
 
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host)
@@ -86,8 +58,8 @@ void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host)
             sb_host_load_file(host, tok);
         free(copy);
     }
-    for (size_t i = 0; i < p->path_count; ++i)
-        sb_host_load_file(host, p->paths[i]);
+    for (size_t i = 0; i < p->paths.count; ++i)
+        sb_host_load_file(host, p->paths.items[i]);
 }
 
 const sb_loaded_engine *sb_cli_engine(const sb_host *host, const char *name)
@@ -114,6 +86,22 @@ const sb_loaded_engine *sb_cli_engine(const sb_host *host, const char *name)
     }
     sb_cli_fail("no engine \"%s\" (available: %s)", name, names[0] ? names : "none");
     return NULL;
+}
+
+int sb_cli_open(const char *scene_path, const sb_cli_plugins *p, const char *engine_name, sb_scene *scene,
+                sb_host *host, const sb_loaded_engine **engine)
+{
+    char err[1024];
+    if (sb_scene_load(scene_path, scene, err, sizeof err) != 0)
+        return sb_cli_fail("%s", err);
+    memset(host, 0, sizeof *host);
+    sb_cli_load_plugins(p, host);
+    *engine = sb_cli_engine(host, engine_name);
+    if (*engine)
+        return SB_EXIT_OK;
+    sb_host_close(host);
+    sb_scene_free(scene);
+    return SB_EXIT_FAIL;
 }
 
 const char *sb_cli_scenes_dir(void)

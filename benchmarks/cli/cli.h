@@ -4,7 +4,9 @@
 
 #include <stddef.h>
 
+#include "options.h"
 #include "plugin_host.h"
+#include "stepbench/scene.h"
 
 /// Exit codes: 0 success, 1 failure (bad input, run error), 2 usage error.
 enum { SB_EXIT_OK = 0, SB_EXIT_FAIL = 1, SB_EXIT_USAGE = 2 };
@@ -14,24 +16,18 @@ int sb_cli_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /// Prints "stepbench CMD: <message> (see stepbench CMD --help)"; returns SB_EXIT_USAGE.
 int sb_cli_usage(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/// Parses a whole string as a finite number > 0; 0 on success.
-int sb_cli_positive(const char *text, double *out);
-/// Parses a whole string as an integer in [lo, hi]; 0 on success.
-int sb_cli_integer(const char *text, long long lo, long long hi, long long *out);
-
-/// Options shared by commands that talk to engines.
-typedef struct sb_cli_plugins {
-    const char *plugin_dir;      ///< --plugin-dir, NULL: default
-    const char *paths[16];       ///< --plugin PATH (repeatable)
-    size_t path_count;
-} sb_cli_plugins;
-
-/// If argv[*i] is --plugin or --plugin-dir, consumes it (and its value) and
-/// returns 1; 0 if not ours; -1 (message printed) on a missing value.
-int sb_cli_plugin_arg(const char *command, int argc, char **argv, int *i, sb_cli_plugins *p);
+/// 1 when `name` is one of the comma-separated names of `list` (NULL: every name).
+int sb_cli_in_list(const char *list, const char *name);
 
 /// Loads the plugin directory and the explicit plugins.
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host);
+
+/// What simulate, pairs, convergence and identify start with: loads the
+/// scene, then the plugins, then finds the engine. SB_EXIT_OK with all three
+/// (sb_host_close and sb_scene_free them); otherwise the one-line reason is
+/// printed, nothing is left open, and SB_EXIT_FAIL.
+int sb_cli_open(const char *scene_path, const sb_cli_plugins *p, const char *engine_name, sb_scene *scene,
+                sb_host *host, const sb_loaded_engine **engine);
 
 /// The accepted engine of that name; prints the one-line reason and
 /// returns NULL when there is none.

@@ -10,41 +10,6 @@
 #include "simulate.h"
 #include "stepbench/scene_load.h"
 
-static const char help[] =
-    "usage: stepbench convergence SCENE [--engine E] [--methods a,b,...]\n"
-    "                             [--base-steps N] [--levels L] [--at H] [--json]\n"
-    "\n"
-    "For each method, runs SCENE (which needs a closed-form reference) at\n"
-    "dt = duration / (N 2^k), k = 0 .. L-1, and fits the convergence order:\n"
-    "the least-squares slope of log max position error against log dt over\n"
-    "the asymptotic range, found from the data (the longest run of >= 4\n"
-    "points whose local slopes agree to +-0.1, between the round-off floor\n"
-    "and 10 % of how far the reference moves). Prints a table with the\n"
-    "expected order and "
-    "the max error at dt = H.\n"
-    "\n"
-    "  --engine E       default core\n"
-    "  --methods LIST   comma-separated (default: every method with an order)\n"
-    "  --base-steps N   steps at the coarsest dt (default 100)\n"
-    "  --levels L       dt values, each half the one before (default 15)\n"
-    "  --at H           the dt of the error column (default 1e-3)\n"
-    "  --json           one JSON object instead of the table\n";
-
-static int method_selected(const char *list, const char *name)
-{
-    if (!list)
-        return 1;
-    const size_t len = strlen(name);
-    for (const char *p = list; *p;) {
-        const char *comma = strchr(p, ',');
-        const size_t n = comma ? (size_t)(comma - p) : strlen(p);
-        if (n == len && strncmp(p, name, n) == 0)
-            return 1;
-        p += n + (comma ? 1 : 0);
-    }
-    return 0;
-}
-
 int sb_cmd_convergence(int argc, char **argv)
 {
     const char *scene_path = NULL, *engine_name = "core", *methods = NULL;
@@ -52,57 +17,41 @@ int sb_cmd_convergence(int argc, char **argv)
     double at = 1e-3;
     int json = 0;
     sb_cli_plugins plugins = {0};
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const int r = sb_cli_plugin_arg("convergence", argc, argv, &i, &plugins);
-        if (r < 0)
-            return SB_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(help, stdout);
-            return SB_EXIT_OK;
-        }
-        if (strcmp(a, "--json") == 0) {
-            json = 1;
-            continue;
-        }
-        if (a[0] == '-') {
-            if (strcmp(a, "--engine") && strcmp(a, "--methods") && strcmp(a, "--base-steps") &&
-                strcmp(a, "--levels") && strcmp(a, "--at"))
-                return sb_cli_usage("convergence", "unknown option %s", a);
-            if (i + 1 >= argc)
-                return sb_cli_usage("convergence", "%s needs a value", a);
-            const char *v = argv[++i];
-            if (strcmp(a, "--engine") == 0)
-                engine_name = v;
-            else if (strcmp(a, "--methods") == 0)
-                methods = v;
-            else if (strcmp(a, "--base-steps") == 0 && sb_cli_integer(v, 1, 1000000000, &base_steps))
-                return sb_cli_usage("convergence", "--base-steps: expected an integer >= 1, got \"%s\"", v);
-            else if (strcmp(a, "--levels") == 0 && sb_cli_integer(v, 4, SB_SWEEP_MAX, &levels))
-                return sb_cli_usage("convergence", "--levels: expected an integer in [4, %d], got \"%s\"",
-                                    SB_SWEEP_MAX, v);
-            else if (strcmp(a, "--at") == 0 && sb_cli_positive(v, &at))
-                return sb_cli_usage("convergence", "--at: expected a finite number > 0, got \"%s\"", v);
-            continue;
-        }
-        if (scene_path)
-            return sb_cli_usage("convergence", "unexpected argument \"%s\"", a);
-        scene_path = a;
-    }
-    if (!scene_path)
-        return sb_cli_usage("convergence", "missing SCENE");
-
-    char err[1024];
+    const sb_cli_opt opts[] = {
+        {.name = "SCENE", .kind = SB_CLI_STRING, .dest = &scene_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
+        {.name = "--engine", .kind = SB_CLI_STRING, .dest = &engine_name, .value = "E", .help = "default core"},
+        {.name = "--methods", .kind = SB_CLI_STRING, .dest = &methods, .value = "LIST",
+         .help = "comma-separated (default: every method with an order)"},
+        {.name = "--base-steps", .kind = SB_CLI_INTEGER, .dest = &base_steps, .value = "N", .min = 1,
+         .max = 1000000000, .expected = "an integer >= 1", .help = "steps at the coarsest dt (default 100)"},
+        {.name = "--levels", .kind = SB_CLI_INTEGER, .dest = &levels, .value = "L", .min = 4, .max = SB_SWEEP_MAX,
+         .help = "dt values, each half the one before (default 15)"},
+        {.name = "--at", .kind = SB_CLI_POSITIVE, .dest = &at, .value = "H",
+         .help = "the dt of the error column (default 1e-3)"},
+        {.name = "--json", .kind = SB_CLI_FLAG, .dest = &json, .help = "one JSON object instead of the table"},
+        SB_CLI_PLUGIN_OPTIONS(&plugins),
+        {0}};
+    const sb_cli_command command = {
+        "convergence",
+        "For each method, runs SCENE (which needs a closed-form reference) at\n"
+        "dt = duration / (N 2^k), k = 0 .. L-1, and fits the convergence order:\n"
+        "the least-squares slope of log max position error against log dt over\n"
+        "the asymptotic range, found from the data (the longest run of >= 4\n"
+        "points whose local slopes agree to +-0.1, between the round-off floor\n"
+        "and 10 % of how far the reference moves). Prints a table with the\n"
+        "expected order and the max error at dt = H.\n",
+        opts, NULL};
+    const int parsed = sb_cli_parse(&command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
     sb_scene scene;
-    if (sb_scene_load(scene_path, &scene, err, sizeof err) != 0)
-        return sb_cli_fail("%s", err);
-    sb_host host = {0};
-    sb_cli_load_plugins(&plugins, &host);
-    const sb_loaded_engine *le = sb_cli_engine(&host, engine_name);
-    int rc = le ? SB_EXIT_OK : SB_EXIT_FAIL;
-    if (le && methods) {
+    sb_host host;
+    const sb_loaded_engine *le;
+    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
+        return SB_EXIT_FAIL;
+    char err[1024];
+    int rc = SB_EXIT_OK;
+    if (methods) {
         /* every named method must exist */
         for (const char *p = methods; *p && rc == SB_EXIT_OK;) {
             const char *comma = strchr(p, ',');
@@ -132,7 +81,7 @@ int sb_cmd_convergence(int argc, char **argv)
     }
     for (uint32_t m = 0; rc == SB_EXIT_OK && m < le->engine.method_count; ++m) {
         const sb_method *method = &le->engine.methods[m];
-        if (!method_selected(methods, method->name) || (!methods && method->order <= 0))
+        if (!sb_cli_in_list(methods, method->name) || (!methods && method->order <= 0))
             continue;
         sb_sweep sweep;
         if (sb_convergence_sweep(&le->engine, method->name, &scene, base_steps, (size_t)levels, &sweep,

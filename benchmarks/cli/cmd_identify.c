@@ -13,16 +13,6 @@
 #include "simulate.h"
 #include "stepbench/scene_load.h"
 
-static const char help[] =
-    "usage: stepbench identify --engine E --scene SCENE [--method M] [--dt H] [--json]\n"
-    "\n"
-    "Runs engine E (method M, default its first) and each of the core's\n"
-    "explicit steppers on SCENE at the same dt (default 1e-3 s) and reports\n"
-    "which core stepper reproduces the engine's trajectory best: the largest\n"
-    "particle position difference over the scene's samples, relative to the\n"
-    "scene size. When the scene has a closed form it also measures the\n"
-    "engine's convergence order over a dt sweep (duration / (100 2^k), k < 12).\n";
-
 static const char *const explicit_steppers[] = {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler",
                                                 "verlet"};
 #define STEPPER_COUNT (sizeof explicit_steppers / sizeof explicit_steppers[0])
@@ -44,50 +34,37 @@ int sb_cmd_identify(int argc, char **argv)
     double dt = 1e-3;
     int json = 0;
     sb_cli_plugins plugins = {0};
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const int r = sb_cli_plugin_arg("identify", argc, argv, &i, &plugins);
-        if (r < 0)
-            return SB_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(help, stdout);
-            return SB_EXIT_OK;
-        }
-        if (strcmp(a, "--json") == 0) {
-            json = 1;
-        } else if (strcmp(a, "--engine") == 0 || strcmp(a, "--scene") == 0 || strcmp(a, "--method") == 0 ||
-                   strcmp(a, "--dt") == 0) {
-            if (i + 1 >= argc)
-                return sb_cli_usage("identify", "%s needs a value", a);
-            const char *v = argv[++i];
-            if (a[2] == 'e')
-                engine_name = v;
-            else if (a[2] == 's')
-                scene_path = v;
-            else if (a[2] == 'm')
-                method = v;
-            else if (sb_cli_positive(v, &dt) != 0)
-                return sb_cli_usage("identify", "--dt: expected a finite number > 0, got \"%s\"", v);
-        } else {
-            return sb_cli_usage("identify", "unexpected argument \"%s\"", a);
-        }
-    }
-    if (!engine_name)
-        return sb_cli_usage("identify", "missing --engine");
-    if (!scene_path)
-        return sb_cli_usage("identify", "missing --scene");
-
-    char err[1024];
+    const sb_cli_opt opts[] = {
+        {.name = "--engine", .kind = SB_CLI_STRING, .dest = &engine_name, .value = "E", .flags = SB_CLI_REQUIRED,
+         .help = "the engine to identify"},
+        {.name = "--scene", .kind = SB_CLI_STRING, .dest = &scene_path, .value = "SCENE", .flags = SB_CLI_REQUIRED,
+         .help = "a scene JSON file"},
+        {.name = "--method", .kind = SB_CLI_STRING, .dest = &method, .value = "M",
+         .help = "the engine's method (default: its first)"},
+        {.name = "--dt", .kind = SB_CLI_POSITIVE, .dest = &dt, .value = "H", .help = "step in seconds (default 1e-3)"},
+        {.name = "--json", .kind = SB_CLI_FLAG, .dest = &json, .help = "one JSON object instead of the table"},
+        SB_CLI_PLUGIN_OPTIONS(&plugins),
+        {0}};
+    const sb_cli_command command = {
+        "identify",
+        "Runs engine E (method M, default its first) and each of the core's\n"
+        "explicit steppers on SCENE at the same dt (default 1e-3 s) and reports\n"
+        "which core stepper reproduces the engine's trajectory best: the largest\n"
+        "particle position difference over the scene's samples, relative to the\n"
+        "scene size. When the scene has a closed form it also measures the\n"
+        "engine's convergence order over a dt sweep (duration / (100 2^k), k < 12).\n",
+        opts, NULL};
+    const int parsed = sb_cli_parse(&command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
     sb_scene scene;
-    if (sb_scene_load(scene_path, &scene, err, sizeof err) != 0)
-        return sb_cli_fail("%s", err);
-    sb_host host = {0};
-    sb_cli_load_plugins(&plugins, &host);
-    const sb_loaded_engine *le = sb_cli_engine(&host, engine_name);
-    const sb_loaded_engine *core = le ? sb_cli_engine(&host, "core") : NULL;
-    int rc = le && core ? SB_EXIT_OK : SB_EXIT_FAIL;
+    sb_host host;
+    const sb_loaded_engine *le;
+    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
+        return SB_EXIT_FAIL;
+    char err[1024];
+    const sb_loaded_engine *core = sb_cli_engine(&host, "core");
+    int rc = core ? SB_EXIT_OK : SB_EXIT_FAIL;
     if (rc == SB_EXIT_OK && !method)
         method = le->engine.method_count ? le->engine.methods[0].name : "";
     sb_run_result target = {0}, runs[STEPPER_COUNT];

@@ -10,16 +10,6 @@
 #include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
 
-static const char help[] =
-    "usage: stepbench list engines|methods|scenes [--json] [--engine E] [--dir DIR]\n"
-    "                      [--plugin PATH] [--plugin-dir DIR]\n"
-    "\n"
-    "  engines   each loaded engine: version, precision, dimensions, capabilities;\n"
-    "            plugins that failed to load are listed with the reason\n"
-    "  methods   each engine's methods with what they map to (--engine E: one engine)\n"
-    "  scenes    the shipped scenes (or those in --dir DIR) and their references\n"
-    "  --json    machine-readable output\n";
-
 static const char *precision_name(sb_precision p) { return p == SB_PRECISION_FLOAT ? "float" : "double"; }
 
 static void json_capabilities(sb_json *j, uint64_t caps)
@@ -234,32 +224,26 @@ int sb_cmd_list(int argc, char **argv)
     const char *what = NULL, *engine = NULL, *dir = NULL;
     int json = 0;
     sb_cli_plugins plugins = {0};
-    for (int i = 1; i < argc; ++i) {
-        const int r = sb_cli_plugin_arg("list", argc, argv, &i, &plugins);
-        if (r < 0)
-            return SB_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(help, stdout);
-            return SB_EXIT_OK;
-        } else if (strcmp(argv[i], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[i], "--engine") == 0 || strcmp(argv[i], "--dir") == 0) {
-            if (i + 1 >= argc)
-                return sb_cli_usage("list", "%s needs a value", argv[i]);
-            *(argv[i][2] == 'e' ? &engine : &dir) = argv[i + 1];
-            ++i;
-        } else if (argv[i][0] == '-') {
-            return sb_cli_usage("list", "unknown option %s", argv[i]);
-        } else if (!what) {
-            what = argv[i];
-        } else {
-            return sb_cli_usage("list", "unexpected argument \"%s\"", argv[i]);
-        }
-    }
-    if (!what)
-        return sb_cli_usage("list", "say what to list: engines, methods or scenes");
+    const sb_cli_opt opts[] = {
+        {.name = "engines|methods|scenes", .kind = SB_CLI_STRING, .dest = &what,
+         .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED, .missing = "say what to list: engines, methods or scenes"},
+        {.name = "--json", .kind = SB_CLI_FLAG, .dest = &json, .help = "machine-readable output"},
+        {.name = "--engine", .kind = SB_CLI_STRING, .dest = &engine, .value = "E",
+         .help = "methods: of this engine only"},
+        {.name = "--dir", .kind = SB_CLI_STRING, .dest = &dir, .value = "DIR",
+         .help = "scenes: the scenes in DIR instead of the shipped ones"},
+        SB_CLI_PLUGIN_OPTIONS(&plugins),
+        {0}};
+    const sb_cli_command command = {
+        "list",
+        "  engines   each loaded engine: version, precision, dimensions, capabilities;\n"
+        "            plugins that failed to load are listed with the reason\n"
+        "  methods   each engine's methods with what they map to\n"
+        "  scenes    the shipped scenes and their references\n",
+        opts, NULL};
+    const int parsed = sb_cli_parse(&command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
     if (strcmp(what, "scenes") == 0)
         return list_scenes(dir ? dir : sb_cli_scenes_dir(), json);
     if (strcmp(what, "engines") != 0 && strcmp(what, "methods") != 0)

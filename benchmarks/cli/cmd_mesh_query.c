@@ -9,29 +9,17 @@
 #include "json_writer.h"
 #include "mesh_io.h"
 
-static const char help[] =
-    "usage: stepbench mesh-query A B [--engine core] [--method tree|brute]\n"
-    "                            [--translate X,Y,Z] [--rotate-z DEGREES]\n"
-    "\n"
-    "A and B are OBJ files or generated meshes: uv_sphere:radius=1,slices=32,stacks=16,\n"
-    "torus:major=1,minor=0.25,n=48,m=24, blob:radius=1,noise=0.2,seed=1 (parameters\n"
-    "optional). B is rotated about z, then translated. Prints as JSON whether they\n"
-    "intersect and every intersecting triangle pair (index in A, index in B),\n"
-    "sorted, with build and query times. Triangles intersect when they share a\n"
-    "point; `tree` finds candidates with the sphere tree (tree against tree) and\n"
-    "tests them exactly, `brute` tests every pair (the core's methods). Other\n"
-    "engines report the pairs their own mesh collision finds (see --help of\n"
-    "list methods).\n"
-    "\n"
-    "  --engine E   default core; --method M default: the engine's first mesh method\n";
-
-static int grow_output(sb_pair_output *out, size_t capacity)
+/* --translate X,Y,Z */
+static int parse_translation(const char *value, void *dest, char *message, size_t message_size)
 {
-    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
-    if (!p)
-        return -1;
-    out->pairs = p;
-    out->capacity = capacity;
+    (void)message, (void)message_size;
+    double *t = dest;
+    char *end = NULL;
+    for (int k = 0; k < 3; ++k) {
+        t[k] = strtod(k == 0 ? value : end + 1, &end);
+        if (!isfinite(t[k]) || (k < 2 && *end != ',') || (k == 2 && *end != '\0'))
+            return -1;
+    }
     return 0;
 }
 
@@ -40,51 +28,36 @@ int sb_cmd_mesh_query(int argc, char **argv)
     const char *spec_a = NULL, *spec_b = NULL, *engine = "core", *method = NULL;
     sb_cli_plugins plugins = {0};
     double translate[3] = {0, 0, 0}, rotate = 0.0;
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const int pr = sb_cli_plugin_arg("mesh-query", argc, argv, &i, &plugins);
-        if (pr < 0)
-            return SB_EXIT_USAGE;
-        if (pr > 0)
-            continue;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(help, stdout);
-            return SB_EXIT_OK;
-        }
-        if (a[0] == '-' && a[1] == '-') {
-            if (strcmp(a, "--engine") && strcmp(a, "--method") && strcmp(a, "--translate") && strcmp(a, "--rotate-z"))
-                return sb_cli_usage("mesh-query", "unknown option %s", a);
-            if (i + 1 >= argc)
-                return sb_cli_usage("mesh-query", "%s needs a value", a);
-            const char *v = argv[++i];
-            if (strcmp(a, "--engine") == 0) {
-                engine = v;
-            } else if (strcmp(a, "--method") == 0) {
-                method = v;
-            } else if (strcmp(a, "--translate") == 0) {
-                char *end = NULL;
-                for (int k = 0; k < 3; ++k) {
-                    translate[k] = strtod(k == 0 ? v : end + 1, &end);
-                    if (!isfinite(translate[k]) || (k < 2 && *end != ',') || (k == 2 && *end != '\0'))
-                        return sb_cli_usage("mesh-query", "--translate: expected X,Y,Z, got \"%s\"", v);
-                }
-            } else {
-                char *end = NULL;
-                rotate = strtod(v, &end);
-                if (!*v || *end || !isfinite(rotate))
-                    return sb_cli_usage("mesh-query", "--rotate-z: expected degrees, got \"%s\"", v);
-            }
-            continue;
-        }
-        if (!spec_a)
-            spec_a = a;
-        else if (!spec_b)
-            spec_b = a;
-        else
-            return sb_cli_usage("mesh-query", "unexpected argument \"%s\"", a);
-    }
-    if (!spec_a || !spec_b)
-        return sb_cli_usage("mesh-query", "needs two meshes A and B");
+    const char *two_meshes = "needs two meshes A and B";
+    const sb_cli_opt opts[] = {
+        {.name = "A", .kind = SB_CLI_STRING, .dest = &spec_a, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED,
+         .missing = two_meshes},
+        {.name = "B", .kind = SB_CLI_STRING, .dest = &spec_b, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED,
+         .missing = two_meshes},
+        {.name = "--engine", .kind = SB_CLI_STRING, .dest = &engine, .value = "E", .help = "default core"},
+        {.name = "--method", .kind = SB_CLI_STRING, .dest = &method, .value = "M",
+         .help = "default: the engine's first mesh method (core: tree, brute)"},
+        {.name = "--translate", .kind = SB_CLI_CUSTOM, .dest = translate, .value = "X,Y,Z",
+         .parse = parse_translation, .expected = "X,Y,Z", .help = "move B by this, in metres (after the rotation)"},
+        {.name = "--rotate-z", .kind = SB_CLI_NUMBER, .dest = &rotate, .value = "DEGREES", .expected = "degrees",
+         .help = "rotate B about the z axis"},
+        SB_CLI_PLUGIN_OPTIONS(&plugins),
+        {0}};
+    const sb_cli_command command = {
+        "mesh-query",
+        "A and B are OBJ files or generated meshes: uv_sphere:radius=1,slices=32,stacks=16,\n"
+        "torus:major=1,minor=0.25,n=48,m=24, blob:radius=1,noise=0.2,seed=1 (parameters\n"
+        "optional). B is rotated about z, then translated. Prints as JSON whether they\n"
+        "intersect and every intersecting triangle pair (index in A, index in B),\n"
+        "sorted, with build and query times. Triangles intersect when they share a\n"
+        "point; `tree` finds candidates with the sphere tree (tree against tree) and\n"
+        "tests them exactly, `brute` tests every pair (the core's methods). Other\n"
+        "engines report the pairs their own mesh collision finds (see stepbench\n"
+        "list methods).\n",
+        opts, NULL};
+    const int parsed = sb_cli_parse(&command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
     char err[512];
     sb_host host = {0};
     sb_cli_load_plugins(&plugins, &host);
@@ -112,7 +85,7 @@ int sb_cmd_mesh_query(int argc, char **argv)
     sb_mesh_transform(&b, rotate * 3.14159265358979323846 / 180.0, translate);
     const sb_mesh_view va = {a.vertex_count, a.triangle_count, a.vertices, a.triangles};
     const sb_mesh_view vb = {b.vertex_count, b.triangle_count, b.vertices, b.triangles};
-    sb_pair_output out = {NULL, 0, 0, grow_output, 0, 0, 0, {{0}}};
+    sb_pair_output out = sb_host_pair_output();
     const sb_status st = le->engine.mesh_pairs(method, &va, &vb, &out, err, sizeof err);
     if (st != SB_OK) {
         free(out.pairs);

@@ -8,29 +8,6 @@
 #include "json_writer.h"
 #include "stepbench/scene_load.h"
 
-static const char help[] =
-    "usage: stepbench pairs SCENE [--engine E] [--method M] [--repeat R] [--out FILE]\n"
-    "\n"
-    "Reads the particles (centres and radii) of SCENE (a file or a generator such\n"
-    "as sphere_cloud) and prints, as JSON, every pair i < j, sorted, with\n"
-    "|c_i - c_j| < r_i + r_j (touching is not overlapping), found by the engine's\n"
-    "pair method, with the build and query times (medians over R runs).\n"
-    "\n"
-    "  --engine E   default core\n"
-    "  --method M   default the engine's first pair method (core: sphere_tree; brute)\n"
-    "  --repeat R   runs to take the median times over (default 1)\n"
-    "  --out FILE   write there (atomically) instead of stdout\n";
-
-static int grow(sb_pair_output *out, size_t capacity)
-{
-    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
-    if (!p)
-        return -1;
-    out->pairs = p;
-    out->capacity = capacity;
-    return 0;
-}
-
 static int compare_pairs(const void *a, const void *b)
 {
     const uint32_t *p = a, *q = b;
@@ -98,47 +75,34 @@ int sb_cmd_pairs(int argc, char **argv)
     const char *scene_path = NULL, *engine_name = "core", *method = NULL, *out_path = NULL;
     long long repeat = 1;
     sb_cli_plugins plugins = {0};
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const int r = sb_cli_plugin_arg("pairs", argc, argv, &i, &plugins);
-        if (r < 0)
-            return SB_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(help, stdout);
-            return SB_EXIT_OK;
-        }
-        if (a[0] == '-') {
-            if (strcmp(a, "--engine") && strcmp(a, "--method") && strcmp(a, "--repeat") && strcmp(a, "--out"))
-                return sb_cli_usage("pairs", "unknown option %s", a);
-            if (i + 1 >= argc)
-                return sb_cli_usage("pairs", "%s needs a value", a);
-            const char *v = argv[++i];
-            if (strcmp(a, "--engine") == 0)
-                engine_name = v;
-            else if (strcmp(a, "--method") == 0)
-                method = v;
-            else if (strcmp(a, "--out") == 0)
-                out_path = v;
-            else if (sb_cli_integer(v, 1, 1000000, &repeat) != 0)
-                return sb_cli_usage("pairs", "--repeat: expected an integer in [1, 1000000], got \"%s\"", v);
-            continue;
-        }
-        if (scene_path)
-            return sb_cli_usage("pairs", "unexpected argument \"%s\"", a);
-        scene_path = a;
-    }
-    if (!scene_path)
-        return sb_cli_usage("pairs", "missing SCENE");
-    char err[1024];
+    const sb_cli_opt opts[] = {
+        {.name = "SCENE", .kind = SB_CLI_STRING, .dest = &scene_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
+        {.name = "--engine", .kind = SB_CLI_STRING, .dest = &engine_name, .value = "E", .help = "default core"},
+        {.name = "--method", .kind = SB_CLI_STRING, .dest = &method, .value = "M",
+         .help = "default the engine's first pair method (core: sphere_tree; brute)"},
+        {.name = "--repeat", .kind = SB_CLI_INTEGER, .dest = &repeat, .value = "R", .min = 1, .max = 1000000,
+         .help = "runs to take the median times over (default 1)"},
+        {.name = "--out", .kind = SB_CLI_STRING, .dest = &out_path, .value = "FILE",
+         .help = "write there (atomically) instead of stdout"},
+        SB_CLI_PLUGIN_OPTIONS(&plugins),
+        {0}};
+    const sb_cli_command command = {
+        "pairs",
+        "Reads the particles (centres and radii) of SCENE (a file or a generator such\n"
+        "as sphere_cloud) and prints, as JSON, every pair i < j, sorted, with\n"
+        "|c_i - c_j| < r_i + r_j (touching is not overlapping), found by the engine's\n"
+        "pair method, with the build and query times (medians over R runs).\n",
+        opts, NULL};
+    const int parsed = sb_cli_parse(&command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
     sb_scene scene;
-    if (sb_scene_load(scene_path, &scene, err, sizeof err) != 0)
-        return sb_cli_fail("%s", err);
-    sb_host host = {0};
-    sb_cli_load_plugins(&plugins, &host);
-    const sb_loaded_engine *le = sb_cli_engine(&host, engine_name);
-    int rc = le ? SB_EXIT_OK : SB_EXIT_FAIL;
+    sb_host host;
+    const sb_loaded_engine *le;
+    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
+        return SB_EXIT_FAIL;
+    char err[1024];
+    int rc = SB_EXIT_OK;
     if (rc == SB_EXIT_OK && (!le->engine.pairs || le->engine.pair_method_count == 0))
         rc = sb_cli_fail("engine %s has no pair queries", engine_name);
     if (rc == SB_EXIT_OK && !method)
@@ -146,7 +110,7 @@ int sb_cmd_pairs(int argc, char **argv)
     const size_t n = scene.particle_count, dim = (size_t)scene.dim;
     double *centers = malloc(sizeof(double) * (n * dim + 1)), *radii = malloc(sizeof(double) * (n + 1));
     uint64_t *build = malloc(sizeof(uint64_t) * (size_t)repeat), *query = malloc(sizeof(uint64_t) * (size_t)repeat);
-    sb_pair_output out = {NULL, 0, 0, grow, 0, 0, 0, {{0}}};
+    sb_pair_output out = sb_host_pair_output();
     if (rc == SB_EXIT_OK && (!centers || !radii || !build || !query))
         rc = sb_cli_fail("out of memory for %zu spheres", n);
     for (size_t i = 0; rc == SB_EXIT_OK && i < n; ++i) {

@@ -17,31 +17,8 @@
 
 #include "case_run.h"
 #include "cli.h"
+#include "stepbench/text_number.h"
 #include "json_writer.h"
-
-static const char help[] =
-    "usage: stepbench run SUITE [--out results.jsonl] [--resume] [--engines a,b]\n"
-    "                     [--timeout S] [--shard i/n] [--jobs N] [--references DIR]\n"
-    "\n"
-    "Runs every case of SUITE (benchmarks/suites/*.json, or a path), each in\n"
-    "its own worker process, and appends one JSON line per case to the results\n"
-    "file (flushed and synced line by line); the first line records the\n"
-    "machine, compiler, engines, commit and date. A worker that crashes is\n"
-    "recorded as crashed with its signal, one that runs past --timeout as\n"
-    "timeout; the suite goes on.\n"
-    "\n"
-    "  --out FILE     results file (default results.jsonl)\n"
-    "  --resume       skip the cases FILE already records\n"
-    "  --engines a,b  only these engines\n"
-    "  --timeout S    seconds per case (default 600)\n"
-    "  --shard i/n    only every n-th case, starting at the i-th (1-based)\n"
-    "  --jobs N       workers at once (default 1: timing cases run alone)\n"
-    "  --references DIR\n"
-    "                 cache of converged rk4 references, one file per scene\n"
-    "                 content hash (default: references/ beside FILE)\n"
-    "\n"
-    "Progress goes to stderr: a bar with counts and ETA on a terminal (cases\n"
-    "that are not ok get a line of their own), a line per case otherwise.\n";
 
 typedef struct worker {
     pid_t pid;
@@ -57,21 +34,6 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int engine_selected(const char *list, const char *name)
-{
-    if (!list)
-        return 1;
-    const size_t len = strlen(name);
-    for (const char *p = list; *p;) {
-        const char *comma = strchr(p, ',');
-        const size_t n = comma ? (size_t)(comma - p) : strlen(p);
-        if (n == len && strncmp(p, name, n) == 0)
-            return 1;
-        p += n + (comma ? 1 : 0);
-    }
-    return 0;
 }
 
 /* Cases already in the results file; a torn last line (a kill in the
@@ -168,62 +130,58 @@ static void outcome_line(const sb_case *c, const char *status, const char *detai
     free(buf);
 }
 
+/* --shard i/n, 1 <= i <= n */
+static int parse_shard(const char *value, void *dest, char *message, size_t message_size)
+{
+    (void)message, (void)message_size;
+    long long *shard = dest; /* {i, n} */
+    const char *slash = strchr(value, '/');
+    char left[32];
+    snprintf(left, sizeof left, "%.*s", slash ? (int)(slash - value) : 0, value);
+    if (!slash || sb_text_to_integer(left, 1, 100000, &shard[0]) || sb_text_to_integer(slash + 1, 1, 100000, &shard[1]) ||
+        shard[0] > shard[1])
+        return -1;
+    return 0;
+}
+
 int sb_cmd_run(int argc, char **argv)
 {
     const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL, *references = NULL;
     int resume = 0;
-    long long timeout = 600, shard_i = 1, shard_n = 1, jobs = 1;
+    long long timeout = 600, shard[2] = {1, 1}, jobs = 1;
     sb_cli_plugins plugins = {0};
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const int r = sb_cli_plugin_arg("run", argc, argv, &i, &plugins);
-        if (r < 0)
-            return SB_EXIT_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            fputs(help, stdout);
-            return SB_EXIT_OK;
-        }
-        if (strcmp(a, "--resume") == 0) {
-            resume = 1;
-            continue;
-        }
-        if (a[0] == '-') {
-            if (strcmp(a, "--out") && strcmp(a, "--engines") && strcmp(a, "--timeout") && strcmp(a, "--shard") &&
-                strcmp(a, "--jobs") && strcmp(a, "--references"))
-                return sb_cli_usage("run", "unknown option %s", a);
-            if (i + 1 >= argc)
-                return sb_cli_usage("run", "%s needs a value", a);
-            const char *v = argv[++i];
-            if (strcmp(a, "--out") == 0) {
-                out_path = v;
-            } else if (strcmp(a, "--engines") == 0) {
-                engines = v;
-            } else if (strcmp(a, "--references") == 0) {
-                references = v;
-            } else if (strcmp(a, "--timeout") == 0) {
-                if (sb_cli_integer(v, 1, 100000000, &timeout) != 0)
-                    return sb_cli_usage("run", "--timeout: expected seconds >= 1, got \"%s\"", v);
-            } else if (strcmp(a, "--jobs") == 0) {
-                if (sb_cli_integer(v, 1, 64, &jobs) != 0)
-                    return sb_cli_usage("run", "--jobs: expected an integer in [1, 64], got \"%s\"", v);
-            } else {
-                char *slash = strchr(v, '/');
-                char left[32];
-                snprintf(left, sizeof left, "%.*s", slash ? (int)(slash - v) : 0, v);
-                if (!slash || sb_cli_integer(left, 1, 100000, &shard_i) || sb_cli_integer(slash + 1, 1, 100000, &shard_n) ||
-                    shard_i > shard_n)
-                    return sb_cli_usage("run", "--shard: expected i/n with 1 <= i <= n, got \"%s\"", v);
-            }
-            continue;
-        }
-        if (suite_path)
-            return sb_cli_usage("run", "unexpected argument \"%s\"", a);
-        suite_path = a;
-    }
-    if (!suite_path)
-        return sb_cli_usage("run", "missing SUITE");
+    const sb_cli_opt opts[] = {
+        {.name = "SUITE", .kind = SB_CLI_STRING, .dest = &suite_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
+        {.name = "--out", .kind = SB_CLI_STRING, .dest = &out_path, .value = "FILE",
+         .help = "results file (default results.jsonl)"},
+        {.name = "--resume", .kind = SB_CLI_FLAG, .dest = &resume, .help = "skip the cases FILE already records"},
+        {.name = "--engines", .kind = SB_CLI_STRING, .dest = &engines, .value = "a,b", .help = "only these engines"},
+        {.name = "--timeout", .kind = SB_CLI_INTEGER, .dest = &timeout, .value = "S", .min = 1, .max = 100000000,
+         .expected = "seconds >= 1", .help = "seconds per case (default 600)"},
+        {.name = "--shard", .kind = SB_CLI_CUSTOM, .dest = shard, .value = "i/n", .parse = parse_shard,
+         .expected = "i/n with 1 <= i <= n", .help = "only every n-th case, starting at the i-th (1-based)"},
+        {.name = "--jobs", .kind = SB_CLI_INTEGER, .dest = &jobs, .value = "N", .min = 1, .max = 64,
+         .help = "workers at once (default 1: timing cases run alone)"},
+        {.name = "--references", .kind = SB_CLI_STRING, .dest = &references, .value = "DIR",
+         .help = "cache of converged rk4 references, one file per scene\n"
+                 "content hash (default: references/ beside FILE)"},
+        SB_CLI_PLUGIN_OPTIONS(&plugins),
+        {0}};
+    const sb_cli_command command = {
+        "run",
+        "Runs every case of SUITE (benchmarks/suites/*.json, or a path), each in\n"
+        "its own worker process, and appends one JSON line per case to the results\n"
+        "file (flushed and synced line by line); the first line records the\n"
+        "machine, compiler, engines, commit and date. A worker that crashes is\n"
+        "recorded as crashed with its signal, one that runs past --timeout as\n"
+        "timeout; the suite goes on.\n",
+        opts,
+        "Progress goes to stderr: a bar with counts and ETA on a terminal (cases\n"
+        "that are not ok get a line of their own), a line per case otherwise.\n"};
+    const int parsed = sb_cli_parse(&command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
+    const long long shard_i = shard[0], shard_n = shard[1];
     char resolved[1024];
     if (!strchr(suite_path, '/') && access(suite_path, R_OK) != 0) {
         snprintf(resolved, sizeof resolved, "%s/benchmarks/suites/%s%s", STEPBENCH_SOURCE_DIR, suite_path,
@@ -254,7 +212,7 @@ int sb_cmd_run(int argc, char **argv)
         read_done(out_path, &done, &done_count, &has_machine);
     size_t *todo = malloc(sizeof(size_t) * (suite.count + 1)), todo_count = 0, skipped_done = 0;
     for (size_t k = 0; k < suite.count; ++k) {
-        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !engine_selected(engines, suite.cases[k].engine))
+        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !sb_cli_in_list(engines, suite.cases[k].engine))
             continue;
         int already = 0;
         for (size_t d = 0; d < done_count && !already; ++d)

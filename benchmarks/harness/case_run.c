@@ -19,8 +19,6 @@
 #include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
 
-int sb_case_grow(sb_pair_output *out, size_t capacity);
-
 static const char *reference_cache_dir = NULL;
 
 void sb_case_set_reference_cache(const char *dir)
@@ -188,8 +186,7 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
         }
         sb_scene_free(&s);
         uint64_t build[1000], query[1000];
-        sb_pair_output po = {NULL, 0, 0, NULL, 0, 0, 0, {{0}}};
-        po.grow = sb_case_grow;
+        sb_pair_output po = sb_host_pair_output();
         sb_status st = SB_OK;
         for (int r = 0; r < c->repeats && st == SB_OK; ++r) {
             po.count = 0;
@@ -367,16 +364,6 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
     }
     sb_scene_free(&s);
     sb_json_end_object(&j);
-    return 0;
-}
-
-int sb_case_grow(sb_pair_output *out, size_t capacity)
-{
-    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
-    if (!p)
-        return -1;
-    out->pairs = p;
-    out->capacity = capacity;
     return 0;
 }
 

@@ -161,3 +161,21 @@ void sb_host_close(sb_host *host)
     free(host->engines);
     memset(host, 0, sizeof *host);
 }
+
+static int grow_pairs(sb_pair_output *out, size_t capacity)
+{
+    uint32_t *p = realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1));
+    if (!p)
+        return -1;
+    out->pairs = p;
+    out->capacity = capacity;
+    return 0;
+}
+
+sb_pair_output sb_host_pair_output(void)
+{
+    sb_pair_output out;
+    memset(&out, 0, sizeof out);
+    out.grow = grow_pairs;
+    return out;
+}

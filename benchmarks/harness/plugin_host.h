@@ -50,6 +50,10 @@ const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name
 
 void sb_host_close(sb_host *host);
 
+/// An empty pair-query output whose buffer the host grows with realloc;
+/// free(out.pairs) when done.
+sb_pair_output sb_host_pair_output(void);
+
 #ifdef __cplusplus
 }
 #endif

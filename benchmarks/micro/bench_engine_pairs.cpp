@@ -58,16 +58,6 @@ const Cloud &cloud(long n, int dim)
     return cache[{n, dim}] = c;
 }
 
-int grow(sb_pair_output *out, size_t capacity)
-{
-    auto *p = static_cast<uint32_t *>(std::realloc(out->pairs, sizeof(uint32_t) * 2 * (capacity ? capacity : 1)));
-    if (!p)
-        return -1;
-    out->pairs = p;
-    out->capacity = capacity;
-    return 0;
-}
-
 void pairs(benchmark::State &state, const char *engine, const char *method, int dim)
 {
     const sb_loaded_engine *e = sb_host_find(&host(), engine);
@@ -76,7 +66,7 @@ void pairs(benchmark::State &state, const char *engine, const char *method, int 
         return;
     }
     const Cloud &c = cloud(state.range(0), dim);
-    sb_pair_output out{nullptr, 0, 0, grow, 0, 0, 0, {}};
+    sb_pair_output out = sb_host_pair_output();
     double build = 0, query = 0;
     char err[256];
     for (auto _ : state) {

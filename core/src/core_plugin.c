@@ -1,6 +1,5 @@
 /* The core registered as the engine "core" through the plugin ABI. The
  * harness reaches the core's steppers only through this descriptor. */
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +13,7 @@
 #include "stepbench/mesh.h"
 #include "stepbench/sphere_tree.h"
 #include "stepbench/stepper.h"
+#include "stepbench/text_number.h"
 #include "stepbench/system.h"
 
 #ifndef STEPBENCH_VERSION
@@ -64,23 +64,12 @@ static double magnitude_adapter(const void *context, const double *x, const doub
 static const char implicit_option_list[] =
     "tol, max_newton, cg_tol, max_cg, solver, definiteness, on_nonconvergence";
 
-static int parse_positive(const char *text, double *out)
-{
-    char *end = NULL;
-    errno = 0;
-    const double x = strtod(text, &end);
-    if (!*text || *end || errno == ERANGE || !isfinite(x) || !(x > 0.0))
-        return -1;
-    *out = x;
-    return 0;
-}
+static int parse_positive(const char *text, double *out) { return sb_text_to_number(text, 1, out); }
 
 static int parse_count(const char *text, int *out)
 {
-    char *end = NULL;
-    errno = 0;
-    const long x = strtol(text, &end, 10);
-    if (!*text || *end || errno == ERANGE || x < 1 || x > 100000000)
+    long long x;
+    if (sb_text_to_integer(text, 1, 100000000, &x) != 0)
         return -1;
     *out = (int)x;
     return 0;
