@@ -16,7 +16,8 @@ add_library(stepbench_core STATIC
   src/scene_load.c
   src/generators.c
   src/reference.c
-  src/text_number.c)
+  src/text_number.c
+  src/json_check.c)
 target_include_directories(stepbench_core PUBLIC include PRIVATE src)
 target_compile_definitions(stepbench_core PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench_core PUBLIC PkgConfig::JANSSON ${MATH_LIBRARY})

@@ -1,11 +1,11 @@
 /* Reading, validating and expanding suite files. */
 #define _POSIX_C_SOURCE 200809L
 #include "suite.h"
+#include "stepbench/json_check.h"
 #include "stepbench/scene_load.h"
 
 #include <jansson.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,60 +15,6 @@ const char *sb_case_kind_name(sb_case_kind k)
 {
     static const char *const names[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", "extreme"};
     return (unsigned)k < 6 ? names[k] : "unknown";
-}
-
-typedef struct ctx {
-    const char *file;
-    char *err;
-    size_t err_size;
-} ctx;
-
-static int fail(ctx *c, const char *path, const char *fmt, ...)
-{
-    char msg[384];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    snprintf(c->err, c->err_size, "%s: %s: %s", c->file, path, msg);
-    sb_one_line(c->err, c->err_size);
-    return -1;
-}
-
-static const char *type_name(const json_t *j)
-{
-    switch (json_typeof(j)) {
-    case JSON_OBJECT: return "an object";
-    case JSON_ARRAY: return "an array";
-    case JSON_STRING: return "a string";
-    case JSON_INTEGER: return "an integer";
-    case JSON_REAL: return "a number";
-    case JSON_TRUE:
-    case JSON_FALSE: return "a boolean";
-    default: return "null";
-    }
-}
-
-static int check_keys(ctx *c, json_t *o, const char *path, const char *const *allowed)
-{
-    const char *key;
-    json_t *v;
-    json_object_foreach(o, key, v) {
-        int ok = 0;
-        for (const char *const *a = allowed; *a; ++a)
-            ok |= strcmp(*a, key) == 0;
-        if (!ok) {
-            char list[256] = "", p[256];
-            for (const char *const *a = allowed; *a; ++a) {
-                if (a != allowed)
-                    strncat(list, ", ", sizeof list - strlen(list) - 1);
-                strncat(list, *a, sizeof list - strlen(list) - 1);
-            }
-            snprintf(p, sizeof p, "%s%s%s", path, *path ? "." : "", key);
-            return fail(c, p, "unknown field; expected one of %s", list);
-        }
-    }
-    return 0;
 }
 
 static int push_case(sb_suite *s, size_t *cap, const sb_case *k)
@@ -88,25 +34,25 @@ static int push_case(sb_suite *s, size_t *cap, const sb_case *k)
 }
 
 /* A positive number at o[key] (or the default when absent and allowed). */
-static int positive(ctx *c, json_t *o, const char *path, const char *key, int required, double def, double *out)
+static int positive(const sb_json_check *c, json_t *o, const char *path, const char *key, int required, double def, double *out)
 {
     char p[256];
     snprintf(p, sizeof p, "%s.%s", path, key);
     json_t *j = json_object_get(o, key);
     if (!j) {
         if (required)
-            return fail(c, p, "missing; expected a number > 0");
+            return sb_json_fail(c, p, "missing; expected a number > 0");
         *out = def;
         return 0;
     }
     if (!json_is_number(j) || !(json_number_value(j) > 0.0) || !isfinite(json_number_value(j)))
-        return json_is_number(j) ? fail(c, p, "expected a number > 0, got %g", json_number_value(j))
-                                 : fail(c, p, "expected a number > 0, got %s", type_name(j));
+        return json_is_number(j) ? sb_json_fail(c, p, "expected a number > 0, got %g", json_number_value(j))
+                                 : sb_json_fail(c, p, "expected a number > 0, got %s", sb_json_type_name(j));
     *out = json_number_value(j);
     return 0;
 }
 
-static int integer(ctx *c, json_t *o, const char *path, const char *key, long long lo, long long hi, long long def,
+static int integer(const sb_json_check *c, json_t *o, const char *path, const char *key, long long lo, long long hi, long long def,
                    long long *out)
 {
     char p[256];
@@ -117,32 +63,32 @@ static int integer(ctx *c, json_t *o, const char *path, const char *key, long lo
         return 0;
     }
     if (!json_is_integer(j) || json_integer_value(j) < lo || json_integer_value(j) > hi)
-        return json_is_integer(j) ? fail(c, p, "expected an integer in [%lld, %lld], got %lld", lo, hi,
+        return json_is_integer(j) ? sb_json_fail(c, p, "expected an integer in [%lld, %lld], got %lld", lo, hi,
                                          (long long)json_integer_value(j))
-                                  : fail(c, p, "expected an integer in [%lld, %lld], got %s", lo, hi, type_name(j));
+                                  : sb_json_fail(c, p, "expected an integer in [%lld, %lld], got %s", lo, hi, sb_json_type_name(j));
     *out = json_integer_value(j);
     return 0;
 }
 
 /* A sweep: the dt list of an accuracy group or the k list of a stiffness
  * group, [v, ...] or a geometric {"from", "to", "count"}. */
-static int sweep_list(ctx *c, json_t *g, const char *path, const char *key, double *dts, size_t *count)
+static int sweep_list(const sb_json_check *c, json_t *g, const char *path, const char *key, double *dts, size_t *count)
 {
     char p[256];
     snprintf(p, sizeof p, "%s.%s", path, key);
     json_t *j = json_object_get(g, key);
     const char *noun = strcmp(key, "dt") == 0 ? "steps" : "stiffnesses";
     if (!j)
-        return fail(c, p, "missing; expected a list of %s or {\"from\", \"to\", \"count\"}", noun);
+        return sb_json_fail(c, p, "missing; expected a list of %s or {\"from\", \"to\", \"count\"}", noun);
     if (json_is_array(j)) {
         if (json_array_size(j) == 0 || json_array_size(j) > 64)
-            return fail(c, p, "expected 1 to 64 %s, got %zu", noun, json_array_size(j));
+            return sb_json_fail(c, p, "expected 1 to 64 %s, got %zu", noun, json_array_size(j));
         for (size_t i = 0; i < json_array_size(j); ++i) {
             json_t *e = json_array_get(j, i);
             if (!json_is_number(e) || !(json_number_value(e) > 0.0) || !isfinite(json_number_value(e))) {
                 char pi[300];
                 snprintf(pi, sizeof pi, "%s[%zu]", p, i);
-                return fail(c, pi, "expected a number > 0, got %s", type_name(e));
+                return sb_json_fail(c, pi, "expected a number > 0, got %s", sb_json_type_name(e));
             }
             dts[i] = json_number_value(e);
         }
@@ -150,11 +96,11 @@ static int sweep_list(ctx *c, json_t *g, const char *path, const char *key, doub
         return 0;
     }
     if (!json_is_object(j))
-        return fail(c, p, "expected a list of %s or {\"from\", \"to\", \"count\"}, got %s", noun, type_name(j));
+        return sb_json_fail(c, p, "expected a list of %s or {\"from\", \"to\", \"count\"}, got %s", noun, sb_json_type_name(j));
     static const char *const keys[] = {"from", "to", "count", NULL};
     double from, to;
     long long n;
-    if (check_keys(c, j, p, keys) || positive(c, j, p, "from", 1, 0, &from) || positive(c, j, p, "to", 1, 0, &to) ||
+    if (sb_json_check_keys(c, j, p, keys) || positive(c, j, p, "from", 1, 0, &from) || positive(c, j, p, "to", 1, 0, &to) ||
         integer(c, j, p, "count", 2, 64, 5, &n))
         return -1;
     for (long long k = 0; k < n; ++k)
@@ -163,13 +109,13 @@ static int sweep_list(ctx *c, json_t *g, const char *path, const char *key, doub
     return 0;
 }
 
-static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, const char *scenes_dir, sb_suite *s,
+static int expand_group(const sb_json_check *c, json_t *g, size_t index, const sb_host *host, const char *scenes_dir, sb_suite *s,
                         size_t *cap)
 {
     char path[64];
     snprintf(path, sizeof path, "groups[%zu]", index);
     if (!json_is_object(g))
-        return fail(c, path, "expected an object, got %s", type_name(g));
+        return sb_json_fail(c, path, "expected an object, got %s", sb_json_type_name(g));
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
                                        "dt_max", "n", "dim", "k", "shows", "baseline", "options", NULL};
     json_t *jk = json_object_get(g, "kind");
@@ -177,15 +123,15 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     snprintf(p, sizeof p, "%s.kind", path);
     int kind = -1;
     if (!json_is_string(jk))
-        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got %s",
-                    jk ? type_name(jk) : "nothing");
+        return sb_json_fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got %s",
+                    jk ? sb_json_type_name(jk) : "nothing");
     for (int k = 0; k <= SB_CASE_EXTREME; ++k)
         if (strcmp(json_string_value(jk), sb_case_kind_name((sb_case_kind)k)) == 0)
             kind = k;
     if (kind < 0)
-        return fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"%s\"",
+        return sb_json_fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"%s\"",
                     json_string_value(jk));
-    if (check_keys(c, g, path, keys))
+    if (sb_json_check_keys(c, g, path, keys))
         return -1;
     long long repeats, base_steps, levels, dim;
     double dt_max, dts[64];
@@ -203,25 +149,25 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     json_t *opts = json_object_get(g, "options");
     snprintf(p, sizeof p, "%s.options", path);
     if (opts && kind != SB_CASE_ACCURACY && kind != SB_CASE_EXTREME)
-        return fail(c, p, "only accuracy and extreme groups take options");
+        return sb_json_fail(c, p, "only accuracy and extreme groups take options");
     if (opts && !json_is_object(opts))
-        return fail(c, p, "expected an object of option: value, got %s", type_name(opts));
+        return sb_json_fail(c, p, "expected an object of option: value, got %s", sb_json_type_name(opts));
     if (opts && json_object_size(opts) > 8)
-        return fail(c, p, "expected at most 8 options, got %zu", json_object_size(opts));
+        return sb_json_fail(c, p, "expected at most 8 options, got %zu", json_object_size(opts));
     const char *oname;
     json_t *ovalue;
     json_object_foreach(opts, oname, ovalue) {
         char po[320];
         snprintf(po, sizeof po, "%s.%s", p, oname);
         if (strlen(oname) == 0 || strlen(oname) >= sizeof option_name[0])
-            return fail(c, po, "expected an option name of 1 to %zu characters", sizeof option_name[0] - 1);
+            return sb_json_fail(c, po, "expected an option name of 1 to %zu characters", sizeof option_name[0] - 1);
         if (json_is_string(ovalue) && strlen(json_string_value(ovalue)) < sizeof option_value[0])
             snprintf(option_value[option_count], sizeof option_value[0], "%s", json_string_value(ovalue));
         else if (json_is_number(ovalue))
             snprintf(option_value[option_count], sizeof option_value[0], "%.17g", json_number_value(ovalue));
         else
-            return fail(c, po, "expected a string (under %zu characters) or a number, got %s", sizeof option_value[0],
-                        type_name(ovalue));
+            return sb_json_fail(c, po, "expected a string (under %zu characters) or a number, got %s", sizeof option_value[0],
+                        sb_json_type_name(ovalue));
         snprintf(option_name[option_count], sizeof option_name[0], "%s", oname);
         const size_t used = strlen(option_id);
         snprintf(option_id + used, sizeof option_id - used, "|%s=%s", oname, option_value[option_count]);
@@ -233,8 +179,8 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         json_t *v = json_object_get(g, key);
         snprintf(p, sizeof p, "%s.%s", path, key);
         if (v && (kind != SB_CASE_EXTREME || !json_is_string(v)))
-            return fail(c, p, kind != SB_CASE_EXTREME ? "only extreme groups take it" : "expected a string, got %s",
-                        type_name(v));
+            return sb_json_fail(c, p, kind != SB_CASE_EXTREME ? "only extreme groups take it" : "expected a string, got %s",
+                        sb_json_type_name(v));
         if (v && !t)
             snprintf(shows, sizeof shows, "%s", json_string_value(v));
         if (v && t) {
@@ -244,7 +190,7 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
             else
                 snprintf(baseline, sizeof baseline, "%s/%s.json", scenes_dir, name);
             if (access(baseline, R_OK) != 0)
-                return fail(c, p, "no scene \"%s\" (looked for %s)", name, baseline);
+                return sb_json_fail(c, p, "no scene \"%s\" (looked for %s)", name, baseline);
         }
     }
     if (kind == SB_CASE_STIFFNESS && sweep_list(c, g, path, "k", dts, &dt_count))
@@ -253,14 +199,14 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
     json_t *items = json_object_get(g, kind == SB_CASE_PAIRS ? "n" : "scenes");
     snprintf(p, sizeof p, "%s.%s", path, kind == SB_CASE_PAIRS ? "n" : "scenes");
     if (!json_is_array(items) || json_array_size(items) == 0)
-        return fail(c, p, "expected a non-empty list of %s, got %s", kind == SB_CASE_PAIRS ? "sizes" : "scene names",
-                    items ? type_name(items) : "nothing");
+        return sb_json_fail(c, p, "expected a non-empty list of %s, got %s", kind == SB_CASE_PAIRS ? "sizes" : "scene names",
+                    items ? sb_json_type_name(items) : "nothing");
     /* engines: {"engine": ["method", ...] or ["*"]} */
     json_t *engines = json_object_get(g, "engines");
     char pe[256];
     snprintf(pe, sizeof pe, "%s.engines", path);
     if (!json_is_object(engines) || json_object_size(engines) == 0)
-        return fail(c, pe, "expected an object of engine: [methods], got %s", engines ? type_name(engines) : "nothing");
+        return sb_json_fail(c, pe, "expected an object of engine: [methods], got %s", engines ? sb_json_type_name(engines) : "nothing");
     for (size_t it = 0; it < json_array_size(items); ++it) {
         json_t *item = json_array_get(items, it);
         char pi[300];
@@ -280,11 +226,11 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
         snprintf(k.baseline, sizeof k.baseline, "%s", baseline);
         if (kind == SB_CASE_PAIRS) {
             if (!json_is_integer(item) || json_integer_value(item) < 1 || json_integer_value(item) > 100000000)
-                return fail(c, pi, "expected a number of spheres in [1, 100000000], got %s", type_name(item));
+                return sb_json_fail(c, pi, "expected a number of spheres in [1, 100000000], got %s", sb_json_type_name(item));
             k.n = json_integer_value(item);
         } else {
             if (!json_is_string(item) || !*json_string_value(item))
-                return fail(c, pi, "expected a scene name, got %s", type_name(item));
+                return sb_json_fail(c, pi, "expected a scene name, got %s", sb_json_type_name(item));
             const char *name = json_string_value(item);
             snprintf(k.scene_name, sizeof k.scene_name, "%s", name);
             if (strchr(name, '/'))
@@ -293,7 +239,7 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                 snprintf(k.scene, sizeof k.scene, "%s/%s.json", scenes_dir, name);
             FILE *f = fopen(k.scene, "rb");
             if (!f)
-                return fail(c, pi, "no scene \"%s\" (looked for %s)", name, k.scene);
+                return sb_json_fail(c, pi, "no scene \"%s\" (looked for %s)", name, k.scene);
             fclose(f);
         }
         const char *engine;
@@ -303,9 +249,9 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
             snprintf(pm, sizeof pm, "%s.%s", pe, engine);
             const sb_loaded_engine *le = sb_host_find(host, engine);
             if (!le)
-                return fail(c, pm, "engine \"%s\" is not loaded", engine);
+                return sb_json_fail(c, pm, "engine \"%s\" is not loaded", engine);
             if (!json_is_array(methods) || json_array_size(methods) == 0)
-                return fail(c, pm, "expected a non-empty list of methods (or [\"*\"]), got %s", type_name(methods));
+                return sb_json_fail(c, pm, "expected a non-empty list of methods (or [\"*\"]), got %s", sb_json_type_name(methods));
             const sb_engine *e = &le->engine;
             const uint32_t count = kind == SB_CASE_PAIRS ? e->pair_method_count : e->method_count;
             const sb_method *list = kind == SB_CASE_PAIRS ? e->pair_methods : e->methods;
@@ -314,7 +260,7 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                 char pmi[340];
                 snprintf(pmi, sizeof pmi, "%s[%zu]", pm, mi);
                 if (!json_is_string(jm))
-                    return fail(c, pmi, "expected a method name, got %s", type_name(jm));
+                    return sb_json_fail(c, pmi, "expected a method name, got %s", sb_json_type_name(jm));
                 const char *want = json_string_value(jm);
                 int found = 0;
                 for (uint32_t m = 0; m < count; ++m) {
@@ -335,7 +281,7 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                                          k.method, k.stiffness, k.dt_max);
                             }
                             if (push_case(s, cap, &k))
-                                return fail(c, pmi, "out of memory");
+                                return sb_json_fail(c, pmi, "out of memory");
                         }
                         continue;
                     }
@@ -347,10 +293,10 @@ static int expand_group(ctx *c, json_t *g, size_t index, const sb_host *host, co
                     else
                         snprintf(k.id, sizeof k.id, "stability|%s|%s|%s|max=%.6g", k.scene_name, engine, k.method, k.dt_max);
                     if (push_case(s, cap, &k))
-                        return fail(c, pmi, "out of memory");
+                        return sb_json_fail(c, pmi, "out of memory");
                 }
                 if (!found)
-                    return fail(c, pmi, "engine %s has no %smethod \"%s\"", engine, kind == SB_CASE_PAIRS ? "pair " : "",
+                    return sb_json_fail(c, pmi, "engine %s has no %smethod \"%s\"", engine, kind == SB_CASE_PAIRS ? "pair " : "",
                                 want);
             }
         }
@@ -375,32 +321,27 @@ int sb_suite_parse(const char *text, size_t length, const char *path, const sb_h
                    sb_suite *s, char *err, size_t err_size)
 {
     memset(s, 0, sizeof *s);
-    ctx c = {path, err, err_size};
-    json_error_t jerr;
-    json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES, &jerr);
-    if (!root) {
-        snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", path, jerr.line, jerr.column, jerr.text);
-        sb_one_line(err, err_size);
+    const sb_json_check c = {path, err, err_size};
+    json_t *root = sb_json_parse(&c, text, length);
+    if (!root)
         return -1;
-    }
     int rc = 0;
     static const char *const keys[] = {"name", "description", "groups", NULL};
     if (!json_is_object(root)) {
-        snprintf(err, err_size, "%s: expected a JSON object at the top level, got %s", path, type_name(root));
-        rc = -1;
-    } else if (check_keys(&c, root, "", keys)) {
+        rc = sb_json_fail(&c, NULL, "expected a JSON object at the top level, got %s", sb_json_type_name(root));
+    } else if (sb_json_check_keys(&c, root, "", keys)) {
         rc = -1;
     }
     json_t *name = rc ? NULL : json_object_get(root, "name");
     if (!rc && name && !json_is_string(name))
-        rc = fail(&c, "name", "expected a string, got %s", type_name(name));
+        rc = sb_json_fail(&c, "name", "expected a string, got %s", sb_json_type_name(name));
     if (!rc) {
         const char *base = strrchr(path, '/');
         snprintf(s->name, sizeof s->name, "%s", name ? json_string_value(name) : (base ? base + 1 : path));
     }
     json_t *groups = rc ? NULL : json_object_get(root, "groups");
     if (!rc && (!json_is_array(groups) || json_array_size(groups) == 0))
-        rc = fail(&c, "groups", "expected a non-empty list of case groups, got %s", groups ? type_name(groups) : "nothing");
+        rc = sb_json_fail(&c, "groups", "expected a non-empty list of case groups, got %s", groups ? sb_json_type_name(groups) : "nothing");
     size_t cap = 0;
     for (size_t g = 0; !rc && g < json_array_size(groups); ++g)
         rc = expand_group(&c, json_array_get(groups, g), g, host, scenes_dir, s, &cap);

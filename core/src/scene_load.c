@@ -9,23 +9,18 @@
 #include <errno.h>
 #include <jansson.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "generators.h"
+#include "stepbench/json_check.h"
 #include "stepbench/reference.h"
 
 typedef struct loader {
-    const char *label; /* file name in messages */
-    char *err;
-    size_t err_size;
+    sb_json_check check; /* the file named in messages, where they go */
     int dim;
 } loader;
-
-#define PATH_MAX_LEN 256
 
 void sb_one_line(char *msg, size_t size)
 {
@@ -45,73 +40,6 @@ void sb_one_line(char *msg, size_t size)
     }
     out[o] = '\0';
     snprintf(msg, size, "%s", out);
-}
-
-static int fail(loader *L, const char *path, const char *fmt, ...)
-{
-    char msg[512];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    if (path && *path)
-        snprintf(L->err, L->err_size, "%s: %s: %s", L->label, path, msg);
-    else
-        snprintf(L->err, L->err_size, "%s: %s", L->label, msg);
-    sb_one_line(L->err, L->err_size); /* keys and values quote the input */
-    return -1;
-}
-
-static void join(char *out, const char *parent, const char *key)
-{
-    if (parent && *parent)
-        snprintf(out, PATH_MAX_LEN, "%s.%s", parent, key);
-    else
-        snprintf(out, PATH_MAX_LEN, "%s", key);
-}
-
-static void join_index(char *out, const char *parent, size_t i)
-{
-    snprintf(out, PATH_MAX_LEN, "%s[%zu]", parent, i);
-}
-
-static const char *type_name(const json_t *j)
-{
-    switch (json_typeof(j)) {
-    case JSON_OBJECT: return "an object";
-    case JSON_ARRAY: return "an array";
-    case JSON_STRING: return "a string";
-    case JSON_INTEGER: return "an integer";
-    case JSON_REAL: return "a number";
-    case JSON_TRUE:
-    case JSON_FALSE: return "a boolean";
-    case JSON_NULL: return "null";
-    }
-    return "a value";
-}
-
-/* Rejects keys of `obj` not in the NULL-terminated `allowed`. */
-static int check_keys(loader *L, json_t *obj, const char *path, const char *const *allowed)
-{
-    const char *key;
-    json_t *value;
-    json_object_foreach(obj, key, value) {
-        int known = 0;
-        for (const char *const *a = allowed; *a; ++a)
-            if (strcmp(key, *a) == 0)
-                known = 1;
-        if (!known) {
-            char list[256] = "", p[PATH_MAX_LEN];
-            for (const char *const *a = allowed; *a; ++a) {
-                if (a != allowed)
-                    strncat(list, ", ", sizeof list - strlen(list) - 1);
-                strncat(list, *a, sizeof list - strlen(list) - 1);
-            }
-            join(p, path, key);
-            return fail(L, p, "unknown field; expected one of %s", list);
-        }
-    }
-    return 0;
 }
 
 typedef enum range { ANY, POSITIVE, NONNEGATIVE, UNIT, BELOW_ONE } range;
@@ -147,19 +75,19 @@ static int in_range(double x, range r)
 static int read_number(loader *L, json_t *obj, const char *parent, const char *key, range r,
                        int required, double *out)
 {
-    char p[PATH_MAX_LEN];
-    join(p, parent, key);
+    char p[SB_JSON_PATH_MAX];
+    sb_json_path_key(p, parent, key);
     json_t *j = json_object_get(obj, key);
     if (!j) {
         if (required)
-            return fail(L, p, "missing; expected %s", range_text(r));
+            return sb_json_fail(&L->check, p, "missing; expected %s", range_text(r));
         return 0;
     }
     if (!json_is_number(j))
-        return fail(L, p, "expected %s, got %s", range_text(r), type_name(j));
+        return sb_json_fail(&L->check, p, "expected %s, got %s", range_text(r), sb_json_type_name(j));
     const double x = json_number_value(j);
     if (!in_range(x, r))
-        return fail(L, p, "expected %s, got %g", range_text(r), x);
+        return sb_json_fail(&L->check, p, "expected %s, got %g", range_text(r), x);
     *out = x;
     return 0;
 }
@@ -167,32 +95,32 @@ static int read_number(loader *L, json_t *obj, const char *parent, const char *k
 static int read_integer(loader *L, json_t *obj, const char *parent, const char *key,
                         long long lo, long long hi, int required, long long *out)
 {
-    char p[PATH_MAX_LEN];
-    join(p, parent, key);
+    char p[SB_JSON_PATH_MAX];
+    sb_json_path_key(p, parent, key);
     json_t *j = json_object_get(obj, key);
     if (!j) {
         if (required)
-            return fail(L, p, "missing; expected an integer in [%lld, %lld]", lo, hi);
+            return sb_json_fail(&L->check, p, "missing; expected an integer in [%lld, %lld]", lo, hi);
         return 0;
     }
     if (!json_is_integer(j))
-        return fail(L, p, "expected an integer in [%lld, %lld], got %s", lo, hi, type_name(j));
+        return sb_json_fail(&L->check, p, "expected an integer in [%lld, %lld], got %s", lo, hi, sb_json_type_name(j));
     const long long x = (long long)json_integer_value(j);
     if (x < lo || x > hi)
-        return fail(L, p, "expected an integer in [%lld, %lld], got %lld", lo, hi, x);
+        return sb_json_fail(&L->check, p, "expected an integer in [%lld, %lld], got %lld", lo, hi, x);
     *out = x;
     return 0;
 }
 
 static int read_bool(loader *L, json_t *obj, const char *parent, const char *key, int *out)
 {
-    char p[PATH_MAX_LEN];
-    join(p, parent, key);
+    char p[SB_JSON_PATH_MAX];
+    sb_json_path_key(p, parent, key);
     json_t *j = json_object_get(obj, key);
     if (!j)
         return 0;
     if (!json_is_boolean(j))
-        return fail(L, p, "expected true or false, got %s", type_name(j));
+        return sb_json_fail(&L->check, p, "expected true or false, got %s", sb_json_type_name(j));
     *out = json_is_true(j);
     return 0;
 }
@@ -201,8 +129,8 @@ static int read_bool(loader *L, json_t *obj, const char *parent, const char *key
 static int read_enum(loader *L, json_t *obj, const char *parent, const char *key,
                      const char *const *choices, int required, int *out)
 {
-    char p[PATH_MAX_LEN], list[256] = "";
-    join(p, parent, key);
+    char p[SB_JSON_PATH_MAX], list[256] = "";
+    sb_json_path_key(p, parent, key);
     for (const char *const *c = choices; *c; ++c) {
         if (c != choices)
             strncat(list, ", ", sizeof list - strlen(list) - 1);
@@ -213,53 +141,53 @@ static int read_enum(loader *L, json_t *obj, const char *parent, const char *key
     json_t *j = json_object_get(obj, key);
     if (!j) {
         if (required)
-            return fail(L, p, "missing; expected one of %s", list);
+            return sb_json_fail(&L->check, p, "missing; expected one of %s", list);
         return 0;
     }
     if (!json_is_string(j))
-        return fail(L, p, "expected one of %s, got %s", list, type_name(j));
+        return sb_json_fail(&L->check, p, "expected one of %s, got %s", list, sb_json_type_name(j));
     for (int i = 0; choices[i]; ++i) {
         if (strcmp(json_string_value(j), choices[i]) == 0) {
             *out = i;
             return 0;
         }
     }
-    return fail(L, p, "expected one of %s, got \"%s\"", list, json_string_value(j));
+    return sb_json_fail(&L->check, p, "expected one of %s, got \"%s\"", list, json_string_value(j));
 }
 
 /* A vector of L->dim numbers; in 2-D a third component is allowed if zero. */
 static int read_vector(loader *L, json_t *obj, const char *parent, const char *key,
                        int required, double out[3])
 {
-    char p[PATH_MAX_LEN];
-    join(p, parent, key);
+    char p[SB_JSON_PATH_MAX];
+    sb_json_path_key(p, parent, key);
     json_t *j = json_object_get(obj, key);
     const char *expect = L->dim == 2 ? "an array of 2 numbers" : "an array of 3 numbers";
     if (!j) {
         if (required)
-            return fail(L, p, "missing; expected %s", expect);
+            return sb_json_fail(&L->check, p, "missing; expected %s", expect);
         return 0;
     }
     if (!json_is_array(j))
-        return fail(L, p, "expected %s, got %s", expect, type_name(j));
+        return sb_json_fail(&L->check, p, "expected %s, got %s", expect, sb_json_type_name(j));
     const size_t len = json_array_size(j);
     if (!(len == (size_t)L->dim || (L->dim == 2 && len == 3)))
-        return fail(L, p, "expected %s, got an array of %zu", expect, len);
+        return sb_json_fail(&L->check, p, "expected %s, got an array of %zu", expect, len);
     double v[3] = {0, 0, 0};
     for (size_t i = 0; i < len; ++i) {
-        char pi[PATH_MAX_LEN];
-        join_index(pi, p, i);
+        char pi[SB_JSON_PATH_MAX];
+        sb_json_path_index(pi, p, i);
         json_t *e = json_array_get(j, i);
         if (!json_is_number(e))
-            return fail(L, pi, "expected a finite number, got %s", type_name(e));
+            return sb_json_fail(&L->check, pi, "expected a finite number, got %s", sb_json_type_name(e));
         v[i] = json_number_value(e);
         if (!isfinite(v[i]))
-            return fail(L, pi, "expected a finite number, got %g", v[i]);
+            return sb_json_fail(&L->check, pi, "expected a finite number, got %g", v[i]);
     }
     if (L->dim == 2 && v[2] != 0.0) {
-        char pz[PATH_MAX_LEN];
-        join_index(pz, p, 2);
-        return fail(L, pz, "a 2-D scene needs z = 0, got %g", v[2]);
+        char pz[SB_JSON_PATH_MAX];
+        sb_json_path_index(pz, p, 2);
+        return sb_json_fail(&L->check, pz, "a 2-D scene needs z = 0, got %g", v[2]);
     }
     memcpy(out, v, sizeof v);
     return 0;
@@ -267,12 +195,12 @@ static int read_vector(loader *L, json_t *obj, const char *parent, const char *k
 
 static json_t *read_object(loader *L, json_t *obj, const char *parent, const char *key, int *rc)
 {
-    char p[PATH_MAX_LEN];
-    join(p, parent, key);
+    char p[SB_JSON_PATH_MAX];
+    sb_json_path_key(p, parent, key);
     json_t *j = json_object_get(obj, key);
     *rc = 0;
     if (j && !json_is_object(j)) {
-        *rc = fail(L, p, "expected an object, got %s", type_name(j));
+        *rc = sb_json_fail(&L->check, p, "expected an object, got %s", sb_json_type_name(j));
         return NULL;
     }
     return j;
@@ -284,11 +212,11 @@ static json_t *read_array(loader *L, json_t *obj, const char *key, int required,
     *rc = 0;
     if (!j) {
         if (required)
-            *rc = fail(L, key, "missing; expected an array");
+            *rc = sb_json_fail(&L->check, key, "missing; expected an array");
         return NULL;
     }
     if (!json_is_array(j)) {
-        *rc = fail(L, key, "expected an array, got %s", type_name(j));
+        *rc = sb_json_fail(&L->check, key, "expected an array, got %s", sb_json_type_name(j));
         return NULL;
     }
     return j;
@@ -297,10 +225,10 @@ static json_t *read_array(loader *L, json_t *obj, const char *key, int required,
 static int element_object(loader *L, json_t *arr, size_t i, const char *key, char *path,
                           json_t **out)
 {
-    join_index(path, key, i);
+    sb_json_path_index(path, key, i);
     *out = json_array_get(arr, i);
     if (!json_is_object(*out))
-        return fail(L, path, "expected an object, got %s", type_name(*out));
+        return sb_json_fail(&L->check, path, "expected an object, got %s", sb_json_type_name(*out));
     return 0;
 }
 
@@ -311,17 +239,17 @@ static int read_particles(loader *L, json_t *arr, sb_scene *s)
     static const char *const keys[] = {"x", "v", "mass", "radius", "fixed", NULL};
     const size_t n = json_array_size(arr);
     if (n == 0)
-        return fail(L, "particles", "expected at least one particle, got an empty array");
+        return sb_json_fail(&L->check, "particles", "expected at least one particle, got an empty array");
     s->particles = calloc(n, sizeof(sb_particle));
     if (!s->particles)
-        return fail(L, "particles", "out of memory for %zu particles", n);
+        return sb_json_fail(&L->check, "particles", "out of memory for %zu particles", n);
     s->particle_count = n;
     for (size_t i = 0; i < n; ++i) {
-        char p[PATH_MAX_LEN];
+        char p[SB_JSON_PATH_MAX];
         json_t *o;
         sb_particle *q = &s->particles[i];
         q->mass = 1.0;
-        if (element_object(L, arr, i, "particles", p, &o) || check_keys(L, o, p, keys) ||
+        if (element_object(L, arr, i, "particles", p, &o) || sb_json_check_keys(&L->check, o, p, keys) ||
             read_vector(L, o, p, "x", 1, q->x) || read_vector(L, o, p, "v", 0, q->v) ||
             read_number(L, o, p, "mass", POSITIVE, 0, &q->mass) ||
             read_number(L, o, p, "radius", NONNEGATIVE, 0, &q->radius) ||
@@ -339,32 +267,32 @@ static int read_springs(loader *L, json_t *arr, sb_scene *s)
         return 0;
     s->springs = calloc(n, sizeof(sb_spring));
     if (!s->springs)
-        return fail(L, "springs", "out of memory for %zu springs", n);
+        return sb_json_fail(&L->check, "springs", "out of memory for %zu springs", n);
     s->spring_count = n;
     const long long last = (long long)s->particle_count - 1;
     for (size_t i = 0; i < n; ++i) {
-        char p[PATH_MAX_LEN], pb[PATH_MAX_LEN];
+        char p[SB_JSON_PATH_MAX], pb[SB_JSON_PATH_MAX];
         json_t *o;
         long long a = 0, b = 0;
         sb_spring *sp = &s->springs[i];
-        if (element_object(L, arr, i, "springs", p, &o) || check_keys(L, o, p, keys))
+        if (element_object(L, arr, i, "springs", p, &o) || sb_json_check_keys(&L->check, o, p, keys))
             return -1;
-        join(pb, p, "a");
+        sb_json_path_key(pb, p, "a");
         json_t *ja = json_object_get(o, "a");
         if (ja && json_is_integer(ja) && (json_integer_value(ja) < 0 || json_integer_value(ja) > last))
-            return fail(L, pb, "expected a particle index in [0, %lld], got %lld", last,
+            return sb_json_fail(&L->check, pb, "expected a particle index in [0, %lld], got %lld", last,
                         (long long)json_integer_value(ja));
         if (read_integer(L, o, p, "a", 0, last, 1, &a))
             return -1;
-        join(pb, p, "b");
+        sb_json_path_key(pb, p, "b");
         json_t *jb = json_object_get(o, "b");
         if (jb && json_is_integer(jb) && (json_integer_value(jb) < 0 || json_integer_value(jb) > last))
-            return fail(L, pb, "expected a particle index in [0, %lld], got %lld", last,
+            return sb_json_fail(&L->check, pb, "expected a particle index in [0, %lld], got %lld", last,
                         (long long)json_integer_value(jb));
         if (read_integer(L, o, p, "b", 0, last, 1, &b))
             return -1;
         if (a == b)
-            return fail(L, pb, "expected a particle other than a (%lld), got %lld", a, b);
+            return sb_json_fail(&L->check, pb, "expected a particle other than a (%lld), got %lld", a, b);
         sp->a = (uint32_t)a;
         sp->b = (uint32_t)b;
         /* Rest length defaults to the initial distance of the two ends. */
@@ -393,10 +321,10 @@ static int read_colliders(loader *L, json_t *arr, sb_scene *s)
         return 0;
     s->colliders = calloc(n, sizeof(sb_collider));
     if (!s->colliders)
-        return fail(L, "colliders", "out of memory for %zu colliders", n);
+        return sb_json_fail(&L->check, "colliders", "out of memory for %zu colliders", n);
     s->collider_count = n;
     for (size_t i = 0; i < n; ++i) {
-        char p[PATH_MAX_LEN], q[PATH_MAX_LEN];
+        char p[SB_JSON_PATH_MAX], q[SB_JSON_PATH_MAX];
         json_t *o;
         int type = 0;
         sb_collider *c = &s->colliders[i];
@@ -405,23 +333,23 @@ static int read_colliders(loader *L, json_t *arr, sb_scene *s)
             return -1;
         c->type = (sb_collider_type)(type + 1);
         if (c->type == SB_COLLIDER_PLANE) {
-            if (check_keys(L, o, p, plane_keys) || read_vector(L, o, p, "normal", 1, c->normal) ||
+            if (sb_json_check_keys(&L->check, o, p, plane_keys) || read_vector(L, o, p, "normal", 1, c->normal) ||
                 read_number(L, o, p, "offset", ANY, 0, &c->offset))
                 return -1;
             const double len = sqrt(c->normal[0] * c->normal[0] + c->normal[1] * c->normal[1] +
                                     c->normal[2] * c->normal[2]);
-            join(q, p, "normal");
+            sb_json_path_key(q, p, "normal");
             if (!(len > 0.0))
-                return fail(L, q, "expected a non-zero vector, got [0, 0, 0]");
+                return sb_json_fail(&L->check, q, "expected a non-zero vector, got [0, 0, 0]");
             for (int d = 0; d < 3; ++d)
                 c->normal[d] /= len;
         } else if (c->type == SB_COLLIDER_SPHERE) {
-            if (check_keys(L, o, p, sphere_keys) || read_vector(L, o, p, "center", 1, c->center) ||
+            if (sb_json_check_keys(&L->check, o, p, sphere_keys) || read_vector(L, o, p, "center", 1, c->center) ||
                 read_number(L, o, p, "radius", POSITIVE, 1, &c->radius) ||
                 read_bool(L, o, p, "inside", &c->inside))
                 return -1;
         } else {
-            if (check_keys(L, o, p, box_keys) || read_vector(L, o, p, "min", 1, c->min) ||
+            if (sb_json_check_keys(&L->check, o, p, box_keys) || read_vector(L, o, p, "min", 1, c->min) ||
                 read_vector(L, o, p, "max", 1, c->max))
                 return -1;
             if (L->dim == 2) {
@@ -431,10 +359,10 @@ static int read_colliders(loader *L, json_t *arr, sb_scene *s)
             }
             for (int d = 0; d < L->dim; ++d) {
                 if (!(c->min[d] < c->max[d])) {
-                    join(q, p, "max");
-                    char qi[PATH_MAX_LEN];
-                    join_index(qi, q, (size_t)d);
-                    return fail(L, qi, "expected a number > min (%g), got %g", c->min[d],
+                    sb_json_path_key(q, p, "max");
+                    char qi[SB_JSON_PATH_MAX];
+                    sb_json_path_index(qi, q, (size_t)d);
+                    return sb_json_fail(&L->check, qi, "expected a number > min (%g), got %g", c->min[d],
                                 c->max[d]);
                 }
             }
@@ -448,7 +376,7 @@ static int read_contact(loader *L, json_t *o, sb_scene *s)
     static const char *const keys[] = {"restitution", "friction", "mode", "pairs", NULL};
     static const char *const modes[] = {"backup", "project", NULL};
     int mode = (int)s->contact.mode;
-    if (check_keys(L, o, "contact", keys) ||
+    if (sb_json_check_keys(&L->check, o, "contact", keys) ||
         read_number(L, o, "contact", "restitution", UNIT, 0, &s->contact.restitution) ||
         read_number(L, o, "contact", "friction", NONNEGATIVE, 0, &s->contact.friction) ||
         read_enum(L, o, "contact", "mode", modes, 0, &mode) ||
@@ -521,7 +449,7 @@ static int read_params(loader *L, json_t *params, const param_spec *specs, void 
     keys[k] = NULL;
     if (!params)
         return 0;
-    if (check_keys(L, params, "params", keys))
+    if (sb_json_check_keys(&L->check, params, "params", keys))
         return -1;
     for (const param_spec *sp = specs; sp->name; ++sp) {
         char *field = (char *)out + sp->offset;
@@ -551,9 +479,9 @@ static int run_generator(loader *L, json_t *root, sb_scene *s)
     if (read_enum(L, root, "", "generator", generators, 1, &which))
         return -1;
     if (json_object_get(root, "particles"))
-        return fail(L, "particles", "not allowed with a generator (the generator makes them)");
+        return sb_json_fail(&L->check, "particles", "not allowed with a generator (the generator makes them)");
     if (json_object_get(root, "springs"))
-        return fail(L, "springs", "not allowed with a generator (the generator makes them)");
+        return sb_json_fail(&L->check, "springs", "not allowed with a generator (the generator makes them)");
     json_t *params = read_object(L, root, "", "params", &rc);
     if (rc)
         return -1;
@@ -562,7 +490,7 @@ static int run_generator(loader *L, json_t *root, sb_scene *s)
         if (read_params(L, params, chain_specs, &p))
             return -1;
         if (p.stiff_link > p.n - 2)
-            return fail(L, "params.stiff_link", "expected a spring index in [0, %lld], got %lld",
+            return sb_json_fail(&L->check, "params.stiff_link", "expected a spring index in [0, %lld], got %lld",
                         p.n - 2, p.stiff_link);
         if (p.stiff_k < 0.0)
             p.stiff_k = 1e4 * p.k;
@@ -579,7 +507,7 @@ static int run_generator(loader *L, json_t *root, sb_scene *s)
         rc = sb_generate_cloud(&p, s, msg, sizeof msg);
     }
     if (rc)
-        return fail(L, "params", "%s", msg);
+        return sb_json_fail(&L->check, "params", "%s", msg);
     return 0;
 }
 
@@ -610,24 +538,24 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
     static const char *const reference_kinds[] = {"auto", "analytic", "none", NULL};
     int rc = 0;
     if (!json_is_object(root))
-        return fail(L, NULL, "expected a JSON object at the top level, got %s", type_name(root));
-    if (check_keys(L, root, "", keys))
+        return sb_json_fail(&L->check, NULL, "expected a JSON object at the top level, got %s", sb_json_type_name(root));
+    if (sb_json_check_keys(&L->check, root, "", keys))
         return -1;
 
     json_t *jname = json_object_get(root, "name");
     if (jname && !json_is_string(jname))
-        return fail(L, "name", "expected a string, got %s", type_name(jname));
-    s->name = jname ? strdup(json_string_value(jname)) : name_from_label(L->label);
+        return sb_json_fail(&L->check, "name", "expected a string, got %s", sb_json_type_name(jname));
+    s->name = jname ? strdup(json_string_value(jname)) : name_from_label(L->check.label);
     if (!s->name)
-        return fail(L, "name", "out of memory");
+        return sb_json_fail(&L->check, "name", "out of memory");
 
     long long dim = 3, samples = s->samples;
     json_t *jdim = json_object_get(root, "dim");
     if (jdim && (!json_is_integer(jdim) ||
                  (json_integer_value(jdim) != 2 && json_integer_value(jdim) != 3))) {
         if (json_is_integer(jdim))
-            return fail(L, "dim", "expected 2 or 3, got %lld", (long long)json_integer_value(jdim));
-        return fail(L, "dim", "expected 2 or 3, got %s", type_name(jdim));
+            return sb_json_fail(&L->check, "dim", "expected 2 or 3, got %lld", (long long)json_integer_value(jdim));
+        return sb_json_fail(&L->check, "dim", "expected 2 or 3, got %s", sb_json_type_name(jdim));
     }
     if (jdim)
         dim = json_integer_value(jdim);
@@ -640,7 +568,7 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
         read_number(L, root, "", "drag", NONNEGATIVE, 0, &s->drag))
         return -1;
     if (samples == 1)
-        return fail(L, "samples", "expected 0 (no samples) or at least 2 (both ends included), got 1");
+        return sb_json_fail(&L->check, "samples", "expected 0 (no samples) or at least 2 (both ends included), got 1");
     s->samples = samples;
 
     if (json_object_get(root, "generator")) {
@@ -648,7 +576,7 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
             return -1;
     } else {
         if (json_object_get(root, "params"))
-            return fail(L, "params", "only allowed with a generator");
+            return sb_json_fail(&L->check, "params", "only allowed with a generator");
         json_t *particles = read_array(L, root, "particles", 1, &rc);
         if (rc || read_particles(L, particles, s))
             return -1;
@@ -669,7 +597,7 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
         return -1;
     if (reference) {
         int kind = 0;
-        if (check_keys(L, reference, "reference", reference_keys) ||
+        if (sb_json_check_keys(&L->check, reference, "reference", reference_keys) ||
             read_enum(L, reference, "reference", "kind", reference_kinds, 1, &kind))
             return -1;
         s->reference = kind == 2 ? SB_REFERENCE_NONE : SB_REFERENCE_AUTO;
@@ -677,7 +605,7 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
             sb_reference ref;
             char why[256];
             if (sb_reference_detect(s, &ref, why, sizeof why) == SB_FORM_NONE)
-                return fail(L, "reference.kind",
+                return sb_json_fail(&L->check, "reference.kind",
                             "\"analytic\" but the scene has no closed form (%s)", why);
         }
     }
@@ -687,35 +615,11 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
 int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene *scene,
                    char *err, size_t err_size)
 {
-    loader L = {label, err, err_size, 3};
-    json_error_t jerr;
+    loader L = {{label, err, err_size}, 3};
     *scene = sb_scene_default();
-    json_t *root = json_loadb(text, length, JSON_REJECT_DUPLICATES, &jerr);
-    if (!root) {
-        /* jansson reads NaN/Infinity as bad tokens and 1e999 as overflow;
-         * say plainly that numbers must be finite. */
-        const char *reason = jerr.text;
-        if (strstr(jerr.text, "real number overflow"))
-            reason = "number out of range (numbers must be finite doubles)";
-        else if (strstr(jerr.text, "invalid token near 'NaN'") ||
-                 strstr(jerr.text, "invalid token near 'nan'") ||
-                 strstr(jerr.text, "invalid token near 'Inf") ||
-                 strstr(jerr.text, "invalid token near 'inf") ||
-                 strstr(jerr.text, "invalid token near '-Inf") ||
-                 strstr(jerr.text, "invalid token near '-inf"))
-            reason = "NaN and Infinity are not numbers in JSON (numbers must be finite)";
-        else if (strstr(jerr.text, "invalid token near '-'") && jerr.position > 0) {
-            /* "-Infinity": jansson stops at the sign */
-            for (size_t at = (size_t)jerr.position > 2 ? (size_t)jerr.position - 2 : 0;
-                 at < (size_t)jerr.position + 1 && at + 4 <= length; ++at) {
-                if (text[at] == '-' && (strncasecmp(text + at + 1, "inf", 3) == 0 || strncasecmp(text + at + 1, "nan", 3) == 0))
-                    reason = "NaN and Infinity are not numbers in JSON (numbers must be finite)";
-            }
-        }
-        snprintf(err, err_size, "%s:%d:%d: invalid JSON: %s", label, jerr.line, jerr.column, reason);
-        sb_one_line(err, err_size);
+    json_t *root = sb_json_parse(&L.check, text, length);
+    if (!root)
         return -1;
-    }
     const int rc = read_scene(&L, root, scene);
     json_decref(root);
     if (rc)
