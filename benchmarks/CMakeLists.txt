@@ -12,8 +12,14 @@ add_library(stepbench_harness STATIC
   harness/mesh_io.cpp
   harness/suite.c
   harness/case_run.c
+  harness/case_common.c
+  harness/case_kinds.c
+  harness/case_accuracy.c
+  harness/case_convergence.c
   harness/case_stability.c
+  harness/case_pairs.c
   harness/case_extreme.c
+  harness/machine_record.c
   harness/stability_theory.c)
 target_include_directories(stepbench_harness PUBLIC harness)
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)

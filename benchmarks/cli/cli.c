@@ -88,20 +88,28 @@ const sb_loaded_engine *sb_cli_engine(const sb_host *host, const char *name)
     return NULL;
 }
 
-int sb_cli_open(const char *scene_path, const sb_cli_plugins *p, const char *engine_name, sb_scene *scene,
-                sb_host *host, const sb_loaded_engine **engine)
+int sb_cli_start(const sb_cli_command *command, int argc, char **argv, const char *const *scene_path,
+                 const sb_cli_plugins *plugins, const char *const *engine_name, sb_cli_session *s)
 {
+    const int parsed = sb_cli_parse(command, argc, argv);
+    if (parsed != SB_CLI_RUN)
+        return parsed;
     char err[1024];
-    if (sb_scene_load(scene_path, scene, err, sizeof err) != 0)
+    if (sb_scene_load(*scene_path, &s->scene, err, sizeof err) != 0)
         return sb_cli_fail("%s", err);
-    memset(host, 0, sizeof *host);
-    sb_cli_load_plugins(p, host);
-    *engine = sb_cli_engine(host, engine_name);
-    if (*engine)
-        return SB_EXIT_OK;
-    sb_host_close(host);
-    sb_scene_free(scene);
+    memset(&s->host, 0, sizeof s->host);
+    sb_cli_load_plugins(plugins, &s->host);
+    s->engine = sb_cli_engine(&s->host, *engine_name);
+    if (s->engine)
+        return SB_CLI_RUN;
+    sb_cli_close(s);
     return SB_EXIT_FAIL;
+}
+
+void sb_cli_close(sb_cli_session *s)
+{
+    sb_host_close(&s->host);
+    sb_scene_free(&s->scene);
 }
 
 const char *sb_cli_scenes_dir(void)

@@ -22,12 +22,21 @@ int sb_cli_in_list(const char *list, const char *name);
 /// Loads the plugin directory and the explicit plugins.
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host);
 
-/// What simulate, pairs, convergence and identify start with: loads the
-/// scene, then the plugins, then finds the engine. SB_EXIT_OK with all three
-/// (sb_host_close and sb_scene_free them); otherwise the one-line reason is
-/// printed, nothing is left open, and SB_EXIT_FAIL.
-int sb_cli_open(const char *scene_path, const sb_cli_plugins *p, const char *engine_name, sb_scene *scene,
-                sb_host *host, const sb_loaded_engine **engine);
+/// What a command that runs a scene on an engine opens.
+typedef struct sb_cli_session {
+    sb_scene scene;
+    sb_host host;
+    const sb_loaded_engine *engine;
+} sb_cli_session;
+
+/// How simulate, pairs, convergence and identify start: sb_cli_parse, then
+/// the scene *scene_path names is loaded, the plugins, and the engine
+/// *engine_name names is found (both read after parsing, which sets them).
+/// SB_CLI_RUN with the session open (sb_cli_close it); otherwise the exit
+/// status, after --help or the one-line reason, with nothing left open.
+int sb_cli_start(const sb_cli_command *command, int argc, char **argv, const char *const *scene_path,
+                 const sb_cli_plugins *plugins, const char *const *engine_name, sb_cli_session *session);
+void sb_cli_close(sb_cli_session *session);
 
 /// The accepted engine of that name; prints the one-line reason and
 /// returns NULL when there is none.

@@ -41,14 +41,10 @@ int sb_cmd_convergence(int argc, char **argv)
         "and 10 % of how far the reference moves). Prints a table with the\n"
         "expected order and the max error at dt = H.\n",
         opts, NULL};
-    const int parsed = sb_cli_parse(&command, argc, argv);
-    if (parsed != SB_CLI_RUN)
-        return parsed;
-    sb_scene scene;
-    sb_host host;
-    const sb_loaded_engine *le;
-    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
-        return SB_EXIT_FAIL;
+    sb_cli_session session;
+    const int started = sb_cli_start(&command, argc, argv, &scene_path, &plugins, &engine_name, &session);
+    if (started != SB_CLI_RUN)
+        return started;
     char err[1024];
     int rc = SB_EXIT_OK;
     if (methods) {
@@ -58,7 +54,7 @@ int sb_cmd_convergence(int argc, char **argv)
             const size_t n = comma ? (size_t)(comma - p) : strlen(p);
             char name[128];
             snprintf(name, sizeof name, "%.*s", (int)(n < 127 ? n : 127), p);
-            if (!sb_engine_find_method(&le->engine, name))
+            if (!sb_engine_find_method(&session.engine->engine, name))
                 rc = sb_cli_fail("engine %s has no method \"%s\"", engine_name, name);
             p += n + (comma ? 1 : 0);
         }
@@ -68,23 +64,23 @@ int sb_cmd_convergence(int argc, char **argv)
         sb_json_begin(&j, stdout);
         sb_json_object(&j);
         sb_json_key(&j, "scene");
-        sb_json_string(&j, scene.name);
+        sb_json_string(&j, session.scene.name);
         sb_json_key(&j, "engine");
         sb_json_string(&j, engine_name);
         sb_json_key(&j, "methods");
         sb_json_array(&j);
     } else if (rc == SB_EXIT_OK) {
         printf("Convergence on %s (engine %s), dt = %g s / (%lld * 2^k), k < %lld\n\n",
-               scene.name, engine_name, scene.duration, base_steps, levels);
+               session.scene.name, engine_name, session.scene.duration, base_steps, levels);
         printf("| stepper | measured order | theoretical order | fit range dt (s) | max error at dt = %g (m) |\n", at);
         printf("|---|---|---|---|---|\n");
     }
-    for (uint32_t m = 0; rc == SB_EXIT_OK && m < le->engine.method_count; ++m) {
-        const sb_method *method = &le->engine.methods[m];
+    for (uint32_t m = 0; rc == SB_EXIT_OK && m < session.engine->engine.method_count; ++m) {
+        const sb_method *method = &session.engine->engine.methods[m];
         if (!sb_cli_in_list(methods, method->name) || (!methods && method->order <= 0))
             continue;
         sb_sweep sweep;
-        if (sb_convergence_sweep(&le->engine, method->name, &scene, base_steps, (size_t)levels, &sweep,
+        if (sb_convergence_sweep(&session.engine->engine, method->name, &session.scene, base_steps, (size_t)levels, &sweep,
                                  err, sizeof err) != 0) {
             rc = sb_cli_fail("%s", err);
             break;
@@ -92,7 +88,7 @@ int sb_cmd_convergence(int argc, char **argv)
         sb_run_config cfg = sb_run_config_default();
         cfg.dt = at;
         sb_run_result r;
-        if (sb_simulate(&le->engine, method->name, &scene, &cfg, &r, err, sizeof err) != 0) {
+        if (sb_simulate(&session.engine->engine, method->name, &session.scene, &cfg, &r, err, sizeof err) != 0) {
             rc = sb_cli_fail("%s", err);
             break;
         }
@@ -119,27 +115,7 @@ int sb_cmd_convergence(int argc, char **argv)
             sb_json_string(&j, method->name);
             sb_json_key(&j, "theoretical_order");
             sb_json_integer(&j, method->order);
-            sb_json_key(&j, "measured_order");
-            if (sweep.fit.ok)
-                sb_json_number(&j, sweep.fit.order);
-            else
-                sb_json_null(&j);
-            sb_json_key(&j, "exact");
-            sb_json_bool(&j, sweep.fit.exact);
-            sb_json_key(&j, "fit_first");
-            sb_json_integer(&j, (long long)sweep.fit.first);
-            sb_json_key(&j, "fit_count");
-            sb_json_integer(&j, (long long)sweep.fit.count);
-            sb_json_key(&j, "dt");
-            sb_json_array(&j);
-            for (size_t k = 0; k < sweep.count; ++k)
-                sb_json_number(&j, sweep.dt[k]);
-            sb_json_end_array(&j);
-            sb_json_key(&j, "max_pos");
-            sb_json_array(&j);
-            for (size_t k = 0; k < sweep.count; ++k)
-                sb_json_number(&j, sweep.max_pos[k]);
-            sb_json_end_array(&j);
+            sb_sweep_write_json(&j, &sweep);
             sb_json_key(&j, "error_at");
             sb_json_number(&j, at);
             sb_json_key(&j, "max_pos_at");
@@ -156,7 +132,6 @@ int sb_cmd_convergence(int argc, char **argv)
         sb_json_end_object(&j);
         fputc('\n', stdout);
     }
-    sb_host_close(&host);
-    sb_scene_free(&scene);
+    sb_cli_close(&session);
     return rc;
 }

@@ -54,26 +54,22 @@ int sb_cmd_identify(int argc, char **argv)
         "scene size. When the scene has a closed form it also measures the\n"
         "engine's convergence order over a dt sweep (duration / (100 2^k), k < 12).\n",
         opts, NULL};
-    const int parsed = sb_cli_parse(&command, argc, argv);
-    if (parsed != SB_CLI_RUN)
-        return parsed;
-    sb_scene scene;
-    sb_host host;
-    const sb_loaded_engine *le;
-    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
-        return SB_EXIT_FAIL;
+    sb_cli_session session;
+    const int started = sb_cli_start(&command, argc, argv, &scene_path, &plugins, &engine_name, &session);
+    if (started != SB_CLI_RUN)
+        return started;
     char err[1024];
-    const sb_loaded_engine *core = sb_cli_engine(&host, "core");
+    const sb_loaded_engine *core = sb_cli_engine(&session.host, "core");
     int rc = core ? SB_EXIT_OK : SB_EXIT_FAIL;
     if (rc == SB_EXIT_OK && !method)
-        method = le->engine.method_count ? le->engine.methods[0].name : "";
+        method = session.engine->engine.method_count ? session.engine->engine.methods[0].name : "";
     sb_run_result target = {0}, runs[STEPPER_COUNT];
     memset(runs, 0, sizeof runs);
     double diff[STEPPER_COUNT];
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
     if (rc == SB_EXIT_OK) {
-        if (sb_simulate(&le->engine, method, &scene, &cfg, &target, err, sizeof err) != 0) {
+        if (sb_simulate(&session.engine->engine, method, &session.scene, &cfg, &target, err, sizeof err) != 0) {
             rc = sb_cli_fail("%s", err);
         } else if (target.status != SB_RUN_OK) {
             rc = sb_cli_fail("engine %s, method %s: %s: %s", engine_name, method, sb_run_status_name(target.status),
@@ -81,18 +77,18 @@ int sb_cmd_identify(int argc, char **argv)
         }
     }
     for (size_t k = 0; rc == SB_EXIT_OK && k < STEPPER_COUNT; ++k) {
-        if (sb_simulate(&core->engine, explicit_steppers[k], &scene, &cfg, &runs[k], err, sizeof err) != 0) {
+        if (sb_simulate(&core->engine, explicit_steppers[k], &session.scene, &cfg, &runs[k], err, sizeof err) != 0) {
             rc = sb_cli_fail("%s", err);
             break;
         }
         diff[k] = runs[k].status == SB_RUN_OK
-                      ? trajectory_difference(&target, &runs[k], scene.particle_count, scene.dim) / target.scene_size
+                      ? trajectory_difference(&target, &runs[k], session.scene.particle_count, session.scene.dim) / target.scene_size
                       : INFINITY;
     }
     sb_sweep sweep;
     int have_order = 0;
     if (rc == SB_EXIT_OK && target.has_reference)
-        have_order = sb_convergence_sweep(&le->engine, method, &scene, 100, 12, &sweep, err, sizeof err) == 0;
+        have_order = sb_convergence_sweep(&session.engine->engine, method, &session.scene, 100, 12, &sweep, err, sizeof err) == 0;
     if (rc == SB_EXIT_OK) {
         size_t best = 0;
         for (size_t k = 1; k < STEPPER_COUNT; ++k)
@@ -107,7 +103,7 @@ int sb_cmd_identify(int argc, char **argv)
             sb_json_key(&j, "method");
             sb_json_string(&j, method);
             sb_json_key(&j, "scene");
-            sb_json_string(&j, scene.name);
+            sb_json_string(&j, session.scene.name);
             sb_json_key(&j, "dt");
             sb_json_number(&j, dt);
             sb_json_key(&j, "best");
@@ -127,7 +123,7 @@ int sb_cmd_identify(int argc, char **argv)
             sb_json_end_object(&j);
             fputc('\n', stdout);
         } else {
-            printf("Engine %s, method %s, on %s at dt = %g s:\n\n", engine_name, method, scene.name, dt);
+            printf("Engine %s, method %s, on %s at dt = %g s:\n\n", engine_name, method, session.scene.name, dt);
             printf("| core stepper | max position difference / scene size |\n|---|---|\n");
             for (size_t k = 0; k < STEPPER_COUNT; ++k)
                 printf("| %s%s | %.3e |\n", explicit_steppers[k], k == best ? " (best)" : "", diff[k]);
@@ -139,9 +135,9 @@ int sb_cmd_identify(int argc, char **argv)
                 printf("Measured convergence order of %s/%s: %.3f (%zu dt values).\n", engine_name, method,
                        sweep.fit.order, sweep.fit.count);
             else if (have_order && sweep.fit.exact)
-                printf("Convergence order of %s/%s: exact to round-off on this scene.\n", engine_name, method);
+                printf("Convergence order of %s/%s: exact to round-off on this session.scene.\n", engine_name, method);
             else if (!target.has_reference)
-                printf("No closed form for %s: convergence order not measured.\n", scene.name);
+                printf("No closed form for %s: convergence order not measured.\n", session.scene.name);
             else
                 printf("Convergence order of %s/%s: no asymptotic range found.\n", engine_name, method);
         }
@@ -149,7 +145,6 @@ int sb_cmd_identify(int argc, char **argv)
     sb_run_result_free(&target);
     for (size_t k = 0; k < STEPPER_COUNT; ++k)
         sb_run_result_free(&runs[k]);
-    sb_host_close(&host);
-    sb_scene_free(&scene);
+    sb_cli_close(&session);
     return rc;
 }

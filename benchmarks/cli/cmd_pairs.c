@@ -82,8 +82,7 @@ int sb_cmd_pairs(int argc, char **argv)
          .help = "default the engine's first pair method (core: sphere_tree; brute)"},
         {.name = "--repeat", .kind = SB_CLI_INTEGER, .dest = &repeat, .value = "R", .min = 1, .max = 1000000,
          .help = "runs to take the median times over (default 1)"},
-        {.name = "--out", .kind = SB_CLI_STRING, .dest = &out_path, .value = "FILE",
-         .help = "write there (atomically) instead of stdout"},
+        SB_CLI_OUT_OPTION(&out_path),
         SB_CLI_PLUGIN_OPTIONS(&plugins),
         {0}};
     const sb_cli_command command = {
@@ -93,21 +92,17 @@ int sb_cmd_pairs(int argc, char **argv)
         "|c_i - c_j| < r_i + r_j (touching is not overlapping), found by the engine's\n"
         "pair method, with the build and query times (medians over R runs).\n",
         opts, NULL};
-    const int parsed = sb_cli_parse(&command, argc, argv);
-    if (parsed != SB_CLI_RUN)
-        return parsed;
-    sb_scene scene;
-    sb_host host;
-    const sb_loaded_engine *le;
-    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
-        return SB_EXIT_FAIL;
+    sb_cli_session session;
+    const int started = sb_cli_start(&command, argc, argv, &scene_path, &plugins, &engine_name, &session);
+    if (started != SB_CLI_RUN)
+        return started;
     char err[1024];
     int rc = SB_EXIT_OK;
-    if (rc == SB_EXIT_OK && (!le->engine.pairs || le->engine.pair_method_count == 0))
+    if (rc == SB_EXIT_OK && (!session.engine->engine.pairs || session.engine->engine.pair_method_count == 0))
         rc = sb_cli_fail("engine %s has no pair queries", engine_name);
     if (rc == SB_EXIT_OK && !method)
-        method = le->engine.pair_methods[0].name;
-    const size_t n = scene.particle_count, dim = (size_t)scene.dim;
+        method = session.engine->engine.pair_methods[0].name;
+    const size_t n = session.scene.particle_count, dim = (size_t)session.scene.dim;
     double *centers = malloc(sizeof(double) * (n * dim + 1)), *radii = malloc(sizeof(double) * (n + 1));
     uint64_t *build = malloc(sizeof(uint64_t) * (size_t)repeat), *query = malloc(sizeof(uint64_t) * (size_t)repeat);
     sb_pair_output out = sb_host_pair_output();
@@ -115,13 +110,13 @@ int sb_cmd_pairs(int argc, char **argv)
         rc = sb_cli_fail("out of memory for %zu spheres", n);
     for (size_t i = 0; rc == SB_EXIT_OK && i < n; ++i) {
         for (size_t d = 0; d < dim; ++d)
-            centers[i * dim + d] = scene.particles[i].x[d];
-        radii[i] = scene.particles[i].radius;
+            centers[i * dim + d] = session.scene.particles[i].x[d];
+        radii[i] = session.scene.particles[i].radius;
     }
     int skipped = 0;
     for (long long k = 0; rc == SB_EXIT_OK && !skipped && k < repeat; ++k) {
         out.count = 0;
-        const sb_status st = le->engine.pairs(method, n, scene.dim, centers, radii, &out, err, sizeof err);
+        const sb_status st = session.engine->engine.pairs(method, n, session.scene.dim, centers, radii, &out, err, sizeof err);
         if (st == SB_ERR_UNSUPPORTED) {
             /* a set the method cannot take: a skip with its reason, as in simulate */
             skipped = 1;
@@ -147,17 +142,16 @@ int sb_cmd_pairs(int argc, char **argv)
             if (sb_atomic_open(&af, out_path, err, sizeof err) != 0) {
                 rc = sb_cli_fail("%s", err);
             } else {
-                write_result(af.f, &scene, engine_name, method, repeat, &out, b, q, skipped ? err : NULL);
+                write_result(af.f, &session.scene, engine_name, method, repeat, &out, b, q, skipped ? err : NULL);
                 if (sb_atomic_commit(&af, err, sizeof err) != 0)
                     rc = sb_cli_fail("%s", err);
             }
         } else {
-            write_result(stdout, &scene, engine_name, method, repeat, &out, b, q, skipped ? err : NULL);
+            write_result(stdout, &session.scene, engine_name, method, repeat, &out, b, q, skipped ? err : NULL);
         }
     }
     free(out.pairs);
     free(centers), free(radii), free(build), free(query);
-    sb_host_close(&host);
-    sb_scene_free(&scene);
+    sb_cli_close(&session);
     return rc;
 }

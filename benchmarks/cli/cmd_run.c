@@ -15,6 +15,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "case_kind.h"
 #include "case_run.h"
 #include "cli.h"
 #include "stepbench/text_number.h"
@@ -115,7 +116,7 @@ static void outcome_line(const sb_case *c, const char *status, const char *detai
     sb_json_key(&j, "case");
     sb_json_string(&j, c->id);
     sb_json_key(&j, "kind");
-    sb_json_string(&j, sb_case_kind_name(c->kind));
+    sb_json_string(&j, c->kind->name);
     sb_json_key(&j, "engine");
     sb_json_string(&j, c->engine);
     sb_json_key(&j, "method");

@@ -41,8 +41,7 @@ int sb_cmd_simulate(int argc, char **argv)
         {.name = "--option", .kind = SB_CLI_CUSTOM, .dest = &options, .value = "K=V", .flags = SB_CLI_REPEATS,
          .parse = sb_cli_parse_method_option, .expected = "NAME=VALUE",
          .help = "passed to the method (repeatable)"},
-        {.name = "--out", .kind = SB_CLI_STRING, .dest = &out_path, .value = "FILE",
-         .help = "write there (atomically) instead of stdout"},
+        SB_CLI_OUT_OPTION(&out_path),
         SB_CLI_PLUGIN_OPTIONS(&plugins),
         {0}};
     const sb_cli_command command = {
@@ -57,14 +56,10 @@ int sb_cmd_simulate(int argc, char **argv)
         "to there kept and exit status 0; or skipped with the reason when the engine\n"
         "cannot express the scene. Errors: one line on stderr, exit status 1 or 2,\n"
         "no output file.\n"};
-    const int parsed = sb_cli_parse(&command, argc, argv);
-    if (parsed != SB_CLI_RUN)
-        return parsed;
-    sb_scene scene;
-    sb_host host;
-    const sb_loaded_engine *le;
-    if (sb_cli_open(scene_path, &plugins, engine_name, &scene, &host, &le) != SB_EXIT_OK)
-        return SB_EXIT_FAIL;
+    sb_cli_session session;
+    const int started = sb_cli_start(&command, argc, argv, &scene_path, &plugins, &engine_name, &session);
+    if (started != SB_CLI_RUN)
+        return started;
     char err[1024];
     int rc = SB_EXIT_OK;
     sb_run_config cfg = sb_run_config_default();
@@ -74,7 +69,7 @@ int sb_cmd_simulate(int argc, char **argv)
     cfg.options = options.items;
     cfg.option_count = options.count;
     sb_run_result result;
-    if (sb_simulate(&le->engine, method, &scene, &cfg, &result, err, sizeof err) != 0) {
+    if (sb_simulate(&session.engine->engine, method, &session.scene, &cfg, &result, err, sizeof err) != 0) {
         rc = sb_cli_fail("%s", err);
     } else if (result.status == SB_RUN_FAILED) {
         rc = sb_cli_fail("%s", result.detail);
@@ -87,18 +82,17 @@ int sb_cmd_simulate(int argc, char **argv)
             if (sb_atomic_open(&af, out_path, err, sizeof err) != 0) {
                 rc = sb_cli_fail("%s", err);
             } else {
-                sb_write_run_json(af.f, &scene, &le->engine, method, &result);
+                sb_write_run_json(af.f, &session.scene, &session.engine->engine, method, &result);
                 if (sb_atomic_commit(&af, err, sizeof err) != 0)
                     rc = sb_cli_fail("%s", err);
             }
         } else {
-            sb_write_run_json(stdout, &scene, &le->engine, method, &result);
+            sb_write_run_json(stdout, &session.scene, &session.engine->engine, method, &result);
             if (fflush(stdout) != 0)
                 rc = sb_cli_fail("writing to stdout failed");
         }
         sb_run_result_free(&result);
     }
-    sb_host_close(&host);
-    sb_scene_free(&scene);
+    sb_cli_close(&session);
     return rc;
 }

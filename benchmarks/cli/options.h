@@ -100,6 +100,11 @@ typedef struct sb_cli_plugins {
     sb_cli_list paths;      ///< --plugin PATH (repeatable)
 } sb_cli_plugins;
 
+/// The row of --out FILE for a command whose answer is one JSON document.
+#define SB_CLI_OUT_OPTION(path)                                                                         \
+    {.name = "--out", .kind = SB_CLI_STRING, .dest = (path), .value = "FILE",                           \
+     .help = "write there (atomically) instead of stdout"}
+
 /// The two rows of the plugin options, for a command's table.
 #define SB_CLI_PLUGIN_OPTIONS(p)                                                                        \
     {.name = "--plugin", .kind = SB_CLI_LIST, .dest = &(p)->paths, .value = "PATH", .max = 16,          \

@@ -1,8 +1,9 @@
 /* The extreme kind: one run of a stiff or extreme case, any outcome. */
 #define _POSIX_C_SOURCE 200809L
-#include "case_kinds.h"
+#include "case_common.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -25,8 +26,12 @@ static double max_displacement(const sb_run_result *r, const sb_scene *s)
 /* One run of a stiff or extreme case, whatever comes of it: ok with its
  * error, diverged or unstable at a step, rejected (the engine or the
  * harness refuses the case) with the reason, or a step that failed. */
-void sb_case_extreme(sb_json *j, const sb_engine *e, const sb_case *c, const sb_scene *s)
+static void run_extreme(const sb_case_context *cx)
 {
+    sb_json *j = cx->j;
+    const sb_engine *e = cx->engine;
+    const sb_case *c = cx->c;
+    const sb_scene *s = cx->scene;
     const double dt = sb_case_whole_step(s->duration, c->dt);
     sb_option options[8];
     sb_run_config cfg = sb_run_config_default();
@@ -99,3 +104,14 @@ void sb_case_extreme(sb_json *j, const sb_engine *e, const sb_case *c, const sb_
         }
     }
 }
+
+const sb_case_kind sb_case_kind_extreme = {
+    .name = "extreme",
+    .sweep = SB_CASE_SWEEP_DT,
+    .takes_options = 1,
+    .takes_shows = 1,
+    .default_repeats = 1,
+    .scene_refused = "rejected",
+    .id = sb_case_id_at_dt,
+    .run = run_extreme,
+};

@@ -1,9 +1,10 @@
 /* The stability and stiffness kinds: the largest bounded dt, bracketed
  * and bisected to 1 %, with the linear theory beside it. */
 #define _POSIX_C_SOURCE 200809L
-#include "case_kinds.h"
+#include "case_common.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -102,7 +103,7 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
 
 /* The largest stable dt of a case (stability and stiffness kinds): from
  * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
-void sb_case_stability(sb_json *j, const sb_host *host, const sb_engine *e, const sb_case *c, const sb_scene *s)
+static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, const sb_case *c, const sb_scene *s)
 {
     char err[512], step_failure[512] = "", criterion[640];
     /* The bound of DESIGN.md §6: against the closed form (sb_simulate checks
@@ -181,3 +182,53 @@ void sb_case_stability(sb_json *j, const sb_host *host, const sb_engine *e, cons
     if (cb.ref)
         sb_converged_reference_free(&table);
 }
+
+static void stability_id(const sb_case *c, char *out, size_t size)
+{
+    snprintf(out, size, "stability|%s|%s|%s|max=%.6g", c->scene_name, c->engine, c->method, c->dt_max);
+}
+
+static void run_stability(const sb_case_context *cx)
+{
+    search_limit(cx->j, cx->host, cx->engine, cx->c, cx->scene);
+}
+
+const sb_case_kind sb_case_kind_stability = {
+    .name = "stability",
+    .sweep = SB_CASE_SWEEP_NONE,
+    .default_repeats = 1,
+    .scene_refused = "failed",
+    .id = stability_id,
+    .run = run_stability,
+};
+
+/* The stiffness kind: the same search with every spring's k set to one
+ * value of the group's sweep. */
+static void stiffness_id(const sb_case *c, char *out, size_t size)
+{
+    snprintf(out, size, "stiffness|%s|%s|%s|k=%.6g|max=%.6g", c->scene_name, c->engine, c->method, c->stiffness,
+             c->dt_max);
+}
+
+static void run_stiffness(const sb_case_context *cx)
+{
+    sb_scene *s = cx->scene;
+    if (s->spring_count == 0) {
+        sb_case_status(cx->j, "failed", "the scene has no springs for the stiffness sweep");
+        return;
+    }
+    for (size_t i = 0; i < s->spring_count; ++i)
+        s->springs[i].k = cx->c->stiffness;
+    sb_json_key(cx->j, "k");
+    sb_json_number(cx->j, cx->c->stiffness);
+    search_limit(cx->j, cx->host, cx->engine, cx->c, s);
+}
+
+const sb_case_kind sb_case_kind_stiffness = {
+    .name = "stiffness",
+    .sweep = SB_CASE_SWEEP_K,
+    .default_repeats = 1,
+    .scene_refused = "failed",
+    .id = stiffness_id,
+    .run = run_stiffness,
+};

@@ -93,3 +93,28 @@ int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene 
                             ASYMPTOTIC_CEILING * (motion > 0.0 ? motion : out->scene_size), 4);
     return 0;
 }
+
+void sb_sweep_write_json(sb_json *j, const sb_sweep *sw)
+{
+    sb_json_key(j, "measured_order");
+    if (sw->fit.ok)
+        sb_json_number(j, sw->fit.order);
+    else
+        sb_json_null(j);
+    sb_json_key(j, "exact");
+    sb_json_bool(j, sw->fit.exact);
+    sb_json_key(j, "fit_first");
+    sb_json_integer(j, (long long)sw->fit.first);
+    sb_json_key(j, "fit_count");
+    sb_json_integer(j, (long long)sw->fit.count);
+    sb_json_key(j, "dt");
+    sb_json_array(j);
+    for (size_t k = 0; k < sw->count; ++k)
+        sb_json_number(j, sw->dt[k]);
+    sb_json_end_array(j);
+    sb_json_key(j, "max_pos");
+    sb_json_array(j);
+    for (size_t k = 0; k < sw->count; ++k)
+        sb_json_number(j, sw->max_pos[k]);
+    sb_json_end_array(j);
+}

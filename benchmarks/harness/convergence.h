@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "fit.h"
+#include "json_writer.h"
 #include "stepbench/plugin.h"
 
 #ifdef __cplusplus
@@ -29,6 +30,10 @@ typedef struct sb_sweep {
 int sb_convergence_sweep(const sb_engine *engine, const char *method, const sb_scene *scene,
                          long long base_steps, size_t levels, sb_sweep *out, char *err,
                          size_t err_size);
+
+/// The sweep's record fields: measured_order (null without a fit), exact,
+/// fit_first, fit_count, and the dt and max_pos arrays.
+void sb_sweep_write_json(sb_json *j, const sb_sweep *sweep);
 
 #ifdef __cplusplus
 }

@@ -1,6 +1,8 @@
 /* Reading, validating and expanding suite files. */
 #define _POSIX_C_SOURCE 200809L
 #include "suite.h"
+
+#include "case_kind.h"
 #include "stepbench/json_check.h"
 #include "stepbench/scene_load.h"
 
@@ -11,10 +13,19 @@
 #include <string.h>
 #include <unistd.h>
 
-const char *sb_case_kind_name(sb_case_kind k)
+/* "accuracy and extreme": the kinds whose groups take a key. */
+static void kinds_taking(int options, char *out, size_t size)
 {
-    static const char *const names[] = {"accuracy", "convergence", "stability", "pairs", "stiffness", "extreme"};
-    return (unsigned)k < 6 ? names[k] : "unknown";
+    const sb_case_kind *taking[16];
+    size_t n = 0;
+    for (const sb_case_kind *const *k = sb_case_kinds; *k && n < 16; ++k)
+        if (options ? (*k)->takes_options : (*k)->takes_shows)
+            taking[n++] = *k;
+    out[0] = '\0';
+    for (size_t i = 0; i < n; ++i) {
+        const size_t used = strlen(out);
+        snprintf(out + used, size - used, "%s%s", i == 0 ? "" : (i + 1 == n ? " and " : ", "), taking[i]->name);
+    }
 }
 
 static int push_case(sb_suite *s, size_t *cap, const sb_case *k)
@@ -119,37 +130,38 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
                                        "dt_max", "n", "dim", "k", "shows", "baseline", "options", NULL};
     json_t *jk = json_object_get(g, "kind");
-    char p[256];
+    char p[256], kind_list[256] = "";
     snprintf(p, sizeof p, "%s.kind", path);
-    int kind = -1;
+    for (const sb_case_kind *const *k = sb_case_kinds; *k; ++k) {
+        const size_t used = strlen(kind_list);
+        snprintf(kind_list + used, sizeof kind_list - used, "%s\"%s\"", used ? ", " : "", (*k)->name);
+    }
     if (!json_is_string(jk))
-        return sb_json_fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got %s",
-                    jk ? sb_json_type_name(jk) : "nothing");
-    for (int k = 0; k <= SB_CASE_EXTREME; ++k)
-        if (strcmp(json_string_value(jk), sb_case_kind_name((sb_case_kind)k)) == 0)
-            kind = k;
-    if (kind < 0)
-        return sb_json_fail(c, p, "expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"%s\"",
-                    json_string_value(jk));
+        return sb_json_fail(c, p, "expected one of %s, got %s", kind_list, jk ? sb_json_type_name(jk) : "nothing");
+    const sb_case_kind *kind = sb_case_kind_named(json_string_value(jk));
+    if (!kind)
+        return sb_json_fail(c, p, "expected one of %s, got \"%s\"", kind_list, json_string_value(jk));
     if (sb_json_check_keys(c, g, path, keys))
         return -1;
     long long repeats, base_steps, levels, dim;
     double dt_max, dts[64];
     size_t dt_count = 0;
-    if (integer(c, g, path, "repeats", 1, 1000, kind == SB_CASE_PAIRS ? 3 : 1, &repeats) ||
+    if (integer(c, g, path, "repeats", 1, 1000, kind->default_repeats, &repeats) ||
         integer(c, g, path, "base_steps", 1, 100000000, 100, &base_steps) ||
         integer(c, g, path, "levels", 4, 32, 12, &levels) || positive(c, g, path, "dt_max", 0, 1.0, &dt_max) ||
         integer(c, g, path, "dim", 2, 3, 3, &dim))
         return -1;
-    if ((kind == SB_CASE_ACCURACY || kind == SB_CASE_EXTREME) && sweep_list(c, g, path, "dt", dts, &dt_count))
+    if (kind->sweep == SB_CASE_SWEEP_DT && sweep_list(c, g, path, "dt", dts, &dt_count))
         return -1;
     /* method options: {"name": "value" or number}, passed to the engine */
     size_t option_count = 0;
-    char option_name[8][32], option_value[8][64], option_id[256] = "";
+    char option_name[8][32], option_value[8][64];
     json_t *opts = json_object_get(g, "options");
     snprintf(p, sizeof p, "%s.options", path);
-    if (opts && kind != SB_CASE_ACCURACY && kind != SB_CASE_EXTREME)
-        return sb_json_fail(c, p, "only accuracy and extreme groups take options");
+    char taking[128];
+    kinds_taking(1, taking, sizeof taking);
+    if (opts && !kind->takes_options)
+        return sb_json_fail(c, p, "only %s groups take options", taking);
     if (opts && !json_is_object(opts))
         return sb_json_fail(c, p, "expected an object of option: value, got %s", sb_json_type_name(opts));
     if (opts && json_object_size(opts) > 8)
@@ -169,8 +181,6 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
             return sb_json_fail(c, po, "expected a string (under %zu characters) or a number, got %s", sizeof option_value[0],
                         sb_json_type_name(ovalue));
         snprintf(option_name[option_count], sizeof option_name[0], "%s", oname);
-        const size_t used = strlen(option_id);
-        snprintf(option_id + used, sizeof option_id - used, "|%s=%s", oname, option_value[option_count]);
         ++option_count;
     }
     char shows[512] = "", baseline[256] = "";
@@ -178,9 +188,11 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
         const char *key = t ? "baseline" : "shows";
         json_t *v = json_object_get(g, key);
         snprintf(p, sizeof p, "%s.%s", path, key);
-        if (v && (kind != SB_CASE_EXTREME || !json_is_string(v)))
-            return sb_json_fail(c, p, kind != SB_CASE_EXTREME ? "only extreme groups take it" : "expected a string, got %s",
-                        sb_json_type_name(v));
+        kinds_taking(0, taking, sizeof taking);
+        if (v && !kind->takes_shows)
+            return sb_json_fail(c, p, "only %s groups take it", taking);
+        if (v && !json_is_string(v))
+            return sb_json_fail(c, p, "expected a string, got %s", sb_json_type_name(v));
         if (v && !t)
             snprintf(shows, sizeof shows, "%s", json_string_value(v));
         if (v && t) {
@@ -193,13 +205,13 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                 return sb_json_fail(c, p, "no scene \"%s\" (looked for %s)", name, baseline);
         }
     }
-    if (kind == SB_CASE_STIFFNESS && sweep_list(c, g, path, "k", dts, &dt_count))
+    if (kind->sweep == SB_CASE_SWEEP_K && sweep_list(c, g, path, "k", dts, &dt_count))
         return -1;
     /* scenes (or sizes, for pairs) */
-    json_t *items = json_object_get(g, kind == SB_CASE_PAIRS ? "n" : "scenes");
-    snprintf(p, sizeof p, "%s.%s", path, kind == SB_CASE_PAIRS ? "n" : "scenes");
+    json_t *items = json_object_get(g, kind->sphere_sets ? "n" : "scenes");
+    snprintf(p, sizeof p, "%s.%s", path, kind->sphere_sets ? "n" : "scenes");
     if (!json_is_array(items) || json_array_size(items) == 0)
-        return sb_json_fail(c, p, "expected a non-empty list of %s, got %s", kind == SB_CASE_PAIRS ? "sizes" : "scene names",
+        return sb_json_fail(c, p, "expected a non-empty list of %s, got %s", kind->sphere_sets ? "sizes" : "scene names",
                     items ? sb_json_type_name(items) : "nothing");
     /* engines: {"engine": ["method", ...] or ["*"]} */
     json_t *engines = json_object_get(g, "engines");
@@ -213,7 +225,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
         snprintf(pi, sizeof pi, "%s[%zu]", p, it);
         sb_case k;
         memset(&k, 0, sizeof k);
-        k.kind = (sb_case_kind)kind;
+        k.kind = kind;
         k.repeats = (int)repeats;
         k.base_steps = base_steps;
         k.levels = (int)levels;
@@ -224,7 +236,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
         memcpy(k.option_value, option_value, sizeof option_value);
         snprintf(k.shows, sizeof k.shows, "%s", shows);
         snprintf(k.baseline, sizeof k.baseline, "%s", baseline);
-        if (kind == SB_CASE_PAIRS) {
+        if (kind->sphere_sets) {
             if (!json_is_integer(item) || json_integer_value(item) < 1 || json_integer_value(item) > 100000000)
                 return sb_json_fail(c, pi, "expected a number of spheres in [1, 100000000], got %s", sb_json_type_name(item));
             k.n = json_integer_value(item);
@@ -253,8 +265,8 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
             if (!json_is_array(methods) || json_array_size(methods) == 0)
                 return sb_json_fail(c, pm, "expected a non-empty list of methods (or [\"*\"]), got %s", sb_json_type_name(methods));
             const sb_engine *e = &le->engine;
-            const uint32_t count = kind == SB_CASE_PAIRS ? e->pair_method_count : e->method_count;
-            const sb_method *list = kind == SB_CASE_PAIRS ? e->pair_methods : e->methods;
+            const uint32_t count = kind->sphere_sets ? e->pair_method_count : e->method_count;
+            const sb_method *list = kind->sphere_sets ? e->pair_methods : e->methods;
             for (size_t mi = 0; mi < json_array_size(methods); ++mi) {
                 json_t *jm = json_array_get(methods, mi);
                 char pmi[340];
@@ -269,34 +281,20 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", list[m].name);
-                    if (kind == SB_CASE_ACCURACY || kind == SB_CASE_STIFFNESS || kind == SB_CASE_EXTREME) {
-                        for (size_t d = 0; d < dt_count; ++d) {
-                            if (kind != SB_CASE_STIFFNESS) {
-                                k.dt = dts[d];
-                                snprintf(k.id, sizeof k.id, "%s|%s|%s|%s|dt=%.6g%s", sb_case_kind_name(k.kind), k.scene_name, engine,
-                                         k.method, k.dt, option_id);
-                            } else {
-                                k.stiffness = dts[d];
-                                snprintf(k.id, sizeof k.id, "stiffness|%s|%s|%s|k=%.6g|max=%.6g", k.scene_name, engine,
-                                         k.method, k.stiffness, k.dt_max);
-                            }
-                            if (push_case(s, cap, &k))
-                                return sb_json_fail(c, pmi, "out of memory");
-                        }
-                        continue;
+                    /* a case per value of the sweep, or one */
+                    const size_t cases = kind->sweep == SB_CASE_SWEEP_NONE ? 1 : dt_count;
+                    for (size_t d = 0; d < cases; ++d) {
+                        if (kind->sweep == SB_CASE_SWEEP_DT)
+                            k.dt = dts[d];
+                        else if (kind->sweep == SB_CASE_SWEEP_K)
+                            k.stiffness = dts[d];
+                        kind->id(&k, k.id, sizeof k.id);
+                        if (push_case(s, cap, &k))
+                            return sb_json_fail(c, pmi, "out of memory");
                     }
-                    if (kind == SB_CASE_PAIRS)
-                        snprintf(k.id, sizeof k.id, "pairs|%lldd|%s|%s|n=%lld", (long long)dim, engine, k.method, k.n);
-                    else if (kind == SB_CASE_CONVERGENCE)
-                        snprintf(k.id, sizeof k.id, "convergence|%s|%s|%s|%lldx%d", k.scene_name, engine, k.method,
-                                 k.base_steps, k.levels);
-                    else
-                        snprintf(k.id, sizeof k.id, "stability|%s|%s|%s|max=%.6g", k.scene_name, engine, k.method, k.dt_max);
-                    if (push_case(s, cap, &k))
-                        return sb_json_fail(c, pmi, "out of memory");
                 }
                 if (!found)
-                    return sb_json_fail(c, pmi, "engine %s has no %smethod \"%s\"", engine, kind == SB_CASE_PAIRS ? "pair " : "",
+                    return sb_json_fail(c, pmi, "engine %s has no %smethod \"%s\"", engine, kind->sphere_sets ? "pair " : "",
                                 want);
             }
         }

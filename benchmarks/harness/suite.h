@@ -1,7 +1,7 @@
 /* stepbench harness — benchmark suites: a JSON file of case groups, each
- * a kind (accuracy, convergence, stability, stiffness, pairs) over scenes x engines x
- * methods x a dt sweep (or sizes), expanded into single cases with stable
- * ids so a results file can be resumed. */
+ * a kind (case_kind.h) over scenes x engines x methods x a dt or k sweep
+ * (or sphere-set sizes), expanded into single cases with stable ids so a
+ * results file can be resumed. */
 #ifndef STEPBENCH_SUITE_H
 #define STEPBENCH_SUITE_H
 
@@ -13,19 +13,12 @@
 extern "C" {
 #endif
 
-typedef enum sb_case_kind {
-    SB_CASE_ACCURACY = 0,    ///< one run at one dt: error, run time
-    SB_CASE_CONVERGENCE = 1, ///< a dt sweep and its fitted order
-    SB_CASE_STABILITY = 2,   ///< the largest stable dt, bracketed and bisected to 1 %
-    SB_CASE_PAIRS = 3,       ///< pair-query build and query time at one n
-    SB_CASE_STIFFNESS = 4,   ///< the stability limit with every spring's k set to one value of a sweep
-    SB_CASE_EXTREME = 5      ///< one run at one dt of a stiff or extreme case: its outcome, whatever it is
-} sb_case_kind;
-
-const char *sb_case_kind_name(sb_case_kind kind);
+/// A kind of case (accuracy, convergence, stability, stiffness, pairs,
+/// extreme): its row in the table of case_kind.h.
+typedef struct sb_case_kind sb_case_kind;
 
 typedef struct sb_case {
-    sb_case_kind kind;
+    const sb_case_kind *kind;
     char id[512];          ///< unique in the suite: kind|scene|engine|method|dt or n
     char scene[512];       ///< scene file (path), or "" for pairs
     char scene_name[256];  ///< the scene as the suite names it (in the id: portable)
