@@ -15,8 +15,8 @@ TEST(Abi, CoreDescriptorCarriesVersionAndSize)
     EXPECT_EQ(e.struct_size, (uint32_t)sizeof(sb_engine));
     EXPECT_STREQ(e.name, "core");
     EXPECT_EQ(e.precision, SB_PRECISION_DOUBLE);
-    EXPECT_EQ(e.method_count, 10u);
-    for (const char *m : {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler", "verlet",
+    EXPECT_EQ(e.method_count, 11u);
+    for (const char *m : {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler", "symplectic_euler_x_first", "verlet",
                           "implicit_euler", "implicit_euler_1step", "implicit_midpoint", "bdf2"})
         EXPECT_NE(sb_engine_find_method(&e, m), nullptr) << m;
 }

@@ -321,12 +321,12 @@ TEST_F(Cli, ListEnginesMethodsAndScenes)
     ASSERT_NE(core, nullptr);
     EXPECT_STREQ(json_string_value(json_object_get(core, "precision")), "double");
     EXPECT_EQ(json_array_size(json_object_get(core, "dimensions")), 2u);
-    EXPECT_EQ(json_array_size(json_object_get(core, "methods")), 10u);
+    EXPECT_EQ(json_array_size(json_object_get(core, "methods")), 11u);
     json_decref(j);
 
     r = run({"list", "methods", "--engine", "core"});
     ASSERT_EQ(r.status, 0);
-    for (const char *m : {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler", "verlet",
+    for (const char *m : {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler", "symplectic_euler_x_first", "verlet",
                           "implicit_euler", "implicit_euler_1step", "implicit_midpoint", "bdf2"})
         EXPECT_NE(r.out.find(std::string("core       ") + m + " "), std::string::npos) << m;
 

@@ -13,8 +13,8 @@ extern "C" {
 
 namespace {
 
-const char *const explicit_steppers[] = {"euler", "midpoint", "trapezoid", "rk4",
-                                         "symplectic_euler", "verlet"};
+const char *const explicit_steppers[] = {"euler",            "midpoint", "trapezoid", "rk4", "symplectic_euler",
+                                         "symplectic_euler_x_first", "verlet"};
 
 int expected_order(const char *method)
 {

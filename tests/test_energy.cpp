@@ -30,7 +30,7 @@ TEST(Energy, SymplecticMethodsStayBoundedOverTenThousandPeriods)
     sbtest::Scene scene("spring_oscillator");
     const double dt = 1e-3;
     const double duration = std::round(kTenThousandPeriods / dt) * dt;
-    for (const char *method : {"symplectic_euler", "verlet"}) {
+    for (const char *method : {"symplectic_euler", "symplectic_euler_x_first", "verlet"}) {
         // 19997 samples: a prime count, so the sample spacing is not a
         // multiple of the half period and the samples see every phase.
         sbtest::Run run(scene.s, method, dt, duration, 19997);

@@ -53,6 +53,7 @@ TEST(Stability, DecayLimitsOnDragDecay)
     EXPECT_NEAR(decay_limit(rk4_R, k), 2.7853 / k, 1e-4);  // DESIGN.md's 2.7853
     check_limit(scene.s, "euler", decay_limit(euler_R, k));
     check_limit(scene.s, "symplectic_euler", decay_limit(euler_R, k));  // v follows 1 - hk
+    check_limit(scene.s, "symplectic_euler_x_first", decay_limit(euler_R, k));  // so does its adjoint
     check_limit(scene.s, "midpoint", decay_limit(second_R, k));
     check_limit(scene.s, "trapezoid", decay_limit(second_R, k));
     check_limit(scene.s, "rk4", decay_limit(rk4_R, k));
@@ -74,6 +75,9 @@ TEST(Stability, OscillatorLimits)
     ASSERT_EQ(sb_scene_parse(json.data(), json.size(), "linear_oscillator", &scene, err, sizeof err), 0) << err;
     const double w = 10.0;
     check_limit(scene, "symplectic_euler", 2.0 / w);
+    // The positions-first adjoint: one-step matrix [[1, h], [-h w^2, 1 - (h w)^2]],
+    // trace 2 - (h w)^2, determinant 1: the same limit.
+    check_limit(scene, "symplectic_euler_x_first", 2.0 / w);
     check_limit(scene, "verlet", 2.0 / w);
     check_limit(scene, "rk4", 2.0 * std::sqrt(2.0) / w);
     sb_scene_free(&scene);

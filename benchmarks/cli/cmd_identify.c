@@ -14,6 +14,7 @@
 #include "stepbench/scene_load.h"
 
 static const char *const explicit_steppers[] = {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler",
+                                                "symplectic_euler_x_first",
                                                 "verlet"};
 #define STEPPER_COUNT (sizeof explicit_steppers / sizeof explicit_steppers[0])
 

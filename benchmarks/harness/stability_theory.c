@@ -87,7 +87,7 @@ sb_stability_theory sb_stability_theory_for(const char *engine, const char *meth
 {
     static const char *const implicit[] = {"implicit_euler", "implicit_euler_1step", "implicit_midpoint", "bdf2", NULL};
     static const char *const euler_like[] = {"euler", "midpoint", "trapezoid", NULL};
-    static const char *const symplectic[] = {"symplectic_euler", "verlet", NULL};
+    static const char *const symplectic[] = {"symplectic_euler", "symplectic_euler_x_first", "verlet", NULL};
     sb_stability_theory t = {SB_THEORY_NONE, 0.0, ""};
     const int core = strcmp(engine, "core") == 0;
     /* the engines step symplectic Euler when the adapter applies the forces */

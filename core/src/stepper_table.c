@@ -12,6 +12,8 @@ static const sb_stepper_info steppers[] = {
     {"rk4", 4, "classical Runge-Kutta, four slopes (order 4)", 5, sb_step_rk4, NULL},
     {"symplectic_euler", 1, "symplectic Euler: v += h a, then x += h v (order 1)", 1,
      sb_step_symplectic_euler, NULL},
+    {"symplectic_euler_x_first", 1, "symplectic Euler, positions first: x += h v, then v += h a(x) (order 1)", 1,
+     sb_step_symplectic_euler_x_first, NULL},
     {"verlet", 2, "velocity Verlet: x += h v + h^2 a/2, v += h (a0 + a1)/2 (order 2)", 3,
      sb_step_verlet, NULL},
     {"implicit_euler", 1, "backward Euler, Newton until the relative residual is below tol (order 1)", 0,

@@ -130,6 +130,27 @@ void sb_step_symplectic_euler(const sb_dynamics *dyn, double *x, double *v, doub
     }
 }
 
+/* Symplectic Euler, positions first — the adjoint of the one above: move
+ * x with the old velocity, then update v with the force at the new x:
+ *     x1 = x0 + h v0,   v1 = v0 + h a(x1, v0).
+ * Also symplectic and of global order 1, and composing the two (half a
+ * step of each) gives Verlet. For the oscillator x'' = -w^2 x its one-step
+ * matrix [[1, h], [-h w^2, 1 - h^2 w^2]] has trace 2 - (h w)^2 and
+ * determinant 1, the same as the velocity-first one's: stable for h < 2/w.
+ * On decay a = -k v it gives v1 = (1 - h k) v0: stable for h < 2/k. This is
+ * what Chipmunk2D integrates with (cpSpaceStep moves bodies before it
+ * updates their velocities). */
+void sb_step_symplectic_euler_x_first(const sb_dynamics *dyn, double *x, double *v, double t, double h,
+                                      double *scratch)
+{
+    double *a = scratch;
+    for (size_t i = 0; i < dyn->dof; ++i)
+        x[i] += h * v[i];
+    dyn->accel(dyn->context, x, v, t + h, a);
+    for (size_t i = 0; i < dyn->dof; ++i)
+        v[i] += h * a[i];
+}
+
 /* Velocity Verlet — Taylor for x, trapezoid for v:
  *     x1 = x0 + h v0 + (h^2/2) a0,             a0 = a(x0, v0)
  *     v1 = v0 + (h/2) (a0 + a1),               a1 = a(x1, v0 + h a0).

@@ -10,6 +10,8 @@ void sb_step_trapezoid(const sb_dynamics *, double *x, double *v, double t, doub
 void sb_step_rk4(const sb_dynamics *, double *x, double *v, double t, double h, double *s);
 void sb_step_symplectic_euler(const sb_dynamics *, double *x, double *v, double t, double h,
                               double *s);
+void sb_step_symplectic_euler_x_first(const sb_dynamics *, double *x, double *v, double t, double h,
+                                      double *scratch);
 void sb_step_verlet(const sb_dynamics *, double *x, double *v, double t, double h, double *s);
 
 #endif
