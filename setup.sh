@@ -29,6 +29,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libjansson-dev                       # scene JSON
   libbullet-dev libode-dev libbox2d-dev # the engines
+  libchipmunk-dev libmujoco-dev libqhull-dev libsimbody-dev libfcl-dev
   libccd-dev libeigen3-dev             # mesh leaves, reference solvers
   libtinyobjloader-dev                 # OBJ meshes
   libbenchmark-dev libgtest-dev        # benchmarks, tests

@@ -40,6 +40,14 @@ add_executable(stepbench_tests
   test_run.cpp
   test_refused_input.cpp
   test_report.cpp)
+# An adapter's own tests are built with the adapter: a machine without its
+# library builds neither.
+foreach(engine IN ITEMS chipmunk)
+  if(TARGET sb_engine_${engine})
+    target_sources(stepbench_tests PRIVATE test_${engine}.cpp)
+    add_dependencies(stepbench_tests sb_engine_${engine})
+  endif()
+endforeach()
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
 target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
 add_dependencies(stepbench_tests stepbench stepbench_engine_core ${STEPBENCH_BROKEN_PLUGINS})
@@ -79,7 +87,10 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
     "bullet|forces|bouncing_ball|0.01"
     "box2d|forces|chain_2d|0.01"
     "box2d|distance_joint|chain_2d|0.01"
-    "box2d|forces|bouncing_ball_2d|0.01")
+    "box2d|forces|bouncing_ball_2d|0.01"
+    "chipmunk|forces|chain_2d|0.01"
+    "chipmunk|damped_spring|chain_2d|0.01"
+    "chipmunk|forces|bouncing_ball_2d|0.01")
   foreach(spec IN LISTS MEMCHECK_CASES)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 engine)

@@ -104,4 +104,27 @@ struct Run {
     }
 };
 
+// Largest particle position difference between two runs over all their
+// samples, relative to the scene size of `a`.
+inline double relative_difference(const sb_run_result &a, const sb_run_result &b, const sb_scene &s)
+{
+    double worst = a.sample_count == b.sample_count ? 0.0 : INFINITY;
+    for (size_t k = 0; k < a.sample_count && k < b.sample_count; ++k)
+        worst = std::fmax(worst, sb_max_particle_error(a.x + k * a.dof, b.x + k * b.dof, s.particle_count, s.dim));
+    return worst / a.scene_size;
+}
+
+// Apex heights of a falling ball's contact point (centre minus radius, y of
+// particle 0) in a run's samples; the starting height is not an apex.
+inline std::vector<double> apex_heights(const sb_run_result &r, double radius)
+{
+    std::vector<double> apex;
+    for (size_t k = 1; k + 1 < r.sample_count; ++k) {
+        const double y0 = r.x[(k - 1) * r.dof + 1], y = r.x[k * r.dof + 1], y1 = r.x[(k + 1) * r.dof + 1];
+        if (y >= y0 && y > y1 && y < r.x[1])
+            apex.push_back(y - radius);
+    }
+    return apex;
+}
+
 }  // namespace sbtest

@@ -16,17 +16,6 @@ namespace {
 
 bool have(const char *engine) { return sb_host_find(&sbtest::host(), engine) != nullptr; }
 
-// Largest particle position difference over all samples, relative to the
-// scene size of `a`.
-double relative_difference(const sb_run_result &a, const sb_run_result &b, const sb_scene &s)
-{
-    EXPECT_EQ(a.sample_count, b.sample_count);
-    double worst = 0.0;
-    for (size_t k = 0; k < a.sample_count && k < b.sample_count; ++k)
-        worst = std::fmax(worst, sb_max_particle_error(a.x + k * a.dof, b.x + k * b.dof, s.particle_count, s.dim));
-    return worst / a.scene_size;
-}
-
 struct Mapping {
     const char *engine, *method;
     bool native;  // the engine's own spring mechanism rather than forces
@@ -67,7 +56,7 @@ TEST(Engines, FreeFallAndProjectileEqualSymplecticEuler)
             ASSERT_EQ(run.r.status, SB_RUN_OK) << m.engine << "/" << m.method << ": " << run.r.detail;
             // 1e-9 relative: the same arithmetic in double; the differences
             // seen are 0 to 1e-16.
-            EXPECT_LE(relative_difference(core.r, run.r, scene.s), 1e-9) << name << " " << m.engine << "/" << m.method;
+            EXPECT_LE(sbtest::relative_difference(core.r, run.r, scene.s), 1e-9) << name << " " << m.engine << "/" << m.method;
         }
     }
     // DESIGN.md §8: from y = 2 at dt = 1/240 every engine gives y = 1.688328 at 0.25 s.
@@ -89,7 +78,7 @@ TEST(Engines, Box2DFollowsSymplecticEulerToFloatPrecision)
     sbtest::Run core_short(scene.s, "symplectic_euler", 1.0 / 240.0, 0.25, 61);
     sbtest::Run box_short(scene.s, "forces", 1.0 / 240.0, 0.25, 61, "box2d");
     ASSERT_EQ(box_short.r.status, SB_RUN_OK);
-    EXPECT_LE(relative_difference(core_short.r, box_short.r, scene.s), 1e-5);
+    EXPECT_LE(sbtest::relative_difference(core_short.r, box_short.r, scene.s), 1e-5);
     // 2000 steps: Box2D keeps its state in float, and each step rounds the
     // position by up to half an ulp, 2^-24 relative; the drift stays within
     // steps x 2^-24 = 1.2e-4 of the trajectory's size (measured 1.9e-5) —
@@ -97,7 +86,7 @@ TEST(Engines, Box2DFollowsSymplecticEulerToFloatPrecision)
     sbtest::Run core_long(scene.s, "symplectic_euler", 1e-3);
     sbtest::Run box_long(scene.s, "forces", 1e-3, 0, -1, "box2d");
     ASSERT_EQ(box_long.r.status, SB_RUN_OK);
-    const double drift = relative_difference(core_long.r, box_long.r, scene.s);
+    const double drift = sbtest::relative_difference(core_long.r, box_long.r, scene.s);
     EXPECT_LE(drift, 2000.0 * std::ldexp(1.0, -24));
     EXPECT_GT(drift, 1e-9);  // float shows: it is not double
 }
@@ -145,15 +134,15 @@ TEST(Engines, WhatEachNativeSpringReallyIs)
         // ODE's soft DBall joint with ERP = hk/(hk+c), CFM = 1/(hk+c) is
         // exactly backward Euler on the spring (1e-12: double round-off).
         sbtest::Run dball(scene.s, "dball", 1e-3, 0, -1, "ode");
-        EXPECT_LE(relative_difference(ie.r, dball.r, scene.s), 1e-12);
+        EXPECT_LE(sbtest::relative_difference(ie.r, dball.r, scene.s), 1e-12);
         // Bullet's btGeneric6DofSpring2Constraint spring is an explicit force.
         sbtest::Run six(scene.s, "spring6dof", 1e-3, 0, -1, "bullet");
-        EXPECT_LE(relative_difference(se.r, six.r, scene.s), 1e-12);
+        EXPECT_LE(sbtest::relative_difference(se.r, six.r, scene.s), 1e-12);
         if (flat) {
             // Box2D's soft distance joint is backward Euler too, to float
             // precision (1e-5: 10^4 float steps, measured 2.4e-6).
             sbtest::Run joint(scene.s, "distance_joint", 1e-3, 0, -1, "box2d");
-            EXPECT_LE(relative_difference(ie.r, joint.r, scene.s), 1e-5);
+            EXPECT_LE(sbtest::relative_difference(ie.r, joint.r, scene.s), 1e-5);
         }
     }
 }
@@ -167,7 +156,7 @@ TEST(Engines, TwoDimensionalChainOnAllFourEngines)
     for (const Mapping &m : kMappings) {
         sbtest::Run run(scene.s, m.method, 1e-3, 0, -1, m.engine);
         ASSERT_EQ(run.r.status, SB_RUN_OK) << m.engine << "/" << m.method << ": " << run.r.detail;
-        const double d = relative_difference(core.r, run.r, scene.s);
+        const double d = sbtest::relative_difference(core.r, run.r, scene.s);
         if (!m.native) {
             // Forces: the same symplectic Euler; 1e-12 in double (measured
             // 1e-14), 1e-5 in float (measured 3.4e-6).
@@ -176,7 +165,7 @@ TEST(Engines, TwoDimensionalChainOnAllFourEngines)
             // Box2D's distance joint and ODE's DBall joint are both soft
             // constraints solved as backward Euler: they agree to float
             // precision, and both differ from symplectic Euler by ~2 %.
-            EXPECT_LE(relative_difference(ode_joint.r, run.r, scene.s), 1e-4);
+            EXPECT_LE(sbtest::relative_difference(ode_joint.r, run.r, scene.s), 1e-4);
             EXPECT_GT(d, 1e-3);
         } else if (std::string(m.engine) == "bullet") {
             // Bullet's 6-DOF spring acts on the three world axes with a fixed
@@ -187,19 +176,6 @@ TEST(Engines, TwoDimensionalChainOnAllFourEngines)
     }
 }
 
-namespace {
-// Apex heights of the contact point (centre minus radius) in a run.
-std::vector<double> apex_heights(const sb_run_result &r, double radius)
-{
-    std::vector<double> apex;
-    for (size_t k = 1; k + 1 < r.sample_count; ++k) {
-        const double y0 = r.x[(k - 1) * r.dof + 1], y = r.x[k * r.dof + 1], y1 = r.x[(k + 1) * r.dof + 1];
-        if (y >= y0 && y > y1)
-            apex.push_back(y - radius);
-    }
-    return apex;
-}
-}  // namespace
 
 TEST(Engines, BouncingBallApexHeights)
 {
@@ -224,7 +200,7 @@ TEST(Engines, BouncingBallApexHeights)
         for (double dt : {1e-3, 1e-4}) {
             sbtest::Run run(scene.s, "forces", dt, 0, 3001, c.engine);
             ASSERT_EQ(run.r.status, SB_RUN_OK) << c.engine << ": " << run.r.detail;
-            const std::vector<double> apex = apex_heights(run.r, radius);
+            const std::vector<double> apex = sbtest::apex_heights(run.r, radius);
             ASSERT_GE(apex.size(), 3u) << c.engine;
             for (int n = 1; n <= 3; ++n) {
                 const double expected = std::pow(e, 2 * n) * h0;

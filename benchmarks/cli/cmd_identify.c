@@ -18,6 +18,11 @@ static const char *const explicit_steppers[] = {"euler", "midpoint", "trapezoid"
                                                 "verlet"};
 #define STEPPER_COUNT (sizeof explicit_steppers / sizeof explicit_steppers[0])
 
+/* Two steppers this scene cannot tell apart: their differences from the
+ * engine agree to 1e-12 of the scene size (forward Euler and the
+ * positions-first symplectic Euler under constant gravity, for one). */
+static int equally_close(double a, double b) { return fabs(a - b) <= 1e-12; }
+
 static double trajectory_difference(const sb_run_result *a, const sb_run_result *b, size_t particles, int dim)
 {
     const size_t n = a->sample_count < b->sample_count ? a->sample_count : b->sample_count;
@@ -109,6 +114,12 @@ int sb_cmd_identify(int argc, char **argv)
             sb_json_number(&j, dt);
             sb_json_key(&j, "best");
             sb_json_string(&j, explicit_steppers[best]);
+            sb_json_key(&j, "equally_close");
+            sb_json_array(&j);
+            for (size_t k = 0; k < STEPPER_COUNT; ++k)
+                if (k != best && equally_close(diff[k], diff[best]))
+                    sb_json_string(&j, explicit_steppers[k]);
+            sb_json_end_array(&j);
             sb_json_key(&j, "relative_difference");
             sb_json_object(&j);
             for (size_t k = 0; k < STEPPER_COUNT; ++k) {
@@ -131,7 +142,11 @@ int sb_cmd_identify(int argc, char **argv)
             printf("\nBest match: %s", explicit_steppers[best]);
             if (diff[best] <= 1e-9)
                 printf(" (identical to round-off)");
-            printf(".\n");
+            int ties = 0;
+            for (size_t k = 0; k < STEPPER_COUNT; ++k)
+                if (k != best && equally_close(diff[k], diff[best]))
+                    printf("%s%s", ties++ ? ", " : "; equally close: ", explicit_steppers[k]);
+            printf(ties ? " (this scene does not tell them apart).\n" : ".\n");
             if (have_order && sweep.fit.ok)
                 printf("Measured convergence order of %s/%s: %.3f (%zu dt values).\n", engine_name, method,
                        sweep.fit.order, sweep.fit.count);
