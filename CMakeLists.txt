@@ -57,6 +57,8 @@ if(CHIPMUNK_LIBRARY AND CHIPMUNK_INCLUDE_DIR)
 else()
   set(STEPBENCH_HAVE_CHIPMUNK FALSE)
 endif()
+find_package(fcl CONFIG QUIET)  # needs Eigen3, found by the core
+set(STEPBENCH_HAVE_FCL ${fcl_FOUND})
 set(STEPBENCH_HAVE_BULLET ${BULLET_FOUND})
 set(STEPBENCH_HAVE_ODE ${ODE_FOUND})
 set(STEPBENCH_HAVE_BOX2D ${box2d_FOUND})
@@ -64,6 +66,7 @@ option(STEPBENCH_ADAPTER_BULLET "Build the Bullet adapter" ${STEPBENCH_HAVE_BULL
 option(STEPBENCH_ADAPTER_ODE "Build the ODE adapter" ${STEPBENCH_HAVE_ODE})
 option(STEPBENCH_ADAPTER_BOX2D "Build the Box2D adapter" ${STEPBENCH_HAVE_BOX2D})
 option(STEPBENCH_ADAPTER_CHIPMUNK "Build the Chipmunk2D adapter" ${STEPBENCH_HAVE_CHIPMUNK})
+option(STEPBENCH_ADAPTER_FCL "Build the FCL adapter (collision only)" ${STEPBENCH_HAVE_FCL})
 
 find_package(benchmark QUIET)
 option(STEPBENCH_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${benchmark_FOUND})

@@ -44,7 +44,7 @@ target_compile_definitions(stepbench PRIVATE
 target_link_libraries(stepbench PRIVATE stepbench_harness)
 # The command finds plugins in ../plugins; build the core engine with it.
 add_dependencies(stepbench stepbench_engine_core)
-foreach(plugin IN ITEMS sb_engine_ode sb_engine_bullet sb_engine_box2d sb_engine_chipmunk)
+foreach(plugin IN ITEMS sb_engine_ode sb_engine_bullet sb_engine_box2d sb_engine_chipmunk sb_engine_fcl)
   if(TARGET ${plugin})
     add_dependencies(stepbench ${plugin})
   endif()

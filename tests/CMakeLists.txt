@@ -42,7 +42,7 @@ add_executable(stepbench_tests
   test_report.cpp)
 # An adapter's own tests are built with the adapter: a machine without its
 # library builds neither.
-foreach(engine IN ITEMS chipmunk)
+foreach(engine IN ITEMS chipmunk fcl)
   if(TARGET sb_engine_${engine})
     target_sources(stepbench_tests PRIVATE test_${engine}.cpp)
     add_dependencies(stepbench_tests sb_engine_${engine})
@@ -104,6 +104,12 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
       set_tests_properties(memcheck.simulate.${engine}.${method}.${scene} PROPERTIES LABELS valgrind TIMEOUT 600)
     endif()
   endforeach()
+  if(TARGET sb_engine_fcl)
+    add_test(NAME memcheck.pairs.fcl.dynamic_aabb_tree
+             COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> pairs ${SCENES}/sphere_cloud_1e4.json --engine fcl
+                     --method dynamic_aabb_tree)
+    set_tests_properties(memcheck.pairs.fcl.dynamic_aabb_tree PROPERTIES LABELS valgrind TIMEOUT 600)
+  endif()
   add_test(NAME memcheck.pairs.core.sphere_tree
            COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> pairs ${SCENES}/sphere_cloud_1e4.json --engine core
                    --method sphere_tree)

@@ -209,6 +209,9 @@ TEST_F(Cli, MemoryCheckedBeforeAllocating)
 
 TEST_F(Cli, BadCommandLinesAreRejected)
 {
+    const std::string core_only = (dir / "core_only").string();
+    fs::create_directory(core_only);
+    fs::create_symlink(STEPBENCH_PLUGIN_DIR "/sb_engine_core.so", core_only + "/sb_engine_core.so");
     const std::string osc = kScenes + "spring_oscillator.json";
     struct Case { std::vector<std::string> args; int status; std::string err; };
     const std::vector<Case> cases = {
@@ -230,8 +233,10 @@ TEST_F(Cli, BadCommandLinesAreRejected)
          "(see stepbench simulate --help)"},
         {{"simulate", osc, "--method", "leapfrog", "--dt", "0.1"}, 1,
          "stepbench: engine core has no method \"leapfrog\" (see: stepbench list methods --engine core)"},
-        {{"simulate", osc, "--engine", "havok", "--method", "rk4", "--dt", "0.1"}, 1,
-         "stepbench: no engine \"havok\" (available: box2d, bullet, core, ode)"},
+        // a plugin directory holding the core alone, so the list does not
+        // depend on which adapters this machine builds
+        {{"simulate", osc, "--engine", "havok", "--method", "rk4", "--dt", "0.1", "--plugin-dir", core_only}, 1,
+         "stepbench: no engine \"havok\" (available: core)"},
         {{"simulate", osc, "--method", "rk4", "--dt", "0.1", "--option", "tol=1e-8"}, 1,
          "stepbench: create failed: method rk4 takes no option \"tol\""},
         {{"simulate", (dir / "missing.json").string(), "--method", "rk4", "--dt", "0.1"}, 1,
@@ -249,7 +254,7 @@ TEST_F(Cli, BadCommandLinesAreRejected)
         const Result r = run(args);
         EXPECT_EQ(r.status, c.status) << c.err;
         EXPECT_EQ(r.err, c.err + "\n");
-        EXPECT_TRUE(leftovers("").empty()) << "output left behind for: " << c.err;
+        EXPECT_TRUE(leftovers("core_only").empty()) << "output left behind for: " << c.err;
     }
 }
 
@@ -371,7 +376,9 @@ TEST_F(Cli, ListEnginesShowsEveryEngineVersionAndPrecision)
     for (size_t i = 0; i < json_array_size(engines); ++i) {
         json_t *e = json_array_get(engines, i);
         precision[json_string_value(json_object_get(e, "name"))] = json_string_value(json_object_get(e, "precision"));
-        EXPECT_GE(json_array_size(json_object_get(e, "methods")), 2u);
+        // two methods at least: FCL, collision only, has no stepping methods but seven pair methods
+        EXPECT_GE(json_array_size(json_object_get(e, "methods")) + json_array_size(json_object_get(e, "pair_methods")),
+                  2u);
         for (size_t m = 0; m < json_array_size(json_object_get(e, "methods")); ++m)
             EXPECT_NE(std::string(json_string_value(json_object_get(json_array_get(json_object_get(e, "methods"), m),
                                                                     "description"))),

@@ -55,9 +55,13 @@ TEST(PairEngines, EveryMethodEqualsBruteForce)
                 ASSERT_EQ(sb_brute_force_pairs(dim, n, c.data(), r.data(), &brute, nullptr), 0);
                 const auto expect = sorted(brute.pairs, brute.count);
                 sb_pair_list_free(&brute);
-                for (const char *name : {"core", "ode", "bullet", "box2d"}) {
-                    const sb_engine &e = sbtest::engine(name);
-                    ASSERT_NE(e.pairs, nullptr) << name;
+                // every loaded engine that answers pair queries (the core,
+                // ODE, Bullet, Box2D, FCL, and any adapter added later)
+                for (size_t k = 0; k < sbtest::host().count; ++k) {
+                    const sb_engine &e = sbtest::host().engines[k].engine;
+                    if (!sbtest::host().engines[k].ok || !e.pairs)
+                        continue;
+                    const char *name = e.name;
                     for (uint32_t m = 0; m < e.pair_method_count; ++m) {
                         const char *method = e.pair_methods[m].name;
                         // bt32BitAxisSweep3 inserts in O(n^2): keep it to small sets
@@ -101,4 +105,6 @@ TEST(PairEngines, EveryMethodEqualsBruteForce)
         }
     }
     EXPECT_GT(checked, 300);
+    for (const char *name : {"core", "ode", "bullet", "box2d"})
+        EXPECT_NE(sbtest::engine(name).pairs, nullptr) << name;
 }

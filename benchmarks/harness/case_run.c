@@ -3,6 +3,8 @@
 #include "case_run.h"
 
 #include "case_common.h"
+
+#include <stdio.h>
 #include "stepbench/scene_load.h"
 
 static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char *scene_name)
@@ -32,6 +34,19 @@ static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char 
     }
 }
 
+/* A suite's ["*"] for an engine with no methods of the kind (FCL steps
+ * nothing) is one case, recorded as skipped with the reason. */
+static void skip_engine_without_methods(sb_json *j, const sb_case *c)
+{
+    char reason[160];
+    if (c->kind->sphere_sets)
+        snprintf(reason, sizeof reason, "engine %s answers no pair queries", c->engine);
+    else
+        snprintf(reason, sizeof reason, "engine %s has no stepping methods: it answers collision queries only",
+                 c->engine);
+    sb_case_status(j, "skipped", reason);
+}
+
 int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
 {
     sb_json j;
@@ -55,6 +70,8 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
     }
     if (!e)
         sb_case_status(&j, "failed", "engine not loaded");
+    else if ((c->kind->sphere_sets ? e->pair_method_count : e->method_count) == 0)
+        skip_engine_without_methods(&j, c);
     else
         c->kind->run(&cx);
     if (cx.scene)

@@ -240,6 +240,13 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
 
     /* Can this engine and method express the scene? */
     const sb_method *m = sb_engine_find_method(e, method);
+    if (!m && e->method_count == 0) {
+        /* a collision-only engine (FCL): nothing to step, which is a skip */
+        r->status = SB_RUN_SKIPPED;
+        snprintf(r->detail, sizeof r->detail, "engine %s has no stepping methods: it answers collision queries only",
+                 e->name);
+        return 0;
+    }
     if (!m) {
         snprintf(err, err_size, "engine %s has no method \"%s\" (see: stepbench list methods --engine %s)",
                  e->name, method, e->name);

@@ -83,6 +83,24 @@ static int integer(const sb_json_check *c, json_t *o, const char *path, const ch
 
 /* A sweep: the dt list of an accuracy group or the k list of a stiffness
  * group, [v, ...] or a geometric {"from", "to", "count"}. */
+/* The cases of one scene, engine and method: one per value of the kind's
+ * sweep (dt or k), or one; ids from the kind's row. */
+static int push_sweep(const sb_json_check *c, const char *path, sb_suite *s, size_t *cap, sb_case *k,
+                      const double *values, size_t count)
+{
+    const size_t cases = k->kind->sweep == SB_CASE_SWEEP_NONE ? 1 : count;
+    for (size_t d = 0; d < cases; ++d) {
+        if (k->kind->sweep == SB_CASE_SWEEP_DT)
+            k->dt = values[d];
+        else if (k->kind->sweep == SB_CASE_SWEEP_K)
+            k->stiffness = values[d];
+        k->kind->id(k, k->id, sizeof k->id);
+        if (push_case(s, cap, k))
+            return sb_json_fail(c, path, "out of memory");
+    }
+    return 0;
+}
+
 static int sweep_list(const sb_json_check *c, json_t *g, const char *path, const char *key, double *dts, size_t *count)
 {
     char p[256];
@@ -281,17 +299,17 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", list[m].name);
-                    /* a case per value of the sweep, or one */
-                    const size_t cases = kind->sweep == SB_CASE_SWEEP_NONE ? 1 : dt_count;
-                    for (size_t d = 0; d < cases; ++d) {
-                        if (kind->sweep == SB_CASE_SWEEP_DT)
-                            k.dt = dts[d];
-                        else if (kind->sweep == SB_CASE_SWEEP_K)
-                            k.stiffness = dts[d];
-                        kind->id(&k, k.id, sizeof k.id);
-                        if (push_case(s, cap, &k))
-                            return sb_json_fail(c, pmi, "out of memory");
-                    }
+                    if (push_sweep(c, pmi, s, cap, &k, dts, dt_count))
+                        return -1;
+                }
+                if (!found && count == 0 && strcmp(want, "*") == 0) {
+                    /* an engine without methods of this kind (FCL steps
+                     * nothing): one case that the worker records as skipped */
+                    found = 1;
+                    snprintf(k.engine, sizeof k.engine, "%s", engine);
+                    snprintf(k.method, sizeof k.method, "none");
+                    if (push_sweep(c, pmi, s, cap, &k, dts, dt_count))
+                        return -1;
                 }
                 if (!found)
                     return sb_json_fail(c, pmi, "engine %s has no %smethod \"%s\"", engine, kind->sphere_sets ? "pair " : "",
