@@ -5,6 +5,7 @@ add_library(stepbench_harness STATIC
   harness/fit.c
   harness/convergence.c
   harness/converged_reference.c
+  harness/reference_check.c
   harness/json_writer.c
   harness/run_json.c
   harness/atomic_file.c
@@ -44,7 +45,7 @@ target_compile_definitions(stepbench PRIVATE
 target_link_libraries(stepbench PRIVATE stepbench_harness)
 # The command finds plugins in ../plugins; build the core engine with it.
 add_dependencies(stepbench stepbench_engine_core)
-foreach(plugin IN ITEMS sb_engine_ode sb_engine_bullet sb_engine_box2d sb_engine_chipmunk sb_engine_fcl)
+foreach(plugin IN ITEMS sb_engine_ode sb_engine_bullet sb_engine_box2d sb_engine_chipmunk sb_engine_fcl sb_engine_mujoco sb_engine_simbody)
   if(TARGET ${plugin})
     add_dependencies(stepbench ${plugin})
   endif()

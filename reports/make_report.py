@@ -271,13 +271,20 @@ def render(r, machines, cases, out):
                "says which), against the wall time of the stepping loop (median over repeats), one curve per "
                "engine/method traced by dt; the Pareto front (no other point both faster and more accurate) is "
                "the dashed line.")
-        references = {}
+        references, checks = {}, {}
         for c in cases:
             if c.get("kind") == "accuracy" and c.get("reference"):
                 have = references.get(c["scene"])
                 if have is None or have.startswith("none") and not c["reference"].startswith("none"):
                     references[c["scene"]] = c["reference"]
-        r.table(["scene", "reference"], [[scene, ref] for scene, ref in sorted(references.items())])
+                if c.get("reference_check"):
+                    checks[c["scene"]] = c["reference_check"]
+        r.para("A converged reference is the core's own rk4; Simbody, whose force elements and integrators "
+               "nobody here wrote, computes the same scene with its RungeKuttaMerson integrator under error "
+               "control, and the last column says how far it lies from the reference.")
+        r.table(["scene", "reference", "independent check"],
+                [[scene, ref, checks.get(scene, "—" if not ref.startswith("converged") else "not checked")]
+                 for scene, ref in sorted(references.items())])
         for scene, curves in sorted(acc.items()):
             fig, ax = plt.subplots(figsize=(7, 4.5))
             everything = []

@@ -42,7 +42,7 @@ add_executable(stepbench_tests
   test_report.cpp)
 # An adapter's own tests are built with the adapter: a machine without its
 # library builds neither.
-foreach(engine IN ITEMS chipmunk fcl)
+foreach(engine IN ITEMS chipmunk fcl mujoco simbody)
   if(TARGET sb_engine_${engine})
     target_sources(stepbench_tests PRIVATE test_${engine}.cpp)
     add_dependencies(stepbench_tests sb_engine_${engine})
@@ -90,7 +90,10 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
     "box2d|forces|bouncing_ball_2d|0.01"
     "chipmunk|forces|chain_2d|0.01"
     "chipmunk|damped_spring|chain_2d|0.01"
-    "chipmunk|forces|bouncing_ball_2d|0.01")
+    "chipmunk|forces|bouncing_ball_2d|0.01"
+    "mujoco|rk4|chain|0.01"
+    "mujoco|rk4_forces|chain|0.01"
+    "simbody|rk_merson|chain|0.01")
   foreach(spec IN LISTS MEMCHECK_CASES)
     string(REPLACE "|" ";" parts "${spec}")
     list(GET parts 0 engine)

@@ -256,10 +256,21 @@ TEST_F(Cli, ScenesWithoutAClosedFormAreMeasuredAgainstTheConvergedReference)
     const double coarse = json_number_value(json_object_get(by_id["accuracy|chain|core|rk4|dt=0.002"], "max_pos"));
     const double fine = json_number_value(json_object_get(by_id["accuracy|chain|core|rk4|dt=0.001"], "max_pos"));
     EXPECT_NEAR(std::log2(coarse / fine), 4.0, 0.15) << coarse << " " << fine;
-    size_t files = 0;
-    for (const auto &f : fs::directory_iterator(dir / "references"))
-        files += f.path().extension() == ".json";
-    EXPECT_EQ(files, 1u);
+    // one table for every case, and (where Simbody is built) one check of it
+    size_t tables = 0, checks = 0;
+    for (const auto &f : fs::directory_iterator(dir / "references")) {
+        const std::string name = f.path().filename().string();
+        checks += name.size() > 11 && name.compare(name.size() - 11, 11, "-check.json") == 0;
+        tables += f.path().extension() == ".json";
+    }
+    EXPECT_EQ(tables - checks, 1u);
+    EXPECT_LE(checks, 1u);
+    const char *check = json_string_value(json_object_get(by_id["accuracy|chain|core|rk4|dt=0.001"], "reference_check"));
+    ASSERT_NE(check, nullptr);
+    if (checks == 1)
+        EXPECT_EQ(std::string(check).rfind("simbody rk_merson (error-controlled to 1e-12): within ", 0), 0u) << check;
+    else
+        EXPECT_STREQ(check, "not checked: engine simbody is not loaded");
     for (auto &kv : by_id)
         json_decref(kv.second);
 }

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "converged_reference.h"
+#include "reference_check.h"
 #include "simulate.h"
 #include "stepbench/scene.h"
 
@@ -19,6 +20,7 @@
 typedef struct converged_errors {
     int ok;
     char reference[384];
+    char check[320];  /* the reference checked by Simbody (reference_check.h) */
     double max_pos, rms_pos, scene_size;
     size_t times;
 } converged_errors;
@@ -45,6 +47,11 @@ static converged_errors measure_converged(const sb_host *host, const sb_engine *
         out.ok = 1;
         out.scene_size = sb_converged_reference_size(&ref, s);
         sb_converged_reference_describe(&ref, out.reference, sizeof out.reference);
+        const sb_loaded_engine *checker = sb_host_find(host, SB_REFERENCE_CHECK_ENGINE);
+        sb_reference_check check;
+        sb_reference_check_get(&ref, &core->engine, checker ? &checker->engine : NULL, s, sb_case_reference_cache(),
+                               &check);
+        snprintf(out.check, sizeof out.check, "%s", check.text);
     }
     sb_converged_reference_free(&ref);
     return out;
@@ -164,6 +171,8 @@ static void run_accuracy(const sb_case_context *cx)
                 sb_json_number(j, ce.rms_pos);
                 sb_json_key(j, "reference_times");
                 sb_json_integer(j, (long long)ce.times);
+                sb_json_key(j, "reference_check");
+                sb_json_string(j, ce.check);
                 sb_json_key(j, "energy_drift");
                 if (r.has_energy)
                     sb_json_number(j, r.energy_drift);

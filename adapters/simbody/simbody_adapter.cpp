@@ -1,0 +1,306 @@
+// Simbody 3.7 (double) as a stepbench engine.
+//
+// Mapping of a scene:
+//   - each free particle is a MobilizedBody::Translation on Ground with a
+//     point mass (the particle's mass, unit inertia that never matters: a
+//     translation mobilizer does not rotate); its generalized coordinates q
+//     are its position, its speeds u its velocity. Pinned particles are
+//     stations of Ground;
+//   - gravity is Force::UniformGravity; each spring a
+//     Force::TwoPointLinearSpring (k, rest length) plus, when damped, a
+//     Force::TwoPointLinearDamper (c along the line); drag a
+//     Force::GlobalDamper (-c u on every mobility: -c v). Simbody evaluates
+//     all of them at every stage of its integrators;
+//   - one method per integrator, each with a fixed step: h per call, the
+//     integrator stepped with stepTo until its time reaches the call's
+//     target (the first stepTo of a run only initialises). With the option
+//     accuracy=TOL the same integrator controls its own error instead, to
+//     that relative accuracy, and the counter integrator_steps says how many
+//     steps it took; `cpodes` (variable-order BDF/Adams) takes only that;
+//   - contacts: Simbody's compliant contact has a speed-dependent
+//     restitution (Hunt-Crossley), not the scene's constant coefficient:
+//     scenes with colliders or sphere contacts are skipped with that reason.
+// Simbody is slow for these scenes (tens of microseconds a step for one
+// particle) but it is a reference nobody here wrote. A spring whose two
+// ends meet has no direction: Simbody throws, and the step fails with its
+// message. Every entry point catches C++ exceptions at the extern "C" edge.
+#include <Simbody.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "adapter_common.h"
+}
+
+namespace {
+
+constexpr uint64_t kCaps =
+    SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+
+const sb_method kMethods[] = {
+    {"explicit_euler", "ExplicitEulerIntegrator, fixed step (accuracy=TOL: error-controlled)", 1, kCaps},
+    {"semi_explicit_euler", "SemiExplicitEulerIntegrator: u first, then q with the new u, fixed step", 1, kCaps},
+    {"semi_explicit_euler2", "SemiExplicitEuler2Integrator, fixed step (accuracy=TOL: error-controlled)", 1, kCaps},
+    {"rk2", "RungeKutta2Integrator (Heun's trapezoid), fixed step (accuracy=TOL: error-controlled)", 2, kCaps},
+    {"rk3", "RungeKutta3Integrator, fixed step (accuracy=TOL: error-controlled)", 3, kCaps},
+    {"rk_merson", "RungeKuttaMersonIntegrator, fixed step (accuracy=TOL: error-controlled)", 4, kCaps},
+    {"rk_feldberg", "RungeKuttaFeldbergIntegrator, fixed step (accuracy=TOL: error-controlled)", 4, kCaps},
+    {"verlet", "VerletIntegrator, fixed step (accuracy=TOL: error-controlled)", 2, kCaps},
+    {"cpodes", "CPodesIntegrator (variable-order BDF/Adams); error-controlled only: needs accuracy=TOL", 0, kCaps},
+};
+constexpr size_t kMethodCount = sizeof kMethods / sizeof kMethods[0];
+
+void copy_error(char *err, size_t size, const std::string &text) { std::snprintf(err, size, "%s", text.c_str()); }
+
+}  // namespace
+
+struct sb_instance {
+    const sb_scene *scene = nullptr;  // borrowed: the host keeps it alive
+    SimTK::MultibodySystem system;
+    SimTK::SimbodyMatterSubsystem matter{system};
+    SimTK::GeneralForceSubsystem forces{system};
+    std::vector<SimTK::MobilizedBodyIndex> bodies;  // invalid for pinned particles
+    std::unique_ptr<SimTK::Integrator> integrator;
+    bool error_controlled = false;  // accuracy=TOL given: the integrator chooses its steps
+};
+
+namespace {
+
+std::unique_ptr<SimTK::Integrator> make_integrator(size_t which, SimTK::MultibodySystem &system)
+{
+    switch (which) {
+    case 0: return std::make_unique<SimTK::ExplicitEulerIntegrator>(system);
+    case 1: return std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, 1.0);
+    case 2: return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+    case 3: return std::make_unique<SimTK::RungeKutta2Integrator>(system);
+    case 4: return std::make_unique<SimTK::RungeKutta3Integrator>(system);
+    case 5: return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+    case 6: return std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+    case 7: return std::make_unique<SimTK::VerletIntegrator>(system);
+    default: return std::make_unique<SimTK::CPodesIntegrator>(system);
+    }
+}
+
+SimTK::Vec3 vec3(const double *x, int dim) { return SimTK::Vec3(x[0], x[1], dim == 3 ? x[2] : 0.0); }
+
+sb_status create(const sb_scene *scene, const char *method, const sb_option *options, size_t option_count,
+                 sb_instance **out, char *err, size_t err_size)
+{
+    size_t which = kMethodCount;
+    for (size_t k = 0; k < kMethodCount; ++k)
+        if (std::strcmp(method, kMethods[k].name) == 0)
+            which = k;
+    if (which == kMethodCount) {
+        std::snprintf(err, err_size, "engine simbody has no method \"%s\"", method);
+        return SB_ERR_INVALID;
+    }
+    double accuracy = 0.0;
+    for (size_t i = 0; i < option_count; ++i) {
+        if (std::strcmp(options[i].name, "accuracy") == 0) {
+            if (sb_adapter_option_positive(&options[i], &accuracy, err, err_size) != 0)
+                return SB_ERR_INVALID;
+        } else {
+            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: accuracy)", method, options[i].name);
+            return SB_ERR_INVALID;
+        }
+    }
+    if (which == 8 && accuracy == 0.0) {
+        std::snprintf(err, err_size, "method cpodes has no fixed step: give it accuracy=TOL");
+        return SB_ERR_INVALID;
+    }
+    if (scene->collider_count > 0 || scene->contact.pairs) {
+        std::snprintf(err, err_size,
+                      "engine simbody cannot express the scene's contacts: its compliant contact's restitution "
+                      "depends on the impact speed (Hunt-Crossley), not a constant coefficient");
+        return SB_ERR_UNSUPPORTED;
+    }
+    auto inst = std::make_unique<sb_instance>();
+    inst->scene = scene;
+    SimTK::Force::UniformGravity(inst->forces, inst->matter, vec3(scene->gravity, scene->dim));
+    if (scene->drag > 0.0)
+        SimTK::Force::GlobalDamper(inst->forces, inst->matter, scene->drag);
+    SimTK::MobilizedBody &ground = inst->matter.Ground();
+    for (size_t i = 0; i < scene->particle_count; ++i) {
+        const sb_particle &p = scene->particles[i];
+        if (p.fixed) {
+            inst->bodies.emplace_back();
+            continue;
+        }
+        SimTK::Body::Rigid body(SimTK::MassProperties(p.mass, SimTK::Vec3(0), SimTK::UnitInertia(1)));
+        SimTK::MobilizedBody::Translation mobilized(ground, SimTK::Transform(), body, SimTK::Transform());
+        inst->bodies.push_back(mobilized.getMobilizedBodyIndex());
+    }
+    // A spring's end: the particle's body at its origin, or Ground at the pinned particle.
+    auto end = [&](uint32_t i, SimTK::Vec3 &station) -> const SimTK::MobilizedBody & {
+        if (scene->particles[i].fixed) {
+            station = vec3(scene->particles[i].x, scene->dim);
+            return inst->matter.Ground();
+        }
+        station = SimTK::Vec3(0);
+        return inst->matter.getMobilizedBody(inst->bodies[i]);
+    };
+    for (size_t k = 0; k < scene->spring_count; ++k) {
+        const sb_spring &sp = scene->springs[k];
+        SimTK::Vec3 sa, sb;
+        const SimTK::MobilizedBody &a = end(sp.a, sa), &b = end(sp.b, sb);
+        SimTK::Force::TwoPointLinearSpring(inst->forces, a, sa, b, sb, sp.k, sp.rest);
+        if (sp.damping > 0.0)
+            SimTK::Force::TwoPointLinearDamper(inst->forces, a, sa, b, sb, sp.damping);
+    }
+    inst->system.realizeTopology();
+    SimTK::State state = inst->system.getDefaultState();
+    for (size_t i = 0; i < scene->particle_count; ++i) {
+        if (!inst->bodies[i].isValid())
+            continue;
+        const SimTK::MobilizedBody &mb = inst->matter.getMobilizedBody(inst->bodies[i]);
+        mb.setQToFitTranslation(state, vec3(scene->particles[i].x, scene->dim));
+        mb.setUToFitLinearVelocity(state, vec3(scene->particles[i].v, scene->dim));
+    }
+    inst->integrator = make_integrator(which, inst->system);
+    inst->integrator->setAllowInterpolation(false);  // every state returned is a step's, not an interpolant
+    inst->error_controlled = accuracy > 0.0;
+    if (inst->error_controlled)
+        inst->integrator->setAccuracy(accuracy);
+    inst->integrator->setInternalStepLimit(100000000);
+    inst->integrator->initialize(state);
+    *out = inst.release();
+    return SB_OK;
+}
+
+sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
+{
+    SimTK::Integrator &integ = *inst->integrator;
+    // Simbody's own time plus h: with a fixed step the integrator lands on it
+    // exactly, where a separately summed target could be an ulp beyond and
+    // cost a second, ulp-long step.
+    const double target = integ.getTime() + h;
+    if (!inst->error_controlled)
+        integ.setFixedStepSize(h);
+    // The first stepTo of a run only initialises and returns at once.
+    for (int tries = 0; integ.getTime() < target && tries < 3; ++tries) {
+        if (integ.stepTo(target) == SimTK::Integrator::EndOfSimulation) {
+            copy_error(err, err_size, "Simbody ended the run: " +
+                                          integ.getTerminationReasonString(integ.getTerminationReason()));
+            return SB_ERR_NUMERIC;
+        }
+    }
+    if (integ.getTime() < target) {
+        std::snprintf(err, err_size, "Simbody did not reach t = %.17g s (stopped at %.17g s)", target, integ.getTime());
+        return SB_ERR_NUMERIC;
+    }
+    return SB_OK;
+}
+
+sb_status read_state(sb_instance *inst, double *positions, double *velocities)
+{
+    const sb_scene *s = inst->scene;
+    const SimTK::State &state = inst->integrator->getState();
+    inst->system.realize(state, SimTK::Stage::Velocity);
+    const size_t dim = (size_t)s->dim;
+    for (size_t i = 0; i < s->particle_count; ++i) {
+        SimTK::Vec3 x = vec3(s->particles[i].x, s->dim), v(0);
+        if (inst->bodies[i].isValid()) {
+            const SimTK::MobilizedBody &mb = inst->matter.getMobilizedBody(inst->bodies[i]);
+            x = mb.getBodyOriginLocation(state);
+            v = mb.getBodyOriginVelocity(state);
+        }
+        for (size_t d = 0; d < dim; ++d) {
+            if (positions)
+                positions[i * dim + d] = x[(int)d];
+            if (velocities)
+                velocities[i * dim + d] = v[(int)d];
+        }
+    }
+    return SB_OK;
+}
+
+}  // namespace
+
+extern "C" {
+
+static sb_status simbody_create(const sb_scene *scene, const char *method, const sb_option *options,
+                                size_t option_count, sb_instance **out, char *err, size_t err_size)
+{
+    *out = nullptr;
+    try {
+        return create(scene, method, options, option_count, out, err, err_size);
+    } catch (const std::bad_alloc &) {
+        copy_error(err, err_size, "out of memory building the Simbody system");
+        return SB_ERR_NOMEM;
+    } catch (const std::exception &e) {
+        copy_error(err, err_size, std::string("Simbody: ") + e.what());
+        return SB_ERR_INTERNAL;
+    } catch (...) {
+        copy_error(err, err_size, "Simbody raised an exception building the system");
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static sb_status simbody_step(sb_instance *inst, double h, char *err, size_t err_size)
+{
+    try {
+        return step(inst, h, err, err_size);
+    } catch (const std::exception &e) {
+        copy_error(err, err_size, std::string("Simbody: ") + e.what());
+        return SB_ERR_NUMERIC;
+    } catch (...) {
+        copy_error(err, err_size, "Simbody raised an exception in its step");
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static sb_status simbody_read_state(sb_instance *inst, double *positions, double *velocities)
+{
+    try {
+        return read_state(inst, positions, velocities);
+    } catch (...) {
+        return SB_ERR_INTERNAL;
+    }
+}
+
+static void simbody_destroy(sb_instance *inst)
+{
+    try {
+        delete inst;
+    } catch (...) {
+    }
+}
+
+static size_t simbody_counters(sb_instance *inst, sb_counter *out, size_t capacity)
+{
+    if (capacity >= 1) {
+        out[0].name = "integrator_steps";
+        try {
+            out[0].value = (double)inst->integrator->getNumStepsTaken();
+        } catch (...) {
+            out[0].value = NAN;
+        }
+    }
+    return 1;
+}
+
+static char simbody_version[32];
+
+static sb_engine simbody_engine = {
+    SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "simbody", simbody_version,
+    SB_PRECISION_DOUBLE, kCaps, (uint32_t)kMethodCount, kMethods,
+    simbody_create, simbody_step, simbody_read_state, simbody_destroy, simbody_counters,
+    0, nullptr, nullptr, 0, nullptr, nullptr};
+
+SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
+{
+    int major = 0, minor = 0, build = 0;
+    SimTK_version_simbody(&major, &minor, &build);
+    std::snprintf(simbody_version, sizeof simbody_version, "%d.%d", major, minor);
+    simbody_engine.precision = sizeof(SimTK::Real) == sizeof(double) ? SB_PRECISION_DOUBLE : SB_PRECISION_FLOAT;
+    return &simbody_engine;
+}
+
+}  // extern "C"
