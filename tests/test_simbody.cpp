@@ -42,6 +42,14 @@ TEST(Simbody, FixedStepIntegratorsAreTheCoresSteppers)
         ASSERT_EQ(run.r.status, SB_RUN_OK) << x.scene << " " << x.method << ": " << run.r.detail;
         EXPECT_LE(sbtest::relative_difference(core.r, run.r, scene.s), 1e-12) << x.scene << " " << x.method;
     }
+    // Every call is one step of h, however long: at h = 5 s on drag_decay
+    // (c/m = 1/s) symplectic Euler multiplies v by 1 - 5 = -4 a step and
+    // the run leaves its bound (SemiExplicitEuler keeps the step it was
+    // built with, so the adapter builds it for h).
+    sbtest::Scene decay("drag_decay");
+    sbtest::Run big(decay.s, "semi_explicit_euler", 5.0, 0, -1, "simbody");
+    EXPECT_EQ(big.r.status, SB_RUN_UNSTABLE) << big.r.detail;
+    EXPECT_EQ(big.counter("integrator_steps"), (double)big.r.steps_taken);  // one integrator step a call
     // ... and on the chain RungeKutta2 is not the midpoint (measured 3.9e-5 apart).
     sbtest::Scene chain("chain");
     sbtest::Run midpoint(chain.s, "midpoint", 1e-3);

@@ -128,4 +128,17 @@ TEST(StabilityTheory, LimitsFollowTheStabilityTable)
     EXPECT_EQ(sb_stability_theory_for("ode", "dball", &oscillator).kind, SB_THEORY_NONE);
     EXPECT_DOUBLE_EQ(sb_stability_theory_for("core", "euler", &decay).limit_dt, 0.5);
     EXPECT_DOUBLE_EQ(sb_stability_theory_for("core", "rk4", &decay).limit_dt, 2.7853 / 4.0);
+    // Engine methods take the theory of the core stepper their tests show
+    // they are: MuJoCo's RK4, Chipmunk's positions-first symplectic Euler,
+    // Simbody's RungeKutta2 (the trapezoid: no limit without damping) ...
+    EXPECT_DOUBLE_EQ(sb_stability_theory_for("mujoco", "rk4_forces", &oscillator).limit_dt, 2.0 * std::sqrt(2.0) / 10.0);
+    EXPECT_DOUBLE_EQ(sb_stability_theory_for("chipmunk", "forces", &oscillator).limit_dt, 0.2);
+    EXPECT_EQ(sb_stability_theory_for("simbody", "rk2", &oscillator).kind, SB_THEORY_NEVER);
+    // ... MuJoCo's Euler takes drag (joint damping) implicitly, its forces method explicitly ...
+    EXPECT_EQ(sb_stability_theory_for("mujoco", "euler", &decay).kind, SB_THEORY_UNCONDITIONAL);
+    EXPECT_DOUBLE_EQ(sb_stability_theory_for("mujoco", "euler_forces", &decay).limit_dt, 0.5);
+    // ... ODE's joints leave drag to symplectic Euler; an integrator no core
+    // stepper matches has no theory.
+    EXPECT_DOUBLE_EQ(sb_stability_theory_for("ode", "dball", &decay).limit_dt, 0.5);
+    EXPECT_EQ(sb_stability_theory_for("simbody", "rk_merson", &oscillator).kind, SB_THEORY_NONE);
 }

@@ -67,17 +67,22 @@ struct sb_instance {
     SimTK::SimbodyMatterSubsystem matter{system};
     SimTK::GeneralForceSubsystem forces{system};
     std::vector<SimTK::MobilizedBodyIndex> bodies;  // invalid for pinned particles
-    std::unique_ptr<SimTK::Integrator> integrator;
-    bool error_controlled = false;  // accuracy=TOL given: the integrator chooses its steps
+    std::unique_ptr<SimTK::Integrator> integrator;  // made at the first step, for its h
+    size_t which = 0;               // the method's integrator (kMethods)
+    double accuracy = 0.0;          // > 0: error-controlled to it (accuracy=TOL)
+    double built_for = 0.0;         // the h the integrator was made for
+    SimTK::State initial;           // the state a run starts from
 };
 
 namespace {
 
-std::unique_ptr<SimTK::Integrator> make_integrator(size_t which, SimTK::MultibodySystem &system)
+// SemiExplicitEuler keeps the step size it was built with (setFixedStepSize
+// does not change it): it is built for the run's h.
+std::unique_ptr<SimTK::Integrator> make_integrator(size_t which, SimTK::MultibodySystem &system, double h)
 {
     switch (which) {
     case 0: return std::make_unique<SimTK::ExplicitEulerIntegrator>(system);
-    case 1: return std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, 1.0);
+    case 1: return std::make_unique<SimTK::SemiExplicitEulerIntegrator>(system, h);
     case 2: return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
     case 3: return std::make_unique<SimTK::RungeKutta2Integrator>(system);
     case 4: return std::make_unique<SimTK::RungeKutta3Integrator>(system);
@@ -163,25 +168,36 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         mb.setQToFitTranslation(state, vec3(scene->particles[i].x, scene->dim));
         mb.setUToFitLinearVelocity(state, vec3(scene->particles[i].v, scene->dim));
     }
-    inst->integrator = make_integrator(which, inst->system);
-    inst->integrator->setAllowInterpolation(false);  // every state returned is a step's, not an interpolant
-    inst->error_controlled = accuracy > 0.0;
-    if (inst->error_controlled)
-        inst->integrator->setAccuracy(accuracy);
-    inst->integrator->setInternalStepLimit(100000000);
-    inst->integrator->initialize(state);
+    inst->which = which;
+    inst->accuracy = accuracy;
+    inst->initial = state;
     *out = inst.release();
     return SB_OK;
 }
 
+// A new integrator for h, starting where the run is (or at its start).
+void build_integrator(sb_instance *inst, double h)
+{
+    const SimTK::State from = inst->integrator ? inst->integrator->getState() : inst->initial;
+    inst->integrator = make_integrator(inst->which, inst->system, h);
+    inst->integrator->setAllowInterpolation(false);  // every state returned is a step's, not an interpolant
+    if (inst->accuracy > 0.0)
+        inst->integrator->setAccuracy(inst->accuracy);
+    inst->integrator->setInternalStepLimit(100000000);
+    inst->integrator->initialize(from);
+    inst->built_for = h;
+}
+
 sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
 {
+    if (!inst->integrator || (inst->which == 1 && h != inst->built_for))
+        build_integrator(inst, h);
     SimTK::Integrator &integ = *inst->integrator;
     // Simbody's own time plus h: with a fixed step the integrator lands on it
     // exactly, where a separately summed target could be an ulp beyond and
     // cost a second, ulp-long step.
     const double target = integ.getTime() + h;
-    if (!inst->error_controlled)
+    if (inst->accuracy == 0.0)
         integ.setFixedStepSize(h);
     // The first stepTo of a run only initialises and returns at once.
     for (int tries = 0; integ.getTime() < target && tries < 3; ++tries) {
@@ -201,7 +217,7 @@ sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
 sb_status read_state(sb_instance *inst, double *positions, double *velocities)
 {
     const sb_scene *s = inst->scene;
-    const SimTK::State &state = inst->integrator->getState();
+    const SimTK::State &state = inst->integrator ? inst->integrator->getState() : inst->initial;
     inst->system.realize(state, SimTK::Stage::Velocity);
     const size_t dim = (size_t)s->dim;
     for (size_t i = 0; i < s->particle_count; ++i) {
@@ -278,7 +294,7 @@ static size_t simbody_counters(sb_instance *inst, sb_counter *out, size_t capaci
     if (capacity >= 1) {
         out[0].name = "integrator_steps";
         try {
-            out[0].value = (double)inst->integrator->getNumStepsTaken();
+            out[0].value = inst->integrator ? (double)inst->integrator->getNumStepsTaken() : 0.0;
         } catch (...) {
             out[0].value = NAN;
         }

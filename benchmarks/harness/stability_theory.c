@@ -83,43 +83,91 @@ static int is(const char *method, const char *const *names)
     return 0;
 }
 
+/* What an engine's method integrates with, as the core stepper it matches
+ * to round-off (each adapter's tests hold it): the stepper of its springs,
+ * and of its drag where the engine takes that otherwise (MuJoCo's joint
+ * damping is implicit in its Euler). Only these get a theory; NULL: none. */
+typedef struct engine_equivalent {
+    const char *engine, *method; /* engine "*": any but the core */
+    const char *springs, *drag;
+} engine_equivalent;
+
+static const engine_equivalent equivalents[] = {
+    /* native springs with no stepper of the core's (soft joints, Bullet's
+     * axis springs): drag is still a force stepped by symplectic Euler */
+    {"ode", "dball", NULL, "symplectic_euler"},
+    {"bullet", "spring6dof", NULL, "symplectic_euler"},
+    {"box2d", "distance_joint", NULL, "symplectic_euler"},
+    {"chipmunk", "forces", "symplectic_euler_x_first", "symplectic_euler_x_first"},
+    /* the damped spring decays damping exactly: no core stepper when damped */
+    {"chipmunk", "damped_spring", NULL, "symplectic_euler_x_first"},
+    {"mujoco", "euler", "symplectic_euler", "implicit_euler"},
+    {"mujoco", "implicit", "symplectic_euler", "implicit_euler"},
+    {"mujoco", "rk4", "rk4", "rk4"},
+    {"mujoco", "euler_forces", "symplectic_euler", "symplectic_euler"},
+    {"mujoco", "implicit_forces", "symplectic_euler", "symplectic_euler"},
+    {"mujoco", "rk4_forces", "rk4", "rk4"},
+    {"simbody", "explicit_euler", "euler", "euler"},
+    {"simbody", "semi_explicit_euler", "symplectic_euler", "symplectic_euler"},
+    {"simbody", "rk2", "trapezoid", "trapezoid"},
+    /* Bullet, ODE and Box2D integrate the adapter's forces with symplectic Euler */
+    {"*", "forces", "symplectic_euler", "symplectic_euler"},
+};
+
+/* The core stepper an engine's method stands for (springs or drag), or NULL. */
+static const char *core_equivalent(const char *engine, const char *method, int drag)
+{
+    if (strcmp(engine, "core") == 0)
+        return method;
+    for (size_t k = 0; k < sizeof equivalents / sizeof equivalents[0]; ++k) {
+        const engine_equivalent *e = &equivalents[k];
+        if ((strcmp(e->engine, engine) == 0 || strcmp(e->engine, "*") == 0) && strcmp(e->method, method) == 0)
+            return drag ? e->drag : e->springs;
+    }
+    return NULL;
+}
+
 sb_stability_theory sb_stability_theory_for(const char *engine, const char *method, const sb_linear_rates *r)
 {
     static const char *const implicit[] = {"implicit_euler", "implicit_euler_1step", "implicit_midpoint", "bdf2", NULL};
     static const char *const euler_like[] = {"euler", "midpoint", "trapezoid", NULL};
     static const char *const symplectic[] = {"symplectic_euler", "symplectic_euler_x_first", "verlet", NULL};
     sb_stability_theory t = {SB_THEORY_NONE, 0.0, ""};
-    const int core = strcmp(engine, "core") == 0;
-    /* the engines step symplectic Euler when the adapter applies the forces */
-    const int engine_forces = !core && strcmp(method, "forces") == 0;
-    if (core && is(method, implicit)) {
+    const char *as = core_equivalent(engine, method, r->omega_max <= 0.0);
+    if (!as)
+        return t;
+    const char *named = strcmp(engine, "core") == 0 ? "" : " (as core ";
+    char suffix[80] = "";
+    if (*named)
+        snprintf(suffix, sizeof suffix, "%s%s)", named, as);
+    if (is(as, implicit)) {
         t.kind = SB_THEORY_UNCONDITIONAL;
-        snprintf(t.basis, sizeof t.basis, "A-stable: no limit");
+        snprintf(t.basis, sizeof t.basis, "A-stable: no limit%s", suffix);
     } else if (r->omega_max > 0.0) {
         const double w = r->omega_max;
-        if (core && is(method, euler_like)) {
+        if (is(as, euler_like)) {
             t.kind = SB_THEORY_NEVER;
-            snprintf(t.basis, sizeof t.basis, "|R(i h omega)| > 1 for every h without damping (omega_max = %.4g rad/s)", w);
-        } else if ((core && is(method, symplectic)) || engine_forces) {
+            snprintf(t.basis, sizeof t.basis, "|R(i h omega)| > 1 for every h without damping (omega_max = %.4g rad/s)%s",
+                     w, suffix);
+        } else if (is(as, symplectic)) {
             t.kind = SB_THEORY_LIMIT;
             t.limit_dt = 2.0 / w;
-            snprintf(t.basis, sizeof t.basis, "2/omega_max, omega_max = %.4g rad/s (undamped)", w);
-        } else if (core && strcmp(method, "rk4") == 0) {
+            snprintf(t.basis, sizeof t.basis, "2/omega_max, omega_max = %.4g rad/s (undamped)%s", w, suffix);
+        } else if (strcmp(as, "rk4") == 0) {
             t.kind = SB_THEORY_LIMIT;
             t.limit_dt = 2.0 * sqrt(2.0) / w;
-            snprintf(t.basis, sizeof t.basis, "2 sqrt(2)/omega_max, omega_max = %.4g rad/s (undamped)", w);
+            snprintf(t.basis, sizeof t.basis, "2 sqrt(2)/omega_max, omega_max = %.4g rad/s (undamped)%s", w, suffix);
         }
     } else if (r->decay_max > 0.0) {
         const double k = r->decay_max;
-        /* springs as joints still leave drag to explicit forces */
-        if (core && strcmp(method, "rk4") == 0) {
+        if (strcmp(as, "rk4") == 0) {
             t.kind = SB_THEORY_LIMIT;
             t.limit_dt = 2.7853 / k;
-            snprintf(t.basis, sizeof t.basis, "2.7853/k, k = c/m = %.4g 1/s", k);
-        } else if (!core || is(method, euler_like) || is(method, symplectic)) {
+            snprintf(t.basis, sizeof t.basis, "2.7853/k, k = c/m = %.4g 1/s%s", k, suffix);
+        } else if (is(as, euler_like) || is(as, symplectic)) {
             t.kind = SB_THEORY_LIMIT;
             t.limit_dt = 2.0 / k;
-            snprintf(t.basis, sizeof t.basis, "2/k, k = c/m = %.4g 1/s", k);
+            snprintf(t.basis, sizeof t.basis, "2/k, k = c/m = %.4g 1/s%s", k, suffix);
         }
     }
     return t;
