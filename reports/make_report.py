@@ -377,8 +377,12 @@ def render(r, machines, cases, out):
                "by halving and bisected to 1 %.")
         r.para("Theory is the linear limit of DESIGN.md §2 from the scene's fastest rate: the largest "
                "eigenvalue of M⁻¹K at the initial state (ω_max, computed by the harness), else the drag rate "
-               "c/m; the engines' `forces` methods step symplectic Euler. Damping along springs is left out of "
-               "the theory, so a damped scene can be stable somewhat beyond it.")
+               "c/m. An engine's method has the theory of the core stepper it integrates with, shown to "
+               "round-off by its adapter's tests and named in the basis (Bullet's, ODE's and Box2D's `forces`: "
+               "symplectic Euler; Chipmunk: symplectic Euler with positions first; MuJoCo's Euler and RK4; "
+               "Simbody's SemiExplicitEuler, ExplicitEuler and RungeKutta2); a method no core stepper matches has "
+               "none. Damping along springs is left out of the theory, so a damped scene can be stable somewhat "
+               "beyond it.")
         r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "theory (s)",
                  "measured / theory", "theory basis", "criterion"],
                 [[c["scene"], label(c), limit_cell(c),

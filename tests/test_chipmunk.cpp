@@ -97,7 +97,7 @@ TEST(Chipmunk, SkipsWhatItCannotExpressWithTheReason)
     sbtest::Scene three_d("spring_oscillator");
     sbtest::Run run(three_d.s, "forces", 1e-3, 0.01, 2, "chipmunk");
     EXPECT_EQ(run.r.status, SB_RUN_SKIPPED);
-    EXPECT_NE(std::string(run.r.detail).find("cannot express: dim3"), std::string::npos) << run.r.detail;
+    EXPECT_STREQ(run.r.detail, "engine chipmunk, method forces cannot express: dim3 (a 2-D engine)");
     sbtest::Parsed inside(R"({"dim": 2, "duration": 1, "particles": [{"x": [0, 0], "radius": 0.1}],
         "colliders": [{"type": "sphere", "center": [0, 0], "radius": 2, "inside": true}]})");
     ASSERT_EQ(inside.error, "");

@@ -94,9 +94,10 @@ TEST(Simbody, AccuracyOptionLetsTheIntegratorChooseItsSteps)
     sbtest::Run cpodes(scene.s, "cpodes", 0.1, 0, -1, "simbody", {{"accuracy", "1e-8"}});
     EXPECT_EQ(cpodes.r.status, SB_RUN_OK) << cpodes.r.detail;
     EXPECT_LT(cpodes.r.max_pos, 1e-5);  // CPodes' error is the local one: looser than the tolerance
-    sbtest::Run fixed(scene.s, "cpodes", 0.1, 0, -1, "simbody");
-    EXPECT_EQ(fixed.r.status, SB_RUN_FAILED);
-    EXPECT_STREQ(fixed.r.detail, "create failed: method cpodes has no fixed step: give it accuracy=TOL");
+    // CPodes has no fixed step: without the option it runs to 1e-8, the same run
+    sbtest::Run plain(scene.s, "cpodes", 0.1, 0, -1, "simbody");
+    EXPECT_EQ(plain.r.max_pos, cpodes.r.max_pos);
+    EXPECT_EQ(plain.counter("integrator_steps"), cpodes.counter("integrator_steps"));
 }
 
 TEST(Simbody, SkipsContactsWithTheReason)

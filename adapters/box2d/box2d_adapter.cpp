@@ -349,16 +349,7 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
         tree.Query(&q, tree.GetFatAABB(proxies[i]));
     }
     const uint64_t t2 = sb_adapter_now_ns();
-    if (q.failed) {
-        std::snprintf(err, err_size, "out of memory for the pairs of %zu circles", n);
-        return SB_ERR_NOMEM;
-    }
-    out->build_ns = t1 - t0;
-    out->query_ns = t2 - t1;
-    out->counter_count = 1;
-    out->counters[0].name = "candidates";
-    out->counters[0].value = q.candidates;
-    return SB_OK;
+    return sb_adapter_pairs_done(out, n, q.failed, t0, t1, t2, q.candidates, err, err_size);
 }
 
 }  // namespace

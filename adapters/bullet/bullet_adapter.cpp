@@ -431,16 +431,7 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
                       method);
         return SB_ERR_INVALID;
     }
-    if (filter.failed) {
-        std::snprintf(err, err_size, "out of memory for the pairs of %zu spheres", n);
-        return SB_ERR_NOMEM;
-    }
-    out->build_ns = t1 - t0;
-    out->query_ns = t2 - t1;
-    out->counter_count = 1;
-    out->counters[0].name = "candidates";
-    out->counters[0].value = filter.candidates;
-    return SB_OK;
+    return sb_adapter_pairs_done(out, n, filter.failed, t0, t1, t2, filter.candidates, err, err_size);
 }
 
 // ---- mesh queries (ABI 1.2) ----------------------------------------------

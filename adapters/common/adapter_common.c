@@ -89,3 +89,18 @@ uint64_t sb_adapter_now_ns(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
 }
+
+sb_status sb_adapter_pairs_done(sb_pair_output *out, size_t n, int failed, uint64_t t0, uint64_t t1, uint64_t t2,
+                                double candidates, char *err, size_t err_size)
+{
+    if (failed) {
+        snprintf(err, err_size, "out of memory for the pairs of %zu spheres", n);
+        return SB_ERR_NOMEM;
+    }
+    out->build_ns = t1 - t0;
+    out->query_ns = t2 - t1;
+    out->counter_count = 1;
+    out->counters[0].name = "candidates";
+    out->counters[0].value = candidates;
+    return SB_OK;
+}

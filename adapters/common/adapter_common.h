@@ -32,6 +32,13 @@ int sb_adapter_spheres_overlap(const double *centers, const double *radii, int d
 /// Appends (min(i, j), max(i, j)) to out, growing it; 0 on success.
 int sb_adapter_push_pair(sb_pair_output *out, uint32_t i, uint32_t j);
 
+/// How every broad-phase pair query ends: SB_ERR_NOMEM with the message
+/// when pushing a pair failed, else SB_OK with the build (t1 - t0) and
+/// query (t2 - t1) times and one counter, the candidate pairs the broad
+/// phase proposed.
+sb_status sb_adapter_pairs_done(sb_pair_output *out, size_t n, int failed, uint64_t t0, uint64_t t1, uint64_t t2,
+                                double candidates, char *err, size_t err_size);
+
 /// Monotonic clock, ns.
 uint64_t sb_adapter_now_ns(void);
 

@@ -18,6 +18,7 @@
 // Every entry point catches C++ exceptions at the extern "C" edge.
 #include <fcl/fcl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -45,7 +46,7 @@ const sb_method kPairMethods[] = {
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"interval_tree", "IntervalTreeCollisionManager (interval trees per axis)", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
-    {"spatial_hashing", "SpatialHashingCollisionManager (cells of twice the largest radius over the set's box)", 0,
+    {"spatial_hashing", "SpatialHashingCollisionManager (cells of twice the largest radius over the set's box, 2n buckets)", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"naive", "NaiveCollisionManager (every pair of boxes: the O(n^2) reference)", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
@@ -78,7 +79,10 @@ std::unique_ptr<Manager> make_manager(size_t which, size_t n, int dim, const dou
             largest = std::fmax(largest, r[i]);
         }
         const double cell = largest > 0.0 ? 2.0 * largest : 1.0;
-        return std::make_unique<fcl::SpatialHashingCollisionManager<double>>(cell, lo, hi);
+        // a hash table of a bucket or two per sphere: FCL's default of 1000
+        // buckets makes every lookup a scan of n/1000 cells
+        const unsigned buckets = (unsigned)std::min<size_t>(std::max<size_t>(1000, 2 * n), 1u << 26);
+        return std::make_unique<fcl::SpatialHashingCollisionManager<double>>(cell, lo, hi, buckets);
     }
     default: return std::make_unique<fcl::NaiveCollisionManager<double>>();
     }
@@ -144,16 +148,7 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
     PairFilter filter{c, r, dim, out};
     manager->collide(&filter, pair_callback);
     const uint64_t t2 = sb_adapter_now_ns();
-    if (filter.failed) {
-        std::snprintf(err, err_size, "out of memory for the pairs of %zu spheres", n);
-        return SB_ERR_NOMEM;
-    }
-    out->build_ns = t1 - t0;
-    out->query_ns = t2 - t1;
-    out->counter_count = 1;
-    out->counters[0].name = "candidates";
-    out->counters[0].value = filter.candidates;
-    return SB_OK;
+    return sb_adapter_pairs_done(out, n, filter.failed, t0, t1, t2, filter.candidates, err, err_size);
 }
 
 std::shared_ptr<fcl::BVHModel<fcl::OBBRSS<double>>> make_bvh(const sb_mesh_view &m)

@@ -442,16 +442,7 @@ static sb_status ode_pairs(const char *method, size_t n, int dim, const double *
     dSpaceCollide(space, &q, pair_callback);
     const uint64_t t2 = sb_adapter_now_ns();
     dSpaceDestroy(space);
-    if (q.failed) {
-        snprintf(err, err_size, "out of memory for the pairs of %zu spheres", n);
-        return SB_ERR_NOMEM;
-    }
-    out->build_ns = t1 - t0;
-    out->query_ns = t2 - t1;
-    out->counter_count = 1;
-    out->counters[0].name = "candidates";
-    out->counters[0].value = q.candidates;
-    return SB_OK;
+    return sb_adapter_pairs_done(out, n, q.failed, t0, t1, t2, q.candidates, err, err_size);
 }
 
 /* ---- mesh queries (ABI 1.2) ---------------------------------------------

@@ -16,7 +16,8 @@
 //     target (the first stepTo of a run only initialises). With the option
 //     accuracy=TOL the same integrator controls its own error instead, to
 //     that relative accuracy, and the counter integrator_steps says how many
-//     steps it took; `cpodes` (variable-order BDF/Adams) takes only that;
+//     steps it took; `cpodes` (variable-order BDF/Adams) has no fixed step
+//     and runs error-controlled to 1e-8 unless given another accuracy;
 //   - contacts: Simbody's compliant contact has a speed-dependent
 //     restitution (Hunt-Crossley), not the scene's constant coefficient:
 //     scenes with colliders or sphere contacts are skipped with that reason.
@@ -53,7 +54,8 @@ const sb_method kMethods[] = {
     {"rk_merson", "RungeKuttaMersonIntegrator, fixed step (accuracy=TOL: error-controlled)", 4, kCaps},
     {"rk_feldberg", "RungeKuttaFeldbergIntegrator, fixed step (accuracy=TOL: error-controlled)", 4, kCaps},
     {"verlet", "VerletIntegrator, fixed step (accuracy=TOL: error-controlled)", 2, kCaps},
-    {"cpodes", "CPodesIntegrator (variable-order BDF/Adams); error-controlled only: needs accuracy=TOL", 0, kCaps},
+    {"cpodes", "CPodesIntegrator (variable-order BDF/Adams), error-controlled only: accuracy=TOL, default 1e-8", 0,
+     kCaps},
 };
 constexpr size_t kMethodCount = sizeof kMethods / sizeof kMethods[0];
 
@@ -116,10 +118,8 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
             return SB_ERR_INVALID;
         }
     }
-    if (which == 8 && accuracy == 0.0) {
-        std::snprintf(err, err_size, "method cpodes has no fixed step: give it accuracy=TOL");
-        return SB_ERR_INVALID;
-    }
+    if (which == 8 && accuracy == 0.0)
+        accuracy = 1e-8;  // CPodes has no fixed step: error-controlled, 1e-8 unless told
     if (scene->collider_count > 0 || scene->contact.pairs) {
         std::snprintf(err, err_size,
                       "engine simbody cannot express the scene's contacts: its compliant contact's restitution "

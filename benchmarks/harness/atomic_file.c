@@ -2,6 +2,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "atomic_file.h"
 
+#include <jansson.h>
+
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,4 +61,17 @@ void sb_atomic_abort(sb_atomic_file *af)
     af->f = NULL;
     if (af->temp_path[0])
         unlink(af->temp_path);
+}
+
+int sb_atomic_write_json(const char *path, const void *json)
+{
+    sb_atomic_file af;
+    char err[256];
+    if (sb_atomic_open(&af, path, err, sizeof err) != 0)
+        return -1;
+    if (json_dumpf((const json_t *)json, af.f, JSON_COMPACT | JSON_REAL_PRECISION(17)) != 0) {
+        sb_atomic_abort(&af);
+        return -1;
+    }
+    return sb_atomic_commit(&af, err, sizeof err);
 }

@@ -22,6 +22,10 @@ int sb_atomic_commit(sb_atomic_file *af, char *err, size_t err_size);
 /// Closes and removes the temporary file.
 void sb_atomic_abort(sb_atomic_file *af);
 
+/// Writes a jansson value (a json_t *) to path, compact with every double
+/// exact (17 digits), whole or not at all. 0 on success.
+int sb_atomic_write_json(const char *path, const void *json);
+
 #ifdef __cplusplus
 }
 #endif

@@ -203,14 +203,7 @@ static void cache_write(const char *dir, const char *path, const sb_engine *core
         json_object_set_new(root, "x", doubles_array(ref->x, TABLE_TIMES * ref->dof));
         json_object_set_new(root, "v", doubles_array(ref->v, TABLE_TIMES * ref->dof));
     }
-    sb_atomic_file af;
-    char err[256];
-    if (sb_atomic_open(&af, path, err, sizeof err) == 0) {
-        if (json_dumpf(root, af.f, JSON_COMPACT | JSON_REAL_PRECISION(17)) == 0)
-            sb_atomic_commit(&af, err, sizeof err);
-        else
-            sb_atomic_abort(&af);
-    }
+    sb_atomic_write_json(path, root); /* a cache: a file not written is computed again */
     json_decref(root);
 }
 

@@ -66,14 +66,7 @@ static void cache_write(const char *path, const sb_converged_reference *ref, con
     } else {
         json_object_set_new(root, "failure", json_string(out->text));
     }
-    sb_atomic_file af;
-    char err[256];
-    if (sb_atomic_open(&af, path, err, sizeof err) == 0) {
-        if (json_dumpf(root, af.f, JSON_COMPACT | JSON_REAL_PRECISION(17)) == 0)
-            sb_atomic_commit(&af, err, sizeof err);
-        else
-            sb_atomic_abort(&af);
-    }
+    sb_atomic_write_json(path, root); /* a cache: a file not written is computed again */
     json_decref(root);
 }
 

@@ -257,8 +257,12 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         char names[256];
         missing_capabilities(missing, names, sizeof names);
         r->status = SB_RUN_SKIPPED;
-        snprintf(r->detail, sizeof r->detail, "engine %s, method %s cannot express: %s", e->name,
-                 method, names);
+        /* a dimension the engine lacks is the reason a reader looks for first */
+        const char *only = (missing & SB_CAP_DIM3) && (e->capabilities & SB_CAP_DIM2) ? " (a 2-D engine)"
+                           : (missing & SB_CAP_DIM2) && (e->capabilities & SB_CAP_DIM3) ? " (a 3-D engine)"
+                                                                                          : "";
+        snprintf(r->detail, sizeof r->detail, "engine %s, method %s cannot express: %s%s", e->name,
+                 method, names, only);
         return 0;
     }
 
