@@ -78,6 +78,9 @@ option(STEPBENCH_ADAPTER_SIMBODY "Build the Simbody adapter" ${STEPBENCH_HAVE_SI
 find_package(benchmark QUIET)
 option(STEPBENCH_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${benchmark_FOUND})
 
+# Every adapter of the project; a suite may name one this machine left out.
+set(STEPBENCH_ALL_ADAPTERS bullet ode box2d chipmunk fcl mujoco simbody)
+
 # ---- the project ------------------------------------------------------------
 add_subdirectory(core)
 add_subdirectory(adapters)

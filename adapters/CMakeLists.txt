@@ -3,7 +3,7 @@ add_subdirectory(common)
 # Engine adapters, one plugin module each. An adapter whose library is
 # missing (or whose sources are not written yet) is left out with a status
 # line; everything else still builds and runs.
-foreach(engine IN ITEMS bullet ode box2d chipmunk fcl mujoco simbody)
+foreach(engine IN LISTS STEPBENCH_ALL_ADAPTERS)
   string(TOUPPER ${engine} ENGINE)
   if(NOT STEPBENCH_HAVE_${ENGINE})
     message(STATUS "stepbench: adapter ${engine} left out: its library was not found")

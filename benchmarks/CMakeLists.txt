@@ -23,7 +23,9 @@ add_library(stepbench_harness STATIC
   harness/machine_record.c
   harness/stability_theory.c)
 target_include_directories(stepbench_harness PUBLIC harness)
-target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L)
+string(REPLACE ";" "," STEPBENCH_ADAPTER_NAMES "${STEPBENCH_ALL_ADAPTERS}")
+target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L
+                           STEPBENCH_ADAPTERS="${STEPBENCH_ADAPTER_NAMES}")
 find_package(tinyobjloader CONFIG REQUIRED)
 target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS}
                       PRIVATE tinyobjloader::tinyobjloader_double)
@@ -45,9 +47,9 @@ target_compile_definitions(stepbench PRIVATE
 target_link_libraries(stepbench PRIVATE stepbench_harness)
 # The command finds plugins in ../plugins; build the core engine with it.
 add_dependencies(stepbench stepbench_engine_core)
-foreach(plugin IN ITEMS sb_engine_ode sb_engine_bullet sb_engine_box2d sb_engine_chipmunk sb_engine_fcl sb_engine_mujoco sb_engine_simbody)
-  if(TARGET ${plugin})
-    add_dependencies(stepbench ${plugin})
+foreach(engine IN LISTS STEPBENCH_ALL_ADAPTERS)
+  if(TARGET sb_engine_${engine})
+    add_dependencies(stepbench sb_engine_${engine})
   endif()
 endforeach()
 

@@ -171,6 +171,33 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
     }
 }
 
+TEST_F(Cli, AnAdapterThisMachineDidNotBuildIsSkippedWithTheReason)
+{
+    // Only the core's plugin: a suite naming the project's MuJoCo adapter
+    // still runs, its cases recorded as skipped, while "havok" (above) is
+    // an error — no adapter of that name exists.
+    const std::string core_only = (dir / "core_only").string();
+    fs::create_directory(core_only);
+    fs::create_symlink(STEPBENCH_PLUGIN_DIR "/sb_engine_core.so", core_only + "/sb_engine_core.so");
+    const fs::path suite = dir / "s.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "s", "groups": [{"kind": "accuracy", "scenes": ["free_fall"],
+        "engines": {"core": ["rk4"], "mujoco": ["euler", "rk4"]}, "dt": [0.01]}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string(), "--plugin-dir", core_only});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    ASSERT_EQ(by_id.size(), 3u);
+    EXPECT_STREQ(json_string_value(json_object_get(by_id["accuracy|free_fall|core|rk4|dt=0.01"], "status")), "ok");
+    for (const char *id : {"accuracy|free_fall|mujoco|euler|dt=0.01", "accuracy|free_fall|mujoco|rk4|dt=0.01"}) {
+        json_t *c = by_id[id];
+        ASSERT_NE(c, nullptr) << id;
+        EXPECT_STREQ(json_string_value(json_object_get(c, "status")), "skipped");
+        EXPECT_STREQ(json_string_value(json_object_get(c, "status_detail")),
+                     "engine mujoco is not loaded: this machine did not build its adapter (see the configure output)");
+    }
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}
+
 // A stiffness sweep on the undamped-theory oscillator: every spring gets
 // each k, the measured limit follows 2/omega = 2 sqrt(m/k) (so a 100-fold
 // k is a 10-fold smaller dt), and the theory the harness reports is that

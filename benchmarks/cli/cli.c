@@ -32,21 +32,6 @@ int sb_cli_usage(const char *command, const char *fmt, ...)
     return SB_EXIT_USAGE;
 }
 
-int sb_cli_in_list(const char *list, const char *name)
-{
-    if (!list)
-        return 1;
-    const size_t len = strlen(name);
-    for (const char *p = list; *p;) {
-        const char *comma = strchr(p, ',');
-        const size_t n = comma ? (size_t)(comma - p) : strlen(p);
-        if (n == len && strncmp(p, name, n) == 0)
-            return 1;
-        p += n + (comma ? 1 : 0);
-    }
-    return 0;
-}
-
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host)
 {
     char dir[1024];

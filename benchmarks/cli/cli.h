@@ -16,9 +16,6 @@ int sb_cli_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /// Prints "stepbench CMD: <message> (see stepbench CMD --help)"; returns SB_EXIT_USAGE.
 int sb_cli_usage(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/// 1 when `name` is one of the comma-separated names of `list` (NULL: every name).
-int sb_cli_in_list(const char *list, const char *name);
-
 /// Loads the plugin directory and the explicit plugins.
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host);
 

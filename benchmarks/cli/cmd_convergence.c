@@ -77,7 +77,7 @@ int sb_cmd_convergence(int argc, char **argv)
     }
     for (uint32_t m = 0; rc == SB_EXIT_OK && m < session.engine->engine.method_count; ++m) {
         const sb_method *method = &session.engine->engine.methods[m];
-        if (!sb_cli_in_list(methods, method->name) || (!methods && method->order <= 0))
+        if (!sb_name_in_list(methods, method->name) || (!methods && method->order <= 0))
             continue;
         sb_sweep sweep;
         if (sb_convergence_sweep(&session.engine->engine, method->name, &session.scene, base_steps, (size_t)levels, &sweep,

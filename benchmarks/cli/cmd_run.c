@@ -213,7 +213,7 @@ int sb_cmd_run(int argc, char **argv)
         read_done(out_path, &done, &done_count, &has_machine);
     size_t *todo = malloc(sizeof(size_t) * (suite.count + 1)), todo_count = 0, skipped_done = 0;
     for (size_t k = 0; k < suite.count; ++k) {
-        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !sb_cli_in_list(engines, suite.cases[k].engine))
+        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !sb_name_in_list(engines, suite.cases[k].engine))
             continue;
         int already = 0;
         for (size_t d = 0; d < done_count && !already; ++d)

@@ -34,6 +34,16 @@ static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char 
     }
 }
 
+/* The suite named an adapter this machine did not build (suite.c keeps
+ * such cases): a skip with the reason. */
+static void engine_not_loaded(sb_json *j, const sb_case *c)
+{
+    char reason[200];
+    snprintf(reason, sizeof reason,
+             "engine %s is not loaded: this machine did not build its adapter (see the configure output)", c->engine);
+    sb_case_status(j, "skipped", reason);
+}
+
 /* A suite's ["*"] for an engine with no methods of the kind (FCL steps
  * nothing) is one case, recorded as skipped with the reason. */
 static void skip_engine_without_methods(sb_json *j, const sb_case *c)
@@ -69,7 +79,7 @@ int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
         cx.scene = &s;
     }
     if (!e)
-        sb_case_status(&j, "failed", "engine not loaded");
+        engine_not_loaded(&j, c);
     else if ((c->kind->sphere_sets ? e->pair_method_count : e->method_count) == 0)
         skip_engine_without_methods(&j, c);
     else

@@ -179,3 +179,18 @@ sb_pair_output sb_host_pair_output(void)
     out.grow = grow_pairs;
     return out;
 }
+
+int sb_name_in_list(const char *list, const char *name)
+{
+    if (!list)
+        return 1;
+    const size_t len = strlen(name);
+    for (const char *p = list; *p;) {
+        const char *comma = strchr(p, ',');
+        const size_t n = comma ? (size_t)(comma - p) : strlen(p);
+        if (n == len && strncmp(p, name, n) == 0)
+            return 1;
+        p += n + (comma ? 1 : 0);
+    }
+    return 0;
+}

@@ -50,6 +50,9 @@ const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name
 
 void sb_host_close(sb_host *host);
 
+/// 1 when `name` is one of the comma-separated names of `list` (NULL: every name).
+int sb_name_in_list(const char *list, const char *name);
+
 /// An empty pair-query output whose buffer the host grows with realloc;
 /// free(out.pairs) when done.
 sb_pair_output sb_host_pair_output(void);

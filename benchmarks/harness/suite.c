@@ -13,6 +13,10 @@
 #include <string.h>
 #include <unistd.h>
 
+/* The project's adapters (STEPBENCH_ADAPTERS, from CMake): a suite may
+ * name one this machine did not build. */
+static int engine_is_known(const char *name) { return sb_name_in_list(STEPBENCH_ADAPTERS, name); }
+
 /* "accuracy and extreme": the kinds whose groups take a key. */
 static void kinds_taking(int options, char *out, size_t size)
 {
@@ -278,10 +282,26 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
             char pm[320];
             snprintf(pm, sizeof pm, "%s.%s", pe, engine);
             const sb_loaded_engine *le = sb_host_find(host, engine);
-            if (!le)
+            if (!le && !engine_is_known(engine))
                 return sb_json_fail(c, pm, "engine \"%s\" is not loaded", engine);
             if (!json_is_array(methods) || json_array_size(methods) == 0)
                 return sb_json_fail(c, pm, "expected a non-empty list of methods (or [\"*\"]), got %s", sb_json_type_name(methods));
+            if (!le) {
+                /* an adapter of this project that this machine did not build:
+                 * its cases are kept, and the worker records them as skipped */
+                for (size_t mi = 0; mi < json_array_size(methods); ++mi) {
+                    json_t *jm = json_array_get(methods, mi);
+                    char pmi[340];
+                    snprintf(pmi, sizeof pmi, "%s[%zu]", pm, mi);
+                    if (!json_is_string(jm))
+                        return sb_json_fail(c, pmi, "expected a method name, got %s", sb_json_type_name(jm));
+                    snprintf(k.engine, sizeof k.engine, "%s", engine);
+                    snprintf(k.method, sizeof k.method, "%s", json_string_value(jm));
+                    if (push_sweep(c, pmi, s, cap, &k, dts, dt_count))
+                        return -1;
+                }
+                continue;
+            }
             const sb_engine *e = &le->engine;
             const uint32_t count = kind->sphere_sets ? e->pair_method_count : e->method_count;
             const sb_method *list = kind->sphere_sets ? e->pair_methods : e->methods;
