@@ -108,10 +108,12 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
     endif()
   endforeach()
   if(TARGET sb_engine_fcl)
-    add_test(NAME memcheck.pairs.fcl.dynamic_aabb_tree
-             COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> pairs ${SCENES}/sphere_cloud_1e4.json --engine fcl
-                     --method dynamic_aabb_tree)
-    set_tests_properties(memcheck.pairs.fcl.dynamic_aabb_tree PROPERTIES LABELS valgrind TIMEOUT 600)
+    foreach(method IN ITEMS dynamic_aabb_tree spatial_hashing)
+      add_test(NAME memcheck.pairs.fcl.${method}
+               COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> pairs ${SCENES}/sphere_cloud_1e4.json --engine fcl
+                       --method ${method})
+      set_tests_properties(memcheck.pairs.fcl.${method} PROPERTIES LABELS valgrind TIMEOUT 600)
+    endforeach()
   endif()
   add_test(NAME memcheck.pairs.core.sphere_tree
            COMMAND ${MEMCHECK} $<TARGET_FILE:stepbench> pairs ${SCENES}/sphere_cloud_1e4.json --engine core

@@ -376,7 +376,7 @@ TEST_F(Cli, ListEnginesShowsEveryEngineVersionAndPrecision)
     for (size_t i = 0; i < json_array_size(engines); ++i) {
         json_t *e = json_array_get(engines, i);
         precision[json_string_value(json_object_get(e, "name"))] = json_string_value(json_object_get(e, "precision"));
-        // two methods at least: FCL, collision only, has no stepping methods but seven pair methods
+        // two methods at least: FCL, collision only, has no stepping methods but six pair methods
         EXPECT_GE(json_array_size(json_object_get(e, "methods")) + json_array_size(json_object_get(e, "pair_methods")),
                   2u);
         for (size_t m = 0; m < json_array_size(json_object_get(e, "methods")); ++m)

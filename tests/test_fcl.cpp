@@ -83,7 +83,7 @@ TEST(Fcl, IsACollisionOnlyEngine)
     EXPECT_STREQ(e.version, "0.7.0");  // FCL_VERSION of Debian 12's libfcl
     EXPECT_EQ(e.precision, SB_PRECISION_DOUBLE);
     EXPECT_EQ(e.method_count, 0u);
-    EXPECT_EQ(e.pair_method_count, 7u);
+    EXPECT_EQ(e.pair_method_count, 6u);  // DynamicAABBTreeCollisionManager_Array is left out (adapter)
     // A stepping request is answered with the reason, as a skip.
     sbtest::Scene scene("free_fall");
     sbtest::Run run(scene.s, "forces", 1e-3, 0.01, 2, "fcl");

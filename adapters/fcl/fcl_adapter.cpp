@@ -8,7 +8,10 @@
 //     at once (registerObjects) and set up: that is the build; collide()
 //     with a callback is the query. The callback sees every pair whose AABBs
 //     overlap; the exact sphere test (the core's arithmetic) filters them,
-//     so every manager answers the same set. SpatialHashing needs a cell
+//     so every manager answers the same set. DynamicAABBTreeCollisionManager_Array
+//     is left out: in FCL 0.7 its registerObjects leaks the leaf array it
+//     hands its tree (which copies it), and its registerObject reads freed
+//     memory when the node array grows (valgrind). SpatialHashing needs a cell
 //     size and the scene's bounds: twice the largest radius (a sphere spans
 //     at most two cells a side), the set's bounding box.
 //   - a mesh method: both meshes BVHModel<OBBRSS>, fcl::collide with as
@@ -39,8 +42,6 @@ using Object = fcl::CollisionObject<double>;
 const sb_method kPairMethods[] = {
     {"dynamic_aabb_tree", "DynamicAABBTreeCollisionManager (pointer tree, top-down on registerObjects)", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
-    {"dynamic_aabb_tree_array", "DynamicAABBTreeCollisionManager_Array (the same tree in one array)", 0,
-     SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"sap", "SaPCollisionManager (sweep and prune on all three axes)", 0, SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
     {"ssap", "SSaPCollisionManager (simple sweep and prune on the axis of largest variance)", 0,
      SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY},
@@ -63,11 +64,10 @@ std::unique_ptr<Manager> make_manager(size_t which, size_t n, int dim, const dou
 {
     switch (which) {
     case 0: return std::make_unique<fcl::DynamicAABBTreeCollisionManager<double>>();
-    case 1: return std::make_unique<fcl::DynamicAABBTreeCollisionManager_Array<double>>();
-    case 2: return std::make_unique<fcl::SaPCollisionManager<double>>();
-    case 3: return std::make_unique<fcl::SSaPCollisionManager<double>>();
-    case 4: return std::make_unique<fcl::IntervalTreeCollisionManager<double>>();
-    case 5: {
+    case 1: return std::make_unique<fcl::SaPCollisionManager<double>>();
+    case 2: return std::make_unique<fcl::SSaPCollisionManager<double>>();
+    case 3: return std::make_unique<fcl::IntervalTreeCollisionManager<double>>();
+    case 4: {
         fcl::Vector3<double> lo = fcl::Vector3<double>::Zero(), hi = fcl::Vector3<double>::Zero();
         double largest = 0.0;
         for (size_t i = 0; i < n; ++i) {
@@ -116,8 +116,8 @@ sb_status pairs(const char *method, size_t n, int dim, const double *c, const do
             which = m;
     if (which == kPairMethodCount) {
         std::snprintf(err, err_size,
-                      "engine fcl has no pair method \"%s\" (dynamic_aabb_tree, dynamic_aabb_tree_array, sap, ssap, "
-                      "interval_tree, spatial_hashing, naive)",
+                      "engine fcl has no pair method \"%s\" (dynamic_aabb_tree, sap, ssap, interval_tree, "
+                      "spatial_hashing, naive)",
                       method);
         return SB_ERR_INVALID;
     }
