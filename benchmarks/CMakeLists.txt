@@ -21,14 +21,15 @@ add_library(stepbench_harness STATIC
   harness/case_pairs.c
   harness/case_extreme.c
   harness/machine_record.c
-  harness/stability_theory.c)
+  harness/stability_theory.c
+  harness/spectral_radius.cpp)
 target_include_directories(stepbench_harness PUBLIC harness)
 string(REPLACE ";" "," STEPBENCH_ADAPTER_NAMES "${STEPBENCH_ALL_ADAPTERS}")
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L
                            STEPBENCH_ADAPTERS="${STEPBENCH_ADAPTER_NAMES}")
 find_package(tinyobjloader CONFIG REQUIRED)
 target_link_libraries(stepbench_harness PUBLIC stepbench_core ${CMAKE_DL_LIBS}
-                      PRIVATE tinyobjloader::tinyobjloader_double)
+                      PRIVATE tinyobjloader::tinyobjloader_double Eigen3::Eigen)
 
 add_executable(stepbench
   cli/main.c

@@ -375,14 +375,21 @@ def render(r, machines, cases, out):
         r.para("The largest dt for which a run stays bounded (finite, and within 10 × the scene size of the closed "
                "form where there is one), over the scene's duration or 2000 steps, whichever is longer; bracketed "
                "by halving and bisected to 1 %.")
-        r.para("Theory is the linear limit of DESIGN.md §2 from the scene's fastest rate: the largest "
-               "eigenvalue of M⁻¹K at the initial state (ω_max, computed by the harness), else the drag rate "
-               "c/m. An engine's method has the theory of the core stepper it integrates with, shown to "
-               "round-off by its adapter's tests and named in the basis (Bullet's, ODE's and Box2D's `forces`: "
-               "symplectic Euler; Chipmunk: symplectic Euler with positions first; MuJoCo's Euler and RK4; "
-               "Simbody's SemiExplicitEuler, ExplicitEuler and RungeKutta2); a method no core stepper matches has "
-               "none. Damping along springs is left out of the theory, so a damped scene can be stable somewhat "
-               "beyond it.")
+        r.para("Theory is the limit of the scene's damped linearisation at its initial state, "
+               "x'' = −M⁻¹K x − M⁻¹C x' (K = −∂F/∂x, C = −∂F/∂v: spring damping along the links and drag): "
+               "for an explicit stepper the largest dt at which its own one-step map on that linear system "
+               "has spectral radius ≤ 1 (for Runge–Kutta methods, |R(dt λ)| ≤ 1 for every eigenvalue λ, "
+               "which tells a weakly unstable method — no limit — from a stable one); implicit steppers are "
+               "A-stable. Coordinates the motion never leaves (every particle on one plane at rest, no "
+               "gravity across it) are left out; above 64 coordinates the top mode of M⁻¹K stands for the "
+               "scene, with its damping from the Rayleigh quotient of C. An engine's method has the theory "
+               "of the core stepper it integrates with, shown to round-off by its adapter's tests and named "
+               "in the basis (Bullet's, ODE's and Box2D's `forces`: symplectic Euler; Chipmunk: symplectic "
+               "Euler with positions first; MuJoCo's Euler and RK4; Simbody's SemiExplicitEuler, "
+               "ExplicitEuler and RungeKutta2); a method no core stepper matches has none. A measured limit "
+               "above the theory is a run whose growth was too slow to leave the bound in the run's length, "
+               "or was capped by a nonlinearity (a spring swinging through its anchor, an engine's "
+               "translation cap).")
         r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "theory (s)",
                  "measured / theory", "theory basis", "criterion"],
                 [[c["scene"], label(c), limit_cell(c),
@@ -396,8 +403,8 @@ def render(r, machines, cases, out):
     if stiff:
         r.heading("Stability against stiffness")
         r.para("The largest stable dt as every spring's k sweeps over decades (dt_max where none was found up "
-               "to it, drawn as an open marker); dashed: the linear theory of the same method "
-               "(2/ω_max for symplectic Euler and the engines' force stepping, 2√2/ω_max for RK4).")
+               "to it, drawn as an open marker); dashed: the damped linear theory of the same method, as in "
+               "the table above.")
         by_scene = defaultdict(lambda: defaultdict(list))
         for c in stiff:
             by_scene[c["scene"]][label(c)].append(c)

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <cstdio>
 #include <functional>
 #include <string>
 
@@ -95,7 +97,9 @@ TEST(StabilityTheory, LargestModeMatchesClosedForms)
         sb_linear_rates r;
         char err[256];
         EXPECT_EQ(sb_linear_rates_of(&p.s, &r, err, sizeof err), 0) << err;
-        return r.omega_max;
+        const double w = r.omega_max;
+        sb_linear_rates_free(&r);
+        return w;
     };
     EXPECT_NEAR(omega(R"({"duration": 1, "gravity": [0, 0, 0], "particles": [
         {"x": [0, 0, 0], "mass": 1, "fixed": true}, {"x": [1.5, 0, 0], "mass": 4}],
@@ -113,32 +117,152 @@ TEST(StabilityTheory, LargestModeMatchesClosedForms)
                     {"a": 2, "b": 3, "k": 50, "rest": 1}]})"), expected, 1e-4 * expected);
 }
 
-TEST(StabilityTheory, LimitsFollowTheStabilityTable)
+namespace {
+
+// One mode x'' = -w^2 x - c x' (w = 0: a decay at rate c), freed at the end.
+struct Mode {
+    sb_linear_rates r{};
+    Mode(double w, double c) { EXPECT_EQ(sb_linear_rates_modal(w, c, &r), 0); }
+    Mode(const Mode &) = delete;
+    Mode &operator=(const Mode &) = delete;
+    ~Mode() { sb_linear_rates_free(&r); }
+    sb_stability_theory of(const char *method, const char *engine = "core") const
+    {
+        return sb_stability_theory_for(engine, method, &r);
+    }
+};
+
+// The largest h with |R(h lambda)| <= 1, by bisection on the stability
+// polynomial in complex arithmetic, from below a bracket [lo, hi].
+double polynomial_limit(const std::function<std::complex<double>(std::complex<double>)> &R,
+                        std::complex<double> lambda, double lo, double hi)
 {
-    const sb_linear_rates oscillator = {10.0, 0.0}, decay = {0.0, 4.0};
-    sb_stability_theory t = sb_stability_theory_for("core", "symplectic_euler", &oscillator);
-    EXPECT_EQ(t.kind, SB_THEORY_LIMIT);
-    EXPECT_DOUBLE_EQ(t.limit_dt, 0.2);
-    t = sb_stability_theory_for("core", "rk4", &oscillator);
-    EXPECT_DOUBLE_EQ(t.limit_dt, 2.0 * std::sqrt(2.0) / 10.0);
-    EXPECT_EQ(sb_stability_theory_for("core", "euler", &oscillator).kind, SB_THEORY_NEVER);
-    EXPECT_EQ(sb_stability_theory_for("core", "bdf2", &oscillator).kind, SB_THEORY_UNCONDITIONAL);
-    t = sb_stability_theory_for("bullet", "forces", &oscillator);  // Bullet steps symplectic Euler
-    EXPECT_DOUBLE_EQ(t.limit_dt, 0.2);
-    EXPECT_EQ(sb_stability_theory_for("ode", "dball", &oscillator).kind, SB_THEORY_NONE);
-    EXPECT_DOUBLE_EQ(sb_stability_theory_for("core", "euler", &decay).limit_dt, 0.5);
-    EXPECT_DOUBLE_EQ(sb_stability_theory_for("core", "rk4", &decay).limit_dt, 2.7853 / 4.0);
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (std::abs(R(mid * lambda)) <= 1.0 ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+// The spectral radius of a 2 x 2 matrix.
+double radius2(double a, double b, double c, double d)
+{
+    const std::complex<double> tr = a + d, det = a * d - b * c, disc = std::sqrt(tr * tr - 4.0 * det);
+    return std::fmax(std::abs(0.5 * (tr + disc)), std::abs(0.5 * (tr - disc)));
+}
+
+// The largest h for which a 2 x 2 one-step matrix G(h) has radius <= 1.
+double matrix_limit(const std::function<double(double)> &radius, double lo, double hi)
+{
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (radius(mid) <= 1.0 + 1e-12 ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+}  // namespace
+
+TEST(StabilityTheory, UndampedAndDecayLimitsFollowTheStabilityTable)
+{
+    // DESIGN.md §2's table: w = 10 rad/s without damping, and a decay at 4 1/s.
+    // The theory finds each by bisection to 1e-9: held to 1e-8 relative.
+    const Mode oscillator(10.0, 0.0), decay(0.0, 4.0);
+    EXPECT_NEAR(oscillator.of("symplectic_euler").limit_dt, 0.2, 2e-9);
+    EXPECT_NEAR(oscillator.of("symplectic_euler_x_first").limit_dt, 0.2, 2e-9);
+    EXPECT_NEAR(oscillator.of("verlet").limit_dt, 0.2, 2e-9);
+    EXPECT_NEAR(oscillator.of("rk4").limit_dt, 2.0 * std::sqrt(2.0) / 10.0, 3e-9);
+    for (const char *weak : {"euler", "midpoint", "trapezoid"})
+        EXPECT_EQ(oscillator.of(weak).kind, SB_THEORY_NEVER) << weak;
+    EXPECT_EQ(oscillator.of("bdf2").kind, SB_THEORY_UNCONDITIONAL);
+    EXPECT_NEAR(decay.of("euler").limit_dt, 0.5, 5e-10);
+    EXPECT_NEAR(decay.of("symplectic_euler").limit_dt, 0.5, 5e-10);
+    EXPECT_NEAR(decay.of("rk4").limit_dt, 2.7853 / 4.0, 1e-4);  // DESIGN.md's 2.7853 has 5 digits
     // Engine methods take the theory of the core stepper their tests show
-    // they are: MuJoCo's RK4, Chipmunk's positions-first symplectic Euler,
-    // Simbody's RungeKutta2 (the trapezoid: no limit without damping) ...
-    EXPECT_DOUBLE_EQ(sb_stability_theory_for("mujoco", "rk4_forces", &oscillator).limit_dt, 2.0 * std::sqrt(2.0) / 10.0);
-    EXPECT_DOUBLE_EQ(sb_stability_theory_for("chipmunk", "forces", &oscillator).limit_dt, 0.2);
-    EXPECT_EQ(sb_stability_theory_for("simbody", "rk2", &oscillator).kind, SB_THEORY_NEVER);
+    // they are: Bullet's forces and Chipmunk (symplectic Euler, either
+    // order), MuJoCo's RK4, Simbody's RungeKutta2 (the trapezoid) ...
+    EXPECT_NEAR(oscillator.of("forces", "bullet").limit_dt, 0.2, 2e-9);
+    EXPECT_NEAR(oscillator.of("forces", "chipmunk").limit_dt, 0.2, 2e-9);
+    EXPECT_NEAR(oscillator.of("rk4_forces", "mujoco").limit_dt, 2.0 * std::sqrt(2.0) / 10.0, 3e-9);
+    EXPECT_EQ(oscillator.of("rk2", "simbody").kind, SB_THEORY_NEVER);
     // ... MuJoCo's Euler takes drag (joint damping) implicitly, its forces method explicitly ...
-    EXPECT_EQ(sb_stability_theory_for("mujoco", "euler", &decay).kind, SB_THEORY_UNCONDITIONAL);
-    EXPECT_DOUBLE_EQ(sb_stability_theory_for("mujoco", "euler_forces", &decay).limit_dt, 0.5);
+    EXPECT_EQ(decay.of("euler", "mujoco").kind, SB_THEORY_UNCONDITIONAL);
+    EXPECT_NEAR(decay.of("euler_forces", "mujoco").limit_dt, 0.5, 5e-10);
     // ... ODE's joints leave drag to symplectic Euler; an integrator no core
     // stepper matches has no theory.
-    EXPECT_DOUBLE_EQ(sb_stability_theory_for("ode", "dball", &decay).limit_dt, 0.5);
-    EXPECT_EQ(sb_stability_theory_for("simbody", "rk_merson", &oscillator).kind, SB_THEORY_NONE);
+    EXPECT_NEAR(decay.of("dball", "ode").limit_dt, 0.5, 5e-10);
+    EXPECT_EQ(oscillator.of("dball", "ode").kind, SB_THEORY_NONE);
+    EXPECT_EQ(oscillator.of("rk_merson", "simbody").kind, SB_THEORY_NONE);
+}
+
+TEST(StabilityTheory, DampedOscillatorLimitsAreTheRootsOfTheirPolynomials)
+{
+    // x'' = -w^2 x - c x' with w = 10 rad/s, c = 2 1/s (damped_oscillator:
+    // zeta = 0.1), lambda = -1 +- i sqrt(99). Each limit derived here:
+    const double w = 10.0, c = 2.0;
+    const std::complex<double> lambda(-1.0, std::sqrt(99.0));
+    const Mode mode(w, c);
+    // forward Euler: |1 + h lambda|^2 = 1 - h c + h^2 w^2 <= 1, so h <= c / w^2
+    EXPECT_NEAR(mode.of("euler").limit_dt, c / (w * w), 1e-10);
+    // midpoint and trapezoid: R = 1 + z + z^2/2, now stable up to a limit
+    const auto R2 = [](std::complex<double> z) { return 1.0 + z + z * z / 2.0; };
+    const auto R4 = [](std::complex<double> z) { return 1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0; };
+    const double h2 = polynomial_limit(R2, lambda, 1e-6, 0.3), h4 = polynomial_limit(R4, lambda, 1e-6, 0.3);
+    EXPECT_NEAR(mode.of("midpoint").limit_dt, h2, 1e-8 * h2);
+    EXPECT_NEAR(mode.of("trapezoid").limit_dt, h2, 1e-8 * h2);
+    EXPECT_NEAR(mode.of("rk4").limit_dt, h4, 1e-8 * h4);
+    // symplectic Euler, either order: trace 2 - h^2 w^2 - h c, determinant
+    // 1 - h c; the -1 crossing 1 + tr + det = 0 gives w^2 h^2 + 2 c h = 4:
+    const double hs = (-c + std::sqrt(c * c + 4.0 * w * w)) / (w * w);
+    EXPECT_NEAR(mode.of("symplectic_euler").limit_dt, hs, 1e-8 * hs);
+    EXPECT_NEAR(mode.of("symplectic_euler_x_first").limit_dt, hs, 1e-8 * hs);
+    // the core's Verlet (damping at the predicted velocity v + h a0), its
+    // 2 x 2 matrix written out here from the step's formulas:
+    const auto verlet = [&](double h) {
+        // columns: the step from (x, v) = (1, 0) and (0, 1)
+        double g[2][2];
+        for (int col = 0; col < 2; ++col) {
+            const double x = col == 0, v = col == 1, a0 = -w * w * x - c * v;
+            const double x1 = x + h * v + 0.5 * h * h * a0, vp = v + h * a0, a1 = -w * w * x1 - c * vp;
+            g[0][col] = x1;
+            g[1][col] = v + 0.5 * h * (a0 + a1);
+        }
+        return radius2(g[0][0], g[0][1], g[1][0], g[1][1]);
+    };
+    const double hv = matrix_limit(verlet, 1e-6, 0.3);
+    EXPECT_NEAR(mode.of("verlet").limit_dt, hv, 1e-8 * hv);
+    // the numbers: euler 0.02, midpoint 0.105, rk4 0.295, symplectic 0.181 (0.905 of the undamped 2/w), verlet 0.184
+    EXPECT_NEAR(hs, 0.18100, 1e-5);
+    std::printf("damped w = 10, c = 2: euler %.5f midpoint %.5f rk4 %.5f symplectic %.5f verlet %.5f\n",
+                c / (w * w), h2, h4, hs, hv);
+}
+
+TEST(StabilityTheory, AScenesLinearisationKeepsTheModesItsMotionReaches)
+{
+    // damped_oscillator moves along its spring only (y = z = 0 for every
+    // particle, at rest, no gravity: the reflections keep the motion on the
+    // line), so its transverse modes — undamped, since the spring damps
+    // along its line — are never excited: the theory is the longitudinal
+    // mode's, one coordinate, w = 10, damping 2 1/s, and forward Euler has
+    // the limit 0.02 s, not "never".
+    sbtest::Scene scene("damped_oscillator");
+    sb_linear_rates r;
+    char err[256];
+    ASSERT_EQ(sb_linear_rates_of(&scene.s, &r, err, sizeof err), 0) << err;
+    EXPECT_EQ(r.n, 1u);
+    EXPECT_NEAR(r.omega_max, 10.0, 1e-6);
+    EXPECT_NEAR(r.modal_damping, 2.0, 1e-9);
+    EXPECT_NEAR(sb_stability_theory_for("core", "euler", &r).limit_dt, 0.02, 1e-10);
+    sb_linear_rates_free(&r);
+    // the chain swings under gravity in its x-y plane: 7 free particles, 14 coordinates
+    sbtest::Scene chain("chain");
+    ASSERT_EQ(sb_linear_rates_of(&chain.s, &r, err, sizeof err), 0) << err;
+    EXPECT_EQ(r.n, 14u);
+    // symplectic Euler's limit over the whole damped linearisation is
+    // below the undamped 2/omega_max (damping shrinks its real-axis reach)
+    const sb_stability_theory t = sb_stability_theory_for("core", "symplectic_euler", &r);
+    EXPECT_EQ(t.kind, SB_THEORY_LIMIT);
+    EXPECT_LT(t.limit_dt, 2.0 / r.omega_max);
+    EXPECT_GT(t.limit_dt, 0.9 * 2.0 / r.omega_max);
+    sb_linear_rates_free(&r);
 }

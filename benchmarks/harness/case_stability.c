@@ -40,6 +40,9 @@ static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
     sb_json_string(j, t.basis);
     sb_json_key(j, "omega_max");
     sb_json_number(j, rates.omega_max);
+    sb_json_key(j, "modal_damping");
+    sb_json_number(j, rates.modal_damping);
+    sb_linear_rates_free(&rates);
 }
 
 /* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
