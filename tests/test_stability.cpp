@@ -166,7 +166,10 @@ double matrix_limit(const std::function<double(double)> &radius, double lo, doub
 TEST(StabilityTheory, UndampedAndDecayLimitsFollowTheStabilityTable)
 {
     // DESIGN.md §2's table: w = 10 rad/s without damping, and a decay at 4 1/s.
-    // The theory finds each by bisection to 1e-9: held to 1e-8 relative.
+    // The theory finds each by bisection to 1e-9 relative; the partitioned
+    // methods (symplectic Euler, Verlet) count a radius up to 1 + 1e-6 as 1
+    // (a free coordinate's defective eigenvalue 1 comes out of the solver as
+    // 1 +- sqrt(eps)), which moves a real-axis crossing by up to 1e-6 relative.
     const Mode oscillator(10.0, 0.0), decay(0.0, 4.0);
     EXPECT_NEAR(oscillator.of("symplectic_euler").limit_dt, 0.2, 2e-9);
     EXPECT_NEAR(oscillator.of("symplectic_euler_x_first").limit_dt, 0.2, 2e-9);
@@ -176,7 +179,7 @@ TEST(StabilityTheory, UndampedAndDecayLimitsFollowTheStabilityTable)
         EXPECT_EQ(oscillator.of(weak).kind, SB_THEORY_NEVER) << weak;
     EXPECT_EQ(oscillator.of("bdf2").kind, SB_THEORY_UNCONDITIONAL);
     EXPECT_NEAR(decay.of("euler").limit_dt, 0.5, 5e-10);
-    EXPECT_NEAR(decay.of("symplectic_euler").limit_dt, 0.5, 5e-10);
+    EXPECT_NEAR(decay.of("symplectic_euler").limit_dt, 0.5, 5e-7);
     EXPECT_NEAR(decay.of("rk4").limit_dt, 2.7853 / 4.0, 1e-4);  // DESIGN.md's 2.7853 has 5 digits
     // Engine methods take the theory of the core stepper their tests show
     // they are: Bullet's forces and Chipmunk (symplectic Euler, either
@@ -187,10 +190,10 @@ TEST(StabilityTheory, UndampedAndDecayLimitsFollowTheStabilityTable)
     EXPECT_EQ(oscillator.of("rk2", "simbody").kind, SB_THEORY_NEVER);
     // ... MuJoCo's Euler takes drag (joint damping) implicitly, its forces method explicitly ...
     EXPECT_EQ(decay.of("euler", "mujoco").kind, SB_THEORY_UNCONDITIONAL);
-    EXPECT_NEAR(decay.of("euler_forces", "mujoco").limit_dt, 0.5, 5e-10);
+    EXPECT_NEAR(decay.of("euler_forces", "mujoco").limit_dt, 0.5, 5e-7);
     // ... ODE's joints leave drag to symplectic Euler; an integrator no core
     // stepper matches has no theory.
-    EXPECT_NEAR(decay.of("dball", "ode").limit_dt, 0.5, 5e-10);
+    EXPECT_NEAR(decay.of("dball", "ode").limit_dt, 0.5, 5e-7);
     EXPECT_EQ(oscillator.of("dball", "ode").kind, SB_THEORY_NONE);
     EXPECT_EQ(oscillator.of("rk_merson", "simbody").kind, SB_THEORY_NONE);
 }
@@ -214,8 +217,8 @@ TEST(StabilityTheory, DampedOscillatorLimitsAreTheRootsOfTheirPolynomials)
     // symplectic Euler, either order: trace 2 - h^2 w^2 - h c, determinant
     // 1 - h c; the -1 crossing 1 + tr + det = 0 gives w^2 h^2 + 2 c h = 4:
     const double hs = (-c + std::sqrt(c * c + 4.0 * w * w)) / (w * w);
-    EXPECT_NEAR(mode.of("symplectic_euler").limit_dt, hs, 1e-8 * hs);
-    EXPECT_NEAR(mode.of("symplectic_euler_x_first").limit_dt, hs, 1e-8 * hs);
+    EXPECT_NEAR(mode.of("symplectic_euler").limit_dt, hs, 1e-6 * hs);  // 1e-6: the partitioned methods' radius tolerance
+    EXPECT_NEAR(mode.of("symplectic_euler_x_first").limit_dt, hs, 1e-6 * hs);
     // the core's Verlet (damping at the predicted velocity v + h a0), its
     // 2 x 2 matrix written out here from the step's formulas:
     const auto verlet = [&](double h) {
@@ -230,7 +233,7 @@ TEST(StabilityTheory, DampedOscillatorLimitsAreTheRootsOfTheirPolynomials)
         return radius2(g[0][0], g[0][1], g[1][0], g[1][1]);
     };
     const double hv = matrix_limit(verlet, 1e-6, 0.3);
-    EXPECT_NEAR(mode.of("verlet").limit_dt, hv, 1e-8 * hv);
+    EXPECT_NEAR(mode.of("verlet").limit_dt, hv, 1e-6 * hv);
     // the numbers: euler 0.02, midpoint 0.105, rk4 0.295, symplectic 0.181 (0.905 of the undamped 2/w), verlet 0.184
     EXPECT_NEAR(hs, 0.18100, 1e-5);
     std::printf("damped w = 10, c = 2: euler %.5f midpoint %.5f rk4 %.5f symplectic %.5f verlet %.5f\n",
@@ -264,5 +267,13 @@ TEST(StabilityTheory, AScenesLinearisationKeepsTheModesItsMotionReaches)
     EXPECT_EQ(t.kind, SB_THEORY_LIMIT);
     EXPECT_LT(t.limit_dt, 2.0 / r.omega_max);
     EXPECT_GT(t.limit_dt, 0.9 * 2.0 / r.omega_max);
+    sb_linear_rates_free(&r);
+    // stiff_chain has no damping: 2/omega_max, although its links at rest
+    // length have free (zero-stiffness, defective) transverse modes that a
+    // solver returns as 1 +- sqrt(eps) eigenvalues of the one-step map
+    sbtest::Scene stiff("stiff_chain");
+    ASSERT_EQ(sb_linear_rates_of(&stiff.s, &r, err, sizeof err), 0) << err;
+    EXPECT_NEAR(sb_stability_theory_for("core", "symplectic_euler", &r).limit_dt, 2.0 / r.omega_max,
+                1e-6 * 2.0 / r.omega_max);
     sb_linear_rates_free(&r);
 }

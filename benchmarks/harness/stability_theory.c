@@ -286,7 +286,11 @@ static void linear_accel(const void *context, const double *x, const double *v, 
     }
 }
 
-/* 1 stable, 0 not, -1 out of memory or no convergence */
+/* 1 stable, 0 not, -1 out of memory or no convergence. tol: how far
+ * above 1 a computed radius may be and still count as 1 — a free
+ * coordinate's eigenvalue 1 is defective (x moves by h v each step), and a
+ * solver returns such a pair as 1 +- sqrt(eps |G|); a real crossing of 1
+ * grows faster than that, so the limit moves by far less than tol. */
 static int stable_at(const double *k, const double *c, size_t n, const sb_stepper_info *st, double h, double tol)
 {
     const size_t N = 2 * n;
@@ -430,7 +434,7 @@ sb_stability_theory sb_stability_theory_for(const char *engine, const char *meth
                  r->omega_max);
     int never = 0;
     const double h = is(as, runge_kutta) ? runge_kutta_limit(r, st, rate, &never)
-                                         : largest_stable(r->k, r->c, r->n, st, 1e-3 / rate, 1e6 / rate, 1e-9);
+                                         : largest_stable(r->k, r->c, r->n, st, 1e-3 / rate, 1e6 / rate, 1e-6);
     if (h < 0.0) {
         snprintf(t.basis, sizeof t.basis, "the eigensolver did not converge on the %s", model);
     } else if (never || h == 0.0) {
