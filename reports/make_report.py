@@ -373,8 +373,13 @@ def render(r, machines, cases, out):
     if stab:
         r.heading("Stability limits")
         r.para("The largest dt for which a run stays bounded (finite, and within 10 × the scene size of the closed "
-               "form where there is one), over the scene's duration or 2000 steps, whichever is longer; bracketed "
-               "by halving and bisected to 1 %.")
+               "form or the converged reference), over the scene's duration or 2000 steps, whichever is longer, "
+               "and stable: the same run from a start moved by 1e-9 of the scene size stays within 1e-3 of the "
+               "scene size of it (a million-fold growth is an instability, whatever caps it); bracketed by "
+               "halving and bisected to 1 %. Where the scene's own motion amplifies perturbations (no closed "
+               "form, and its converged rk4 run fails the same test: the folding cloth) the bound alone decides, "
+               "and the criterion says so. \"capped\": the largest dt the bound alone would have accepted, and "
+               "how far its perturbation grew — a growth a nonlinearity held inside the bound.")
         r.para("Theory is the limit of the scene's damped linearisation at its initial state, "
                "x'' = −M⁻¹K x − M⁻¹C x' (K = −∂F/∂x, C = −∂F/∂v: spring damping along the links and drag): "
                "for an explicit stepper the largest dt at which its own one-step map on that linear system "
@@ -391,9 +396,11 @@ def render(r, machines, cases, out):
                "or was capped by a nonlinearity (a spring swinging through its anchor, an engine's "
                "translation cap).")
         r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "theory (s)",
-                 "measured / theory", "theory basis", "criterion"],
+                 "measured / theory", "capped", "theory basis", "criterion"],
                 [[c["scene"], label(c), limit_cell(c),
                   f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c), ratio_cell(c),
+                  f"bounded to {c['capped_dt']:.4g} s, perturbation × {c['capped_growth']:.2g}"
+                  if c.get("capped_dt") else "",
                   c.get("theory_basis", ""),
                   c.get("criterion", "") + (f"; steps failed at larger dt (first {c['step_failure']})" if c.get("step_failure") else "")]
                  for c in sorted(stab, key=lambda c: (c["scene"], label(c)))])

@@ -46,8 +46,9 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_TRUE(has(md, "| damped_oscillator | core/verlet | 1.987 | 2 | 0.1 … 0.025 |")) << md;
     // energy at the sweep's middle dt: the largest |E - E0|/|E0| and the last value
     EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.02 | 2.500e-06 | -2.500e-06 |")) << md;
-    // measured beside theory: 1.9921875 / 2 = 0.996
-    EXPECT_TRUE(has(md, "| drag_decay | core/euler | 1.992 | 2.012 | 2 | 0.996 | 2/k, k = c/m = 1 1/s |")) << md;
+    // measured beside theory: 1.9921875 / 2 = 0.996, and the capped evidence
+    EXPECT_TRUE(has(md, "| drag_decay | core/euler | 1.992 | 2.012 | 2 | 0.996 | bounded to 2.05 s, perturbation "
+                        "× 3.2e+09 | 2/k, k = c/m = 1 1/s |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/symplectic_euler | 1e+04 | 0.0195 | 0.02 | 0.975 |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/implicit_euler | 100 | > 10 | none (A-stable) | — |")) << md;
     // 1 ms at n = 1000, 4 ms at n = 2000: the fitted exponent is log2(4) = 2

@@ -198,6 +198,33 @@ TEST_F(Cli, AnAdapterThisMachineDidNotBuildIsSkippedWithTheReason)
         json_decref(kv.second);
 }
 
+TEST_F(Cli, AGrowthThatANonlinearityCapsIsNotCalledStable)
+{
+    // damped_oscillator: past symplectic Euler's damped limit (0.181 s) the
+    // oscillation grows until the particle swings through the anchor, where
+    // the radial spring caps it inside 10 x the scene size; the bound alone
+    // called it stable to 0.1904 s. A 1e-9 perturbation of the start grows
+    // a billion-fold there: the limit is the theory's, and the record keeps
+    // the capped dt and the growth as the evidence.
+    const fs::path suite = dir / "cap.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "cap", "groups": [{"kind": "stability", "scenes": ["damped_oscillator"],
+        "engines": {"core": ["symplectic_euler"]}, "dt_max": 1}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    json_t *c = by_id["stability|damped_oscillator|core|symplectic_euler|max=1"];
+    ASSERT_NE(c, nullptr);
+    const double limit = json_number_value(json_object_get(c, "limit_dt"));
+    const double theory = json_number_value(json_object_get(c, "theory_dt"));
+    EXPECT_NEAR(theory, 0.18100, 1e-5);           // (-c + sqrt(c^2 + 4 w^2)) / w^2
+    EXPECT_NEAR(limit / theory, 1.0, 0.01);        // the search's 1 % resolution
+    const double capped = json_number_value(json_object_get(c, "capped_dt"));
+    EXPECT_GT(capped, limit);                      // bounded there, yet not stable ...
+    EXPECT_GT(json_number_value(json_object_get(c, "capped_growth")), 1e6);  // ... its perturbation grew
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}
+
 // A stiffness sweep on the undamped-theory oscillator: every spring gets
 // each k, the measured limit follows 2/omega = 2 sqrt(m/k) (so a 100-fold
 // k is a 10-fold smaller dt), and the theory the harness reports is that
@@ -426,9 +453,9 @@ TEST_F(Cli, TunnellingWithAndWithoutContinuousCollisionDetection)
 TEST_F(Cli, StabilityWithoutAClosedFormIsBoundedByTheConvergedReference)
 {
     // chain has no closed form: the search bounds the error against the
-    // converged rk4 table. Symplectic Euler's limit lies just above the
-    // damped linear theory: near the limit the growth per step is slow and
-    // 2000 steps within 10 x the scene size let it pass (measured 1.04).
+    // converged rk4 table, and symplectic Euler's limit is the damped
+    // linear theory's (measured 1.005; the bound alone let a slowly
+    // growing run pass up to 1.04 — the perturbation test stops that).
     const fs::path suite = dir / "st.json", out = dir / "out.jsonl";
     std::ofstream(suite) << R"({"name": "st", "groups": [{"kind": "stability", "scenes": ["chain"],
         "engines": {"core": ["symplectic_euler"]}, "dt_max": 1}]})";
@@ -443,8 +470,7 @@ TEST_F(Cli, StabilityWithoutAClosedFormIsBoundedByTheConvergedReference)
     EXPECT_NE(criterion.find(" m) of the converged rk4 reference over the scene's duration"), std::string::npos);
     const double limit = json_number_value(json_object_get(c, "limit_dt"));
     const double theory = json_number_value(json_object_get(c, "theory_dt"));
-    EXPECT_GE(limit / theory, 0.99) << limit << " vs " << theory;
-    EXPECT_LE(limit / theory, 1.06) << limit << " vs " << theory;
+    EXPECT_NEAR(limit / theory, 1.0, 0.03) << limit << " vs " << theory;  // the issue's +-3 %
     for (auto &kv : by_id)
         json_decref(kv.second);
 }

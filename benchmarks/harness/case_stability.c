@@ -58,14 +58,55 @@ typedef struct converged_bound {
     double bound;  /* 10 x the scene size of the table */
 } converged_bound;
 
-static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, const converged_bound *cb,
-                   char *why, size_t why_size, char *step_failure, size_t step_failure_size)
+/* Samples a run keeps for the perturbation test (closed-form scenes; on a
+ * converged table the table's times are used). */
+#define GROWTH_SAMPLES 41
+/* The perturbation, and how far it may grow: 1e-9 of the scene size on
+ * every coordinate the motion can reach; a stable run keeps two such
+ * neighbours within a few times that (the difference follows the linear
+ * dynamics, which decay or oscillate), an unstable one multiplies it by
+ * its growth per step until a nonlinearity caps both runs — then they are
+ * O(the scene size) apart. 1e-3 of the scene size is a 1e6-fold growth. */
+#define PERTURBATION 1e-9
+#define GROWN 1e-3
+
+/* A copy of the scene with every free particle moved by `delta` along the
+ * axes its motion can reach (signs varying so no mode is missed); the
+ * particles array is the copy's own. NULL when out of memory. */
+static sb_particle *perturbed_particles(const sb_scene *s, double delta)
 {
+    sb_particle *p = malloc(sizeof(sb_particle) * (s->particle_count + 1));
+    if (!p)
+        return NULL;
+    memcpy(p, s->particles, sizeof(sb_particle) * s->particle_count);
+    for (size_t i = 0; i < s->particle_count; ++i) {
+        if (p[i].fixed)
+            continue;
+        for (int d = 0; d < s->dim; ++d)
+            if (!sb_scene_axis_is_flat(s, d))
+                p[i].x[d] += delta * (0.5 + 0.5 * sin(1.0 + 3.0 * (double)i + (double)d));
+    }
+    return p;
+}
+
+/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
+ * -1 when the case cannot run (why says so). A step that fails part-way
+ * (an implicit solve not converging at a large dt) means the method cannot
+ * take that step: not bounded, and the first such reason is kept in
+ * step_failure so the record says the limit was set by it. A run that
+ * stays inside the bound while a 1e-9 perturbation of it grows a
+ * million-fold is not stable but capped: 0, and *capped says by how much
+ * it grew (relative to the scene size). */
+static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, const converged_bound *cb,
+                   int growth_test, char *why, size_t why_size, char *step_failure, size_t step_failure_size,
+                   double *capped)
+{
+    *capped = 0.0;
     const double steps = fmax(2000.0, ceil(s->duration / dt));
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
     cfg.duration = steps * dt;
-    cfg.samples = 0;
+    cfg.samples = GROWTH_SAMPLES;
     /* against a converged table: the same run, sampled where it meets the
      * table (all within the scene's duration, so within this run) */
     sb_reference_times times;
@@ -100,6 +141,30 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
             verdict = max_pos <= cb->bound;
         }
     }
+    if (verdict == 1 && growth_test) {
+        /* the same run from a neighbouring start: does the difference grow? */
+        const double size = r.scene_size > 0.0 ? r.scene_size : 1.0;
+        sb_scene near = *s;
+        near.particles = perturbed_particles(s, PERTURBATION * size);
+        sb_run_result q;
+        if (!near.particles) {
+            snprintf(why, why_size, "out of memory for the perturbed scene");
+            verdict = -1;
+        } else if (sb_simulate(e, method, &near, &cfg, &q, err, sizeof err) != 0) {
+            snprintf(why, why_size, "%s", err);
+            verdict = -1;
+        } else {
+            double apart = q.status == SB_RUN_OK ? 0.0 : INFINITY;
+            for (size_t k = 0; k < r.sample_count && k < q.sample_count && isfinite(apart); ++k)
+                apart = fmax(apart, sb_max_particle_error(r.x + k * r.dof, q.x + k * q.dof, s->particle_count, s->dim));
+            if (!(apart <= GROWN * size)) {
+                *capped = apart / size;
+                verdict = 0;
+            }
+            sb_run_result_free(&q);
+        }
+        free(near.particles);
+    }
     sb_run_result_free(&r);
     return verdict;
 }
@@ -131,8 +196,35 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
             snprintf(criterion, sizeof criterion, "finite (no closed form, no converged reference: %s)", err);
         }
     }
+    /* the largest dt whose run stayed inside the bound while a perturbation
+     * of it grew: what the bound alone would have called stable */
+    double capped = 0.0, capped_dt = 0.0, capped_growth = 0.0;
+#define NOTE_CAPPED(at)                                                                                            \
+    do {                                                                                                           \
+        if (capped > 0.0 && (at) > capped_dt)                                                                      \
+            capped_dt = (at), capped_growth = capped;                                                              \
+    } while (0)
+    /* The perturbation test tells a capped growth from a stable run only
+     * where the scene's own motion does not amplify a perturbation: a
+     * closed form (linear or smooth motion), or a converged table whose rk4
+     * run keeps a perturbed neighbour close. A folding cloth amplifies it
+     * physically; there the bound alone decides, and the criterion says so. */
+    int growth_test = sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE;
+    if (!growth_test && cb.ref) {
+        double ignored = 0.0;
+        const converged_bound none = {NULL, NULL, 0.0};
+        const sb_loaded_engine *core = sb_host_find(host, "core");
+        growth_test = core && bounded(&core->engine, "rk4", s, cb.ref->dt, &none, 1, err, sizeof err, step_failure,
+                                      sizeof step_failure, &ignored) == 1;
+        step_failure[0] = '\0';
+    }
+    strncat(criterion,
+            growth_test ? "; and a 1e-9 perturbation of the start grows less than a million-fold"
+                        : "; no perturbation test (the scene's own motion amplifies perturbations)",
+            sizeof criterion - strlen(criterion) - 1);
     double hi = sb_case_whole_step(s->duration, c->dt_max), lo = 0.0;
-    int b = bounded(e, c->method, s, hi, &cb, err, sizeof err, step_failure, sizeof step_failure);
+    int b = bounded(e, c->method, s, hi, &cb, growth_test, err, sizeof err, step_failure, sizeof step_failure, &capped);
+    NOTE_CAPPED(hi);
     if (b < 0) {
         sb_case_status(j, strstr(err, "cannot express") ? "skipped" : "failed", err);
     } else if (b == 1) {
@@ -145,14 +237,16 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
     } else {
         int runs = 1;
         for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
-            b = bounded(e, c->method, s, lo, &cb, err, sizeof err, step_failure, sizeof step_failure);
+            b = bounded(e, c->method, s, lo, &cb, growth_test, err, sizeof err, step_failure, sizeof step_failure, &capped);
+            NOTE_CAPPED(lo);
             if (b != 0)
                 break;
             hi = lo;
         }
         while (b == 1 && (hi - lo) > 0.01 * lo) {
             const double mid = 0.5 * (lo + hi);
-            const int bm = bounded(e, c->method, s, mid, &cb, err, sizeof err, step_failure, sizeof step_failure);
+            const int bm = bounded(e, c->method, s, mid, &cb, growth_test, err, sizeof err, step_failure, sizeof step_failure, &capped);
+            NOTE_CAPPED(mid);
             ++runs;
             if (bm < 0) {
                 b = -1;
@@ -179,9 +273,17 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
                 sb_json_key(j, "step_failure");  /* the limit is where steps stop succeeding */
                 sb_json_string(j, step_failure);
             }
+            if (capped_dt > 0.0) {
+                /* the evidence: inside the bound, but not stable */
+                sb_json_key(j, "capped_dt");
+                sb_json_number(j, capped_dt);
+                sb_json_key(j, "capped_growth");
+                sb_json_number(j, capped_growth / PERTURBATION);
+            }
             write_theory(j, c, s);
         }
     }
+#undef NOTE_CAPPED
     if (cb.ref)
         sb_converged_reference_free(&table);
 }

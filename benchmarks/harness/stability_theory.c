@@ -96,7 +96,7 @@ static void product_c(sb_system *sys, const double *x0, const double *e, const d
  * scene onto itself, so the motion stays in the plane and the modes along
  * the axis are never excited — the transverse, undamped swing of a spring
  * that moves only along its line. Those coordinates are left out. */
-static int axis_is_flat(const sb_scene *s, int d)
+int sb_scene_axis_is_flat(const sb_scene *s, int d)
 {
     if (s->collider_count > 0 || s->gravity[d] != 0.0 || s->particle_count == 0)
         return 0;
@@ -155,7 +155,7 @@ int sb_linear_rates_of(const sb_scene *scene, sb_linear_rates *rates, char *err,
         snprintf(err, err_size, "out of memory for the linearisation of %zu coordinates", dof);
     int flat[3] = {0, 0, 0};
     for (int axis = 0; axis < (int)d; ++axis)
-        flat[axis] = axis_is_flat(scene, axis);
+        flat[axis] = sb_scene_axis_is_flat(scene, axis);
     for (size_t i = 0; rc == 0 && i < dof; ++i) {
         x0[i] = sb_system_positions(sys)[i];
         if (!fixed[i / d] && !flat[i % d])

@@ -32,6 +32,11 @@ typedef struct sb_stability_theory {
 
 enum { SB_THEORY_NONE = 0, SB_THEORY_LIMIT = 1, SB_THEORY_UNCONDITIONAL = 2, SB_THEORY_NEVER = 3 };
 
+/// 1 when the motion never leaves the plane x[axis] = const: every particle
+/// starts on it at rest, gravity has no component along the axis and there
+/// are no colliders (the reflection about the plane maps the scene onto itself).
+int sb_scene_axis_is_flat(const sb_scene *scene, int axis);
+
 /// The scene's linearisation; 0 on success, -1 with a message in err.
 /// Free it with sb_linear_rates_free.
 int sb_linear_rates_of(const sb_scene *scene, sb_linear_rates *rates, char *err, size_t err_size);
