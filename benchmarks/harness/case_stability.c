@@ -45,11 +45,6 @@ static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
     sb_linear_rates_free(&rates);
 }
 
-/* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
- * -1 when the case cannot run (why says so). A step that fails part-way
- * (an implicit solve not converging at a large dt) means the method cannot
- * take that step: not bounded, and the first such reason is kept in
- * step_failure so the record says the limit was set by it. */
 /* For a scene without a closed form: the converged rk4 table the bound is
  * checked against over the scene's duration (NULL ref: finiteness only). */
 typedef struct converged_bound {
@@ -169,18 +164,46 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
     return verdict;
 }
 
+/* One limit search: what every trial run needs, and what the trials
+ * found along the way. */
+typedef struct search {
+    const sb_engine *e;
+    const char *method;
+    const sb_scene *s;
+    const converged_bound *cb;
+    int growth_test;             /* the perturbation test applies to this scene */
+    char why[512];               /* why a trial could not run */
+    char step_failure[512];      /* the first step that failed, if any */
+    double capped_dt;            /* the largest dt the bound alone accepted while its perturbation grew */
+    double capped_growth;        /* and how far it grew, relative to the scene size */
+} search;
+
+/* One trial at dt: bounded() of the case, the capped evidence kept. */
+static int try_dt(search *sr, double dt)
+{
+    double capped = 0.0;
+    const int b = bounded(sr->e, sr->method, sr->s, dt, sr->cb, sr->growth_test, sr->why, sizeof sr->why,
+                          sr->step_failure, sizeof sr->step_failure, &capped);
+    if (capped > 0.0 && dt > sr->capped_dt) {
+        sr->capped_dt = dt;
+        sr->capped_growth = capped;
+    }
+    return b;
+}
+
 /* The largest stable dt of a case (stability and stiffness kinds): from
  * dt_max down by halves until a run stays bounded, then bisected to 1 %. */
 static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, const sb_case *c, const sb_scene *s)
 {
-    char err[512], step_failure[512] = "", criterion[640];
+    char err[512], criterion[640];
     /* The bound of DESIGN.md §6: against the closed form (sb_simulate checks
      * it), else against the converged reference over the scene's duration,
      * else finiteness alone, and the criterion says which. */
     sb_reference closed;
     sb_converged_reference table;
     converged_bound cb = {NULL, NULL, 0.0};
-    if (sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE) {
+    const int closed_form = sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE;
+    if (closed_form) {
         snprintf(criterion, sizeof criterion, "finite and within 10 x the scene size of the closed form");
     } else if (s->reference == SB_REFERENCE_NONE) {
         snprintf(criterion, sizeof criterion, "finite (the scene turns references off: divergence only)");
@@ -196,37 +219,26 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
             snprintf(criterion, sizeof criterion, "finite (no closed form, no converged reference: %s)", err);
         }
     }
-    /* the largest dt whose run stayed inside the bound while a perturbation
-     * of it grew: what the bound alone would have called stable */
-    double capped = 0.0, capped_dt = 0.0, capped_growth = 0.0;
-#define NOTE_CAPPED(at)                                                                                            \
-    do {                                                                                                           \
-        if (capped > 0.0 && (at) > capped_dt)                                                                      \
-            capped_dt = (at), capped_growth = capped;                                                              \
-    } while (0)
     /* The perturbation test tells a capped growth from a stable run only
      * where the scene's own motion does not amplify a perturbation: a
      * closed form (linear or smooth motion), or a converged table whose rk4
      * run keeps a perturbed neighbour close. A folding cloth amplifies it
      * physically; there the bound alone decides, and the criterion says so. */
-    int growth_test = sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE;
-    if (!growth_test && cb.ref) {
-        double ignored = 0.0;
+    search sr = {e, c->method, s, &cb, closed_form, "", "", 0.0, 0.0};
+    if (!closed_form && cb.ref) {
         const converged_bound none = {NULL, NULL, 0.0};
         const sb_loaded_engine *core = sb_host_find(host, "core");
-        growth_test = core && bounded(&core->engine, "rk4", s, cb.ref->dt, &none, 1, err, sizeof err, step_failure,
-                                      sizeof step_failure, &ignored) == 1;
-        step_failure[0] = '\0';
+        search reference = {core ? &core->engine : NULL, "rk4", s, &none, 1, "", "", 0.0, 0.0};
+        sr.growth_test = core && try_dt(&reference, cb.ref->dt) == 1;
     }
     strncat(criterion,
-            growth_test ? "; and a 1e-9 perturbation of the start grows less than a million-fold"
-                        : "; no perturbation test (the scene's own motion amplifies perturbations)",
+            sr.growth_test ? "; and a 1e-9 perturbation of the start grows less than a million-fold"
+                           : "; no perturbation test (the scene's own motion amplifies perturbations)",
             sizeof criterion - strlen(criterion) - 1);
     double hi = sb_case_whole_step(s->duration, c->dt_max), lo = 0.0;
-    int b = bounded(e, c->method, s, hi, &cb, growth_test, err, sizeof err, step_failure, sizeof step_failure, &capped);
-    NOTE_CAPPED(hi);
+    int b = try_dt(&sr, hi);
     if (b < 0) {
-        sb_case_status(j, strstr(err, "cannot express") ? "skipped" : "failed", err);
+        sb_case_status(j, strstr(sr.why, "cannot express") ? "skipped" : "failed", sr.why);
     } else if (b == 1) {
         sb_case_status(j, "ok", "bounded at dt_max: the limit is above it");
         sb_json_key(j, "limit_dt");
@@ -237,16 +249,14 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
     } else {
         int runs = 1;
         for (lo = hi / 2.0; lo > 1e-9; lo /= 2.0, ++runs) {
-            b = bounded(e, c->method, s, lo, &cb, growth_test, err, sizeof err, step_failure, sizeof step_failure, &capped);
-            NOTE_CAPPED(lo);
+            b = try_dt(&sr, lo);
             if (b != 0)
                 break;
             hi = lo;
         }
         while (b == 1 && (hi - lo) > 0.01 * lo) {
             const double mid = 0.5 * (lo + hi);
-            const int bm = bounded(e, c->method, s, mid, &cb, growth_test, err, sizeof err, step_failure, sizeof step_failure, &capped);
-            NOTE_CAPPED(mid);
+            const int bm = try_dt(&sr, mid);
             ++runs;
             if (bm < 0) {
                 b = -1;
@@ -258,7 +268,7 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
                 hi = mid;
         }
         if (b != 1) {
-            sb_case_status(j, "failed", b < 0 ? err : "not bounded down to dt = 1e-9 s");
+            sb_case_status(j, "failed", b < 0 ? sr.why : "not bounded down to dt = 1e-9 s");
         } else {
             sb_case_status(j, "ok", "");
             sb_json_key(j, "limit_dt");
@@ -269,21 +279,20 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
             sb_json_string(j, criterion);
             sb_json_key(j, "runs");
             sb_json_integer(j, runs);
-            if (*step_failure) {
+            if (*sr.step_failure) {
                 sb_json_key(j, "step_failure");  /* the limit is where steps stop succeeding */
-                sb_json_string(j, step_failure);
+                sb_json_string(j, sr.step_failure);
             }
-            if (capped_dt > 0.0) {
+            if (sr.capped_dt > 0.0) {
                 /* the evidence: inside the bound, but not stable */
                 sb_json_key(j, "capped_dt");
-                sb_json_number(j, capped_dt);
+                sb_json_number(j, sr.capped_dt);
                 sb_json_key(j, "capped_growth");
-                sb_json_number(j, capped_growth / PERTURBATION);
+                sb_json_number(j, sr.capped_growth / PERTURBATION);
             }
             write_theory(j, c, s);
         }
     }
-#undef NOTE_CAPPED
     if (cb.ref)
         sb_converged_reference_free(&table);
 }
