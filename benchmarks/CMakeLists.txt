@@ -42,6 +42,7 @@ add_executable(stepbench
   cli/cmd_pairs.c
   cli/cmd_mesh_query.c
   cli/cmd_run.c
+  cli/run_pool.c
   cli/cmd_report.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

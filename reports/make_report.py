@@ -77,6 +77,37 @@ def theory_cell(c):
     return {"unconditional": "none (A-stable)", "never": "unstable undamped"}.get(kind, "—")
 
 
+def timing_ms(c, *keys):
+    """A case's time in ms (its median; for several keys, their sum) and the
+    fastest and slowest of its repeats (each repeat's sum of the keys)."""
+    median = sum(c[k] for k in keys) / 1e6
+    lists = [c.get(k + "_repeats") for k in keys]
+    if all(lists):
+        totals = [sum(v) / 1e6 for v in zip(*lists)]
+    elif all(k + "_min" in c for k in keys):  # a file from before every repeat was kept
+        totals = [sum(c[k + "_min"] for k in keys) / 1e6, sum(c[k + "_max"] for k in keys) / 1e6]
+    else:
+        totals = [median]
+    return median, min(totals), max(totals)
+
+
+def repeats_cell(c):
+    """How many repeats a time rests on, and the runs back to back in each."""
+    inner = c.get("inner_runs", 1)
+    return f"{c.get('repeats', 1)} × {inner}" if inner > 1 else f"{c.get('repeats', 1)}"
+
+
+def timing_note(timed):
+    """One sentence: what the times of these cases rest on."""
+    repeats = sorted({c.get("repeats", 1) for c in timed})
+    counts = f"{repeats[0]}" if len(repeats) == 1 else f"{repeats[0]} to {repeats[-1]}"
+    return (f"Each time is the median of {counts} timed repeats per case (the repeats column), with a bar from the "
+            "fastest to the slowest repeat. The cases a group compares at one point were timed together: each "
+            "warmed up once untimed, then repeat r of every case before repeat r + 1 of any, so drift on the "
+            "machine spreads over all of them. A run under 5 ms is run back to back until a repeat lasts 5 ms "
+            "(repeats × inner runs); its time is one run's.")
+
+
 def label(c):
     options = "".join(f" {k}={v}" for k, v in (c.get("options") or {}).items())
     return f"{c['engine']}/{c['method']}{options}"
@@ -263,14 +294,14 @@ def render(r, machines, cases, out):
     acc = defaultdict(lambda: defaultdict(list))
     for c in cases:
         if c.get("kind") == "accuracy" and c.get("status") == "ok" and c.get("max_pos") is not None:
-            acc[c["scene"]][label(c)].append((c["wall_ns"] / 1e6, c["max_pos"], c["dt"]))
+            acc[c["scene"]][label(c)].append((*timing_ms(c, "wall_ns"), c["max_pos"], c["dt"]))
     if acc:
         r.heading("Error against run time")
         r.para("Max position error against the scene's reference (its closed form, or where it has none the "
                "core's rk4 at a step that halving changes by less than 1e-10 of the scene size; the table below "
-               "says which), against the wall time of the stepping loop (median over repeats), one curve per "
-               "engine/method traced by dt; the Pareto front (no other point both faster and more accurate) is "
-               "the dashed line.")
+               "says which), against the wall time of the stepping loop, one curve per engine/method traced by "
+               "dt; the Pareto front (no other point both faster and more accurate) is the dashed line. "
+               + timing_note([c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"]))
         references, checks = {}, {}
         for c in cases:
             if c.get("kind") == "accuracy" and c.get("reference"):
@@ -289,12 +320,15 @@ def render(r, machines, cases, out):
             fig, ax = plt.subplots(figsize=(7, 4.5))
             everything = []
             for i, (name, pts) in enumerate(sorted(curves.items())):
-                pts.sort(key=lambda p: -p[2])
-                ax.loglog([p[0] for p in pts], [p[1] for p in pts], style(name), label=name, markersize=4,
-                          color=COLOURS(i % 20))
-                for t, e, dt in pts:
+                pts.sort(key=lambda p: -p[4])
+                ax.errorbar([p[0] for p in pts], [p[3] for p in pts],
+                            xerr=[[p[0] - p[1] for p in pts], [p[2] - p[0] for p in pts]], fmt=style(name),
+                            label=name, markersize=4, color=COLOURS(i % 20), elinewidth=0.8, capsize=2)
+                for t, _, _, e, dt in pts:
                     ax.annotate(f"{dt:.2g}", (t, e), fontsize=6, alpha=0.6)
-                everything += [(p[0], p[1]) for p in pts]
+                everything += [(p[0], p[3]) for p in pts]
+            ax.set_xscale("log")
+            ax.set_yscale("log")
             front = pareto(everything)
             ax.loglog([p[0] for p in front], [p[1] for p in front], "k--", linewidth=1, label="Pareto front")
             ax.set_xlabel("wall time of the stepping loop (ms)")
@@ -302,9 +336,9 @@ def render(r, machines, cases, out):
             ax.set_title(scene)
             ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
             r.figure(fig, f"accuracy_{scene}", f"{scene}: error against run time")
-        r.table(["scene", "engine/method", "dt (s)", "max error (m)", "wall (ms)", "spread (ms)"],
-                [[c["scene"], label(c), f"{c['dt']:.3g}", f"{c['max_pos']:.3e}", f"{c['wall_ns'] / 1e6:.3f}",
-                  f"{c['wall_ns_min'] / 1e6:.3f}–{c['wall_ns_max'] / 1e6:.3f}"]
+        r.table(["scene", "engine/method", "dt (s)", "max error (m)", "wall (ms)", "spread (ms)", "repeats"],
+                [[c["scene"], label(c), f"{c['dt']:.3g}", f"{c['max_pos']:.3e}", f"{timing_ms(c, 'wall_ns')[0]:.3f}",
+                  "{1:.3f}–{2:.3f}".format(*timing_ms(c, "wall_ns")), repeats_cell(c)]
                  for c in sorted((c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"
                                   and c.get("max_pos") is not None),
                                  key=lambda c: (c["scene"], label(c), -c["dt"]))])
@@ -445,24 +479,32 @@ def render(r, machines, cases, out):
     pairs = defaultdict(list)
     for c in cases:
         if c.get("kind") == "pairs" and c.get("status") == "ok":
-            pairs[f"{label(c)} ({c['dim']}-D)"].append((c["n"], (c["build_ns"] + c["query_ns"]) / 1e6, c))
+            pairs[f"{label(c)} ({c['dim']}-D)"].append((c["n"], timing_ms(c, "build_ns", "query_ns"), c))
     if pairs:
         r.heading("Pair queries")
+        r.para("Build + query time of each pair method on a uniform sphere cloud against n. "
+               + timing_note([c for c in cases if c.get("kind") == "pairs" and c.get("status") == "ok"]))
         fig, ax = plt.subplots(figsize=(7, 4.5))
         rows = []
         for i, (name, pts) in enumerate(sorted(pairs.items())):
-            pts.sort()
-            slope = fit_slope([p[0] for p in pts], [p[1] for p in pts]) if len(pts) > 1 else float("nan")
-            ax.loglog([p[0] for p in pts], [p[1] for p in pts], style(name), markersize=4, color=COLOURS(i % 20),
-                      label=f"{name}, exponent {slope:.2f}" if not math.isnan(slope) else name)
-            for n, ms, c in pts:
-                rows.append([name, n, f"{c['build_ns'] / 1e6:.3f}", f"{c['query_ns'] / 1e6:.3f}", c["pairs"],
+            pts.sort(key=lambda p: p[0])
+            slope = fit_slope([p[0] for p in pts], [p[1][0] for p in pts]) if len(pts) > 1 else float("nan")
+            ax.errorbar([p[0] for p in pts], [p[1][0] for p in pts],
+                        yerr=[[p[1][0] - p[1][1] for p in pts], [p[1][2] - p[1][0] for p in pts]], fmt=style(name),
+                        markersize=4, color=COLOURS(i % 20), elinewidth=0.8, capsize=2,
+                        label=f"{name}, exponent {slope:.2f}" if not math.isnan(slope) else name)
+            for n, (ms, fastest, slowest), c in pts:
+                rows.append([name, n, f"{c['build_ns'] / 1e6:.3f}", f"{c['query_ns'] / 1e6:.3f}",
+                             f"{fastest:.3f}–{slowest:.3f}", repeats_cell(c), c["pairs"],
                              f"{slope:.2f}" if not math.isnan(slope) else "—"])
+        ax.set_xscale("log")
+        ax.set_yscale("log")
         ax.set_xlabel("spheres n")
         ax.set_ylabel("build + query (ms)")
         ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
         r.figure(fig, "pairs", "pair-query time against n")
-        r.table(["engine/method", "n", "build (ms)", "query (ms)", "pairs", "fitted exponent"], rows)
+        r.table(["engine/method", "n", "build (ms)", "query (ms)", "build + query spread (ms)", "repeats", "pairs",
+                 "fitted exponent"], rows)
 
     # extreme cases: every outcome is a result
     extreme = [c for c in cases if c.get("kind") == "extreme"]

@@ -42,7 +42,11 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     const std::string md = slurp(out / "README.md");
     EXPECT_TRUE(has(md, "| Test CPU 9000 | 2 | 24.0 | gcc 12.2.0 |")) << md;
     EXPECT_TRUE(has(md, "Cases ran one at a time")) << md;  // the fixture's record has no --jobs above 1
-    EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.400–2.600 |")) << md;
+    // times: the median, the fastest to the slowest repeat, repeats × inner runs (a file from before
+    // every repeat was kept still reads, from its min and max)
+    EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.400–2.600 | 3 |")) << md;
+    EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.02 | 2.000e-06 | 1.250 | 1.200–1.300 | 3 × 4 |")) << md;
+    EXPECT_TRUE(has(md, "Each time is the median of 3 timed repeats per case")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/verlet | 1.987 | 2 | 0.1 … 0.025 |")) << md;
     // energy at the sweep's middle dt: the largest |E - E0|/|E0| and the last value
     EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.02 | 2.500e-06 | -2.500e-06 |")) << md;
@@ -52,7 +56,9 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_TRUE(has(md, "| damped_oscillator | core/symplectic_euler | 1e+04 | 0.0195 | 0.02 | 0.975 |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/implicit_euler | 100 | > 10 | none (A-stable) | — |")) << md;
     // 1 ms at n = 1000, 4 ms at n = 2000: the fitted exponent is log2(4) = 2
-    EXPECT_TRUE(has(md, "| core/sphere_tree (3-D) | 2000 | 1.000 | 3.000 | 3650 | 2.00 |")) << md;
+    // and the spread of build + query per repeat: 4.0, 4.2 and 4.0 ms
+    EXPECT_TRUE(has(md, "| core/sphere_tree (3-D) | 2000 | 1.000 | 3.000 | 4.000–4.200 | 3 | 3650 | 2.00 |")) << md;
+    EXPECT_TRUE(has(md, "| core/sphere_tree (3-D) | 1000 | 0.250 | 0.750 | 1.000–1.000 | 3 | 1809 | 2.00 |")) << md;
     // problem cases with their reasons; | in case ids escaped for Markdown
     EXPECT_TRUE(has(md, "| accuracy\\|spring_oscillator\\|box2d\\|forces\\|dt=0.01 | skipped | box2d is 2-D; "
                         "the scene is 3-D |")) << md;

@@ -74,6 +74,11 @@ TEST_F(Cli, CrashesAndHangsAreRecordedAndTheSuiteGoesOn)
     EXPECT_EQ(cases.find("accuracy|free_fall|core|rk4|dt=0.01")->second, "ok");
     EXPECT_NE(slurp(results).find("worker killed by signal 11 (Segmentation fault)"), std::string::npos);
     EXPECT_NE(slurp(results).find("no result within 2 s; the worker was killed"), std::string::npos);
+    // the three are one timing set: its worker died on the first, and each ran again alone
+    EXPECT_NE(r.err.find("a worker timing 3 cases together ended early (worker killed by signal 11 "
+                         "(Segmentation fault)); running the 3 left one at a time"),
+              std::string::npos)
+        << r.err;
 }
 
 TEST_F(Cli, ARunKilledMidwayAndResumedRecordsEveryCaseOnce)

@@ -1,5 +1,5 @@
-/* The accuracy kind: one run at one dt, timed over the repeats (median,
- * min and max of the stepping loop), its error against the closed form or
+/* The accuracy kind: one run at one dt, timed over the repeats (every
+ * repeat's time of the stepping loop, with median, min and max), its error against the closed form or
  * the converged rk4 reference, and the energy against time of a
  * conservative scene. */
 #include "case_common.h"
@@ -88,41 +88,96 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
     sb_run_result_free(&r);
 }
 
-static void run_accuracy(const sb_case_context *cx)
+/* What an accuracy case keeps between its warm-up, its timed repeats and
+ * its record (case_kind.h, sb_case_timing). */
+typedef struct accuracy_state {
+    const sb_case *c;
+    const sb_engine *e;
+    const sb_scene *s;
+    sb_option options[8];
+    size_t option_count;
+    double dt;
+    int failed;          /* a run could not be made: err says why */
+    char err[1024];
+    sb_run_result r;     /* the warm-up's: status and errors of the record */
+    int inner;           /* runs per repeat */
+    sb_case_times walls; /* the stepping loop's time of one run, per repeat */
+} accuracy_state;
+
+static int simulate_once(accuracy_state *a, sb_run_result *r)
 {
+    sb_run_config cfg = sb_run_config_default();
+    cfg.dt = a->dt;
+    cfg.samples = 0;
+    cfg.options = a->options;
+    cfg.option_count = a->option_count;
+    return sb_simulate(a->e, a->c->method, a->s, &cfg, r, a->err, sizeof a->err);
+}
+
+static void *accuracy_begin(const sb_case_context *cx)
+{
+    accuracy_state *a = calloc(1, sizeof *a);
+    if (!a)
+        return NULL;
+    a->c = cx->c;
+    a->e = cx->engine;
+    a->s = cx->scene;
+    a->option_count = sb_case_options(cx->c, a->options);
+    a->dt = sb_case_whole_step(cx->scene->duration, cx->c->dt);
+    if (sb_case_times_init(&a->walls, cx->c->repeats) != 0) {
+        a->failed = 1;
+        snprintf(a->err, sizeof a->err, "out of memory for %d repeats", cx->c->repeats);
+    } else if (simulate_once(a, &a->r) != 0) {
+        a->failed = 1;
+    } else {
+        a->inner = sb_case_inner_runs(a->r.wall_ns);
+        if (a->r.status != SB_RUN_OK) /* a run that ends early is not repeated: its one time is the warm-up's */
+            sb_case_times_add(&a->walls, a->r.wall_ns, 1), a->inner = 1;
+    }
+    return a;
+}
+
+static int accuracy_repeat(void *state)
+{
+    accuracy_state *a = state;
+    if (a->failed || a->r.status != SB_RUN_OK || a->walls.count >= a->c->repeats)
+        return 0;
+    uint64_t total = 0;
+    for (int k = 0; k < a->inner; ++k) {
+        sb_run_result r;
+        if (simulate_once(a, &r) != 0) {
+            a->failed = 1;
+            return 0;
+        }
+        total += r.wall_ns;
+        const sb_run_status status = r.status;
+        sb_run_result_free(&r);
+        if (status != a->r.status) {
+            a->failed = 1;
+            snprintf(a->err, sizeof a->err, "repeat %d ended %s where the warm-up ended %s", a->walls.count + 1,
+                     sb_run_status_name(status), sb_run_status_name(a->r.status));
+            return 0;
+        }
+    }
+    sb_case_times_add(&a->walls, total, a->inner);
+    return a->walls.count < a->c->repeats;
+}
+
+static void accuracy_end(void *state, const sb_case_context *cx)
+{
+    accuracy_state *a = state;
     sb_json *j = cx->j;
     const sb_case *c = cx->c;
     const sb_engine *e = cx->engine;
-    const sb_host *host = cx->host;
     const sb_scene *s = cx->scene;
-    char err[1024] = "";
-    const double dt = sb_case_whole_step(s->duration, c->dt);
-    uint64_t walls[1000];
-    sb_run_result r;
-    int rc = 0, runs = 0;
-    sb_option options[8];
-    const size_t option_count = sb_case_options(c, options);
-    for (int k = 0; k < c->repeats && rc == 0; ++k) {
-        sb_run_config cfg = sb_run_config_default();
-        cfg.dt = dt;
-        cfg.samples = 0;
-        cfg.options = options;
-        cfg.option_count = option_count;
-        if (k > 0)
-            sb_run_result_free(&r);
-        rc = sb_simulate(e, c->method, s, &cfg, &r, err, sizeof err);
-        if (rc == 0)
-            walls[runs++] = r.wall_ns;
-        if (rc == 0 && r.status != SB_RUN_OK)
-            break; /* no point timing a run that ends early */
-    }
-    if (rc != 0) {
-        sb_case_status(j, "failed", err);
+    const double dt = a ? a->dt : 0.0;
+    if (!a || a->failed) {
+        sb_case_status(j, "failed", a ? a->err : "out of memory");
     } else {
-        sb_case_sort_times(walls, (size_t)runs);
+        sb_run_result *r = &a->r;
         converged_errors ce = {0};
-        if (!r.has_reference && r.status == SB_RUN_OK)
-            ce = measure_converged(host, e, c->method, options, option_count, s, dt);
+        if (!r->has_reference && r->status == SB_RUN_OK)
+            ce = measure_converged(cx->host, e, c->method, a->options, a->option_count, s, dt);
         if (ce.ok && !(ce.max_pos <= 10.0 * ce.scene_size)) {
             /* the bound of DESIGN.md §6, as sb_simulate applies it to closed forms */
             char detail[256];
@@ -131,37 +186,36 @@ static void run_accuracy(const sb_case_context *cx)
                      ce.max_pos, ce.scene_size);
             sb_case_status(j, "unstable", detail);
         } else {
-            sb_case_status(j, sb_run_status_name(r.status), r.detail);
+            sb_case_status(j, sb_run_status_name(r->status), r->detail);
         }
         sb_json_key(j, "dt");
         sb_json_number(j, dt);
         sb_json_key(j, "steps");
-        sb_json_integer(j, (long long)r.steps);
-        sb_json_key(j, "wall_ns");
-        sb_json_integer(j, (long long)walls[runs / 2]);
-        sb_json_key(j, "wall_ns_min");
-        sb_json_integer(j, (long long)walls[0]);
-        sb_json_key(j, "wall_ns_max");
-        sb_json_integer(j, (long long)walls[runs - 1]);
+        sb_json_integer(j, (long long)r->steps);
+        sb_case_times_write(j, "wall_ns", &a->walls);
         sb_json_key(j, "repeats");
-        sb_json_integer(j, runs);
+        sb_json_integer(j, a->walls.count);
+        sb_json_key(j, "inner_runs");
+        sb_json_integer(j, a->inner);
+        sb_json_key(j, "steps_timed");
+        sb_json_integer(j, (long long)r->steps * a->inner * a->walls.count);
         sb_json_key(j, "setup_ns");
-        sb_json_integer(j, (long long)r.setup_ns);
+        sb_json_integer(j, (long long)r->setup_ns);
         sb_json_key(j, "duration");
-        sb_json_number(j, r.duration);
-        if (r.has_reference && r.status != SB_RUN_SKIPPED) {
+        sb_json_number(j, r->duration);
+        if (r->has_reference && r->status != SB_RUN_SKIPPED) {
             sb_json_key(j, "reference");
-            sb_json_string(j, r.reference);
+            sb_json_string(j, r->reference);
             sb_json_key(j, "max_pos");
-            sb_json_number(j, r.max_pos);
+            sb_json_number(j, r->max_pos);
             sb_json_key(j, "rms_pos");
-            sb_json_number(j, r.rms_pos);
+            sb_json_number(j, r->rms_pos);
             sb_json_key(j, "energy_drift");
-            if (r.has_energy)
-                sb_json_number(j, r.energy_drift);
+            if (r->has_energy)
+                sb_json_number(j, r->energy_drift);
             else
                 sb_json_null(j);
-        } else if (r.status == SB_RUN_OK) {
+        } else if (r->status == SB_RUN_OK) {
             sb_json_key(j, "reference");
             sb_json_string(j, ce.reference);
             if (ce.ok) {
@@ -174,17 +228,23 @@ static void run_accuracy(const sb_case_context *cx)
                 sb_json_key(j, "reference_check");
                 sb_json_string(j, ce.check);
                 sb_json_key(j, "energy_drift");
-                if (r.has_energy)
-                    sb_json_number(j, r.energy_drift);
+                if (r->has_energy)
+                    sb_json_number(j, r->energy_drift);
                 else
                     sb_json_null(j);
             }
         }
-        if (r.status == SB_RUN_OK && sb_scene_conserves_energy(s))
-            write_energy_series(j, e, c->method, options, option_count, s, dt);
-        sb_run_result_free(&r);
+        if (r->status == SB_RUN_OK && sb_scene_conserves_energy(s))
+            write_energy_series(j, e, c->method, a->options, a->option_count, s, dt);
+    }
+    if (a) {
+        sb_run_result_free(&a->r);
+        sb_case_times_free(&a->walls);
+        free(a);
     }
 }
+
+static const sb_case_timing accuracy_timing = {accuracy_begin, accuracy_repeat, accuracy_end};
 
 const sb_case_kind sb_case_kind_accuracy = {
     .name = "accuracy",
@@ -193,5 +253,5 @@ const sb_case_kind sb_case_kind_accuracy = {
     .default_repeats = 1,
     .scene_refused = "failed",
     .id = sb_case_id_at_dt,
-    .run = run_accuracy,
+    .timing = &accuracy_timing,
 };

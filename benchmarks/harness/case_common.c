@@ -58,3 +58,60 @@ void sb_case_sort_times(uint64_t *ns, size_t count)
 {
     qsort(ns, count, sizeof *ns, compare_u64);
 }
+
+int sb_case_inner_runs(uint64_t warmup_ns)
+{
+    if (warmup_ns >= SB_CASE_MIN_TIMED_NS)
+        return 1;
+    const uint64_t needed = (SB_CASE_MIN_TIMED_NS + warmup_ns - 1) / (warmup_ns ? warmup_ns : 1);
+    return needed > SB_CASE_MAX_INNER_RUNS ? SB_CASE_MAX_INNER_RUNS : (int)needed;
+}
+
+int sb_case_times_init(sb_case_times *t, int repeats)
+{
+    t->count = 0;
+    t->capacity = repeats > 0 ? repeats : 1;
+    t->ns = malloc(sizeof *t->ns * (size_t)t->capacity);
+    return t->ns ? 0 : -1;
+}
+
+void sb_case_times_add(sb_case_times *t, uint64_t total_ns, int inner)
+{
+    if (t->ns && t->count < t->capacity)
+        t->ns[t->count++] = (total_ns + (uint64_t)inner / 2) / (uint64_t)(inner > 0 ? inner : 1);
+}
+
+void sb_case_times_write(sb_json *j, const char *key, const sb_case_times *t)
+{
+    const size_t n = (size_t)t->count;
+    uint64_t *sorted = malloc(sizeof *sorted * (n ? n : 1));
+    if (!sorted || n == 0) {
+        free(sorted);
+        return;
+    }
+    memcpy(sorted, t->ns, sizeof *sorted * n);
+    sb_case_sort_times(sorted, n);
+    char name[64];
+    sb_json_key(j, key);
+    sb_json_integer(j, (long long)sorted[n / 2]);
+    snprintf(name, sizeof name, "%s_min", key);
+    sb_json_key(j, name);
+    sb_json_integer(j, (long long)sorted[0]);
+    snprintf(name, sizeof name, "%s_max", key);
+    sb_json_key(j, name);
+    sb_json_integer(j, (long long)sorted[n - 1]);
+    snprintf(name, sizeof name, "%s_repeats", key);
+    sb_json_key(j, name);
+    sb_json_array(j);
+    for (size_t k = 0; k < n; ++k)
+        sb_json_integer(j, (long long)t->ns[k]);
+    sb_json_end_array(j);
+    free(sorted);
+}
+
+void sb_case_times_free(sb_case_times *t)
+{
+    free(t->ns);
+    t->ns = NULL;
+    t->count = t->capacity = 0;
+}

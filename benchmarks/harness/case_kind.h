@@ -34,6 +34,24 @@ typedef struct sb_case_context {
     sb_scene *scene;         ///< the kind may change it (the stiffness sweep sets k)
 } sb_case_context;
 
+/// How a kind whose figure is a time runs a case, in three parts, so that
+/// a worker can time a set of cases round-robin (sb_run_case_set): every
+/// case of the set begins (loads, runs once untimed), then repeat r of
+/// each case runs before repeat r + 1 of any, then each case ends (writes
+/// its record). Drift on a shared machine then spreads over all the
+/// methods compared instead of favouring whoever ran first.
+typedef struct sb_case_timing {
+    /// Prepares the case and runs it once untimed (the warm-up, which also
+    /// decides the inner runs, case_common.h). Never NULL: a case that
+    /// failed keeps its failure in the state for `end`.
+    void *(*begin)(const sb_case_context *cx);
+    /// One timed repeat; 0 when the case takes no more (it failed or
+    /// ended early).
+    int (*repeat)(void *state);
+    /// Writes the case's status and figures to cx->j and frees the state.
+    void (*end)(void *state, const sb_case_context *cx);
+} sb_case_timing;
+
 struct sb_case_kind {
     const char *name;              ///< in suite files, case ids and records: "accuracy"
     sb_case_sweep sweep;
@@ -44,8 +62,10 @@ struct sb_case_kind {
     const char *scene_refused;     ///< the status of a case whose scene does not load
     /// The case's id, unique in the suite and stable across runs (--resume matches it).
     void (*id)(const sb_case *c, char *out, size_t size);
-    /// Runs the case and writes its status and figures.
+    /// Runs the case and writes its status and figures (kinds without `timing`).
     void (*run)(const sb_case_context *cx);
+    /// Kinds that time their cases (accuracy, pairs) give this instead of `run`.
+    const sb_case_timing *timing;
 };
 
 /// Every kind, in the order suite messages list them; NULL-terminated.

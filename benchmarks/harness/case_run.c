@@ -5,6 +5,9 @@
 #include "case_common.h"
 
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "stepbench/scene_load.h"
 
 static void header(sb_json *j, const sb_case *c, const sb_engine *e, const char *scene_name)
@@ -57,35 +60,94 @@ static void skip_engine_without_methods(sb_json *j, const sb_case *c)
     sb_case_status(j, "skipped", reason);
 }
 
-int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
+/* One case of a set, from its scene's loading to its record. */
+typedef struct case_slot {
+    sb_case_context cx;
+    sb_scene scene;
+    char scene_name[256];
+    char refused[1024];   /* why the scene did not load ("" when it did) */
+    void *timed;          /* the kind's state between begin and end */
+    int active;           /* still taking timed repeats */
+} case_slot;
+
+static void slot_open(case_slot *slot, const sb_case *c, const sb_host *host)
 {
+    const sb_loaded_engine *le = sb_host_find(host, c->engine);
+    slot->cx = (sb_case_context){NULL, host, le ? &le->engine : NULL, c, NULL};
+    snprintf(slot->scene_name, sizeof slot->scene_name, "%s", c->kind->sphere_sets ? "sphere_cloud" : c->scene_name);
+    if (!c->kind->sphere_sets) {
+        if (sb_scene_load(c->scene, &slot->scene, slot->refused, sizeof slot->refused) != 0) {
+            if (!slot->refused[0])
+                snprintf(slot->refused, sizeof slot->refused, "scene %s did not load", c->scene);
+            return;
+        }
+        slot->cx.scene = &slot->scene;
+        snprintf(slot->scene_name, sizeof slot->scene_name, "%s", slot->scene.name);
+    }
+    const sb_engine *e = slot->cx.engine;
+    const int runnable = e && (c->kind->sphere_sets ? e->pair_method_count : e->method_count) > 0;
+    if (runnable && c->kind->timing) {
+        slot->timed = c->kind->timing->begin(&slot->cx);
+        slot->active = 1;
+    }
+}
+
+/* Writes the slot's record, one line, and frees it. */
+static void slot_close(case_slot *slot, FILE *out)
+{
+    const sb_case *c = slot->cx.c;
+    const sb_engine *e = slot->cx.engine;
     sb_json j;
     sb_json_begin(&j, out);
     sb_json_object(&j);
-    const sb_loaded_engine *le = sb_host_find(host, c->engine);
-    const sb_engine *e = le ? &le->engine : NULL;
-    sb_case_context cx = {&j, host, e, c, NULL};
-    sb_scene s;
-    char err[1024] = "";
-    if (c->kind->sphere_sets) {
-        header(&j, c, e, "sphere_cloud");
-    } else if (sb_scene_load(c->scene, &s, err, sizeof err) != 0) {
-        header(&j, c, e, c->scene_name);
-        sb_case_status(&j, c->kind->scene_refused, err);
-        sb_json_end_object(&j);
-        return 0;
-    } else {
-        header(&j, c, e, s.name);
-        cx.scene = &s;
-    }
-    if (!e)
+    slot->cx.j = &j;
+    header(&j, c, e, slot->scene_name);
+    if (slot->refused[0])
+        sb_case_status(&j, c->kind->scene_refused, slot->refused);
+    else if (!e)
         engine_not_loaded(&j, c);
     else if ((c->kind->sphere_sets ? e->pair_method_count : e->method_count) == 0)
         skip_engine_without_methods(&j, c);
+    else if (c->kind->timing)
+        c->kind->timing->end(slot->timed, &slot->cx);
     else
-        c->kind->run(&cx);
-    if (cx.scene)
-        sb_scene_free(&s);
+        c->kind->run(&slot->cx);
     sb_json_end_object(&j);
+    fputc('\n', out);
+    fflush(out);
+    if (slot->cx.scene)
+        sb_scene_free(&slot->scene);
+}
+
+int sb_run_case_set(const sb_case *const *cases, size_t count, const sb_host *host, FILE *out)
+{
+    case_slot *slots = calloc(count ? count : 1, sizeof *slots);
+    if (!slots)
+        return -1;
+    for (size_t i = 0; i < count; ++i)
+        slot_open(&slots[i], cases[i], host);
+    /* round-robin: repeat r of every case before repeat r + 1 of any */
+    for (int any = 1; any;) {
+        any = 0;
+        for (size_t i = 0; i < count; ++i)
+            if (slots[i].active) {
+                slots[i].active = cases[i]->kind->timing->repeat(slots[i].timed);
+                any |= slots[i].active;
+            }
+    }
+    for (size_t i = 0; i < count; ++i)
+        slot_close(&slots[i], out);
+    free(slots);
     return 0;
+}
+
+int sb_run_case(const sb_case *c, const sb_host *host, FILE *out)
+{
+    return sb_run_case_set(&c, 1, host, out);
+}
+
+int sb_case_same_timing_set(const sb_case *a, const sb_case *b)
+{
+    return a->kind == b->kind && a->kind->timing && a->group == b->group && strcmp(a->scene, b->scene) == 0 &&
+           a->dt == b->dt && a->n == b->n && a->dim == b->dim;
 }

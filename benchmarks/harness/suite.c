@@ -248,6 +248,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
         sb_case k;
         memset(&k, 0, sizeof k);
         k.kind = kind;
+        k.group = (int)index;
         k.repeats = (int)repeats;
         k.base_steps = base_steps;
         k.levels = (int)levels;

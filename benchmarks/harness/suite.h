@@ -19,13 +19,14 @@ typedef struct sb_case_kind sb_case_kind;
 
 typedef struct sb_case {
     const sb_case_kind *kind;
+    int group;             ///< index of its group in the suite file
     char id[512];          ///< unique in the suite: kind|scene|engine|method|dt or n
     char scene[512];       ///< scene file (path), or "" for pairs
     char scene_name[256];  ///< the scene as the suite names it (in the id: portable)
     char engine[64];
     char method[64];
     double dt;             ///< accuracy
-    int repeats;           ///< accuracy, pairs: runs whose median time is kept
+    int repeats;           ///< accuracy, pairs: timed repeats (each a median's sample)
     long long base_steps;  ///< convergence: steps at the coarsest dt
     int levels;            ///< convergence: dt values, each half the previous
     double dt_max;         ///< stability, stiffness: the largest dt tried
