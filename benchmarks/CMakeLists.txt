@@ -21,6 +21,9 @@ add_library(stepbench_harness STATIC
   harness/case_pairs.c
   harness/case_extreme.c
   harness/machine_record.c
+  harness/results_file.c
+  harness/ratio_interval.c
+  harness/compare.c
   harness/stability_theory.c
   harness/spectral_radius.cpp)
 target_include_directories(stepbench_harness PUBLIC harness)
@@ -43,7 +46,8 @@ add_executable(stepbench
   cli/cmd_mesh_query.c
   cli/cmd_run.c
   cli/run_pool.c
-  cli/cmd_report.c)
+  cli/cmd_report.c
+  cli/cmd_compare.c)
 target_compile_definitions(stepbench PRIVATE
   _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(stepbench PRIVATE stepbench_harness)

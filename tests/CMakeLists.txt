@@ -40,7 +40,8 @@ add_executable(stepbench_tests
   test_run.cpp
   test_refused_input.cpp
   test_report.cpp
-  test_timing.cpp)
+  test_timing.cpp
+  test_compare.cpp)
 # An adapter's own tests are built with the adapter: a machine without its
 # library builds neither.
 foreach(engine IN ITEMS chipmunk fcl mujoco simbody)

@@ -517,7 +517,8 @@ TEST_F(Cli, MeshQueriesInBulletAndOde)
 
 TEST_F(Cli, EveryCommandHasHelp)
 {
-    for (const char *cmd : {"list", "simulate", "convergence", "identify", "pairs", "mesh-query", "run", "report"}) {
+    for (const char *cmd :
+         {"list", "simulate", "convergence", "identify", "pairs", "mesh-query", "run", "report", "compare"}) {
         const Result r = run({cmd, "--help"});
         EXPECT_EQ(r.status, 0) << cmd;
         EXPECT_EQ(r.out.rfind(std::string("usage: stepbench ") + cmd, 0), 0u) << cmd;
@@ -530,7 +531,10 @@ TEST_F(Cli, EveryCommandHasHelp)
             EXPECT_LE(line.size(), 79u) << cmd << ": " << line;
         for (size_t at = usage.find("[--"); at != std::string::npos; at = usage.find("[--", at + 1)) {
             const std::string name = usage.substr(at + 1, usage.find_first_of(" ]", at) - at - 1);
-            EXPECT_NE(r.out.find("\n  " + name + " "), std::string::npos) << cmd << " lists no help for " << name;
+            // the help line follows the name, or the next line when the name is long
+            EXPECT_TRUE(r.out.find("\n  " + name + " ") != std::string::npos ||
+                        r.out.find("\n  " + name + "\n") != std::string::npos)
+                << cmd << " lists no help for " << name;
         }
     }
     const Result r = run({"--help"});

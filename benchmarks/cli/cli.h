@@ -8,8 +8,9 @@
 #include "plugin_host.h"
 #include "stepbench/scene.h"
 
-/// Exit codes: 0 success, 1 failure (bad input, run error), 2 usage error.
-enum { SB_EXIT_OK = 0, SB_EXIT_FAIL = 1, SB_EXIT_USAGE = 2 };
+/// Exit codes: 0 success, 1 failure (bad input, run error), 2 usage error,
+/// 3 a gate of `compare` failed (the inputs were fine, the answer was no).
+enum { SB_EXIT_OK = 0, SB_EXIT_FAIL = 1, SB_EXIT_USAGE = 2, SB_EXIT_GATE = 3 };
 
 /// Prints "stepbench: <message>" on stderr; returns SB_EXIT_FAIL.
 int sb_cli_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -50,5 +51,6 @@ int sb_cmd_pairs(int argc, char **argv);
 int sb_cmd_mesh_query(int argc, char **argv);
 int sb_cmd_run(int argc, char **argv);
 int sb_cmd_report(int argc, char **argv);
+int sb_cmd_compare(int argc, char **argv);
 
 #endif

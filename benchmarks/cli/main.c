@@ -25,8 +25,20 @@ static const char usage[] =
     "  mesh-query A B [--translate X,Y,Z]     which triangle pairs of two meshes intersect\n"
     "  run SUITE [--out FILE] [--resume]      a benchmark suite, each case in its own worker\n"
     "  report RESULTS... -o DIR               Markdown and HTML report with plots\n"
+    "  compare OLD.jsonl NEW.jsonl            time ratios and status changes between two runs\n"
     "\n"
     "Run 'stepbench COMMAND --help' for a command's options.\n";
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+} command;
+
+static const command commands[] = {
+    {"list", sb_cmd_list},         {"simulate", sb_cmd_simulate}, {"convergence", sb_cmd_convergence},
+    {"identify", sb_cmd_identify}, {"pairs", sb_cmd_pairs},       {"mesh-query", sb_cmd_mesh_query},
+    {"run", sb_cmd_run},           {"report", sb_cmd_report},     {"compare", sb_cmd_compare},
+    {NULL, NULL}};
 
 int main(int argc, char **argv)
 {
@@ -39,22 +51,9 @@ int main(int argc, char **argv)
         printf("stepbench %s\n", STEPBENCH_VERSION);
         return SB_EXIT_OK;
     }
-    if (strcmp(argv[1], "list") == 0)
-        return sb_cmd_list(argc - 1, argv + 1);
-    if (strcmp(argv[1], "simulate") == 0)
-        return sb_cmd_simulate(argc - 1, argv + 1);
-    if (strcmp(argv[1], "convergence") == 0)
-        return sb_cmd_convergence(argc - 1, argv + 1);
-    if (strcmp(argv[1], "identify") == 0)
-        return sb_cmd_identify(argc - 1, argv + 1);
-    if (strcmp(argv[1], "pairs") == 0)
-        return sb_cmd_pairs(argc - 1, argv + 1);
-    if (strcmp(argv[1], "mesh-query") == 0)
-        return sb_cmd_mesh_query(argc - 1, argv + 1);
-    if (strcmp(argv[1], "run") == 0)
-        return sb_cmd_run(argc - 1, argv + 1);
-    if (strcmp(argv[1], "report") == 0)
-        return sb_cmd_report(argc - 1, argv + 1);
+    for (const command *c = commands; c->name; ++c)
+        if (strcmp(argv[1], c->name) == 0)
+            return c->run(argc - 1, argv + 1);
     fprintf(stderr, "stepbench: unknown command \"%s\" (see stepbench --help)\n", argv[1]);
     return SB_EXIT_USAGE;
 }
