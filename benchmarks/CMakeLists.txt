@@ -20,6 +20,8 @@ add_library(stepbench_harness STATIC
   harness/case_stability.c
   harness/case_pairs.c
   harness/case_extreme.c
+  harness/case_determinism.c
+  harness/state_hash.c
   harness/machine_record.c
   harness/results_file.c
   harness/ratio_interval.c

@@ -506,6 +506,26 @@ def render(r, machines, cases, out):
         r.table(["engine/method", "n", "build (ms)", "query (ms)", "build + query spread (ms)", "repeats", "pairs",
                  "fitted exponent"], rows)
 
+    # determinism: two runs in two fresh processes, compared bit for bit
+    determinism = [c for c in cases if c.get("kind") == "determinism" and c.get("status") == "ok"]
+    if determinism:
+        r.heading("Determinism")
+        differing = [c for c in determinism if not c.get("deterministic")]
+        r.para("Each engine/method ran the scene twice, each run in a fresh process (an exec of "
+               "`stepbench simulate` loading that engine alone, so address-space layout, allocator state and "
+               "the clock may differ), and the two final states were compared bit for bit: their FNV-1a hash "
+               "and every coordinate. "
+               + (f"**{len(differing)} of {len(determinism)} are not deterministic:** "
+                  + ", ".join(f"{label(c)} on {c['scene']}" for c in differing) + "."
+                  if differing else f"All {len(determinism)} gave bit-identical final states."))
+        r.table(["engine/method", "scene", "dt (s)", "deterministic", "final-state hash", "differing coordinates",
+                 "max difference"],
+                [[label(c), c["scene"], f"{c['dt']:.3g}", "yes" if c.get("deterministic") else "**no**",
+                  " / ".join(sorted(set(c.get("state_hashes", [])))), c.get("differing_coordinates", 0),
+                  f"{c.get('max_difference', 0):.3g}" + (f" ({c['determinism_detail']})"
+                                                        if c.get("determinism_detail") else "")]
+                 for c in sorted(determinism, key=lambda c: (bool(c.get("deterministic")), c["scene"], label(c)))])
+
     # extreme cases: every outcome is a result
     extreme = [c for c in cases if c.get("kind") == "extreme"]
     if extreme:

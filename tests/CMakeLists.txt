@@ -4,7 +4,8 @@ include(GoogleTest)
 
 # Deliberately broken plugin modules, kept out of the real plugin directory.
 set(STEPBENCH_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
-foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error crash_step hang_step)
+foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error crash_step hang_step
+                       nondeterministic)
   add_library(${broken} MODULE broken_plugins/${broken}.c)
   target_link_libraries(${broken} PRIVATE stepbench_core)
   set_target_properties(${broken} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}
@@ -41,7 +42,8 @@ add_executable(stepbench_tests
   test_refused_input.cpp
   test_report.cpp
   test_timing.cpp
-  test_compare.cpp)
+  test_compare.cpp
+  test_determinism.cpp)
 # An adapter's own tests are built with the adapter: a machine without its
 # library builds neither.
 foreach(engine IN ITEMS chipmunk fcl mujoco simbody)

@@ -59,6 +59,11 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     // and the spread of build + query per repeat: 4.0, 4.2 and 4.0 ms
     EXPECT_TRUE(has(md, "| core/sphere_tree (3-D) | 2000 | 1.000 | 3.000 | 4.000–4.200 | 3 | 3650 | 2.00 |")) << md;
     EXPECT_TRUE(has(md, "| core/sphere_tree (3-D) | 1000 | 0.250 | 0.750 | 1.000–1.000 | 3 | 1809 | 2.00 |")) << md;
+    // determinism: the ones that are not, named, and first in the table
+    EXPECT_TRUE(has(md, "**1 of 2 are not deterministic:** nondeterministic/only on free_fall.")) << md;
+    EXPECT_TRUE(has(md, "| nondeterministic/only | free_fall | 0.01 | **no** | 00000000000000aa / 00000000000000bb | 6 "
+                        "| 2.5e-07 |")) << md;
+    EXPECT_LT(md.find("| nondeterministic/only | free_fall"), md.find("| core/rk4 | chain | 0.001 | yes |")) << md;
     // problem cases with their reasons; | in case ids escaped for Markdown
     EXPECT_TRUE(has(md, "| accuracy\\|spring_oscillator\\|box2d\\|forces\\|dt=0.01 | skipped | box2d is 2-D; "
                         "the scene is 3-D |")) << md;

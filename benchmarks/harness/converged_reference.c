@@ -1,6 +1,7 @@
 /* The converged rk4 reference: build by step doubling, cache, evaluate. */
 #define _POSIX_C_SOURCE 200809L
 #include "converged_reference.h"
+#include "state_hash.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -29,11 +30,7 @@ typedef struct fnv {
 
 static void fnv_bytes(fnv *f, const void *p, size_t n)
 {
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; ++i) {
-        f->h ^= b[i];
-        f->h *= 1099511628211ull;
-    }
+    f->h = sb_fnv1a(f->h, p, n);
 }
 
 static void fnv_double(fnv *f, double d)
@@ -56,7 +53,7 @@ static void fnv_int(fnv *f, int64_t i)
 
 uint64_t sb_scene_content_hash(const sb_scene *s)
 {
-    fnv f = {14695981039346656037ull};
+    fnv f = {SB_FNV1A_OFFSET};
     fnv_int(&f, s->dim);
     fnv_doubles(&f, s->gravity, 3);
     fnv_double(&f, s->duration);

@@ -2,6 +2,7 @@
 #include "run_json.h"
 
 #include "json_writer.h"
+#include "state_hash.h"
 
 void sb_write_run_json(FILE *out, const sb_scene *scene, const sb_engine *e, const char *method,
                        const sb_run_result *r)
@@ -47,6 +48,14 @@ void sb_write_run_json(FILE *out, const sb_scene *scene, const sb_engine *e, con
             sb_json_number(&j, r->counters[c].value);
         }
         sb_json_end_object(&j);
+    }
+    if (r->sample_count > 0) {
+        /* the last sample's fingerprint: two runs agree bit for bit when these do */
+        char hash[17];
+        const size_t last = (r->sample_count - 1) * r->dof;
+        sb_state_hash_text(sb_state_hash(r->x + last, r->v + last, r->dof), hash);
+        sb_json_key(&j, "state_hash");
+        sb_json_string(&j, hash);
     }
     sb_json_key(&j, "samples");
     sb_json_array(&j);
