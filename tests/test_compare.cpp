@@ -298,7 +298,28 @@ TEST_F(Cli, CompareGatesACiStyleCheckOnTwoRealRuns)
         out += line + "\n";
     }
     std::ofstream(b) << out;
+    // The gate fails on it. (Other cases may be slower too: the two runs are timed apart, on a machine
+    // CTest shares with other tests, so only the doctored case's verdict is certain.)
     r = run({"compare", a.string(), b.string(), "--fail-on-slower", "1.5"});
     EXPECT_EQ(r.status, 3) << r.out;
-    EXPECT_EQ(r.err, "stepbench compare: 1 case slower than 1.5 x, beyond the interval\n");
+    EXPECT_NE(r.err.find(" slower than 1.5 x, beyond the interval\n"), std::string::npos) << r.err;
+    r = run({"compare", a.string(), b.string(), "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_error_t e;
+    json_t *j = json_loads(r.out.c_str(), 0, &e);
+    ASSERT_NE(j, nullptr) << r.out;
+    size_t k;
+    json_t *c;
+    int seen = 0;
+    json_array_foreach(json_object_get(j, "cases"), k, c) {
+        if (std::string(json_string_value(json_object_get(c, "case"))) !=
+            "accuracy|spring_oscillator|core|rk4|dt=0.01")
+            continue;
+        seen = 1;
+        EXPECT_STREQ(json_string_value(json_object_get(c, "verdict")), "slower");
+        EXPECT_GT(json_number_value(json_object_get(c, "low")), 1.5);  // three times, give or take the noise
+        EXPECT_NEAR(json_number_value(json_object_get(c, "confidence")), 0.9, 1e-12);  // 3 repeats against 3
+    }
+    EXPECT_TRUE(seen);
+    json_decref(j);
 }

@@ -148,7 +148,8 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
     struct Case { std::string json, message; };
     const std::vector<Case> cases = {
         {R"({"groups": [{"kind": "speed"}]})",
-         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", \"pairs\", \"extreme\", got \"speed\""},
+         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"stability\", \"stiffness\", "
+         "\"pairs\", \"extreme\", \"determinism\", got \"speed\""},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"core": ["rk4"]}, "dt": [0.1], "colour": 1}]})",
          ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k, shows, baseline, options"},
         {R"({"groups": [{"kind": "stiffness", "scenes": ["damped_oscillator"], "engines": {"core": ["rk4"]}}]})",
@@ -445,7 +446,8 @@ TEST_F(Cli, TunnellingWithAndWithoutContinuousCollisionDetection)
         "engines": {"core": ["rk4"]}, "options": {"tol": 1e-6}}]})";
     Result bad = run({"run", suite.string(), "--out", (dir / "bad.jsonl").string()});
     EXPECT_EQ(bad.status, 1);
-    EXPECT_EQ(bad.err, "stepbench: " + suite.string() + ": groups[0].options: only accuracy and extreme groups take options\n");
+    EXPECT_EQ(bad.err, "stepbench: " + suite.string() +
+                           ": groups[0].options: only accuracy, extreme and determinism groups take options\n");
     std::ofstream(suite, std::ios::trunc) << R"({"groups": [{"kind": "accuracy", "scenes": ["drag_decay"],
         "engines": {"core": ["rk4"]}, "dt": [0.1], "options": {"tol": [1]}}]})";
     bad = run({"run", suite.string(), "--out", (dir / "bad.jsonl").string()});
