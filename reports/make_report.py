@@ -22,6 +22,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from verdict import render_verdict  # noqa: E402  (reports/verdict.py, beside this script)
+
 PROBLEMS = ("skipped", "crashed", "timeout", "failed")
 
 
@@ -62,6 +64,16 @@ def style(name):
 def limit_cell(c):
     """A measured stability limit, or "> dt_max" when none was found below it."""
     return f"{c['limit_dt']:.4g}" if c.get("limit_dt") else f"> {c.get('bounded_at'):.4g}"
+
+
+def capped_cell(c):
+    """The evidence of a capped growth: where the run stayed bounded while a
+    perturbation of its start grew (null: the perturbed run left the bound)."""
+    if not c.get("capped_dt"):
+        return ""
+    growth = c.get("capped_growth")
+    return (f"bounded to {c['capped_dt']:.4g} s, perturbation × {growth:.2g}" if growth is not None
+            else f"bounded to {c['capped_dt']:.4g} s, its perturbed start unbounded")
 
 
 def ratio_cell(c):
@@ -275,6 +287,7 @@ def render(r, machines, cases, out):
     """Every section of the report, in reading order."""
     suite = machines[0].get("suite", "?") if machines else "?"
     r.heading(f"stepbench report: suite {suite}", 1)
+    render_verdict(r, cases, label, limit_cell)
 
     r.heading("Machine")
     r.table(["cpu", "cores", "memory (GiB)", "compiler", "kernel", "commit", "date"],
@@ -433,8 +446,7 @@ def render(r, machines, cases, out):
                  "measured / theory", "capped", "theory basis", "criterion"],
                 [[c["scene"], label(c), limit_cell(c),
                   f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c), ratio_cell(c),
-                  f"bounded to {c['capped_dt']:.4g} s, perturbation × {c['capped_growth']:.2g}"
-                  if c.get("capped_dt") else "",
+                  capped_cell(c),
                   c.get("theory_basis", ""),
                   c.get("criterion", "") + (f"; steps failed at larger dt (first {c['step_failure']})" if c.get("step_failure") else "")]
                  for c in sorted(stab, key=lambda c: (c["scene"], label(c)))])

@@ -42,6 +42,17 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     const std::string md = slurp(out / "README.md");
     EXPECT_TRUE(has(md, "| Test CPU 9000 | 2 | 24.0 | gcc 12.2.0 |")) << md;
     EXPECT_TRUE(has(md, "Cases ran one at a time")) << md;  // the fixture's record has no --jobs above 1
+    // The verdict, first: at 1e-2 of the 1.1 m scene ODE's 0.3 ms run (error 4e-3 m) beats rk4's 1.25 ms;
+    // at 1e-4 only rk4 reaches it, at its coarser step; at 1e-6 only rk4's finer step does. Each cell cites
+    // its case; the stability limit is the one measured on the same scene, where there is one.
+    EXPECT_LT(md.find("## Verdict"), md.find("## Machine")) << md;
+    EXPECT_TRUE(has(md, "| 0.01 (0.011 m) | ode/forces [1] | 0.3 | 0.01 | not measured | rk4 1.25 ms [2] | forces 0.3 ms "
+                        "[1] |")) << md;
+    EXPECT_TRUE(has(md, "| 0.0001 (0.00011 m) | core/rk4 [2] | 1.25 | 0.02 | 0.2812 | rk4 1.25 ms [2] | — |")) << md;
+    EXPECT_TRUE(has(md, "| 1e-06 (1.1e-06 m) | core/rk4 [3] | 2.5 | 0.01 | 0.2812 | rk4 2.5 ms [3] | — |")) << md;
+    EXPECT_TRUE(has(md, "Cases: [1] `accuracy|spring_oscillator|ode|forces|dt=0.01` · [2] "
+                        "`accuracy|spring_oscillator|core|rk4|dt=0.02` · [3] `accuracy|spring_oscillator|core|rk4|dt=0.01`"))
+        << md;
     // times: the median, the fastest to the slowest repeat, repeats × inner runs (a file from before
     // every repeat was kept still reads, from its min and max)
     EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.400–2.600 | 3 |")) << md;
@@ -84,6 +95,8 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     const std::string page = slurp(out / "index.html");
     EXPECT_TRUE(has(page, "<img src=\"data:image/png;base64,")) << "plots must be embedded: the page is offline";
     EXPECT_TRUE(has(page, "<td>1.250e-07</td>"));
+    EXPECT_LT(page.find("<h2>Verdict</h2>"), page.find("<h2>Machine</h2>"));
+    EXPECT_TRUE(has(page, "<td>ode/forces [1]</td>"));
     EXPECT_TRUE(has(page, "<td>box2d is 2-D; the scene is 3-D</td>"));
     EXPECT_EQ(slurp(out / "pairs.png").substr(1, 3), "PNG");
     EXPECT_TRUE(has(slurp(out / "pairs.svg"), "<svg"));

@@ -210,6 +210,8 @@ static void accuracy_end(void *state, const sb_case_context *cx)
             sb_json_number(j, r->max_pos);
             sb_json_key(j, "rms_pos");
             sb_json_number(j, r->rms_pos);
+            sb_json_key(j, "scene_size");
+            sb_json_number(j, r->scene_size);
             sb_json_key(j, "energy_drift");
             if (r->has_energy)
                 sb_json_number(j, r->energy_drift);
@@ -223,6 +225,8 @@ static void accuracy_end(void *state, const sb_case_context *cx)
                 sb_json_number(j, ce.max_pos);
                 sb_json_key(j, "rms_pos");
                 sb_json_number(j, ce.rms_pos);
+                sb_json_key(j, "scene_size");
+                sb_json_number(j, ce.scene_size);
                 sb_json_key(j, "reference_times");
                 sb_json_integer(j, (long long)ce.times);
                 sb_json_key(j, "reference_check");
