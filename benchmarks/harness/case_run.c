@@ -1,5 +1,6 @@
-/* One suite case in a worker process: the common header of its record,
- * its scene and engine, then its kind's row (case_kind.h) does the rest. */
+/* Suite cases in a worker process, one or a timing set: the common header
+ * of each record, its scene and engine, then its kind's row (case_kind.h)
+ * does the rest — a timed kind in three parts, round-robin over the set. */
 #include "case_run.h"
 
 #include "case_common.h"
@@ -88,7 +89,7 @@ static void slot_open(case_slot *slot, const sb_case *c, const sb_host *host)
     const int runnable = e && (c->kind->sphere_sets ? e->pair_method_count : e->method_count) > 0;
     if (runnable && c->kind->timing) {
         slot->timed = c->kind->timing->begin(&slot->cx);
-        slot->active = 1;
+        slot->active = slot->timed != NULL; /* NULL (out of memory): its end says so */
     }
 }
 
