@@ -1,7 +1,8 @@
 // Pair queries of every engine and method, through the plugin ABI as the
 // stepbench command runs them: build and query time per run (counters
 // build_ms and query_ms, from the engine's own timing) against n, on
-// uniform sphere clouds (r = 0.5 m, about 4 neighbours; 2-D for Box2D).
+// uniform sphere clouds (r = 0.5 m, about 4 neighbours; 2-D for Box2D) and,
+// for the fast methods, clustered ones and a million spheres.
 // Methods too slow or too large for a size are left out at that size:
 // brute force above 1e4, ODE simple and quadtree above 1e4, Bullet's axis
 // sweep above 1e4 (its insertion is quadratic), ODE hash above its bitmap.
@@ -11,6 +12,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 extern "C" {
@@ -35,15 +37,15 @@ struct Cloud {
     std::vector<double> c, r;
 };
 
-const Cloud &cloud(long n, int dim)
+const Cloud &cloud(long n, int dim, bool clustered)
 {
-    static std::map<std::pair<long, int>, Cloud> cache;
-    auto it = cache.find({n, dim});
+    static std::map<std::tuple<long, int, bool>, Cloud> cache;
+    auto it = cache.find({n, dim, clustered});
     if (it != cache.end())
         return it->second;
     const std::string json = "{\"dim\": " + std::to_string(dim) +
                              R"(, "duration": 1, "generator": "sphere_cloud", "params": {"n": )" + std::to_string(n) +
-                             "}}";
+                             (clustered ? R"(, "distribution": "clustered")" : "") + "}}";
     sb_scene s;
     char err[512];
     if (sb_scene_parse(json.data(), json.size(), "bench", &s, err, sizeof err) != 0)
@@ -55,17 +57,17 @@ const Cloud &cloud(long n, int dim)
         c.r.push_back(s.particles[i].radius);
     }
     sb_scene_free(&s);
-    return cache[{n, dim}] = c;
+    return cache[{n, dim, clustered}] = c;
 }
 
-void pairs(benchmark::State &state, const char *engine, const char *method, int dim)
+void pairs(benchmark::State &state, const char *engine, const char *method, int dim, bool clustered = false)
 {
     const sb_loaded_engine *e = sb_host_find(&host(), engine);
     if (!e || !e->engine.pairs) {
         state.SkipWithError("engine not loaded");
         return;
     }
-    const Cloud &c = cloud(state.range(0), dim);
+    const Cloud &c = cloud(state.range(0), dim, clustered);
     sb_pair_output out = sb_host_pair_output();
     double build = 0, query = 0;
     char err[256];
@@ -100,7 +102,22 @@ BENCHMARK_CAPTURE(pairs, ode_simple, "ode", "simple", 3) UP_TO(10000);
 BENCHMARK_CAPTURE(pairs, ode_hash, "ode", "hash", 3) UP_TO(100000);
 BENCHMARK_CAPTURE(pairs, ode_sap, "ode", "sap", 3) UP_TO(100000);
 BENCHMARK_CAPTURE(pairs, ode_quadtree, "ode", "quadtree", 3) UP_TO(10000);
+BENCHMARK_CAPTURE(pairs, fcl_dynamic_aabb_tree, "fcl", "dynamic_aabb_tree", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, fcl_ssap, "fcl", "ssap", 3) UP_TO(100000);
+BENCHMARK_CAPTURE(pairs, fcl_spatial_hashing, "fcl", "spatial_hashing", 3) UP_TO(100000);
 BENCHMARK_CAPTURE(pairs, box2d_dynamic_tree_2d, "box2d", "dynamic_tree", 2) UP_TO(100000);
 BENCHMARK_CAPTURE(pairs, core_sphere_tree_2d, "core", "sphere_tree", 2) UP_TO(100000);
+
+// The goal's sets (issue 14): uniform and clustered at 1e5 and 1e6, the core
+// against the fastest peers of the uniform runs above.
+#define GOAL ->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->Iterations(3)
+BENCHMARK_CAPTURE(pairs, goal_core_sphere_tree_uniform, "core", "sphere_tree", 3, false) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_bullet_dbvt_uniform, "bullet", "dbvt", 3, false) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_fcl_dynamic_aabb_tree_uniform, "fcl", "dynamic_aabb_tree", 3, false) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_core_sphere_tree_clustered, "core", "sphere_tree", 3, true) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_bullet_dbvt_clustered, "bullet", "dbvt", 3, true) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_fcl_dynamic_aabb_tree_clustered, "fcl", "dynamic_aabb_tree", 3, true) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_core_sphere_tree_2d_uniform, "core", "sphere_tree", 2, false) GOAL;
+BENCHMARK_CAPTURE(pairs, goal_box2d_dynamic_tree_2d_uniform, "box2d", "dynamic_tree", 2, false) GOAL;
 
 BENCHMARK_MAIN();

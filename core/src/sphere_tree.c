@@ -81,80 +81,111 @@ int sb_brute_force_pairs(int dim, size_t n, const double *c, const double *r, sb
     return 0;
 }
 
-/* Bounding sphere of primitives order[first .. first+count): centre at the
- * centre of their box, radius the farthest surface. */
+/* A box edge moved outwards by a margin that rounding in c +- r and in the
+ * exact test's squared distances cannot cross (as RADIUS_MARGIN does for
+ * the spheres): a box must never reject a pair the exact test accepts. */
+static double widen(double c, double r)
+{
+    return RADIUS_MARGIN * (fabs(c) + r) + 1e-300;
+}
+
+/* Bounding sphere and box of the packed primitives [first, first+count):
+ * the sphere centred at their box's centre, radius the farthest surface. */
 static void bound_primitives(const sb_sphere_tree *t, uint32_t first, uint32_t count, sb_tree_node *node,
-                             double lo[3], double hi[3])
+                             double *box)
 {
     const int dim = t->dim;
-    for (int k = 0; k < 3; ++k) {
+    double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (int k = 0; k < dim; ++k) {
         lo[k] = INFINITY;
         hi[k] = -INFINITY;
     }
     for (uint32_t q = first; q < first + count; ++q) {
-        const uint32_t i = t->order[q];
+        const double *p = t->packed + 4 * (size_t)q;
         for (int k = 0; k < dim; ++k) {
-            const double c = t->centers[i * (size_t)dim + (size_t)k];
-            lo[k] = c - t->radii[i] < lo[k] ? c - t->radii[i] : lo[k];
-            hi[k] = c + t->radii[i] > hi[k] ? c + t->radii[i] : hi[k];
+            lo[k] = p[k] - p[3] < lo[k] ? p[k] - p[3] : lo[k];
+            hi[k] = p[k] + p[3] > hi[k] ? p[k] + p[3] : hi[k];
         }
     }
     for (int k = 0; k < 3; ++k)
         node->center[k] = k < dim ? 0.5 * (lo[k] + hi[k]) : 0.0;
     double radius = 0.0;
     for (uint32_t q = first; q < first + count; ++q) {
-        const uint32_t i = t->order[q];
+        const double *p = t->packed + 4 * (size_t)q;
         double d2 = 0.0;
-        for (int k = 0; k < dim; ++k) {
-            const double d = t->centers[i * (size_t)dim + (size_t)k] - node->center[k];
-            d2 += d * d;
-        }
-        const double reach = sqrt(d2) + t->radii[i];
+        for (int k = 0; k < dim; ++k)
+            d2 += (p[k] - node->center[k]) * (p[k] - node->center[k]);
+        const double reach = sqrt(d2) + p[3];
         radius = reach > radius ? reach : radius;
     }
     node->radius = radius * (1.0 + RADIUS_MARGIN) + 1e-300;
+    for (int k = 0; k < 3; ++k) {
+        const double m = k < dim ? widen(0.5 * (fabs(lo[k]) + fabs(hi[k])), 0.5 * (hi[k] - lo[k])) : 0.0;
+        box[k] = lo[k] - m;
+        box[3 + k] = hi[k] + m;
+    }
 }
 
-/* The box of primitives order[first .. first+count) (their spheres). */
-static void box_of_primitives(const sb_sphere_tree *t, uint32_t first, uint32_t count, double lo[3], double hi[3])
+/* The primitives copied into tree order (sb_sphere_tree.packed). */
+static void pack_primitives(sb_sphere_tree *t)
 {
     const int dim = t->dim;
+    for (size_t q = 0; q < t->n; ++q) {
+        const uint32_t i = t->order[q];
+        double *p = t->packed + 4 * q;
+        for (int k = 0; k < 3; ++k)
+            p[k] = k < dim ? t->centers[i * (size_t)dim + (size_t)k] : 0.0;
+        p[3] = t->radii[i];
+    }
+}
+
+/* ---- top-down build ------------------------------------------------------
+ * The build partitions records that carry each primitive's centre, radius
+ * and index (not indices into the caller's arrays), so every pass over a
+ * node's range streams through memory: at a million spheres the gathers
+ * through an index array were most of the build. */
+typedef struct build_record {
+    double c[3], r;
+    uint32_t index;
+} build_record;
+
+/* The box of records [first, first+count) (their spheres). */
+static void box_of_records(const build_record *rec, uint32_t first, uint32_t count, int dim, double lo[3],
+                           double hi[3])
+{
     for (int k = 0; k < 3; ++k) {
         lo[k] = k < dim ? INFINITY : 0.0;
         hi[k] = k < dim ? -INFINITY : 0.0;
     }
-    for (uint32_t q = first; q < first + count; ++q) {
-        const uint32_t i = t->order[q];
-        const double *c = t->centers + i * (size_t)dim, r = t->radii[i];
+    for (uint32_t q = first; q < first + count; ++q)
         for (int k = 0; k < dim; ++k) {
-            lo[k] = c[k] - r < lo[k] ? c[k] - r : lo[k];
-            hi[k] = c[k] + r > hi[k] ? c[k] + r : hi[k];
+            lo[k] = rec[q].c[k] - rec[q].r < lo[k] ? rec[q].c[k] - rec[q].r : lo[k];
+            hi[k] = rec[q].c[k] + rec[q].r > hi[k] ? rec[q].c[k] + rec[q].r : hi[k];
         }
-    }
 }
 
-static double coordinate(const sb_sphere_tree *t, uint32_t i, int axis)
+static void swap_records(build_record *rec, uint32_t i, uint32_t j)
 {
-    return t->centers[i * (size_t)t->dim + (size_t)axis];
+    const build_record s = rec[i];
+    rec[i] = rec[j];
+    rec[j] = s;
 }
 
-/* Quickselect: order[first .. first+count) partitioned so the element at
+/* Quickselect: records [first, first+count) partitioned so the one at
  * first + k is the k-th smallest along the axis. */
-static void select_kth(sb_sphere_tree *t, uint32_t first, uint32_t count, uint32_t k, int axis)
+static void select_kth(build_record *rec, uint32_t first, uint32_t count, uint32_t k, int axis)
 {
     uint32_t lo = first, hi = first + count - 1, target = first + k;
     while (lo < hi) {
-        const double pivot = coordinate(t, t->order[lo + (hi - lo) / 2], axis);
+        const double pivot = rec[lo + (hi - lo) / 2].c[axis];
         uint32_t i = lo, j = hi;
         while (i <= j) {
-            while (coordinate(t, t->order[i], axis) < pivot)
+            while (rec[i].c[axis] < pivot)
                 ++i;
-            while (coordinate(t, t->order[j], axis) > pivot)
+            while (rec[j].c[axis] > pivot)
                 --j;
             if (i <= j) {
-                const uint32_t s = t->order[i];
-                t->order[i] = t->order[j];
-                t->order[j] = s;
+                swap_records(rec, i, j);
                 ++i;
                 if (j == 0)
                     break;
@@ -172,6 +203,12 @@ static void select_kth(sb_sphere_tree *t, uint32_t first, uint32_t count, uint32
 
 static double sb_sphere_tree_refit_sum(sb_sphere_tree *t);
 
+/* A node still to split: its range of records and their box. */
+typedef struct build_item {
+    uint32_t node, first, count;
+    double lo[3], hi[3];
+} build_item;
+
 int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *centers, const double *radii)
 {
     memset(t, 0, sizeof *t);
@@ -184,59 +221,81 @@ int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *cen
     const size_t max_nodes = 2 * n; /* a binary tree with <= n leaves */
     t->nodes = malloc(sizeof(sb_tree_node) * max_nodes);
     t->order = malloc(sizeof(uint32_t) * n);
-    uint32_t *stack = malloc(sizeof(uint32_t) * 3 * (max_nodes + 1));
-    if (!t->nodes || !t->order || !stack) {
-        free(stack);
+    t->packed = malloc(sizeof(double) * 4 * n);
+    t->boxes = malloc(sizeof(double) * 6 * max_nodes);
+    build_record *rec = malloc(sizeof(build_record) * n);
+    /* depth-first, so the stack holds one pending sibling a level: grown as
+     * the depth needs (log2 n for balanced splits, more for lopsided ones) */
+    size_t capacity = 64;
+    build_item *stack = malloc(sizeof(build_item) * capacity);
+    if (!t->nodes || !t->order || !t->packed || !t->boxes || !rec || !stack) {
+        free(rec), free(stack);
         sb_sphere_tree_free(t);
         return -1;
     }
-    for (size_t i = 0; i < n; ++i)
-        t->order[i] = (uint32_t)i;
+    for (size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k)
+            rec[i].c[k] = k < dim ? centers[i * (size_t)dim + (size_t)k] : 0.0;
+        rec[i].r = radii[i];
+        rec[i].index = (uint32_t)i;
+    }
     size_t top = 0;
     t->node_count = 1;
     t->root = 0;
-    stack[top++] = 0, stack[top++] = 0, stack[top++] = (uint32_t)n; /* node, first, count */
+    stack[top] = (build_item){0, 0, (uint32_t)n, {0, 0, 0}, {0, 0, 0}};
+    box_of_records(rec, 0, (uint32_t)n, dim, stack[top].lo, stack[top].hi);
+    ++top;
     while (top > 0) {
-        const uint32_t count = stack[--top], first = stack[--top], index = stack[--top];
-        sb_tree_node *node = &t->nodes[index];
-        double lo[3], hi[3];
-        /* only the box here: the spheres come from the refit pass below */
-        box_of_primitives(t, first, count, lo, hi);
-        if (count <= SB_TREE_LEAF) {
-            node->first = first;
-            node->count = count;
+        const build_item it = stack[--top];
+        sb_tree_node *node = &t->nodes[it.node];
+        if (it.count <= SB_TREE_LEAF) {
+            node->first = it.first;
+            node->count = it.count;
             node->left = node->right = 0;
             continue;
         }
         int axis = 0;
         for (int k = 1; k < dim; ++k)
-            if (hi[k] - lo[k] > hi[axis] - lo[axis])
+            if (it.hi[k] - it.lo[k] > it.hi[axis] - it.lo[axis])
                 axis = k;
         /* split at the middle of the box along that axis */
-        const double mid = 0.5 * (lo[axis] + hi[axis]);
-        uint32_t i = first, j = first + count;
+        const double mid = 0.5 * (it.lo[axis] + it.hi[axis]);
+        uint32_t i = it.first, j = it.first + it.count;
         while (i < j) {
-            if (coordinate(t, t->order[i], axis) < mid) {
+            if (rec[i].c[axis] < mid)
                 ++i;
-            } else {
-                --j;
-                const uint32_t s = t->order[i];
-                t->order[i] = t->order[j];
-                t->order[j] = s;
-            }
+            else
+                swap_records(rec, i, --j);
         }
-        uint32_t left_count = i - first;
-        if (left_count == 0 || left_count == count) { /* one side empty: the median */
-            left_count = count / 2;
-            select_kth(t, first, count, left_count, axis);
+        uint32_t left_count = i - it.first;
+        if (left_count == 0 || left_count == it.count) { /* one side empty: the median */
+            left_count = it.count / 2;
+            select_kth(rec, it.first, it.count, left_count, axis);
         }
         node->count = 0;
         node->left = (uint32_t)t->node_count++;
         node->right = (uint32_t)t->node_count++;
-        stack[top++] = node->right, stack[top++] = first + left_count, stack[top++] = count - left_count;
-        stack[top++] = node->left, stack[top++] = first, stack[top++] = left_count;
+        build_item right = {node->right, it.first + left_count, it.count - left_count, {0, 0, 0}, {0, 0, 0}};
+        build_item left = {node->left, it.first, left_count, {0, 0, 0}, {0, 0, 0}};
+        box_of_records(rec, right.first, right.count, dim, right.lo, right.hi);
+        box_of_records(rec, left.first, left.count, dim, left.lo, left.hi);
+        if (top + 2 > capacity) {
+            build_item *grown = realloc(stack, sizeof(build_item) * 2 * capacity);
+            if (!grown) {
+                free(rec), free(stack);
+                sb_sphere_tree_free(t);
+                return -1;
+            }
+            stack = grown;
+            capacity *= 2;
+        }
+        stack[top++] = right;
+        stack[top++] = left;
     }
     free(stack);
+    for (size_t q = 0; q < n; ++q)
+        t->order[q] = rec[q].index;
+    free(rec);
     /* Internal spheres tight over their children, as refitting makes them:
      * one bottom-up pass, whose radius sum is the measure refits compare
      * against. */
@@ -249,23 +308,28 @@ void sb_sphere_tree_free(sb_sphere_tree *t)
 {
     free(t->nodes);
     free(t->order);
+    free(t->packed);
+    free(t->boxes);
     memset(t, 0, sizeof *t);
 }
 
-/* The sphere of node k from its primitives (leaf) or its children. */
+/* The sphere and box of node k from its primitives (leaf) or its children. */
 static void refit_node(sb_sphere_tree *t, uint32_t k)
 {
     sb_tree_node *node = &t->nodes[k];
-    double lo[3], hi[3];
+    double *box = t->boxes + 6 * (size_t)k;
     if (node->count > 0) {
-        bound_primitives(t, node->first, node->count, node, lo, hi);
+        bound_primitives(t, node->first, node->count, node, box);
         return;
     }
     const sb_tree_node *a = &t->nodes[node->left], *b = &t->nodes[node->right];
+    const double *ba = t->boxes + 6 * (size_t)node->left, *bb = t->boxes + 6 * (size_t)node->right;
     for (int d = 0; d < 3; ++d) {
         const double la = a->center[d] - a->radius, lb = b->center[d] - b->radius;
         const double ha = a->center[d] + a->radius, hb = b->center[d] + b->radius;
         node->center[d] = d < t->dim ? 0.5 * ((la < lb ? la : lb) + (ha > hb ? ha : hb)) : 0.0;
+        box[d] = ba[d] < bb[d] ? ba[d] : bb[d]; /* the union holds both children's boxes exactly */
+        box[3 + d] = ba[3 + d] > bb[3 + d] ? ba[3 + d] : bb[3 + d];
     }
     double radius = 0.0;
     for (int c = 0; c < 2; ++c) {
@@ -288,6 +352,7 @@ static double sb_sphere_tree_refit_sum(sb_sphere_tree *t)
     uint32_t *stack = malloc(sizeof(uint32_t) * 2 * (t->node_count + 1));
     if (!stack)
         return INFINITY;
+    pack_primitives(t); /* the primitives may have moved since the last refit */
     double sum = 0.0;
     size_t top = 0;
     stack[top++] = t->root;
@@ -314,11 +379,18 @@ double sb_sphere_tree_refit(sb_sphere_tree *t)
     return t->built_radius_sum > 0.0 ? sum / t->built_radius_sum : 1.0;
 }
 
-static int nodes_overlap(const sb_tree_node *a, const sb_tree_node *b, int dim, sb_tree_stats *stats)
+/* Two nodes may hold an overlapping pair only if their boxes overlap and
+ * their spheres do: the boxes first (comparisons only), the spheres after. */
+static inline __attribute__((always_inline)) int nodes_overlap(const sb_sphere_tree *ta, uint32_t a, const sb_sphere_tree *tb, uint32_t b, int dim,
+                         sb_tree_stats *stats)
 {
     if (stats)
         stats->node_tests++;
-    return overlap(a->center, a->radius, b->center, b->radius, dim);
+    const double *ba = ta->boxes + 6 * (size_t)a, *bb = tb->boxes + 6 * (size_t)b;
+    for (int k = 0; k < dim; ++k)
+        if (!(ba[k] < bb[3 + k] && bb[k] < ba[3 + k]))
+            return 0;
+    return overlap(ta->nodes[a].center, ta->nodes[a].radius, tb->nodes[b].center, tb->nodes[b].radius, dim);
 }
 
 /* A growable stack of node-index pairs. */
@@ -350,13 +422,14 @@ static int leaf_pairs(const sb_sphere_tree *ta, const sb_tree_node *a, const sb_
 {
     const int dim = ta->dim;
     for (uint32_t p = 0; p < a->count; ++p) {
-        const uint32_t i = ta->order[a->first + p];
+        const double *pa = ta->packed + 4 * (size_t)(a->first + p);
         for (uint32_t q = same_node ? p + 1 : 0; q < b->count; ++q) {
-            const uint32_t j = tb->order[b->first + q];
+            const double *pb = tb->packed + 4 * (size_t)(b->first + q);
             if (stats)
                 stats->primitive_tests++;
-            if (!overlap(ta->centers + i * (size_t)dim, ta->radii[i], tb->centers + j * (size_t)dim, tb->radii[j], dim))
+            if (!overlap(pa, pa[3], pb, pb[3], dim))
                 continue;
+            const uint32_t i = ta->order[a->first + p], j = tb->order[b->first + q];
             if (self_tree) {
                 if (pair_push(out, i, j) != 0)
                     return -1;
@@ -384,10 +457,9 @@ static int traverse(const sb_sphere_tree *ta, const sb_sphere_tree *tb, int self
     const int dim = ta->dim;
     pair_stack s = {0};
     int rc = 0;
-    if (self || nodes_overlap(&ta->nodes[ta->root], &tb->nodes[tb->root], dim, stats))
+    if (self || nodes_overlap(ta, ta->root, tb, tb->root, dim, stats))
         rc = push2(&s, ta->root, tb->root);
-#define PUSH_IF_OVERLAP(x, y) \
-    (nodes_overlap(&ta->nodes[x], &tb->nodes[y], dim, stats) ? push2(&s, (x), (y)) : 0)
+#define PUSH_IF_OVERLAP(x, y) (nodes_overlap(ta, (x), tb, (y), dim, stats) ? push2(&s, (x), (y)) : 0)
     while (rc == 0 && s.top > 0) {
         const uint32_t b = s.items[--s.top], a = s.items[--s.top];
         const sb_tree_node *na = &ta->nodes[a], *nb = &tb->nodes[b];
@@ -445,9 +517,10 @@ int sb_sphere_tree_query_sphere(const sb_sphere_tree *t, const double *center, d
         }
         for (uint32_t p = 0; p < n->count && rc == 0; ++p) {
             const uint32_t i = t->order[n->first + p];
+            const double *pp = t->packed + 4 * (size_t)(n->first + p);
             if (stats)
                 stats->primitive_tests++;
-            if (overlap(t->centers + i * (size_t)t->dim, t->radii[i], center, radius, t->dim)) {
+            if (overlap(pp, pp[3], center, radius, t->dim)) {
                 rc = pair_reserve(out, 1);
                 if (rc == 0) {
                     out->pairs[2 * out->count] = i;
@@ -649,7 +722,9 @@ int sb_sphere_tree_build_with(sb_sphere_tree *t, sb_tree_strategy strategy, int 
         return 0;
     t->nodes = malloc(sizeof(sb_tree_node) * 2 * n);
     t->order = malloc(sizeof(uint32_t) * n);
-    if (!t->nodes || !t->order || (strategy == SB_TREE_BOTTOM_UP ? build_bottom_up(t) : build_incremental(t)) != 0) {
+    t->packed = malloc(sizeof(double) * 4 * n);
+    t->boxes = malloc(sizeof(double) * 6 * 2 * n);
+    if (!t->nodes || !t->order || !t->packed || !t->boxes || (strategy == SB_TREE_BOTTOM_UP ? build_bottom_up(t) : build_incremental(t)) != 0) {
         sb_sphere_tree_free(t);
         return -1;
     }

@@ -4,7 +4,8 @@
  * longest axis of their bounding box (at the median when one side would be
  * empty). A leaf's sphere is centred at its primitives' box centre with the
  * smallest radius containing them; an internal node's at the centre of its
- * children's box, radius tight over the children. Nodes live in one flat
+ * children's box, radius tight over the children. Each node also keeps its
+ * box, tested first. Nodes live in one flat
  * array (top-down: depth-first, children after their parent); traversals
  * use an explicit stack. Leaves hold up to SB_TREE_LEAF primitives (one,
  * for the incremental strategy). Bottom-up and incremental builds are in
@@ -48,6 +49,15 @@ typedef struct sb_sphere_tree {
     size_t node_count;
     uint32_t *order;        ///< primitive indices, leaves' ranges index into it
     double built_radius_sum;///< sum of node radii right after the build
+    /// The primitives in tree order, 4 doubles each (centre zero-padded to 3,
+    /// radius): a leaf's primitives are contiguous, so its tests stream
+    /// through memory instead of gathering through `order`. Refreshed by
+    /// every refit.
+    double *packed;
+    /// Each node's bounding box, 6 doubles (lo[3], hi[3]), beside its sphere:
+    /// the cheap first reject of a node test, tighter than the sphere for
+    /// box-like clusters. Widened like the spheres so it never loses a pair.
+    double *boxes;
 } sb_sphere_tree;
 
 /// A growable list of pairs (i < j), two indices each.
