@@ -15,22 +15,13 @@
 #include <tuple>
 #include <vector>
 
+#include "bench_host.h"
+
 extern "C" {
-#include "plugin_host.h"
 #include "stepbench/scene_load.h"
 }
 
 namespace {
-
-const sb_host &host()
-{
-    static sb_host h = [] {
-        sb_host loaded{};
-        sb_host_load_dir(&loaded, STEPBENCH_PLUGIN_DIR);
-        return loaded;
-    }();
-    return h;
-}
 
 struct Cloud {
     int dim;
@@ -62,7 +53,7 @@ const Cloud &cloud(long n, int dim, bool clustered)
 
 void pairs(benchmark::State &state, const char *engine, const char *method, int dim, bool clustered = false)
 {
-    const sb_loaded_engine *e = sb_host_find(&host(), engine);
+    const sb_loaded_engine *e = sb_host_find(&bench_host(), engine);
     if (!e || !e->engine.pairs) {
         state.SkipWithError("engine not loaded");
         return;

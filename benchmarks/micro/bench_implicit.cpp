@@ -18,6 +18,8 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -120,6 +122,68 @@ void implicit_step(benchmark::State &state, const char *method, int solver_kind,
     sb_scene_free(&scene);
 }
 
+// The real-time claim, measured with its cost: one simulated second (60
+// steps of dt = 1/60) of the 64^2 cloth from rest by the one-step method at
+// a solve tolerance, CG warm-started from the previous step's dv. Counters:
+// ms_per_step (16.7 is real time), and step_error_m, the largest distance of
+// any particle, over the 60 steps, between the step taken and the step
+// solved to cg_tol 1e-12 from the same state (the converged step: what the
+// tolerance costs), with cloth_size_m beside it. (Over the whole second the
+// crumpling cloth amplifies any difference: even cg_tol 1e-11 ends 1.4 cm
+// from 1e-12, so the per-step error is the honest measure.)
+struct ClothSecond {
+    double seconds = 0.0, step_error = 0.0;
+};
+
+ClothSecond cloth_second_run(double cg_tol, long n)
+{
+    sb_scene scene = cloth(n);
+    char err[256];
+    sb_system *sys = sb_system_create(&scene, err, sizeof err);
+    const sb_dynamics dyn = dynamics_of(sys);
+    sb_implicit_options o = sb_implicit_options_default(), exact = o;
+    o.cg_tol = cg_tol;
+    exact.cg_tol = 1e-12;
+    sb_implicit_state *ws = sb_implicit_create(&dyn, &o), *ws_exact = sb_implicit_create(&dyn, &exact);
+    const size_t dof = sb_system_dof(sys);
+    double *x = sb_system_positions(sys), *v = sb_system_velocities(sys);
+    std::vector<double> xe(dof), ve(dof);
+    const double h = 1.0 / 60.0;
+    ClothSecond out;
+    for (int k = 0; k < 60; ++k) {
+        std::copy(x, x + dof, xe.begin());
+        std::copy(v, v + dof, ve.begin());
+        sb_step_implicit_euler_1step(&dyn, xe.data(), ve.data(), k * h, h, ws_exact);
+        const auto start = std::chrono::steady_clock::now();
+        sb_step_implicit_euler_1step(&dyn, x, v, k * h, h, ws);
+        out.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        for (size_t i = 0; i < dof; i += 3)
+            out.step_error = std::max(out.step_error, std::sqrt((x[i] - xe[i]) * (x[i] - xe[i]) +
+                                                                (x[i + 1] - xe[i + 1]) * (x[i + 1] - xe[i + 1]) +
+                                                                (x[i + 2] - xe[i + 2]) * (x[i + 2] - xe[i + 2])));
+    }
+    sb_implicit_destroy(ws);
+    sb_implicit_destroy(ws_exact);
+    sb_system_destroy(sys);
+    sb_scene_free(&scene);
+    return out;
+}
+
+void cloth_second(benchmark::State &state, double cg_tol)
+{
+    const long n = 64;
+    double total = 0.0, step_error = 0.0;
+    for (auto _ : state) {
+        const ClothSecond r = cloth_second_run(cg_tol, n);
+        state.SetIterationTime(r.seconds);
+        total += r.seconds;
+        step_error = std::max(step_error, r.step_error);
+    }
+    state.counters["ms_per_step"] = 1e3 * total / (60.0 * (double)state.iterations());
+    state.counters["step_error_m"] = step_error;
+    state.counters["cloth_size_m"] = 0.05 * (double)(n - 1);
+}
+
 // The linear system of one implicit-Euler step of the n x n cloth at
 // dt = 1/60, after 10 steps of motion, with its right-hand side.
 struct ClothSystem {
@@ -203,6 +267,10 @@ BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_ldlt, "implicit_eule
 BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_pcg_cgtol1e-4, "implicit_euler_1step", 0, 1.0 / 60, 1e-10, 1e-4) CLOTH_SIZES;
 BENCHMARK_CAPTURE(implicit_step, implicit_euler_1step_eigen_cg_cgtol1e-4, "implicit_euler_1step", 1, 1.0 / 60, 1e-10, 1e-4) CLOTH_SIZES;
 BENCHMARK(solve_pcg) CLOTH_SIZES;
+#define CLOTH_SECOND ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3)
+BENCHMARK_CAPTURE(cloth_second, cg_tol_1e-4, 1e-4) CLOTH_SECOND;
+BENCHMARK_CAPTURE(cloth_second, cg_tol_1e-6, 1e-6) CLOTH_SECOND;
+BENCHMARK_CAPTURE(cloth_second, cg_tol_1e-11, 1e-11) CLOTH_SECOND;
 BENCHMARK(solve_eigen_cg) CLOTH_SIZES;
 
 BENCHMARK_MAIN();

@@ -10,6 +10,16 @@
 // second, and `of_triad` reports the measured rate as a
 // fraction of it. Target (reported, not tested): symplectic_euler on 1e6
 // free particles reaches at least 0.5.
+//
+// RK4 cannot move only the state: its stages go through whole arrays
+// (accel fills a from a stage state, the stage loops combine them). On free
+// particles, whose accel writes a without reading x or v, sb_step_rk4
+// moves per particle, 24 bytes a vector (STREAM counting): accel 4 x 24
+// written; stage 1 reads x, v, a and writes sum_x, sum_v, xs, vs (168);
+// stages 2 and 3 read xs... six vectors and write four (240 each); stage 4
+// reads six and writes x, v (192): 936 bytes. `of_rk4_traffic` is the
+// measured rate as a fraction of triad_bytes_per_s / 936 (issue 14's goal:
+// at least 0.25).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -95,6 +105,9 @@ void run_stepper(benchmark::State &state, const char *stepper_name, sb_scene sce
     // triad-allowed step rate this stepper reaches.
     state.counters["of_triad"] =
         benchmark::Counter(96.0 * n * (double)state.iterations() / triad, benchmark::Counter::kIsRate);
+    if (std::string(stepper_name) == "rk4" && scene.spring_count == 0)
+        state.counters["of_rk4_traffic"] =
+            benchmark::Counter(936.0 * n * (double)state.iterations() / triad, benchmark::Counter::kIsRate);
     state.counters["springs"] = (double)scene.spring_count;
     sb_system_destroy(sys);
     sb_scene_free(&scene);

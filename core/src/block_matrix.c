@@ -197,13 +197,18 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
      * x / s with |b / s| ~ 1, s a power of two so the scaling is exact. */
     int b_exponent;
     frexp(b_max, &b_exponent);
+    /* the power of two as a factor: a multiply per element instead of an
+     * ldexp call (a quarter of a small system's solve); exact alike, and
+     * representable for every b_max of at least 2^-1000 (else ldexp) */
+    const int as_factor = b_exponent > -1000 && b_exponent < 1000;
+    const double down = as_factor ? ldexp(1.0, -b_exponent) : 1.0, up = as_factor ? ldexp(1.0, b_exponent) : 1.0;
     for (size_t i = 0; i < N; ++i)
-        x[i] = ldexp(x[i], -b_exponent);
+        x[i] = as_factor ? x[i] * down : ldexp(x[i], -b_exponent);
     /* r = b/s - A x0/s from the caller's initial guess in x */
     sb_block_matrix_apply(A, x, q);
     double scaled_b_norm = 0.0;
     for (size_t i = 0; i < N; ++i) {
-        const double scaled_b = ldexp(b[i], -b_exponent);
+        const double scaled_b = as_factor ? b[i] * down : ldexp(b[i], -b_exponent);
         scaled_b_norm += scaled_b * scaled_b;
         r[i] = scaled_b - q[i];
         z[i] = inv_diag[i] * r[i];
@@ -249,7 +254,7 @@ int sb_pcg_solve_in(sb_pcg_workspace *ws, const sb_block_matrix *A, const double
             p[i] = z[i] + beta * p[i];
     }
     for (size_t i = 0; i < N; ++i)
-        x[i] = ldexp(x[i], b_exponent);
+        x[i] = as_factor ? x[i] * up : ldexp(x[i], b_exponent);
 done:
     return status;
 }

@@ -201,7 +201,7 @@ static void select_kth(build_record *rec, uint32_t first, uint32_t count, uint32
     }
 }
 
-static double sb_sphere_tree_refit_sum(sb_sphere_tree *t);
+static double refit_sum(sb_sphere_tree *t, int pack);
 
 /* A node still to split: its range of records and their box. */
 typedef struct build_item {
@@ -258,27 +258,43 @@ int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *cen
         for (int k = 1; k < dim; ++k)
             if (it.hi[k] - it.lo[k] > it.hi[axis] - it.lo[axis])
                 axis = k;
-        /* split at the middle of the box along that axis */
+        /* split at the middle of the box along that axis; the children's
+         * boxes grow in the same pass, as each record is classified */
         const double mid = 0.5 * (it.lo[axis] + it.hi[axis]);
+        build_item right = {0, 0, 0, {0, 0, 0}, {0, 0, 0}}, left = right;
+        for (int k = 0; k < dim; ++k)
+            left.lo[k] = right.lo[k] = INFINITY, left.hi[k] = right.hi[k] = -INFINITY;
         uint32_t i = it.first, j = it.first + it.count;
         while (i < j) {
-            if (rec[i].c[axis] < mid)
+            build_item *side;
+            if (rec[i].c[axis] < mid) {
+                side = &left;
                 ++i;
-            else
+            } else {
                 swap_records(rec, i, --j);
+                side = &right;
+            }
+            const build_record *r = &rec[side == &left ? i - 1 : j];
+            for (int k = 0; k < dim; ++k) {
+                side->lo[k] = r->c[k] - r->r < side->lo[k] ? r->c[k] - r->r : side->lo[k];
+                side->hi[k] = r->c[k] + r->r > side->hi[k] ? r->c[k] + r->r : side->hi[k];
+            }
         }
         uint32_t left_count = i - it.first;
-        if (left_count == 0 || left_count == it.count) { /* one side empty: the median */
+        const int median = left_count == 0 || left_count == it.count;
+        if (median) { /* one side empty: split at the median, and bound both sides anew */
             left_count = it.count / 2;
             select_kth(rec, it.first, it.count, left_count, axis);
         }
         node->count = 0;
         node->left = (uint32_t)t->node_count++;
         node->right = (uint32_t)t->node_count++;
-        build_item right = {node->right, it.first + left_count, it.count - left_count, {0, 0, 0}, {0, 0, 0}};
-        build_item left = {node->left, it.first, left_count, {0, 0, 0}, {0, 0, 0}};
-        box_of_records(rec, right.first, right.count, dim, right.lo, right.hi);
-        box_of_records(rec, left.first, left.count, dim, left.lo, left.hi);
+        right.node = node->right, right.first = it.first + left_count, right.count = it.count - left_count;
+        left.node = node->left, left.first = it.first, left.count = left_count;
+        if (median) {
+            box_of_records(rec, right.first, right.count, dim, right.lo, right.hi);
+            box_of_records(rec, left.first, left.count, dim, left.lo, left.hi);
+        }
         if (top + 2 > capacity) {
             build_item *grown = realloc(stack, sizeof(build_item) * 2 * capacity);
             if (!grown) {
@@ -293,14 +309,17 @@ int sb_sphere_tree_build(sb_sphere_tree *t, int dim, size_t n, const double *cen
         stack[top++] = left;
     }
     free(stack);
-    for (size_t q = 0; q < n; ++q)
+    for (size_t q = 0; q < n; ++q) {
         t->order[q] = rec[q].index;
+        memcpy(t->packed + 4 * q, rec[q].c, sizeof(double) * 3); /* in tree order already: no gather */
+        t->packed[4 * q + 3] = rec[q].r;
+    }
     free(rec);
     /* Internal spheres tight over their children, as refitting makes them:
      * one bottom-up pass, whose radius sum is the measure refits compare
      * against. */
     t->built_radius_sum = 0.0;
-    t->built_radius_sum = sb_sphere_tree_refit_sum(t);
+    t->built_radius_sum = refit_sum(t, 0);
     return 0;
 }
 
@@ -344,15 +363,17 @@ static void refit_node(sb_sphere_tree *t, uint32_t k)
 }
 
 /* Refits every node, children before parents (an explicit post-order walk,
- * whatever order the strategy left the array in); returns the radius sum. */
-static double sb_sphere_tree_refit_sum(sb_sphere_tree *t)
+ * whatever order the strategy left the array in), after packing the
+ * primitives anew when `pack` (they may have moved); returns the radius sum. */
+static double refit_sum(sb_sphere_tree *t, int pack)
 {
     if (t->node_count == 0)
         return 0.0;
     uint32_t *stack = malloc(sizeof(uint32_t) * 2 * (t->node_count + 1));
     if (!stack)
         return INFINITY;
-    pack_primitives(t); /* the primitives may have moved since the last refit */
+    if (pack)
+        pack_primitives(t); /* the primitives may have moved since the last refit */
     double sum = 0.0;
     size_t top = 0;
     stack[top++] = t->root;
@@ -375,7 +396,7 @@ static double sb_sphere_tree_refit_sum(sb_sphere_tree *t)
 
 double sb_sphere_tree_refit(sb_sphere_tree *t)
 {
-    const double sum = sb_sphere_tree_refit_sum(t);
+    const double sum = refit_sum(t, 1);
     return t->built_radius_sum > 0.0 ? sum / t->built_radius_sum : 1.0;
 }
 
@@ -729,6 +750,6 @@ int sb_sphere_tree_build_with(sb_sphere_tree *t, sb_tree_strategy strategy, int 
         return -1;
     }
     t->built_radius_sum = 0.0;
-    t->built_radius_sum = sb_sphere_tree_refit_sum(t);
+    t->built_radius_sum = refit_sum(t, 1);
     return 0;
 }

@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define SB_TREE_LEAF 4
+#define SB_TREE_LEAF 8
 
 typedef struct sb_tree_node {
     double center[3];
