@@ -2,7 +2,8 @@
 // command takes it: the core's implicit Euler (Newton, tol 1e-10, and the
 // one-step linearised method) against ODE's dball, whose step is a dense
 // direct solve, on the shipped chain generator (k = 2000 N/m, damping
-// 0.5 N s/m, 0.1 kg a particle) with 8 and 32 particles at dt = 1e-3 s.
+// 0.5 N s/m, 0.1 kg a particle) with 8 and 32 particles at dt = 1e-3 s,
+// swinging from the start (restarted every 2 s of motion).
 // Issue 14's goal: the Newton step no slower than ODE's on <= 32 particles.
 #include <benchmark/benchmark.h>
 
@@ -37,12 +38,30 @@ void chain_step(benchmark::State &state, const char *engine, const char *method)
         sb_scene_free(&s);
         return;
     }
-    for (auto _ : state)
+    long step = 0;
+    for (auto _ : state) {
+        if (++step % 2000 == 0) {
+            /* the chain swings for 2 s from its start, then starts again: the
+             * damped chain would otherwise come to rest, where any warm start
+             * is exact and the timing flatters Newton */
+            state.PauseTiming();
+            e->engine.destroy(inst);
+            e->engine.create(&s, method, nullptr, 0, &inst, err, sizeof err);
+            state.ResumeTiming();
+        }
         if (e->engine.step(inst, 1e-3, err, sizeof err) != SB_OK) {
             state.SkipWithError(err);
             break;
         }
+    }
     state.counters["particles"] = (double)state.range(0);
+    if (e->engine.counters) {
+        sb_counter c[16];
+        const size_t count = e->engine.counters(inst, c, 16);
+        for (size_t k = 0; k < count && k < 16; ++k)
+            if (std::string(c[k].name) == "newton_iters")
+                state.counters["newton_per_step"] = c[k].value / (double)(step % 2000 ? step % 2000 : 2000);
+    }
     e->engine.destroy(inst);
     sb_scene_free(&s);
 }
