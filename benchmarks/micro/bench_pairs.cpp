@@ -61,6 +61,13 @@ void tree_query(benchmark::State &state, bool clustered, sb_tree_strategy strate
     state.counters["pairs"] = (double)pairs.count;
     state.counters["node_tests"] = (double)stats.node_tests;
     state.counters["exact_tests"] = (double)stats.primitive_tests;
+    // what the built tree holds: nodes and boxes for each node, the packed
+    // primitives and the order (the build's temporary records, 40 bytes a
+    // sphere, are freed before it returns; the pair list is the caller's)
+    state.counters["nodes"] = (double)t.node_count;
+    state.counters["tree_MB"] =
+        ((double)t.node_count * (sizeof(sb_tree_node) + 6 * sizeof(double)) +
+         (double)t.n * (4 * sizeof(double) + sizeof(uint32_t))) / 1e6;
     state.SetComplexityN(state.range(0));
     sb_pair_list_free(&pairs);
     sb_sphere_tree_free(&t);
