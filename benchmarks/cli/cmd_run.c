@@ -189,6 +189,8 @@ int sb_cmd_run(int argc, char **argv)
     sb_suite_free(&suite);
     sb_host_close(&host);
     if (failures)
-        return sb_cli_fail("%s: writing results failed", out_path);
+        return sb_cli_fail("%s: not every result was written (a write or a worker start failed); "
+                           "--resume runs what is missing",
+                           out_path);
     return SB_EXIT_OK;
 }

@@ -289,16 +289,25 @@ int sb_run_pool(const sb_suite *suite, const size_t *todo, size_t todo_count, co
     size_t next = 0;
     fflush(NULL);
     while (p.finished < p.total) {
-        for (long long w = 0; w < jobs && next < p.set_count; ++w)
-            if (!running[w].pid && start_worker(&p, &running[w], next) == 0)
-                ++next;
+        int start_failed = 0;
+        for (long long w = 0; w < jobs && next < p.set_count && !start_failed; ++w)
+            if (!running[w].pid) {
+                if (start_worker(&p, &running[w], next) == 0)
+                    ++next;
+                else
+                    start_failed = 1; /* no pipe or no fork: try again once a worker is done */
+            }
         struct pollfd fds[64];
         int nfds = 0;
         for (long long w = 0; w < jobs; ++w)
             if (running[w].pid)
                 fds[nfds++] = (struct pollfd){running[w].fd, POLLIN, 0};
-        if (nfds == 0 && next >= p.set_count)
-            break; /* nothing running and nothing left: a fork failed */
+        if (nfds == 0 && (start_failed || next >= p.set_count)) {
+            /* nothing running to wait for: the cases left stay unrecorded (--resume runs them) */
+            if (start_failed)
+                fprintf(stderr, "stepbench: cannot start a worker: %s\n", strerror(errno));
+            break;
+        }
         poll(fds, (nfds_t)nfds, 100);
         for (long long w = 0; w < jobs; ++w) {
             worker *wk = &running[w];
