@@ -4,7 +4,8 @@
 // direct solve, on the shipped chain generator (k = 2000 N/m, damping
 // 0.5 N s/m, 0.1 kg a particle) with 8 and 32 particles at dt = 1e-3 s,
 // swinging from the start (restarted every 2 s of motion).
-// Issue 14's goal: the Newton step no slower than ODE's on <= 32 particles.
+// Issue 14's goal: the Newton step no slower than ODE's on <= 32 particles;
+// also at Newton tol 1e-6, where one correction usually suffices.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -18,8 +19,11 @@ extern "C" {
 
 namespace {
 
-void chain_step(benchmark::State &state, const char *engine, const char *method)
+void chain_step(benchmark::State &state, const char *engine, const char *method, const char *tol = nullptr)
 {
+    const sb_option option = {"tol", tol};
+    const sb_option *options = tol ? &option : nullptr;
+    const size_t option_count = tol ? 1 : 0;
     const sb_loaded_engine *e = sb_host_find(&bench_host(), engine);
     if (!e) {
         state.SkipWithError("engine not loaded");
@@ -33,7 +37,7 @@ void chain_step(benchmark::State &state, const char *engine, const char *method)
     if (sb_scene_parse(json.data(), json.size(), "bench", &s, err, sizeof err) != 0)
         throw std::runtime_error(err);
     sb_instance *inst = nullptr;
-    if (e->engine.create(&s, method, nullptr, 0, &inst, err, sizeof err) != SB_OK) {
+    if (e->engine.create(&s, method, options, option_count, &inst, err, sizeof err) != SB_OK) {
         state.SkipWithError(err);
         sb_scene_free(&s);
         return;
@@ -46,7 +50,7 @@ void chain_step(benchmark::State &state, const char *engine, const char *method)
              * is exact and the timing flatters Newton */
             state.PauseTiming();
             e->engine.destroy(inst);
-            e->engine.create(&s, method, nullptr, 0, &inst, err, sizeof err);
+            e->engine.create(&s, method, options, option_count, &inst, err, sizeof err);
             state.ResumeTiming();
         }
         if (e->engine.step(inst, 1e-3, err, sizeof err) != SB_OK) {
@@ -70,6 +74,7 @@ void chain_step(benchmark::State &state, const char *engine, const char *method)
 
 #define CHAINS ->Arg(8)->Arg(32)->Unit(benchmark::kMicrosecond)
 BENCHMARK_CAPTURE(chain_step, core_implicit_euler, "core", "implicit_euler") CHAINS;
+BENCHMARK_CAPTURE(chain_step, core_implicit_euler_tol1e-6, "core", "implicit_euler", "1e-6") CHAINS;
 BENCHMARK_CAPTURE(chain_step, core_implicit_euler_1step, "core", "implicit_euler_1step") CHAINS;
 BENCHMARK_CAPTURE(chain_step, ode_dball, "ode", "dball") CHAINS;
 
