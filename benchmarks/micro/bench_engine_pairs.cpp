@@ -15,6 +15,7 @@
 #include <tuple>
 #include <vector>
 
+#include "bench_capture.h"
 #include "bench_host.h"
 
 extern "C" {
@@ -111,4 +112,53 @@ BENCHMARK_CAPTURE(pairs, goal_fcl_dynamic_aabb_tree_clustered, "fcl", "dynamic_a
 BENCHMARK_CAPTURE(pairs, goal_core_sphere_tree_2d_uniform, "core", "sphere_tree", 2, false) GOAL;
 BENCHMARK_CAPTURE(pairs, goal_box2d_dynamic_tree_2d_uniform, "box2d", "dynamic_tree", 2, false) GOAL;
 
-BENCHMARK_MAIN();
+namespace {
+
+// Issue 14's ratios from the goal set of this run: the core's build + query
+// and query alone over the best peer's (least build + query, least query)
+// at each size and distribution; printed only for sets that ran.
+void print_goal_ratios(const CapturingReporter &runs)
+{
+    struct Set {
+        const char *label, *core;
+        std::vector<const char *> peers;
+    };
+    const std::vector<Set> sets = {
+        {"uniform 3-D", "goal_core_sphere_tree_uniform", {"goal_bullet_dbvt_uniform", "goal_fcl_dynamic_aabb_tree_uniform"}},
+        {"clustered 3-D", "goal_core_sphere_tree_clustered",
+         {"goal_bullet_dbvt_clustered", "goal_fcl_dynamic_aabb_tree_clustered"}},
+        {"uniform 2-D", "goal_core_sphere_tree_2d_uniform", {"goal_box2d_dynamic_tree_2d_uniform"}}};
+    for (const Set &set : sets)
+        for (const char *n : {"100000", "1000000"}) {
+            const auto *core = runs.find(std::string("pairs/") + set.core + "/" + n + "/");
+            if (!core)
+                continue;
+            const double core_total = CapturingReporter::counter(*core, "build_ms") +
+                                      CapturingReporter::counter(*core, "query_ms");
+            const double core_query = CapturingReporter::counter(*core, "query_ms");
+            std::string best, best_query;
+            double best_total = 0.0, least_query = 0.0;
+            for (const char *peer : set.peers) {
+                const auto *p = runs.find(std::string("pairs/") + peer + "/" + n + "/");
+                if (!p)
+                    continue;
+                const double total = CapturingReporter::counter(*p, "build_ms") + CapturingReporter::counter(*p, "query_ms");
+                const double query = CapturingReporter::counter(*p, "query_ms");
+                if (best.empty() || total < best_total)
+                    best = peer, best_total = total;
+                if (best_query.empty() || query < least_query)
+                    best_query = peer, least_query = query;
+            }
+            if (best.empty())
+                continue;
+            std::printf("issue 14, %s n=%s: core build+query %.1f ms / best peer %s %.1f ms = %.2f (goal <= 0.5: %s); "
+                        "query %.1f / %s %.1f = %.2f (%s)\n",
+                        set.label, n, core_total, best.c_str() + 5, best_total, core_total / best_total,
+                        core_total <= 0.5 * best_total ? "met" : "not met", core_query, best_query.c_str() + 5,
+                        least_query, core_query / least_query, core_query <= 0.5 * least_query ? "met" : "not met");
+        }
+}
+
+}  // namespace
+
+int main(int argc, char **argv) { return run_and_summarise(argc, argv, print_goal_ratios); }

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bench_capture.h"
 #include "bench_host.h"
 
 extern "C" {
@@ -78,4 +79,28 @@ BENCHMARK_CAPTURE(chain_step, core_implicit_euler_tol1e-6, "core", "implicit_eul
 BENCHMARK_CAPTURE(chain_step, core_implicit_euler_1step, "core", "implicit_euler_1step") CHAINS;
 BENCHMARK_CAPTURE(chain_step, ode_dball, "ode", "dball") CHAINS;
 
-BENCHMARK_MAIN();
+namespace {
+
+// Issue 14's ratio from this run: each core method's CPU time a step over
+// ODE dball's, per chain size.
+void print_ratios(const CapturingReporter &runs)
+{
+    for (const char *n : {"8", "32"}) {
+        const auto *ode = runs.find(std::string("chain_step/ode_dball/") + n);
+        if (!ode)
+            continue;
+        for (const char *core : {"core_implicit_euler/", "core_implicit_euler_tol1e-6/", "core_implicit_euler_1step/"}) {
+            const auto *c = runs.find(std::string("chain_step/") + core + n);
+            if (!c)
+                continue;
+            const double ratio = c->GetAdjustedCPUTime() / ode->GetAdjustedCPUTime();
+            std::printf("issue 14, %s particles: %.*s %.2f us / ode_dball %.2f us = %.2f (goal <= 1: %s)\n", n,
+                        (int)std::string(core).size() - 1, core, c->GetAdjustedCPUTime(), ode->GetAdjustedCPUTime(),
+                        ratio, ratio <= 1.0 ? "met" : "not met");
+        }
+    }
+}
+
+}  // namespace
+
+int main(int argc, char **argv) { return run_and_summarise(argc, argv, print_ratios); }

@@ -4,7 +4,10 @@
 // Google Benchmark's complexity fit and node-test counters.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <stdexcept>
+
+#include "bench_capture.h"
 #include <string>
 
 extern "C" {
@@ -123,4 +126,35 @@ BENCHMARK_CAPTURE(tree_build, uniform_incremental, false, SB_TREE_INCREMENTAL)->
 BENCHMARK_CAPTURE(tree_query, uniform_incremental, false, SB_TREE_INCREMENTAL)->RangeMultiplier(10)->Range(1000, 100000)->Complexity()->Unit(benchmark::kMillisecond);
 BENCHMARK(brute)->RangeMultiplier(10)->Range(1000, 10000)->Complexity(benchmark::oNSquared)->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+namespace {
+
+// Issue 14's exponent from this run: the least-squares slope of log(build +
+// query time) against log n over the sizes run (1e3 to 1e6), per set.
+void print_exponents(const CapturingReporter &runs)
+{
+    for (const char *set : {"uniform", "clustered"}) {
+        std::vector<double> x, y;
+        for (long n = 1000; n <= 1000000; n *= 10) {
+            const auto b = runs.runs.find("tree_build/" + std::string(set) + "/" + std::to_string(n));
+            const auto q = runs.runs.find("tree_query/" + std::string(set) + "/" + std::to_string(n));
+            if (b == runs.runs.end() || q == runs.runs.end())
+                continue;
+            x.push_back(std::log((double)n));
+            y.push_back(std::log(b->second.GetAdjustedRealTime() + q->second.GetAdjustedRealTime()));
+        }
+        if (x.size() < 2)
+            continue;
+        double mx = 0, my = 0, sxy = 0, sxx = 0;
+        for (size_t k = 0; k < x.size(); ++k)
+            mx += x[k] / (double)x.size(), my += y[k] / (double)x.size();
+        for (size_t k = 0; k < x.size(); ++k)
+            sxy += (x[k] - mx) * (y[k] - my), sxx += (x[k] - mx) * (x[k] - mx);
+        const double slope = sxy / sxx;
+        std::printf("issue 14, sphere tree %s: build + query grows as n^%.3f over %zu sizes (goal <= 1.15: %s)\n", set,
+                    slope, x.size(), slope <= 1.15 ? "met" : "not met");
+    }
+}
+
+}  // namespace
+
+int main(int argc, char **argv) { return run_and_summarise(argc, argv, print_exponents); }
