@@ -119,6 +119,40 @@ TEST_F(Cli, ARunKilledMidwayAndResumedRecordsEveryCaseOnce)
     EXPECT_NE(r.err.find("cases to run (" + std::to_string(before) + " already recorded)"), std::string::npos) << r.err;
 }
 
+TEST_F(Cli, ASuiteNamesItsOwnScenesByPathRelativeToItself)
+{
+    // a user's suite and scenes in their own directory, run from elsewhere
+    const fs::path mine = dir / "mine", more = mine / "more";
+    fs::create_directories(more);
+    fs::copy_file(STEPBENCH_SOURCE_DIR "/benchmarks/scenes/free_fall.json", mine / "drop.json");
+    fs::copy_file(STEPBENCH_SOURCE_DIR "/benchmarks/scenes/projectile.json", more / "throw.json");
+    const fs::path suite = mine / "suite.json", results = dir / "results.jsonl";
+    std::ofstream(suite) << R"({"groups": [{"kind": "accuracy", "scenes": ["drop.json", "more/throw.json", "free_fall"],
+        "engines": {"core": ["rk4"]}, "dt": [0.01]}]})";
+    const Result r = run({"run", suite.string(), "--out", results.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    int machine = 0;
+    const auto cases = cases_of(results, &machine);
+    ASSERT_EQ(cases.size(), 3u);
+    // ids name the entries as the suite wrote them; each ran its own file
+    EXPECT_EQ(cases.find("accuracy|drop.json|core|rk4|dt=0.01")->second, "ok");
+    EXPECT_EQ(cases.find("accuracy|more/throw.json|core|rk4|dt=0.01")->second, "ok");
+    EXPECT_EQ(cases.find("accuracy|free_fall|core|rk4|dt=0.01")->second, "ok");
+    auto by_id = records_by_id(results);
+    EXPECT_STREQ(json_string_value(json_object_get(by_id["accuracy|more/throw.json|core|rk4|dt=0.01"], "scene")),
+                 "projectile");
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+    // a missing one is the usual one-line refusal, naming where it looked
+    std::ofstream(suite) << R"({"groups": [{"kind": "accuracy", "scenes": ["drop.json", "gone.json"],
+        "engines": {"core": ["rk4"]}, "dt": [0.01]}]})";
+    const Result bad = run({"run", suite.string(), "--out", (dir / "bad.jsonl").string()});
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(bad.err, "stepbench: " + suite.string() + ": groups[0].scenes[1]: no scene \"gone.json\" (looked for " +
+                           (mine / "gone.json").string() + ")\n");
+    EXPECT_FALSE(fs::exists(dir / "bad.jsonl"));
+}
+
 TEST_F(Cli, ShardsSplitASuiteWithoutOverlap)
 {
     const fs::path a = dir / "a.jsonl", b = dir / "b.jsonl", all = dir / "all.jsonl";

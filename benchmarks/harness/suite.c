@@ -142,6 +142,23 @@ static int sweep_list(const sb_json_check *c, json_t *g, const char *path, const
     return 0;
 }
 
+/* Where a suite's scene entry is: a name (no '/', not ending in ".json")
+ * is scenes_dir/NAME.json; anything else is a file, relative to the suite
+ * file's directory unless absolute, so users keep their own scenes beside
+ * their own suite whatever directory they run it from. */
+static void scene_path(const char *suite_path, const char *scenes_dir, const char *entry, char *out, size_t size)
+{
+    const size_t length = strlen(entry);
+    const int is_file = strchr(entry, '/') || (length > 5 && strcmp(entry + length - 5, ".json") == 0);
+    const char *slash = strrchr(suite_path, '/');
+    if (!is_file)
+        snprintf(out, size, "%s/%s.json", scenes_dir, entry);
+    else if (entry[0] == '/' || !slash)
+        snprintf(out, size, "%s", entry);
+    else
+        snprintf(out, size, "%.*s/%s", (int)(slash - suite_path), suite_path, entry);
+}
+
 static int expand_group(const sb_json_check *c, json_t *g, size_t index, const sb_host *host, const char *scenes_dir, sb_suite *s,
                         size_t *cap)
 {
@@ -219,10 +236,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
             snprintf(shows, sizeof shows, "%s", json_string_value(v));
         if (v && t) {
             const char *name = json_string_value(v);
-            if (strchr(name, '/'))
-                snprintf(baseline, sizeof baseline, "%s", name);
-            else
-                snprintf(baseline, sizeof baseline, "%s/%s.json", scenes_dir, name);
+            scene_path(c->label, scenes_dir, name, baseline, sizeof baseline);
             if (access(baseline, R_OK) != 0)
                 return sb_json_fail(c, p, "no scene \"%s\" (looked for %s)", name, baseline);
         }
@@ -268,10 +282,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                 return sb_json_fail(c, pi, "expected a scene name, got %s", sb_json_type_name(item));
             const char *name = json_string_value(item);
             snprintf(k.scene_name, sizeof k.scene_name, "%s", name);
-            if (strchr(name, '/'))
-                snprintf(k.scene, sizeof k.scene, "%s", name);
-            else
-                snprintf(k.scene, sizeof k.scene, "%s/%s.json", scenes_dir, name);
+            scene_path(c->label, scenes_dir, name, k.scene, sizeof k.scene);
             FILE *f = fopen(k.scene, "rb");
             if (!f)
                 return sb_json_fail(c, pi, "no scene \"%s\" (looked for %s)", name, k.scene);

@@ -49,7 +49,8 @@ typedef struct sb_suite {
 /// Reads and validates a suite file and expands it against the loaded
 /// engines (a method list of ["*"] means every method of the engine; a
 /// listed engine that is not loaded is an error). Scene names resolve to
-/// `scenes_dir`/NAME.json unless they contain a '/'. 0, or a one-line
+/// `scenes_dir`/NAME.json; an entry with a '/' or ending in ".json" is a
+/// file, relative to the suite file's directory unless absolute. 0, or a one-line
 /// message "FILE: json.path: expected ..." in err.
 int sb_suite_load(const char *path, const sb_host *host, const char *scenes_dir, sb_suite *suite, char *err,
                   size_t err_size);
