@@ -27,11 +27,22 @@ from verdict import render_verdict  # noqa: E402  (reports/verdict.py, beside th
 PROBLEMS = ("skipped", "crashed", "timeout", "failed")
 
 
+MACHINE_FIELDS = ("cpu", "cores", "memory_bytes", "kernel", "compiler")  # what makes timings comparable
+
+
+def machine_key(m):
+    return tuple(m.get(k) for k in MACHINE_FIELDS)
+
+
 def load(paths):
     """Machine records and case lines of every file; later lines for the
-    same case replace earlier ones (a resumed or merged run)."""
-    machines, cases = [], {}
+    same case replace earlier ones (a resumed or merged run). Each case is
+    tagged with the machine its file's (latest) machine record names,
+    `_machine`: "M1", "M2", ... in the order machines first appear, so a
+    report merging shards of several machines can say whose timing is whose."""
+    machines, cases, labels = [], {}, {}
     for path in paths:
+        current = None
         with open(path, encoding="utf-8") as f:
             for number, line in enumerate(f, 1):
                 line = line.strip()
@@ -43,7 +54,10 @@ def load(paths):
                     sys.exit(f"stepbench report: {path}:{number}: not a JSON line ({e.msg})")
                 if record.get("record") == "machine":
                     machines.append(record)
+                    current = labels.setdefault(machine_key(record), f"M{len(labels) + 1}")
+                    record["_machine"] = current
                 elif "case" in record:
+                    record["_machine"] = current
                     cases[record["case"]] = record
                 else:
                     sys.exit(f"stepbench report: {path}:{number}: neither a machine record nor a case")
@@ -287,11 +301,19 @@ def render(r, machines, cases, out):
     """Every section of the report, in reading order."""
     suite = machines[0].get("suite", "?") if machines else "?"
     r.heading(f"stepbench report: suite {suite}", 1)
-    render_verdict(r, cases, label, limit_cell)
+    several = len({c.get("_machine") for c in cases if c.get("_machine")}) > 1
+    render_verdict(r, cases, label, limit_cell, several)
 
     r.heading("Machine")
-    r.table(["cpu", "cores", "memory (GiB)", "compiler", "kernel", "commit", "date"],
-            [[m.get("cpu"), m.get("cores"), f"{m.get('memory_bytes', 0) / 2**30:.1f}", m.get("compiler"),
+    several = len({m["_machine"] for m in machines}) > 1
+    if several:
+        r.para(f"**These results come from {len({m['_machine'] for m in machines})} machines** (shards run on "
+               "different hosts, or a run resumed elsewhere): timings of different machines are not comparable, so "
+               "every table of times below names each case's machine, and a verdict cell whose case ran on another "
+               "machine than the fastest of its row is marked † (a comparison across machines).")
+    r.table((["machine"] if several else []) + ["cpu", "cores", "memory (GiB)", "compiler", "kernel", "commit", "date"],
+            [([m["_machine"]] if several else []) +
+             [m.get("cpu"), m.get("cores"), f"{m.get('memory_bytes', 0) / 2**30:.1f}", m.get("compiler"),
               m.get("kernel"), m.get("commit", "")[:12], m.get("date")] for m in machines])
     jobs = sorted({m.get("jobs", 1) for m in machines})
     if jobs != [1]:
@@ -349,9 +371,11 @@ def render(r, machines, cases, out):
             ax.set_title(scene)
             ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
             r.figure(fig, f"accuracy_{scene}", f"{scene}: error against run time")
-        r.table(["scene", "engine/method", "dt (s)", "max error (m)", "wall (ms)", "spread (ms)", "repeats"],
+        r.table(["scene", "engine/method", "dt (s)", "max error (m)", "wall (ms)", "spread (ms)", "repeats"]
+                + (["machine"] if several else []),
                 [[c["scene"], label(c), f"{c['dt']:.3g}", f"{c['max_pos']:.3e}", f"{timing_ms(c, 'wall_ns')[0]:.3f}",
                   "{1:.3f}–{2:.3f}".format(*timing_ms(c, "wall_ns")), repeats_cell(c)]
+                 + ([c.get("_machine") or "?"] if several else [])
                  for c in sorted((c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"
                                   and c.get("max_pos") is not None),
                                  key=lambda c: (c["scene"], label(c), -c["dt"]))])
@@ -508,7 +532,8 @@ def render(r, machines, cases, out):
             for n, (ms, fastest, slowest), c in pts:
                 rows.append([name, n, f"{c['build_ns'] / 1e6:.3f}", f"{c['query_ns'] / 1e6:.3f}",
                              f"{fastest:.3f}–{slowest:.3f}", repeats_cell(c), c["pairs"],
-                             f"{slope:.2f}" if not math.isnan(slope) else "—"])
+                             f"{slope:.2f}" if not math.isnan(slope) else "—"]
+                            + ([c.get("_machine") or "?"] if several else []))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("spheres n")
@@ -516,7 +541,7 @@ def render(r, machines, cases, out):
         ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
         r.figure(fig, "pairs", "pair-query time against n")
         r.table(["engine/method", "n", "build (ms)", "query (ms)", "build + query spread (ms)", "repeats", "pairs",
-                 "fitted exponent"], rows)
+                 "fitted exponent"] + (["machine"] if several else []), rows)
 
     # determinism: two runs in two fresh processes, compared bit for bit
     determinism = [c for c in cases if c.get("kind") == "determinism" and c.get("status") == "ok"]

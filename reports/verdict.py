@@ -30,9 +30,11 @@ class Sources:
         return " · ".join(f"[{k + 1}] `{case_id}`" for k, case_id in enumerate(self.ids))
 
 
-def render_verdict(r, cases, label, limit_cell):
+def render_verdict(r, cases, label, limit_cell, several_machines=False):
     """Writes the verdict section to the report `r`; `label` names a case's
-    engine/method, `limit_cell` formats a stability case's limit."""
+    engine/method, `limit_cell` formats a stability case's limit. With
+    results of several machines, a cell whose case ran on another machine
+    than its row's fastest is marked † and every cell names its machine."""
     accuracy = [c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"
                 and c.get("max_pos") is not None and c.get("scene_size") and c.get("wall_ns")]
     if not accuracy:
@@ -63,11 +65,13 @@ def render_verdict(r, cases, label, limit_cell):
                              "—", "—", "—"] + ["—"] * len(engines))
                 continue
             limit = stability.get((scene, label(best)))
-            row = [f"{tolerance:g} ({bound:.2g} m)", f"{label(best)} {sources.cite(best)}",
+            where = (lambda c: f" ({c.get('_machine') or '?'}"
+                     + (" †)" if c.get("_machine") != best.get("_machine") else ")")) if several_machines else (lambda c: "")
+            row = [f"{tolerance:g} ({bound:.2g} m)", f"{label(best)} {sources.cite(best)}{where(best)}",
                    f"{best['wall_ns'] / 1e6:.3g}", f"{best['dt']:.3g}", limit_cell(limit) if limit else "not measured"]
             for engine in engines:
                 mine = fastest([c for c in passing if c["engine"] == engine])
-                row.append(f"{label(mine).split('/', 1)[1]} {mine['wall_ns'] / 1e6:.3g} ms {sources.cite(mine)}"
+                row.append(f"{label(mine).split('/', 1)[1]} {mine['wall_ns'] / 1e6:.3g} ms {sources.cite(mine)}{where(mine)}"
                            if mine else "—")
             rows.append(row)
         r.para(f"**{scene}** (scene size {size:.3g} m)")

@@ -4,6 +4,8 @@
 // with a one-line error and nothing written.
 #include "cli_support.h"
 
+#include <algorithm>
+
 #include <set>
 
 using namespace clitest;
@@ -100,6 +102,40 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_TRUE(has(page, "<td>box2d is 2-D; the scene is 3-D</td>"));
     EXPECT_EQ(slurp(out / "pairs.png").substr(1, 3), "PNG");
     EXPECT_TRUE(has(slurp(out / "pairs.svg"), "<svg"));
+}
+
+TEST_F(Report, ShardsOfTwoMachinesAreNamedAndTheirComparisonsFlagged)
+{
+    const std::string machine = R"({"record": "machine", "suite": "s", "jobs": 1, "cpu": "CPU)";
+    const std::string rest = R"(", "cores": 2, "memory_bytes": 1000, "kernel": "k", "compiler": "gcc", "commit": "c",
+        "date": "d", "engines": []})";
+    auto flat = [](std::string t) {
+        t.erase(std::remove(t.begin(), t.end(), '\n'), t.end());
+        return t + "\n";
+    };
+    const std::string a = flat(machine + " A" + rest) +
+                          R"({"case": "accuracy|spring_oscillator|core|rk4|dt=0.01", "kind": "accuracy", "scene": )"
+                          R"("spring_oscillator", "engine": "core", "method": "rk4", "status": "ok", "dt": 0.01, )"
+                          R"("wall_ns": 2500000, "repeats": 1, "scene_size": 1.1, "max_pos": 1.25e-07})" "\n";
+    const std::string b = flat(machine + " B" + rest) +
+                          R"({"case": "accuracy|spring_oscillator|ode|forces|dt=0.01", "kind": "accuracy", "scene": )"
+                          R"("spring_oscillator", "engine": "ode", "method": "forces", "status": "ok", "dt": 0.01, )"
+                          R"("wall_ns": 300000, "repeats": 1, "scene_size": 1.1, "max_pos": 0.004})" "\n";
+    const fs::path shard_a = dir / "a.jsonl", shard_b = dir / "b.jsonl", out = dir / "report";
+    std::ofstream(shard_a) << a;
+    std::ofstream(shard_b) << b;
+    const Result r = run({"report", shard_a.string(), shard_b.string(), "-o", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string md = slurp(out / "README.md");
+    EXPECT_TRUE(has(md, "**These results come from 2 machines**")) << md;
+    EXPECT_TRUE(has(md, "| M1 | CPU A | 2 |")) << md;
+    EXPECT_TRUE(has(md, "| M2 | CPU B | 2 |")) << md;
+    // the verdict: ODE's case is the fastest at 1e-2; the core's, from the other machine, is flagged
+    EXPECT_TRUE(has(md, "| 0.01 (0.011 m) | ode/forces [1] (M2) | 0.3 | 0.01 | not measured | rk4 2.5 ms [2] (M1 †) | "
+                        "forces 0.3 ms [1] (M2) |")) << md;
+    // and the table of times names each case's machine
+    EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.500–2.500 | 1 | M1 |")) << md;
+    EXPECT_TRUE(has(md, "| spring_oscillator | ode/forces | 0.01 | 4.000e-03 | 0.300 | 0.300–0.300 | 1 | M2 |")) << md;
 }
 
 TEST_F(Report, ANonJsonLineIsNamedAndNothingIsWritten)
