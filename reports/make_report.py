@@ -301,11 +301,10 @@ def render(r, machines, cases, out):
     """Every section of the report, in reading order."""
     suite = machines[0].get("suite", "?") if machines else "?"
     r.heading(f"stepbench report: suite {suite}", 1)
-    several = len({c.get("_machine") for c in cases if c.get("_machine")}) > 1
+    several = len({m["_machine"] for m in machines}) > 1  # then every table of times names the machine
     render_verdict(r, cases, label, limit_cell, several)
 
     r.heading("Machine")
-    several = len({m["_machine"] for m in machines}) > 1
     if several:
         r.para(f"**These results come from {len({m['_machine'] for m in machines})} machines** (shards run on "
                "different hosts, or a run resumed elsewhere): timings of different machines are not comparable, so "

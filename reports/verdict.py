@@ -65,8 +65,14 @@ def render_verdict(r, cases, label, limit_cell, several_machines=False):
                              "—", "—", "—"] + ["—"] * len(engines))
                 continue
             limit = stability.get((scene, label(best)))
-            where = (lambda c: f" ({c.get('_machine') or '?'}"
-                     + (" †)" if c.get("_machine") != best.get("_machine") else ")")) if several_machines else (lambda c: "")
+
+            def where(c):
+                """The case's machine, † when it is not the row's fastest's; nothing with one machine."""
+                if not several_machines:
+                    return ""
+                crossed = " †" if c.get("_machine") != best.get("_machine") else ""
+                return f" ({c.get('_machine') or '?'}{crossed})"
+
             row = [f"{tolerance:g} ({bound:.2g} m)", f"{label(best)} {sources.cite(best)}{where(best)}",
                    f"{best['wall_ns'] / 1e6:.3g}", f"{best['dt']:.3g}", limit_cell(limit) if limit else "not measured"]
             for engine in engines:

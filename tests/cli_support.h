@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -108,6 +109,23 @@ inline json_t *parse(const std::string &text)
     json_t *j = json_loads(text.c_str(), 0, &e);
     EXPECT_NE(j, nullptr) << e.text << " in: " << text.substr(0, 200);
     return j;
+}
+
+// Every case line of a results file, parsed, by id (the caller decrefs).
+inline std::map<std::string, json_t *> records_by_id(const fs::path &results)
+{
+    std::map<std::string, json_t *> by_id;
+    std::istringstream in(slurp(results));
+    std::string line;
+    while (std::getline(in, line)) {
+        json_t *j = parse(line);
+        const char *id = j ? json_string_value(json_object_get(j, "case")) : nullptr;
+        if (id)
+            by_id[id] = j;
+        else if (j)
+            json_decref(j);
+    }
+    return by_id;
 }
 
 }  // namespace clitest

@@ -3,33 +3,11 @@
 // clock is not, and a case the engine cannot express is skipped.
 #include "cli_support.h"
 
-#include <map>
-
 #include "simulate.h"
 #include "state_hash.h"
 #include "support.h"
 
 using namespace clitest;
-
-namespace {
-
-std::map<std::string, json_t *> records(const fs::path &results)
-{
-    std::map<std::string, json_t *> by_id;
-    std::istringstream in(slurp(results));
-    for (std::string line; std::getline(in, line);) {
-        json_error_t e;
-        json_t *j = json_loads(line.c_str(), 0, &e);
-        const char *id = j ? json_string_value(json_object_get(j, "case")) : nullptr;
-        if (id)
-            by_id[id] = j;
-        else
-            json_decref(j);
-    }
-    return by_id;
-}
-
-}  // namespace
 
 TEST_F(Cli, DeterminismTellsADeterministicEngineFromANudgedOne)
 {
@@ -42,7 +20,7 @@ TEST_F(Cli, DeterminismTellsADeterministicEngineFromANudgedOne)
     const std::string plugin = std::string(STEPBENCH_TEST_PLUGIN_DIR) + "/nondeterministic.so";
     const Result r = run({"run", suite, "--out", results.string(), "--plugin", plugin});
     ASSERT_EQ(r.status, 0) << r.err;
-    auto by_id = records(results);
+    auto by_id = records_by_id(results);
     for (const char *id : {"determinism|chain|core|rk4|dt=0.01", "determinism|chain|core|implicit_euler|dt=0.01",
                            "determinism|free_fall|core|rk4|dt=0.01"}) {
         json_t *c = by_id[id];

@@ -38,23 +38,6 @@ std::multimap<std::string, std::string> cases_of(const fs::path &results, int *m
     return out;
 }
 
-// Every case line of a results file, parsed, by id (the caller decrefs).
-std::map<std::string, json_t *> records_by_id(const fs::path &results)
-{
-    std::map<std::string, json_t *> by_id;
-    std::istringstream in(slurp(results));
-    std::string line;
-    while (std::getline(in, line)) {
-        json_t *j = parse(line);
-        const char *id = j ? json_string_value(json_object_get(j, "case")) : nullptr;
-        if (id)
-            by_id[id] = j;
-        else if (j)
-            json_decref(j);
-    }
-    return by_id;
-}
-
 }  // namespace
 
 TEST_F(Cli, CrashesAndHangsAreRecordedAndTheSuiteGoesOn)

@@ -53,6 +53,13 @@ static void md_cell(FILE *out, const char *text)
     }
 }
 
+/* A string field of a record, or `otherwise` when it is missing. */
+static const char *text_field(json_t *record, const char *key, const char *otherwise)
+{
+    const char *text = json_string_value(json_object_get(record, key));
+    return text ? text : otherwise;
+}
+
 static void machine_line(FILE *out, const char *label, const sb_results *r)
 {
     if (!r->machine_count) {
@@ -60,12 +67,9 @@ static void machine_line(FILE *out, const char *label, const sb_results *r)
         return;
     }
     json_t *m = r->machines[0];
-    const char *commit = json_string_value(json_object_get(m, "commit"));
-    fprintf(out, "- %s: suite %s, commit %.12s, %s, %s, %lld cores\n", label,
-            json_string_value(json_object_get(m, "suite")) ? json_string_value(json_object_get(m, "suite")) : "?",
-            commit && *commit ? commit : "unknown",
-            json_string_value(json_object_get(m, "date")) ? json_string_value(json_object_get(m, "date")) : "?",
-            json_string_value(json_object_get(m, "cpu")) ? json_string_value(json_object_get(m, "cpu")) : "?",
+    const char *commit = text_field(m, "commit", "");
+    fprintf(out, "- %s: suite %s, commit %.12s, %s, %s, %lld cores\n", label, text_field(m, "suite", "?"),
+            *commit ? commit : "unknown", text_field(m, "date", "?"), text_field(m, "cpu", "?"),
             (long long)json_integer_value(json_object_get(m, "cores")));
 }
 

@@ -61,6 +61,12 @@ static void skip_engine_without_methods(sb_json *j, const sb_case *c)
     sb_case_status(j, "skipped", reason);
 }
 
+/* Whether the engine has methods of the case's kind (stepping, or pairs). */
+static int has_methods(const sb_case *c, const sb_engine *e)
+{
+    return (c->kind->sphere_sets ? e->pair_method_count : e->method_count) > 0;
+}
+
 /* One case of a set, from its scene's loading to its record. */
 typedef struct case_slot {
     sb_case_context cx;
@@ -86,8 +92,7 @@ static void slot_open(case_slot *slot, const sb_case *c, const sb_host *host)
         snprintf(slot->scene_name, sizeof slot->scene_name, "%s", slot->scene.name);
     }
     const sb_engine *e = slot->cx.engine;
-    const int runnable = e && (c->kind->sphere_sets ? e->pair_method_count : e->method_count) > 0;
-    if (runnable && c->kind->timing) {
+    if (e && has_methods(c, e) && c->kind->timing) {
         slot->timed = c->kind->timing->begin(&slot->cx);
         slot->active = slot->timed != NULL; /* NULL (out of memory): its end says so */
     }
@@ -107,7 +112,7 @@ static void slot_close(case_slot *slot, FILE *out)
         sb_case_status(&j, c->kind->scene_refused, slot->refused);
     else if (!e)
         engine_not_loaded(&j, c);
-    else if ((c->kind->sphere_sets ? e->pair_method_count : e->method_count) == 0)
+    else if (!has_methods(c, e))
         skip_engine_without_methods(&j, c);
     else if (c->kind->timing)
         c->kind->timing->end(slot->timed, &slot->cx);
