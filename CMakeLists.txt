@@ -36,9 +36,19 @@ if(STEPBENCH_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Where things land: bin/stepbench, plugins/*.so (found as ../plugins).
+# Where things land: the build tree has the installed tree's layout
+# (benchmarks/harness/install_layout.h), so the command finds plugins,
+# scenes, suites and the report script relative to itself in both.
+set(STEPBENCH_PLUGIN_SUBDIR lib/stepbench/plugins)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-set(STEPBENCH_PLUGIN_DIR ${CMAKE_BINARY_DIR}/plugins)
+set(STEPBENCH_PLUGIN_DIR ${CMAKE_BINARY_DIR}/${STEPBENCH_PLUGIN_SUBDIR})
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/stepbench)
+foreach(link IN ITEMS scenes:benchmarks/scenes suites:benchmarks/suites reports:reports venv:.venv)
+  string(REPLACE ":" ";" link ${link})
+  list(GET link 0 name)
+  list(GET link 1 source)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${source} ${CMAKE_BINARY_DIR}/share/stepbench/${name} SYMBOLIC)
+endforeach()
 add_compile_definitions(STEPBENCH_VERSION="${PROJECT_VERSION}")
 
 # ---- dependencies (Debian packages; see setup.sh) ---------------------------
@@ -85,6 +95,8 @@ set(STEPBENCH_ALL_ADAPTERS bullet ode box2d chipmunk fcl mujoco simbody)
 add_subdirectory(core)
 add_subdirectory(adapters)
 add_subdirectory(benchmarks)
+add_subdirectory(adapters/sdk)  # the installed plugin SDK: CMake package, pkg-config
+install(FILES reports/make_report.py reports/verdict.py DESTINATION share/stepbench/reports)
 
 include(CTest)
 if(BUILD_TESTING)

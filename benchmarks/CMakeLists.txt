@@ -10,6 +10,7 @@ add_library(stepbench_harness STATIC
   harness/run_json.c
   harness/atomic_file.c
   harness/dir_list.c
+  harness/install_layout.c
   harness/mesh_io.cpp
   harness/suite.c
   harness/case_run.c
@@ -50,10 +51,20 @@ add_executable(stepbench
   cli/run_pool.c
   cli/cmd_report.c
   cli/cmd_compare.c)
-target_compile_definitions(stepbench PRIVATE
-  _POSIX_C_SOURCE=200809L STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(stepbench PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench PRIVATE stepbench_harness)
-# The command finds plugins in ../plugins; build the core engine with it.
+# The commit the command is built from, for the machine record: rewritten
+# at every build, touched only when it changed.
+set(STEPBENCH_COMMIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/stepbench_commit.h)
+add_custom_target(stepbench_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${STEPBENCH_COMMIT_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/write_commit.cmake
+  BYPRODUCTS ${STEPBENCH_COMMIT_HEADER} VERBATIM)
+add_dependencies(stepbench stepbench_commit)
+target_include_directories(stepbench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+install(TARGETS stepbench RUNTIME DESTINATION bin)
+install(DIRECTORY scenes suites DESTINATION share/stepbench)
+# The command finds plugins in lib/stepbench/plugins; build the engines with it.
 add_dependencies(stepbench stepbench_engine_core)
 foreach(engine IN LISTS STEPBENCH_ALL_ADAPTERS)
   if(TARGET sb_engine_${engine})

@@ -40,3 +40,7 @@ set_target_properties(stepbench_engine_core PROPERTIES
   PREFIX "" OUTPUT_NAME "sb_engine_core"
   LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_PLUGIN_DIR}
   C_VISIBILITY_PRESET hidden)
+install(TARGETS stepbench_engine_core LIBRARY DESTINATION ${STEPBENCH_PLUGIN_SUBDIR})
+# The plugin ABI, the public headers of the SDK (adapters/sdk): a plugin
+# needs these two and nothing to link.
+install(FILES include/stepbench/plugin.h include/stepbench/scene.h DESTINATION include/stepbench)

@@ -17,7 +17,11 @@ import sys
 import tempfile
 from collections import defaultdict
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit(f"stepbench report: {sys.executable} has no matplotlib; "
+             "set STEPBENCH_PYTHON to a Python with matplotlib (./setup.sh makes one in .venv)")
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

@@ -17,6 +17,8 @@ set(STEPBENCH_TEST_DEFS
   STEPBENCH_TEST_PLUGIN_DIR="${STEPBENCH_TEST_PLUGIN_DIR}"
   STEPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   STEPBENCH_PLUGIN_DIR="${STEPBENCH_PLUGIN_DIR}"
+  STEPBENCH_BUILD_DIR="${CMAKE_BINARY_DIR}"
+  STEPBENCH_CMAKE="${CMAKE_COMMAND}"
   STEPBENCH_BINARY="$<TARGET_FILE:stepbench>")
 
 add_executable(stepbench_tests
@@ -43,7 +45,8 @@ add_executable(stepbench_tests
   test_report.cpp
   test_timing.cpp
   test_compare.cpp
-  test_determinism.cpp)
+  test_determinism.cpp
+  test_sdk.cpp)
 # An adapter's own tests are built with the adapter: a machine without its
 # library builds neither.
 foreach(engine IN ITEMS chipmunk fcl mujoco simbody)
@@ -61,7 +64,8 @@ gtest_discover_tests(stepbench_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
 # core plugin (minor versions only ever append fields).
 # plugin_host.c is compiled into it again so the host side really is 1.7.
 add_executable(abi_minor_host abi_minor_host.c
-  ${PROJECT_SOURCE_DIR}/benchmarks/harness/plugin_host.c ${PROJECT_SOURCE_DIR}/benchmarks/harness/dir_list.c)
+  ${PROJECT_SOURCE_DIR}/benchmarks/harness/plugin_host.c ${PROJECT_SOURCE_DIR}/benchmarks/harness/dir_list.c
+  ${PROJECT_SOURCE_DIR}/benchmarks/harness/install_layout.c)
 target_include_directories(abi_minor_host PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks/harness)
 target_compile_definitions(abi_minor_host PRIVATE SB_ABI_MINOR=7 _POSIX_C_SOURCE=200809L)
 target_link_libraries(abi_minor_host PRIVATE stepbench_core ${CMAKE_DL_LIBS})

@@ -55,9 +55,15 @@ class Cli : public ::testing::Test {
     }
     void TearDown() override { fs::remove_all(dir); }
 
-    Result run(const std::vector<std::string> &args)
+    Result run(const std::vector<std::string> &args) { return run_program(STEPBENCH_BINARY, args); }
+
+    // Any program, arguments quoted, `environment` (NAME=value ... or
+    // "env -u NAME ...") before it, run from `cwd`.
+    Result run_program(const std::string &program, const std::vector<std::string> &args,
+                       const std::string &environment = "", const fs::path &cwd = {})
     {
-        std::string cmd = quote(STEPBENCH_BINARY);
+        std::string cmd = (cwd.empty() ? "" : "cd " + quote(cwd.string()) + " && ") + environment + " " +
+                          quote(program);
         for (const auto &a : args)
             cmd += " " + quote(a);
         const fs::path out = dir / ".stdout", err = dir / ".stderr";

@@ -172,7 +172,7 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
         {R"({"groups": [{"kind": "stiffness", "scenes": ["damped_oscillator"], "engines": {"core": ["rk4"]}}]})",
          ": groups[0].k: missing; expected a list of stiffnesses or {\"from\", \"to\", \"count\"}"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["nowhere"], "engines": {"core": ["rk4"]}, "dt": [0.1]}]})",
-         ": groups[0].scenes[0]: no scene \"nowhere\" (looked for " STEPBENCH_SOURCE_DIR "/benchmarks/scenes/nowhere.json)"},
+         ": groups[0].scenes[0]: no scene \"nowhere\" (looked for " STEPBENCH_BUILD_DIR "/share/stepbench/scenes/nowhere.json)"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"havok": ["rk4"]}, "dt": [0.1]}]})",
          ": groups[0].engines.havok: engine \"havok\" is not loaded"},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"core": ["leapfrog"]}, "dt": [0.1]}]})",

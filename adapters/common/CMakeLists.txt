@@ -4,7 +4,8 @@ target_include_directories(stepbench_adapter_common PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(stepbench_adapter_common PUBLIC stepbench_core)
 set_target_properties(stepbench_adapter_common PROPERTIES C_VISIBILITY_PRESET hidden)
 
-# add_stepbench_plugin(name sources...): a MODULE in the plugin directory.
+# add_stepbench_plugin(name sources...): a MODULE in the plugin directory,
+# installed beside the command.
 function(add_stepbench_plugin name)
   add_library(${name} MODULE ${ARGN})
   target_link_libraries(${name} PRIVATE stepbench_adapter_common)
@@ -12,4 +13,5 @@ function(add_stepbench_plugin name)
     PREFIX "" OUTPUT_NAME ${name}
     LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_PLUGIN_DIR}
     C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden)
+  install(TARGETS ${name} LIBRARY DESTINATION ${STEPBENCH_PLUGIN_SUBDIR})
 endfunction()

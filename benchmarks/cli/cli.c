@@ -99,6 +99,6 @@ void sb_cli_close(sb_cli_session *s)
 
 const char *sb_cli_scenes_dir(void)
 {
-    const char *env = getenv("STEPBENCH_SCENES_DIR");
-    return env && *env ? env : STEPBENCH_SOURCE_DIR "/benchmarks/scenes";
+    static char dir[1024];
+    return sb_layout_path_or_env("STEPBENCH_SCENES_DIR", "share/stepbench/scenes", dir, sizeof dir);
 }

@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 
+#include "install_layout.h"
 #include "options.h"
 #include "plugin_host.h"
 #include "stepbench/scene.h"
@@ -40,7 +41,8 @@ void sb_cli_close(sb_cli_session *session);
 /// returns NULL when there is none.
 const sb_loaded_engine *sb_cli_engine(const sb_host *host, const char *name);
 
-/// Directory of the shipped scenes ($STEPBENCH_SCENES_DIR or the source tree's).
+/// Directory of the shipped scenes: $STEPBENCH_SCENES_DIR, else
+/// share/stepbench/scenes of the command's tree (install_layout.h).
 const char *sb_cli_scenes_dir(void);
 
 int sb_cmd_list(int argc, char **argv);

@@ -25,8 +25,8 @@ int sb_cmd_report(int argc, char **argv)
         "stability limits beside their linear theory, stability against stiffness,\n"
         "pair-query time against n with fitted exponents, the machine record, and\n"
         "every skipped, crashed, timed-out or failed case with its reason. Several\n"
-        "results files (shards) merge. Uses matplotlib in the project's virtual\n"
-        "environment ($STEPBENCH_PYTHON, else .venv/bin/python, made by setup.sh).\n",
+        "results files (shards) merge. Uses matplotlib: $STEPBENCH_PYTHON, else the\n"
+        "virtual environment setup.sh made, else python3 on the PATH.\n",
         opts, NULL};
     const int parsed = sb_cli_parse(&command, argc, argv);
     if (parsed != SB_CLI_RUN)
@@ -34,12 +34,19 @@ int sb_cmd_report(int argc, char **argv)
     for (size_t i = 0; i < results.count; ++i)
         if (access(results.items[i], R_OK) != 0)
             return sb_cli_fail("%s: cannot read the results file", results.items[i]);
-    const char *env = getenv("STEPBENCH_PYTHON");
+    /* The reports' Python: $STEPBENCH_PYTHON, else the virtual environment
+     * setup.sh made (share/stepbench/venv in the build tree), else python3
+     * on the PATH (an installed tree); make_report.py says what it lacks. */
     char python[1024], script[1024];
-    snprintf(python, sizeof python, "%s", env && *env ? env : STEPBENCH_SOURCE_DIR "/.venv/bin/python");
-    snprintf(script, sizeof script, "%s/reports/make_report.py", STEPBENCH_SOURCE_DIR);
+    const char *chosen = getenv("STEPBENCH_PYTHON");
+    sb_layout_path_or_env("STEPBENCH_PYTHON", "share/stepbench/venv/bin/python", python, sizeof python);
+    if (chosen && *chosen && access(python, X_OK) != 0)
+        return sb_cli_fail("STEPBENCH_PYTHON=%s: not an executable", python);
     if (access(python, X_OK) != 0)
-        return sb_cli_fail("no Python for reports at %s; run ./setup.sh to make the virtual environment", python);
+        snprintf(python, sizeof python, "python3");
+    sb_layout_path("share/stepbench/reports/make_report.py", script, sizeof script);
+    if (access(script, R_OK) != 0)
+        return sb_cli_fail("no report script at %s", script);
     char **args = calloc((size_t)argc + 3, sizeof(char *));
     if (!args)
         return sb_cli_fail("out of memory");
@@ -48,7 +55,7 @@ int sb_cmd_report(int argc, char **argv)
     for (int i = 1; i < argc; ++i)
         args[i + 1] = argv[i];
     fflush(NULL);
-    execv(python, args);
+    execvp(python, args);
     free(args);
     return sb_cli_fail("cannot run %s", python);
 }

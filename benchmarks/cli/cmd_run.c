@@ -13,6 +13,7 @@
 
 #include "case_run.h"
 #include "cli.h"
+#include "stepbench_commit.h" /* generated: STEPBENCH_COMMIT */
 #include "run_pool.h"
 #include "stepbench/text_number.h"
 
@@ -120,9 +121,10 @@ int sb_cmd_run(int argc, char **argv)
     if (parsed != SB_CLI_RUN)
         return parsed;
     const long long shard_i = shard[0], shard_n = shard[1];
-    char resolved[1024];
+    char resolved[1024], suites_dir[1024];
     if (!strchr(suite_path, '/') && access(suite_path, R_OK) != 0) {
-        snprintf(resolved, sizeof resolved, "%s/benchmarks/suites/%s%s", STEPBENCH_SOURCE_DIR, suite_path,
+        snprintf(resolved, sizeof resolved, "%s/%s%s",
+                 sb_layout_path("share/stepbench/suites", suites_dir, sizeof suites_dir), suite_path,
                  strstr(suite_path, ".json") ? "" : ".json");
         suite_path = resolved;
     }
@@ -175,7 +177,7 @@ int sb_cmd_run(int argc, char **argv)
         char *buf = NULL;
         size_t len = 0;
         FILE *m = open_memstream(&buf, &len);
-        sb_write_machine_record(m, &host, suite.name, STEPBENCH_SOURCE_DIR, (int)jobs);
+        sb_write_machine_record(m, &host, suite.name, STEPBENCH_COMMIT, (int)jobs);
         fputc('\n', m);
         fclose(m);
         sb_append_line(fd, buf, len);

@@ -31,8 +31,9 @@ int sb_case_same_timing_set(const sb_case *a, const sb_case *b);
 /// NULL (the default): computed in memory for every case.
 void sb_case_set_reference_cache(const char *dir);
 
-/// The machine record, the first line of a results file (no newline).
-void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir, int jobs);
+/// The machine record, the first line of a results file (no newline);
+/// `commit` is the source commit the command was built from.
+void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *commit, int jobs);
 
 #ifdef __cplusplus
 }

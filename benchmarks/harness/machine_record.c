@@ -11,9 +11,9 @@
 
 #include "json_writer.h"
 
-void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *source_dir, int jobs)
+void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, const char *commit, int jobs)
 {
-    char cpu[256] = "unknown", commit[64] = "unknown", line[512];
+    char cpu[256] = "unknown", line[512];
     FILE *f = fopen("/proc/cpuinfo", "r");
     while (f && fgets(line, sizeof line, f)) {
         if (strncmp(line, "model name", 10) == 0) {
@@ -25,14 +25,6 @@ void sb_write_machine_record(FILE *out, const sb_host *host, const char *suite, 
     }
     if (f)
         fclose(f);
-    char command[1200];
-    snprintf(command, sizeof command, "git -C '%s' rev-parse HEAD 2>/dev/null", source_dir);
-    FILE *g = popen(command, "r");
-    if (g) {
-        if (fgets(commit, sizeof commit, g))
-            commit[strcspn(commit, "\n")] = '\0';
-        pclose(g);
-    }
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     char date[64];
     const time_t now = time(NULL);

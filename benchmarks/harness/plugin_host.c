@@ -2,13 +2,12 @@
 #include "plugin_host.h"
 
 #include "dir_list.h"
+#include "install_layout.h"
 
 #include <dlfcn.h>
-#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 /* The fields of ABI 1.0 end with `counters`; a descriptor shorter than
  * that is truncated. */
@@ -115,23 +114,7 @@ void sb_host_load_dir(sb_host *host, const char *dir)
 
 const char *sb_host_default_dir(char *buf, size_t size)
 {
-    const char *env = getenv("STEPBENCH_PLUGIN_DIR");
-    if (env && *env) {
-        snprintf(buf, size, "%s", env);
-        return buf;
-    }
-    char exe[PATH_MAX];
-    const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) {
-        snprintf(buf, size, "plugins");
-        return buf;
-    }
-    exe[n] = '\0';
-    char *slash = strrchr(exe, '/');
-    if (slash)
-        *slash = '\0';
-    snprintf(buf, size, "%s/../plugins", exe);
-    return buf;
+    return sb_layout_path_or_env("STEPBENCH_PLUGIN_DIR", "lib/stepbench/plugins", buf, size);
 }
 
 const sb_loaded_engine *sb_host_find(const sb_host *host, const char *name)

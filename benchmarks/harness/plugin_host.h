@@ -1,8 +1,8 @@
 /* stepbench harness — finding, loading and checking engine plugins.
  *
  * Plugins are shared modules exporting SB_PLUGIN_ENTRY_NAME. The host loads
- * every *.so in the plugin directory (the build's plugins/ next to bin/, or
- * $STEPBENCH_PLUGIN_DIR) plus any given with --plugin PATH, checks each
+ * every *.so in the plugin directory (lib/stepbench/plugins of the tree the
+ * command is in, or $STEPBENCH_PLUGIN_DIR; install_layout.h) plus any given with --plugin PATH, checks each
  * descriptor's ABI major, minor and size, and keeps a copy of the fields it
  * knows. A plugin that fails is kept with its reason; the others still run.
  */
@@ -40,8 +40,8 @@ int sb_host_accept(const sb_engine *desc, const char *label, sb_engine *out, cha
 void sb_host_load_file(sb_host *host, const char *path);
 /// Loads every *.so in a directory, sorted by name. Missing directory: no-op.
 void sb_host_load_dir(sb_host *host, const char *dir);
-/// The default plugin directory: $STEPBENCH_PLUGIN_DIR, else ../plugins next
-/// to the running executable. Written into buf.
+/// The default plugin directory: $STEPBENCH_PLUGIN_DIR, else
+/// lib/stepbench/plugins of the command's tree. Written into buf.
 const char *sb_host_default_dir(char *buf, size_t size);
 
 /// The accepted engine of that name, or NULL.
