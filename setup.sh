@@ -35,6 +35,7 @@ PACKAGES=(
   libbenchmark-dev libgtest-dev        # benchmarks, tests
   python3-venv                         # the reports' virtual environment
   valgrind                             # the memcheck tests
+  slurmctld slurmd slurm-client munge  # the Slurm test: a one-node cluster on loopback
   clang libclang-rt-14-dev             # libFuzzer (setup.sh fuzz)
 )
 
@@ -67,8 +68,9 @@ case "$MODE" in
     cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTEPBENCH_SANITIZE=ON \
           -DSTEPBENCH_BENCHMARKS=OFF >&2
     cmake --build build-sanitize -j 2 >&2
+    # The Slurm test runs once, in the plain build: it checks scripts, not memory.
     ASAN_OPTIONS=handle_segv=0:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --test-dir build-sanitize --output-on-failure -j 2
+      ctest --test-dir build-sanitize --output-on-failure -j 2 -LE slurm
     exit 0 ;;
   fuzz)
     CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -130,3 +130,15 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
 endif()
 
 add_subdirectory(fuzz)
+
+# The Slurm scripts on a real one-node cluster on loopback (label slurm):
+# needs root and Debian's Slurm and munge, which setup.sh installs.
+find_program(STEPBENCH_SLURMCTLD slurmctld)
+find_program(STEPBENCH_MUNGED munged PATHS /usr/sbin)
+if(NOT STEPBENCH_SLURMCTLD OR NOT STEPBENCH_MUNGED)
+  message(STATUS "stepbench: the Slurm test left out: slurmctld or munged not found (setup.sh installs them)")
+else()
+  add_test(NAME slurm.smoke_suite_as_a_4_task_array
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/smoke_array.sh $<TARGET_FILE:stepbench> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm.smoke_suite_as_a_4_task_array PROPERTIES LABELS slurm TIMEOUT 600)
+endif()

@@ -158,6 +158,23 @@ TEST_F(Cli, ShardsSplitASuiteWithoutOverlap)
     EXPECT_EQ(u, sall);
     EXPECT_GT(sa.size(), 0u);
     EXPECT_GT(sb.size(), 0u);
+
+    // --list names exactly what a run would record, and runs nothing.
+    auto listed = [&](const std::vector<std::string> &extra) {
+        std::vector<std::string> args = {"run", "smoke", "--list", "--out", (dir / "never.jsonl").string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const Result r = run(args);
+        EXPECT_EQ(r.status, 0) << r.err;
+        std::set<std::string> ids;
+        std::istringstream in(r.out);
+        for (std::string line; std::getline(in, line);)
+            EXPECT_TRUE(ids.insert(line).second) << "listed twice: " << line;
+        return ids;
+    };
+    EXPECT_EQ(listed({}), sall);
+    EXPECT_EQ(listed({"--shard", "1/2"}), sa);
+    EXPECT_EQ(listed({"--shard", "2/2"}), sb);
+    EXPECT_FALSE(fs::exists(dir / "never.jsonl"));
 }
 
 TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)

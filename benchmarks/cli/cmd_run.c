@@ -86,7 +86,7 @@ static int parse_shard(const char *value, void *dest, char *message, size_t mess
 int sb_cmd_run(int argc, char **argv)
 {
     const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL, *references = NULL;
-    int resume = 0;
+    int resume = 0, list = 0;
     long long timeout = 600, shard[2] = {1, 1}, jobs = 1;
     sb_cli_plugins plugins = {0};
     const sb_cli_opt opts[] = {
@@ -94,6 +94,8 @@ int sb_cmd_run(int argc, char **argv)
         {.name = "--out", .kind = SB_CLI_STRING, .dest = &out_path, .value = "FILE",
          .help = "results file (default results.jsonl)"},
         {.name = "--resume", .kind = SB_CLI_FLAG, .dest = &resume, .help = "skip the cases FILE already records"},
+        {.name = "--list", .kind = SB_CLI_FLAG, .dest = &list,
+         .help = "print the ids of the cases it would run, one a line, and\nrun nothing (with --shard, --engines, --resume)"},
         {.name = "--engines", .kind = SB_CLI_STRING, .dest = &engines, .value = "a,b", .help = "only these engines"},
         {.name = "--timeout", .kind = SB_CLI_INTEGER, .dest = &timeout, .value = "S", .min = 1, .max = 100000000,
          .expected = "seconds >= 1", .help = "seconds per case (default 600)"},
@@ -166,6 +168,14 @@ int sb_cmd_run(int argc, char **argv)
     for (size_t d = 0; d < done_count; ++d)
         free(done[d]);
     free(done);
+    if (list) {
+        for (size_t t = 0; t < todo_count; ++t)
+            printf("%s\n", suite.cases[todo[t]].id);
+        free(todo);
+        sb_suite_free(&suite);
+        sb_host_close(&host);
+        return SB_EXIT_OK;
+    }
     const int fd = open(out_path, O_WRONLY | O_CREAT | O_APPEND | (resume ? 0 : O_TRUNC), 0666);
     if (fd < 0) {
         sb_suite_free(&suite);

@@ -111,6 +111,7 @@ typedef struct sb_cli_plugins {
      .help = "load this plugin file too (repeatable)"},                                                 \
     {.name = "--plugin-dir", .kind = SB_CLI_STRING, .dest = &(p)->plugin_dir, .value = "DIR",           \
      .help = "load the plugins in DIR instead of the default directory\n"                               \
-             "($STEPBENCH_PLUGIN_DIR, else ../plugins from the binary)"}
+             "($STEPBENCH_PLUGIN_DIR, else lib/stepbench/plugins of the\n"                       \
+             "command's tree)"}
 
 #endif
