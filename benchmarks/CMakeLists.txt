@@ -27,6 +27,7 @@ add_library(stepbench_harness STATIC
   harness/results_file.c
   harness/ratio_interval.c
   harness/compare.c
+  harness/conformance.c
   harness/stability_theory.c
   harness/spectral_radius.cpp)
 target_include_directories(stepbench_harness PUBLIC harness)
@@ -50,7 +51,8 @@ add_executable(stepbench
   cli/cmd_run.c
   cli/run_pool.c
   cli/cmd_report.c
-  cli/cmd_compare.c)
+  cli/cmd_compare.c
+  cli/cmd_conformance.c)
 target_compile_definitions(stepbench PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench PRIVATE stepbench_harness)
 # The commit the command is built from, for the machine record: rewritten

@@ -5,7 +5,7 @@ include(GoogleTest)
 # Deliberately broken plugin modules, kept out of the real plugin directory.
 set(STEPBENCH_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error crash_step hang_step
-                       nondeterministic)
+                       nondeterministic wrong_claims chatty)
   add_library(${broken} MODULE broken_plugins/${broken}.c)
   target_link_libraries(${broken} PRIVATE stepbench_core)
   set_target_properties(${broken} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}
@@ -46,7 +46,8 @@ add_executable(stepbench_tests
   test_timing.cpp
   test_compare.cpp
   test_determinism.cpp
-  test_sdk.cpp)
+  test_sdk.cpp
+  test_conformance.cpp)
 # An adapter's own tests are built with the adapter: a machine without its
 # library builds neither.
 foreach(engine IN ITEMS chipmunk fcl mujoco simbody)
@@ -128,6 +129,15 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
                    --method sphere_tree)
   set_tests_properties(memcheck.pairs.core.sphere_tree PROPERTIES LABELS valgrind TIMEOUT 600)
 endif()
+
+# Every shipped plugin passes its own conformance check (label conformance);
+# its leak check runs under valgrind, except in sanitizer builds.
+foreach(engine IN ITEMS core ${STEPBENCH_ALL_ADAPTERS})
+  if(engine STREQUAL "core" OR TARGET sb_engine_${engine})
+    add_test(NAME conformance.${engine} COMMAND stepbench conformance ${engine})
+    set_tests_properties(conformance.${engine} PROPERTIES LABELS conformance TIMEOUT 900)
+  endif()
+endforeach()
 
 add_subdirectory(fuzz)
 

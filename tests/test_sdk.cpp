@@ -1,8 +1,9 @@
 // The plugin SDK as an outside engine's developer meets it: stepbench
 // installed into a temporary prefix (then moved, so nothing may point back
 // at this build or its sources), adapters/example built against it with
-// find_package and again with pkg-config alone, and a suite run by the
-// installed command with the example plugin given by --plugin.
+// find_package and again with pkg-config alone, a suite run by the
+// installed command with the example plugin given by --plugin, and the
+// plugin's conformance check.
 #include "cli_support.h"
 
 using clitest::Cli;
@@ -86,6 +87,11 @@ TEST_F(Cli, TheInstalledSdkBuildsAnOutsidePluginThatRunsASuiteWithoutTheSourceTr
     EXPECT_NEAR(number(convergence, "measured_order"), 1.0, 0.1);
     for (auto &[id, record] : records)
         json_decref(record);
+
+    // The outside plugin passes the installed command's conformance check.
+    r = run_program(installed.string(), {"conformance", plugin.string()}, kClean, dir);
+    EXPECT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out;
 
     // The installed report script, with a Python that has matplotlib.
     r = run_program(installed.string(), {"report", results.string(), "--out", (dir / "report").string()},

@@ -38,6 +38,17 @@ static sb_status create(const sb_scene *scene, const char *method, const sb_opti
         snprintf(err, err_size, "example: no method \"%s\" with options (it has symplectic_euler alone)", method);
         return SB_ERR_INVALID;
     }
+    /* Refuse what it cannot express, by name: the harness would skip such a
+     * scene, but a plugin must not silently simulate a different one. */
+    const char *lacking = scene->drag > 0                          ? "drag"
+                          : scene->collider_count > 0              ? "colliders"
+                          : scene->contact.pairs                   ? "sphere contacts"
+                          : scene->dim != 2 && scene->dim != 3     ? "this dimension"
+                                                                   : NULL;
+    if (lacking) {
+        snprintf(err, err_size, "example: cannot express %s", lacking);
+        return SB_ERR_UNSUPPORTED;
+    }
     const size_t dim = (size_t)scene->dim, n = scene->particle_count * dim;
     sb_instance *s = calloc(1, sizeof *s);
     if (!s || !(s->x = calloc(n + 1, sizeof(double))) || !(s->v = calloc(n + 1, sizeof(double))) ||

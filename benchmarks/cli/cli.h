@@ -54,5 +54,6 @@ int sb_cmd_mesh_query(int argc, char **argv);
 int sb_cmd_run(int argc, char **argv);
 int sb_cmd_report(int argc, char **argv);
 int sb_cmd_compare(int argc, char **argv);
+int sb_cmd_conformance(int argc, char **argv);
 
 #endif

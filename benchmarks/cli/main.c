@@ -26,6 +26,7 @@ static const char usage[] =
     "  run SUITE [--out FILE] [--resume]      a benchmark suite, each case in its own worker\n"
     "  report RESULTS... -o DIR               Markdown and HTML report with plots\n"
     "  compare OLD.jsonl NEW.jsonl            time ratios and status changes between two runs\n"
+    "  conformance PLUGIN                     does a plugin do what its descriptor declares?\n"
     "\n"
     "Run 'stepbench COMMAND --help' for a command's options.\n";
 
@@ -38,6 +39,7 @@ static const command commands[] = {
     {"list", sb_cmd_list},         {"simulate", sb_cmd_simulate}, {"convergence", sb_cmd_convergence},
     {"identify", sb_cmd_identify}, {"pairs", sb_cmd_pairs},       {"mesh-query", sb_cmd_mesh_query},
     {"run", sb_cmd_run},           {"report", sb_cmd_report},     {"compare", sb_cmd_compare},
+    {"conformance", sb_cmd_conformance},
     {NULL, NULL}};
 
 int main(int argc, char **argv)

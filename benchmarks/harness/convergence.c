@@ -52,9 +52,16 @@ static double reference_motion(const sb_scene *s, const sb_reference *ref)
     return worst;
 }
 
-int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene *scene,
-                         long long base_steps, size_t levels, sb_sweep *out, char *err,
-                         size_t err_size)
+/* Errors this small, relative to the scene, that no longer fit an order:
+ * a method at its round-off or under its own error control. */
+#define SETTLED_ERROR 1e-6
+
+/* The sweep of both entry points; with min_fit_points > 0 it stops at the
+ * first level whose fit is exact, or ends at that level with at least
+ * min_fit_points asymptotic points, or whose three newest errors are all
+ * below SETTLED_ERROR of the scene size. */
+static int sweep(const sb_engine *e, const char *method, const sb_scene *scene, long long base_steps,
+                 size_t levels, size_t min_fit_points, sb_sweep *out, char *err, size_t err_size)
 {
     memset(out, 0, sizeof *out);
     if (levels < 2 || levels > SB_SWEEP_MAX || base_steps < 1) {
@@ -67,6 +74,7 @@ int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene 
         snprintf(err, err_size, "scene %s has no closed-form reference (%s)", scene->name, why);
         return -1;
     }
+    const double motion = reference_motion(scene, &ref);
     for (size_t k = 0; k < levels; ++k) {
         const double steps = (double)base_steps * ldexp(1.0, (int)k);
         sb_run_config cfg = sb_run_config_default();
@@ -87,11 +95,33 @@ int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene 
         out->scene_size = r.scene_size;
         out->count = k + 1;
         sb_run_result_free(&r);
+        out->fit = sb_fit_order(out->dt, out->max_pos, out->floor, out->count,
+                                ASYMPTOTIC_CEILING * (motion > 0.0 ? motion : out->scene_size), 4);
+        if (!min_fit_points)
+            continue;
+        int settled = k >= 2;
+        for (size_t i = k >= 2 ? k - 2 : 0; i <= k && settled; ++i)
+            settled = out->max_pos[i] <= SETTLED_ERROR * out->scene_size;
+        if (settled || (out->count >= min_fit_points &&
+                        (out->fit.exact || (out->fit.ok && out->fit.count >= min_fit_points &&
+                                            out->fit.first + out->fit.count == out->count))))
+            break;
     }
-    const double motion = reference_motion(scene, &ref);
-    out->fit = sb_fit_order(out->dt, out->max_pos, out->floor, out->count,
-                            ASYMPTOTIC_CEILING * (motion > 0.0 ? motion : out->scene_size), 4);
     return 0;
+}
+
+int sb_convergence_sweep(const sb_engine *e, const char *method, const sb_scene *scene,
+                         long long base_steps, size_t levels, sb_sweep *out, char *err,
+                         size_t err_size)
+{
+    return sweep(e, method, scene, base_steps, levels, 0, out, err, err_size);
+}
+
+int sb_convergence_sweep_until_fitted(const sb_engine *e, const char *method, const sb_scene *scene,
+                                      long long base_steps, size_t max_levels, size_t min_fit_points,
+                                      sb_sweep *out, char *err, size_t err_size)
+{
+    return sweep(e, method, scene, base_steps, max_levels, min_fit_points, out, err, err_size);
 }
 
 void sb_sweep_write_json(sb_json *j, const sb_sweep *sw)

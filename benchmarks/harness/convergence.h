@@ -31,6 +31,15 @@ int sb_convergence_sweep(const sb_engine *engine, const char *method, const sb_s
                          long long base_steps, size_t levels, sb_sweep *out, char *err,
                          size_t err_size);
 
+/// The same, stopping at the first level where the fit is exact or ends
+/// there with at least min_fit_points asymptotic points, or where the three
+/// newest errors are all below 1e-6 of the scene size (at most max_levels):
+/// the order without the smallest steps when they are not needed. The fit
+/// may then rest on fewer points than a full sweep's.
+int sb_convergence_sweep_until_fitted(const sb_engine *engine, const char *method, const sb_scene *scene,
+                                      long long base_steps, size_t max_levels, size_t min_fit_points,
+                                      sb_sweep *out, char *err, size_t err_size);
+
 /// The sweep's record fields: measured_order (null without a fit), exact,
 /// fit_first, fit_count, and the dt and max_pos arrays.
 void sb_sweep_write_json(sb_json *j, const sb_sweep *sweep);
