@@ -279,7 +279,8 @@ TEST_F(Cli, CompareGatesACiStyleCheckOnTwoRealRuns)
     EXPECT_NE(md.find("0 status changes; 0 error changes; 0 cases only in OLD, 0 only in NEW."), std::string::npos)
         << md;
     EXPECT_NE(md.find("**Summary:** 12 cases timed in both"), std::string::npos) << md;  // 9 accuracy, 3 pairs
-    // a regression made by hand: every repeat of one case three times slower
+    // a regression made by hand: every repeat of one case ten times slower (two real runs
+    // on a loaded CI machine differ by up to about 2x repeat for repeat: 3x was not enough)
     std::string text = slurp(b), out;
     std::istringstream in(text);
     std::string line;
@@ -289,7 +290,7 @@ TEST_F(Cli, CompareGatesACiStyleCheckOnTwoRealRuns)
             json_t *j = json_loads(line.c_str(), 0, &e);
             json_t *walls = json_object_get(j, "wall_ns_repeats");
             for (size_t k = 0; k < json_array_size(walls); ++k)
-                json_array_set_new(walls, k, json_integer(3 * json_integer_value(json_array_get(walls, k))));
+                json_array_set_new(walls, k, json_integer(10 * json_integer_value(json_array_get(walls, k))));
             char *dumped = json_dumps(j, JSON_COMPACT);
             line = dumped;
             std::free(dumped);
@@ -317,7 +318,7 @@ TEST_F(Cli, CompareGatesACiStyleCheckOnTwoRealRuns)
             continue;
         seen = 1;
         EXPECT_STREQ(json_string_value(json_object_get(c, "verdict")), "slower");
-        EXPECT_GT(json_number_value(json_object_get(c, "low")), 1.5);  // three times, give or take the noise
+        EXPECT_GT(json_number_value(json_object_get(c, "low")), 1.5);  // ten times, give or take the noise
         EXPECT_NEAR(json_number_value(json_object_get(c, "confidence")), 0.9, 1e-12);  // 3 repeats against 3
     }
     EXPECT_TRUE(seen);

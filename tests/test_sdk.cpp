@@ -32,10 +32,13 @@ TEST_F(Cli, TheInstalledSdkBuildsAnOutsidePluginThatRunsASuiteWithoutTheSourceTr
                              "lib/pkgconfig/stepbench-plugin.pc", "share/stepbench/scenes/projectile.json",
                              "share/stepbench/suites/default.json", "share/stepbench/reports/make_report.py"})
         EXPECT_TRUE(fs::exists(prefix / file)) << file;
-    // No path of the sources or of this build compiled into the command.
+    // None of the directories the command reads from the sources or this build is compiled in.
+    // (Source file names are, in debug information and the sanitizers' reports; no lookup uses them.)
     const std::string binary = slurp(prefix / "bin/stepbench");
-    EXPECT_EQ(binary.find(STEPBENCH_SOURCE_DIR), std::string::npos);
-    EXPECT_EQ(binary.find(STEPBENCH_BUILD_DIR), std::string::npos);
+    for (const std::string dir : {STEPBENCH_SOURCE_DIR "/benchmarks/scenes", STEPBENCH_SOURCE_DIR "/benchmarks/suites",
+                                  STEPBENCH_SOURCE_DIR "/reports", STEPBENCH_SOURCE_DIR "/.venv",
+                                  STEPBENCH_BUILD_DIR "/lib", STEPBENCH_BUILD_DIR "/share", STEPBENCH_BUILD_DIR "/plugins"})
+        EXPECT_EQ(binary.find(dir), std::string::npos) << dir;
 
     // find_package(stepbench) -> stepbench::plugin, stepbench_add_plugin().
     const fs::path build = dir / "example-build";
