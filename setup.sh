@@ -65,8 +65,10 @@ case "$MODE" in
   sanitize)
     # Plugins stay loaded in this build so leak reports can name their
     # frames; handle_segv=0 lets the crash tests see their plugin's SIGSEGV.
+    # The Rust plugins stay out: their code is not instrumented, and the
+    # plain build's tests already run them.
     cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTEPBENCH_SANITIZE=ON \
-          -DSTEPBENCH_BENCHMARKS=OFF >&2
+          -DSTEPBENCH_BENCHMARKS=OFF -DSTEPBENCH_RUST_PLUGINS=OFF >&2
     cmake --build build-sanitize -j 2 >&2
     # The Slurm test runs once, in the plain build: it checks scripts, not memory.
     ASAN_OPTIONS=handle_segv=0:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -31,7 +31,7 @@ add_library(stepbench_harness STATIC
   harness/stability_theory.c
   harness/spectral_radius.cpp)
 target_include_directories(stepbench_harness PUBLIC harness)
-string(REPLACE ";" "," STEPBENCH_ADAPTER_NAMES "${STEPBENCH_ALL_ADAPTERS}")
+string(REPLACE ";" "," STEPBENCH_ADAPTER_NAMES "${STEPBENCH_ALL_ADAPTERS};${STEPBENCH_RUST_ENGINES}")
 target_compile_definitions(stepbench_harness PRIVATE _POSIX_C_SOURCE=200809L
                            STEPBENCH_ADAPTERS="${STEPBENCH_ADAPTER_NAMES}")
 find_package(tinyobjloader CONFIG REQUIRED)
@@ -73,6 +73,9 @@ foreach(engine IN LISTS STEPBENCH_ALL_ADAPTERS)
     add_dependencies(stepbench sb_engine_${engine})
   endif()
 endforeach()
+if(TARGET stepbench_rust)
+  add_dependencies(stepbench stepbench_rust)
+endif()
 
 if(STEPBENCH_BENCHMARKS)
   add_subdirectory(micro)

@@ -56,6 +56,10 @@ foreach(engine IN ITEMS chipmunk fcl mujoco simbody)
     add_dependencies(stepbench_tests sb_engine_${engine})
   endif()
 endforeach()
+if(STEPBENCH_RUST)
+  target_sources(stepbench_tests PRIVATE test_rapier.cpp)
+  add_dependencies(stepbench_tests stepbench_rust)
+endif()
 target_compile_definitions(stepbench_tests PRIVATE ${STEPBENCH_TEST_DEFS})
 target_link_libraries(stepbench_tests PRIVATE stepbench_harness stepbench_eigen_solvers GTest::gtest_main)
 add_dependencies(stepbench_tests stepbench stepbench_engine_core ${STEPBENCH_BROKEN_PLUGINS})
@@ -130,10 +134,23 @@ if(VALGRIND AND NOT STEPBENCH_SANITIZE)
   set_tests_properties(memcheck.pairs.core.sphere_tree PROPERTIES LABELS valgrind TIMEOUT 600)
 endif()
 
+# The Rust mirror of the ABI (adapters/rust_abi) against plugin.h as C
+# compiles it: every struct's size and field offsets, and the versions.
+if(STEPBENCH_RUST)
+  add_executable(abi_layout abi_layout.c)
+  target_include_directories(abi_layout PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+  add_test(NAME abi.rust_layout
+           COMMAND bash -c "diff -u <(\"$0\") <(\"$1\") || { echo 'adapters/rust_abi differs from plugin.h' >&2; exit 1; }"
+                   $<TARGET_FILE:abi_layout> ${STEPBENCH_RUST_ABI_LAYOUT})
+endif()
+
 # Every shipped plugin passes its own conformance check (label conformance);
 # its leak check runs under valgrind, except in sanitizer builds.
-foreach(engine IN ITEMS core ${STEPBENCH_ALL_ADAPTERS})
-  if(engine STREQUAL "core" OR TARGET sb_engine_${engine})
+if(STEPBENCH_RUST)
+  set(rust_engines ${STEPBENCH_RUST_ENGINES})
+endif()
+foreach(engine IN ITEMS core ${STEPBENCH_ALL_ADAPTERS} ${rust_engines})
+  if(engine STREQUAL "core" OR TARGET sb_engine_${engine} OR engine IN_LIST rust_engines)
     add_test(NAME conformance.${engine} COMMAND stepbench conformance ${engine})
     set_tests_properties(conformance.${engine} PROPERTIES LABELS conformance TIMEOUT 900)
   endif()

@@ -1,0 +1,458 @@
+//! The stepbench plugin ABI in Rust: a field-for-field `#[repr(C)]` mirror
+//! of `core/include/stepbench/plugin.h` and `scene.h`, written by hand and
+//! checked against the C header by CTest (`abi.rust_layout` compares every
+//! struct's size and field offsets as C and Rust compile them), plus the
+//! few helpers every Rust plugin needs at the `extern "C"` edge.
+#![allow(non_camel_case_types)]
+
+use std::ffi::{c_char, c_int, c_void};
+
+pub const SB_ABI_MAJOR: u32 = 1;
+pub const SB_ABI_MINOR: u32 = 2;
+
+pub type sb_status = c_int;
+pub const SB_OK: sb_status = 0;
+pub const SB_ERR_INVALID: sb_status = 1;
+pub const SB_ERR_UNSUPPORTED: sb_status = 2;
+pub const SB_ERR_NOMEM: sb_status = 3;
+pub const SB_ERR_NUMERIC: sb_status = 4;
+pub const SB_ERR_INTERNAL: sb_status = 5;
+
+pub type sb_precision = c_int;
+pub const SB_PRECISION_FLOAT: sb_precision = 1;
+pub const SB_PRECISION_DOUBLE: sb_precision = 2;
+
+pub const SB_CAP_DIM2: u64 = 1 << 0;
+pub const SB_CAP_DIM3: u64 = 1 << 1;
+pub const SB_CAP_SPRINGS: u64 = 1 << 2;
+pub const SB_CAP_SPRING_DAMPING: u64 = 1 << 3;
+pub const SB_CAP_DRAG: u64 = 1 << 4;
+pub const SB_CAP_PINNED: u64 = 1 << 5;
+pub const SB_CAP_PLANE: u64 = 1 << 6;
+pub const SB_CAP_SPHERE_COLLIDER: u64 = 1 << 7;
+pub const SB_CAP_BOX_COLLIDER: u64 = 1 << 8;
+pub const SB_CAP_SPHERE_CONTACTS: u64 = 1 << 9;
+pub const SB_CAP_RESTITUTION: u64 = 1 << 10;
+pub const SB_CAP_FRICTION: u64 = 1 << 11;
+pub const SB_CAP_PAIR_QUERY: u64 = 1 << 12;
+/// The names of the capability bits, in bit order (scene.c's table).
+pub const SB_CAP_NAMES: [&str; 13] = [
+    "dim2", "dim3", "springs", "spring_damping", "drag", "pinned", "plane_collider", "sphere_collider",
+    "box_collider", "sphere_contacts", "restitution", "friction", "pair_query",
+];
+
+// ---- scene.h ----------------------------------------------------------------
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct sb_particle {
+    pub x: [f64; 3],
+    pub v: [f64; 3],
+    pub mass: f64,
+    pub radius: f64,
+    pub fixed: c_int,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct sb_spring {
+    pub a: u32,
+    pub b: u32,
+    pub k: f64,
+    pub rest: f64,
+    pub damping: f64,
+}
+
+pub type sb_collider_type = c_int;
+pub const SB_COLLIDER_PLANE: sb_collider_type = 1;
+pub const SB_COLLIDER_SPHERE: sb_collider_type = 2;
+pub const SB_COLLIDER_BOX: sb_collider_type = 3;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct sb_collider {
+    pub type_: sb_collider_type,
+    pub normal: [f64; 3],
+    pub offset: f64,
+    pub center: [f64; 3],
+    pub radius: f64,
+    pub inside: c_int,
+    pub min: [f64; 3],
+    pub max: [f64; 3],
+}
+
+pub type sb_contact_mode = c_int;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct sb_contact_params {
+    pub restitution: f64,
+    pub friction: f64,
+    pub mode: sb_contact_mode,
+    pub pairs: c_int,
+}
+
+pub type sb_reference_kind = c_int;
+
+#[repr(C)]
+pub struct sb_scene {
+    pub struct_size: u32,
+    pub name: *const c_char,
+    pub dim: c_int,
+    pub gravity: [f64; 3],
+    pub duration: f64,
+    pub samples: i64,
+    pub particle_count: usize,
+    pub particles: *mut sb_particle,
+    pub spring_count: usize,
+    pub springs: *mut sb_spring,
+    pub drag: f64,
+    pub collider_count: usize,
+    pub colliders: *mut sb_collider,
+    pub contact: sb_contact_params,
+    pub reference: sb_reference_kind,
+}
+
+// ---- plugin.h ---------------------------------------------------------------
+
+#[repr(C)]
+pub struct sb_option {
+    pub name: *const c_char,
+    pub value: *const c_char,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy)]
+pub struct sb_counter {
+    pub name: *const c_char,
+    pub value: f64,
+}
+
+#[repr(C)]
+pub struct sb_method {
+    pub name: *const c_char,
+    pub description: *const c_char,
+    pub order: c_int,
+    pub capabilities: u64,
+}
+
+/// Opaque to the host; each plugin casts its own state to and from it.
+pub type sb_instance = c_void;
+
+#[repr(C)]
+pub struct sb_mesh_view {
+    pub vertex_count: usize,
+    pub triangle_count: usize,
+    pub vertices: *const f64,
+    pub triangles: *const u32,
+}
+
+#[repr(C)]
+pub struct sb_pair_output {
+    pub pairs: *mut u32,
+    pub count: usize,
+    pub capacity: usize,
+    pub grow: Option<unsafe extern "C" fn(out: *mut sb_pair_output, capacity: usize) -> c_int>,
+    pub build_ns: u64,
+    pub query_ns: u64,
+    pub counter_count: usize,
+    pub counters: [sb_counter; 8],
+}
+
+pub type sb_create_fn = unsafe extern "C" fn(
+    scene: *const sb_scene,
+    method: *const c_char,
+    options: *const sb_option,
+    option_count: usize,
+    out: *mut *mut sb_instance,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status;
+pub type sb_step_fn =
+    unsafe extern "C" fn(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status;
+pub type sb_read_state_fn =
+    unsafe extern "C" fn(instance: *mut sb_instance, positions: *mut f64, velocities: *mut f64) -> sb_status;
+pub type sb_destroy_fn = unsafe extern "C" fn(instance: *mut sb_instance);
+pub type sb_counters_fn =
+    unsafe extern "C" fn(instance: *mut sb_instance, out: *mut sb_counter, capacity: usize) -> usize;
+pub type sb_pairs_fn = unsafe extern "C" fn(
+    method: *const c_char,
+    n: usize,
+    dim: c_int,
+    centers: *const f64,
+    radii: *const f64,
+    out: *mut sb_pair_output,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status;
+pub type sb_mesh_pairs_fn = unsafe extern "C" fn(
+    method: *const c_char,
+    a: *const sb_mesh_view,
+    b: *const sb_mesh_view,
+    out: *mut sb_pair_output,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status;
+
+#[repr(C)]
+pub struct sb_engine {
+    pub abi_major: u32,
+    pub abi_minor: u32,
+    pub struct_size: u32,
+    pub name: *const c_char,
+    pub version: *const c_char,
+    pub precision: sb_precision,
+    pub capabilities: u64,
+    pub method_count: u32,
+    pub methods: *const sb_method,
+    pub create: Option<sb_create_fn>,
+    pub step: Option<sb_step_fn>,
+    pub read_state: Option<sb_read_state_fn>,
+    pub destroy: Option<sb_destroy_fn>,
+    pub counters: Option<sb_counters_fn>,
+    // ---- ABI 1.1 ----
+    pub pair_method_count: u32,
+    pub pair_methods: *const sb_method,
+    pub pairs: Option<sb_pairs_fn>,
+    // ---- ABI 1.2 ----
+    pub mesh_method_count: u32,
+    pub mesh_methods: *const sb_method,
+    pub mesh_pairs: Option<sb_mesh_pairs_fn>,
+}
+
+/// A descriptor in a `static`: its pointers are to static data and never
+/// written, so sharing it between threads is sound.
+#[repr(transparent)]
+pub struct StaticEngine(pub sb_engine);
+unsafe impl Sync for StaticEngine {}
+unsafe impl Send for StaticEngine {}
+
+/// A method table in a `static`, for the same reason.
+#[repr(transparent)]
+pub struct StaticMethods<const N: usize>(pub [sb_method; N]);
+unsafe impl<const N: usize> Sync for StaticMethods<N> {}
+
+// ---- helpers at the extern "C" edge ----------------------------------------
+
+/// Writes `message` as one NUL-terminated line into the host's buffer,
+/// cut to fit.
+///
+/// # Safety
+/// `err` is NULL or points to `size` writable bytes.
+pub unsafe fn write_error(err: *mut c_char, size: usize, message: &str) {
+    if err.is_null() || size == 0 {
+        return;
+    }
+    let line: String = message.chars().map(|c| if c == '\n' { ' ' } else { c }).collect();
+    let bytes = line.as_bytes();
+    let n = bytes.len().min(size - 1);
+    std::ptr::copy_nonoverlapping(bytes.as_ptr() as *const c_char, err, n);
+    *err.add(n) = 0;
+}
+
+/// Runs `body`, turning a panic into SB_ERR_INTERNAL with its message, so
+/// no unwind reaches the host (release builds abort on panic anyway).
+pub fn guard(err: *mut c_char, size: usize, body: impl FnOnce() -> Result<(), (sb_status, String)>) -> sb_status {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(body)) {
+        Ok(Ok(())) => SB_OK,
+        Ok(Err((status, message))) => {
+            unsafe { write_error(err, size, &message) };
+            status
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            unsafe { write_error(err, size, &format!("internal error: {what}")) };
+            SB_ERR_INTERNAL
+        }
+    }
+}
+
+/// The scene's particles, springs and colliders as slices.
+///
+/// # Safety
+/// `scene` is a scene the host passed to `create`, alive until `destroy`.
+pub unsafe fn particles(scene: &sb_scene) -> &[sb_particle] {
+    if scene.particle_count == 0 { &[] } else { std::slice::from_raw_parts(scene.particles, scene.particle_count) }
+}
+/// # Safety
+/// As for [`particles`].
+pub unsafe fn springs(scene: &sb_scene) -> &[sb_spring] {
+    if scene.spring_count == 0 { &[] } else { std::slice::from_raw_parts(scene.springs, scene.spring_count) }
+}
+/// # Safety
+/// As for [`particles`].
+pub unsafe fn colliders(scene: &sb_scene) -> &[sb_collider] {
+    if scene.collider_count == 0 { &[] } else { std::slice::from_raw_parts(scene.colliders, scene.collider_count) }
+}
+
+/// What a scene needs of an engine: the Rust twin of `sb_scene_needs`
+/// (core/src/scene.c), so a plugin refuses exactly what the host would skip.
+///
+/// # Safety
+/// As for [`particles`].
+pub unsafe fn scene_needs(scene: &sb_scene) -> u64 {
+    let mut needs = if scene.dim == 2 { SB_CAP_DIM2 } else { SB_CAP_DIM3 };
+    if particles(scene).iter().any(|p| p.fixed != 0) {
+        needs |= SB_CAP_PINNED;
+    }
+    if scene.spring_count > 0 {
+        needs |= SB_CAP_SPRINGS;
+    }
+    if springs(scene).iter().any(|s| s.damping > 0.0) {
+        needs |= SB_CAP_SPRING_DAMPING;
+    }
+    if scene.drag > 0.0 {
+        needs |= SB_CAP_DRAG;
+    }
+    for c in colliders(scene) {
+        needs |= match c.type_ {
+            SB_COLLIDER_PLANE => SB_CAP_PLANE,
+            SB_COLLIDER_SPHERE => SB_CAP_SPHERE_COLLIDER,
+            _ => SB_CAP_BOX_COLLIDER,
+        };
+    }
+    let contacts = scene.collider_count > 0 || scene.contact.pairs != 0;
+    if scene.contact.pairs != 0 {
+        needs |= SB_CAP_SPHERE_CONTACTS;
+    }
+    if contacts && scene.contact.restitution > 0.0 {
+        needs |= SB_CAP_RESTITUTION;
+    }
+    if contacts && scene.contact.friction > 0.0 {
+        needs |= SB_CAP_FRICTION;
+    }
+    needs
+}
+
+/// The names of the bits set in `caps`, comma-separated.
+pub fn capability_names(caps: u64) -> String {
+    SB_CAP_NAMES.iter().enumerate().filter(|(i, _)| caps & (1 << i) != 0).map(|(_, n)| *n).collect::<Vec<_>>().join(", ")
+}
+
+// ---- the scene's forces, as the core computes them ----------------------------
+
+/// The spring force on particle a (b gets its negative), the core's
+/// `sb_spring_force` (core/src/spring.c) operation for operation:
+/// F_a = -(k (|d| - rest) + c (v_a - v_b) . d/|d|) d/|d|, d = x_a - x_b;
+/// with rest = 0 and no damping the linear -k d.
+pub fn spring_force(sp: &sb_spring, dim: usize, xa: &[f64], xb: &[f64], va: &[f64], vb: &[f64]) -> [f64; 3] {
+    let mut d = [0.0; 3];
+    for i in 0..dim {
+        d[i] = xa[i] - xb[i];
+    }
+    let mut dd = 0.0;
+    for i in 0..dim {
+        dd += d[i] * d[i];
+    }
+    let l = dd.sqrt();
+    let mut f = [0.0; 3];
+    if sp.rest == 0.0 && sp.damping == 0.0 {
+        for i in 0..dim {
+            f[i] = -sp.k * d[i];
+        }
+        return f;
+    }
+    if !(l > 0.0) {
+        return f;
+    }
+    let mut w_dot_u = 0.0;
+    if sp.damping != 0.0 {
+        for i in 0..dim {
+            w_dot_u += (va[i] - vb[i]) * d[i];
+        }
+        w_dot_u /= l;
+    }
+    let magnitude = sp.k * (l - sp.rest) + sp.damping * w_dot_u;
+    for i in 0..dim {
+        f[i] = -magnitude * d[i] / l;
+    }
+    f
+}
+
+/// Drag and spring forces on every particle (`dim` numbers each), the
+/// core's and adapters/common's `sb_adapter_scene_forces`: pinned particles
+/// get none.
+///
+/// # Safety
+/// As for [`particles`].
+pub unsafe fn scene_forces(scene: &sb_scene, x: &[f64], v: &[f64], force: &mut [f64]) {
+    let dim = scene.dim as usize;
+    let ps = particles(scene);
+    force.iter_mut().for_each(|f| *f = 0.0);
+    if scene.drag > 0.0 {
+        for (i, p) in ps.iter().enumerate() {
+            if p.fixed == 0 {
+                for d in 0..dim {
+                    force[i * dim + d] = -scene.drag * v[i * dim + d];
+                }
+            }
+        }
+    }
+    for sp in springs(scene) {
+        let (a, b) = (sp.a as usize, sp.b as usize);
+        let f = spring_force(sp, dim, &x[a * dim..], &x[b * dim..], &v[a * dim..], &v[b * dim..]);
+        for d in 0..dim {
+            if ps[a].fixed == 0 {
+                force[a * dim + d] += f[d];
+            }
+            if ps[b].fixed == 0 {
+                force[b * dim + d] -= f[d];
+            }
+        }
+    }
+}
+
+/// A C string from the host as &str ("" for NULL or non-UTF-8).
+///
+/// # Safety
+/// `s` is NULL or a NUL-terminated string alive for the borrow.
+pub unsafe fn text<'a>(s: *const c_char) -> &'a str {
+    if s.is_null() { "" } else { std::ffi::CStr::from_ptr(s).to_str().unwrap_or("") }
+}
+
+/// The host's options as (name, value) pairs.
+///
+/// # Safety
+/// `options` points to `count` options (or count is 0).
+pub unsafe fn options<'a>(options: *const sb_option, count: usize) -> Vec<(&'a str, &'a str)> {
+    if count == 0 || options.is_null() {
+        return Vec::new();
+    }
+    std::slice::from_raw_parts(options, count).iter().map(|o| (text(o.name), text(o.value))).collect()
+}
+
+/// An option's value as an integer in [lo, hi], or the one-line reason.
+pub fn option_count(name: &str, value: &str, lo: usize, hi: usize) -> Result<usize, String> {
+    match value.parse::<usize>() {
+        Ok(n) if (lo..=hi).contains(&n) => Ok(n),
+        _ => Err(format!("option {name}: expected an integer in [{lo}, {hi}], got \"{value}\"")),
+    }
+}
+
+/// `s` and a NUL in an array of `N = s.len() + 1` bytes, at compile time.
+pub const fn nul_terminated<const N: usize>(s: &str) -> [u8; N] {
+    let bytes = s.as_bytes();
+    let mut out = [0u8; N];
+    let mut i = 0;
+    while i < bytes.len() && i + 1 < N {
+        out[i] = bytes[i];
+        i += 1;
+    }
+    out
+}
+
+/// A `*const c_char` to a static NUL-terminated copy of a `const &str`
+/// (a library's version constant): no allocation, so nothing outlives the
+/// module when the host unloads it.
+#[macro_export]
+macro_rules! static_c_str {
+    ($s:expr) => {{
+        const S: &str = $s;
+        static BYTES: [u8; S.len() + 1] = $crate::nul_terminated::<{ S.len() + 1 }>(S);
+        BYTES.as_ptr() as *const ::std::ffi::c_char
+    }};
+}

@@ -1,0 +1,115 @@
+// Rapier (a Rust plugin, adapters/rapier) through the C ABI: with forces
+// and one substep it is the core's symplectic Euler, its SpringJoint is
+// backward Euler on the spring in each substep, forces held over substeps
+// gain energy, its orders, and reasoned skips.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "support.h"
+
+extern "C" {
+#include "convergence.h"
+#include "stepbench/reference.h"
+}
+
+namespace {
+
+// The scene's energy at the last sample of a run, over its energy at the start.
+double energy_ratio(const sbtest::Run &run, const sb_scene &s)
+{
+    const sb_run_result &r = run.r;
+    const double start = sb_scene_energy(&s, r.x, r.v);
+    const double end = sb_scene_energy(&s, r.x + (r.sample_count - 1) * r.dof, r.v + (r.sample_count - 1) * r.dof);
+    return end / start;
+}
+
+}  // namespace
+
+TEST(Rapier, ReportsItsVersionAndDoublePrecisionInTwoAndThreeDimensions)
+{
+    const sb_engine &e = sbtest::engine("rapier");
+    EXPECT_STREQ(e.version, "0.36.1");  // rapier3d_f64::VERSION, the version Cargo.lock pins
+    EXPECT_EQ(e.precision, SB_PRECISION_DOUBLE);
+    EXPECT_EQ(e.capabilities & (SB_CAP_DIM2 | SB_CAP_DIM3), SB_CAP_DIM2 | SB_CAP_DIM3);
+}
+
+TEST(Rapier, WithForcesAndOneSubstepItIsTheCoresSymplecticEuler)
+{
+    // One substep: v += h (g + F/m), then x += h v, with the adapter's
+    // forces (the core's formula): the core's step in the same double
+    // arithmetic. 1e-12 of the scene size (the oscillator ends on the same
+    // 17 digits, x = 1.0865059848577194).
+    for (const char *name : {"projectile", "spring_oscillator", "damped_oscillator_2d", "chain"}) {
+        sbtest::Scene scene(name);
+        sbtest::Run core(scene.s, "symplectic_euler", 1e-3);
+        sbtest::Run rapier(scene.s, "forces", 1e-3, 0, -1, "rapier");
+        ASSERT_EQ(rapier.r.status, SB_RUN_OK) << name << ": " << rapier.r.detail;
+        EXPECT_LE(sbtest::relative_difference(core.r, rapier.r, scene.s), 1e-12) << name;
+    }
+}
+
+TEST(Rapier, ItsSpringJointIsBackwardEulerOnTheSpringPerSubstep)
+{
+    // Backward Euler on an undamped oscillator multiplies the energy by
+    // 1 / (1 + h^2 w^2) a step: over n steps of h split into s substeps,
+    // (1 + (h/s)^2 w^2)^(-s n). The oscillator (k = 100, m = 1, w = 10) for
+    // 10 s at h = 1e-3: e^-1 with one substep, e^-1/4 with four; measured
+    // 0.3678978 and 0.7788014, both within 1e-5 of the closed form.
+    sbtest::Scene scene("spring_oscillator");
+    const double h = 1e-3, w = 10.0, n = 1e4;
+    for (const char *substeps : {"1", "4"}) {
+        const sb_option option = {"substeps", substeps};
+        sbtest::Run joint(scene.s, "spring_joint", h, 0, 201, "rapier", {option});
+        ASSERT_EQ(joint.r.status, SB_RUN_OK) << joint.r.detail;
+        const double s = std::stod(substeps), expected = std::pow(1.0 + (h / s) * (h / s) * w * w, -s * n);
+        EXPECT_NEAR(energy_ratio(joint, scene.s), expected, 1e-4 * expected) << substeps << " substeps";
+    }
+}
+
+TEST(Rapier, ForcesHeldOverSubstepsGainEnergy)
+{
+    // External forces are the adapter's, computed once a step: with four
+    // substeps the force of the step's start acts through all of them and
+    // the oscillator gains energy (measured x 1.459 in 10 s, +1.8e-2 m at
+    // the end), where one substep, symplectic Euler, stays within h w = 1 %
+    // (measured x 1.0044).
+    sbtest::Scene scene("spring_oscillator");
+    const sb_option four = {"substeps", "4"};
+    sbtest::Run one(scene.s, "forces", 1e-3, 0, 201, "rapier");
+    sbtest::Run held(scene.s, "forces", 1e-3, 0, 201, "rapier", {four});
+    ASSERT_EQ(held.r.status, SB_RUN_OK) << held.r.detail;
+    EXPECT_NEAR(energy_ratio(one, scene.s), 1.0, 0.01);
+    EXPECT_GT(energy_ratio(held, scene.s), 1.2);
+}
+
+TEST(Rapier, EveryMethodIsFirstOrder)
+{
+    for (const char *name : {"spring_oscillator", "damped_oscillator_2d", "drag_decay"})
+        for (const char *method : {"forces", "spring_joint"}) {
+            sbtest::Scene scene(name);
+            sb_sweep sweep;
+            char err[512];
+            ASSERT_EQ(sb_convergence_sweep(&sbtest::engine("rapier"), method, &scene.s, 50, 14, &sweep, err, sizeof err),
+                      0)
+                << err;
+            ASSERT_TRUE(sweep.fit.ok) << name << " " << method;
+            EXPECT_NEAR(sweep.fit.order, 1.0, 0.15) << name << " " << method;
+        }
+}
+
+TEST(Rapier, SkipsContactsWithTheReasonAndRefusesBadOptions)
+{
+    sbtest::Scene ball("bouncing_ball");
+    sbtest::Run run(ball.s, "forces", 1e-3, 0, -1, "rapier");
+    EXPECT_EQ(run.r.status, SB_RUN_SKIPPED);
+    EXPECT_STREQ(run.r.detail, "engine rapier, method forces cannot express: plane_collider, restitution");
+    sbtest::Scene scene("projectile");
+    const sb_option zero = {"substeps", "0"};
+    sbtest::Run bad(scene.s, "forces", 1e-3, 0, -1, "rapier", {zero});
+    EXPECT_EQ(bad.r.status, SB_RUN_FAILED);
+    EXPECT_NE(std::string(bad.r.detail).find("option substeps: expected an integer in [1, 1000], got \"0\""),
+              std::string::npos)
+        << bad.r.detail;
+}
