@@ -1,7 +1,7 @@
 // Rapier (a Rust plugin, adapters/rapier) through the C ABI: with forces
 // and one substep it is the core's symplectic Euler, its SpringJoint is
 // backward Euler on the spring in each substep, forces held over substeps
-// gain energy, its orders, and reasoned skips.
+// gain energy, its orders, a bouncing ball, and reasoned skips.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,12 +99,39 @@ TEST(Rapier, EveryMethodIsFirstOrder)
         }
 }
 
-TEST(Rapier, SkipsContactsWithTheReasonAndRefusesBadOptions)
+TEST(Rapier, BouncingBallApexHeights)
 {
-    sbtest::Scene ball("bouncing_ball");
-    sbtest::Run run(ball.s, "forces", 1e-3, 0, -1, "rapier");
+    // Restitution 0.8 from 1 m: apex n at 0.8^(2n) m. Rapier's soft
+    // contacts lose a little at each bounce, in proportion to dt: measured
+    // -0.9 %, -2.1 %, -3.2 % at dt = 1e-3 and -0.08 %, -0.17 %, -0.27 % at
+    // 1e-4, in 3-D and 2-D alike; bound 1.5 % per bounce scaled by dt.
+    for (const char *name : {"bouncing_ball", "bouncing_ball_2d"}) {
+        sbtest::Scene scene(name);
+        for (double dt : {1e-3, 1e-4}) {
+            sbtest::Run run(scene.s, "forces", dt, 0, 3001, "rapier");
+            ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+            const std::vector<double> apex = sbtest::apex_heights(run.r, 0.1);
+            ASSERT_GE(apex.size(), 3u) << name;
+            for (int n = 1; n <= 3; ++n) {
+                const double expected = std::pow(0.8, 2 * n);
+                EXPECT_NEAR(apex[(size_t)n - 1], expected, 1.5e-2 * n * (dt / 1e-3) * expected)
+                    << name << " apex " << n << " dt " << dt;
+                EXPECT_LT(apex[(size_t)n - 1], expected) << name;  // never gains
+            }
+        }
+    }
+}
+
+TEST(Rapier, SkipsWhatItCannotExpressWithTheReasonAndRefusesBadOptions)
+{
+    // A contact scene of point particles: Rapier's contacts need a ball.
+    sbtest::Parsed point(R"({"name": "point", "dim": 3, "duration": 1, "particles": [{"x": [0, 1, 0], "v": [0, 0, 0],
+        "mass": 1}], "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}]})");
+    ASSERT_EQ(point.error, "");
+    sbtest::Run run(point.s, "forces", 1e-3, 0, -1, "rapier");
     EXPECT_EQ(run.r.status, SB_RUN_SKIPPED);
-    EXPECT_STREQ(run.r.detail, "engine rapier, method forces cannot express: plane_collider, restitution");
+    EXPECT_NE(std::string(run.r.detail).find("rapier: particle 0 is a point (radius 0)"), std::string::npos)
+        << run.r.detail;
     sbtest::Scene scene("projectile");
     const sb_option zero = {"substeps", "0"};
     sbtest::Run bad(scene.s, "forces", 1e-3, 0, -1, "rapier", {zero});

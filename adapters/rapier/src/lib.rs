@@ -14,6 +14,9 @@ mod d2 {
     fn to_vector(a: &[f64]) -> rapier::math::Vector {
         rapier::math::Vector::new(a[0], a[1])
     }
+    fn cuboid(half: &[f64]) -> rapier::prelude::ColliderBuilder {
+        rapier::prelude::ColliderBuilder::cuboid(half[0], half[1])
+    }
     include!("world.rs");
 }
 
@@ -22,6 +25,9 @@ mod d3 {
     const DIM: usize = 3;
     fn to_vector(a: &[f64]) -> rapier::math::Vector {
         rapier::math::Vector::new(a[0], a[1], a[2])
+    }
+    fn cuboid(half: &[f64]) -> rapier::prelude::ColliderBuilder {
+        rapier::prelude::ColliderBuilder::cuboid(half[0], half[1], half[2])
     }
     include!("world.rs");
 }
@@ -46,7 +52,35 @@ impl Instance {
     }
 }
 
-const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+const CAPS: u64 = SB_CAP_DIM2
+    | SB_CAP_DIM3
+    | SB_CAP_SPRINGS
+    | SB_CAP_SPRING_DAMPING
+    | SB_CAP_DRAG
+    | SB_CAP_PINNED
+    | SB_CAP_PLANE
+    | SB_CAP_SPHERE_COLLIDER
+    | SB_CAP_BOX_COLLIDER
+    | SB_CAP_SPHERE_CONTACTS
+    | SB_CAP_RESTITUTION
+    | SB_CAP_FRICTION;
+
+/// What the capability bits do not say but Rapier cannot do: a reason, or None.
+///
+/// # Safety
+/// As for [`stepbench_abi::particles`].
+unsafe fn cannot_express(s: &sb_scene) -> Option<String> {
+    if s.collider_count == 0 && s.contact.pairs == 0 {
+        return None;
+    }
+    if let Some(i) = particles(s).iter().position(|p| p.radius <= 0.0) {
+        return Some(format!("rapier: particle {i} is a point (radius 0); a contact scene needs ball colliders"));
+    }
+    if let Some(i) = colliders(s).iter().position(|c| c.type_ == SB_COLLIDER_SPHERE && c.inside != 0) {
+        return Some(format!("rapier: colliders[{i}]: particles inside a sphere (a ball collider is solid)"));
+    }
+    None
+}
 
 static METHODS: StaticMethods<2> = StaticMethods([
     sb_method {
@@ -90,6 +124,9 @@ unsafe extern "C" fn create(
         let lacking = scene_needs(s) & !CAPS;
         if lacking != 0 {
             return Err((SB_ERR_UNSUPPORTED, format!("rapier: cannot express: {}", capability_names(lacking))));
+        }
+        if let Some(why) = cannot_express(s) {
+            return Err((SB_ERR_UNSUPPORTED, why));
         }
         let instance = match s.dim {
             2 => Instance::D2(d2::World::new(scene, native, substeps)),

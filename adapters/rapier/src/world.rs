@@ -1,6 +1,6 @@
 // One Rapier world of one dimension, included by lib.rs into `mod d2` and
-// `mod d3`, which give it `rapier` (rapier2d_f64 or rapier3d_f64), `DIM`
-// and `to_vector`.
+// `mod d3`, which give it `rapier` (rapier2d_f64 or rapier3d_f64), `DIM`,
+// `to_vector` and `cuboid`.
 use rapier::prelude::*;
 use stepbench_abi::*;
 
@@ -8,6 +8,12 @@ use stepbench_abi::*;
 /// collider (mass `additional_mass`, rotations locked, never asleep, no
 /// damping), a pinned one a fixed body; springs as the adapter's forces
 /// (`forces`) or as SpringJoints (`spring_joint`), drag as a force.
+/// In a scene with contacts each particle also carries a ball collider of
+/// its radius (density 0: its mass stays the scene's) and each static
+/// collider is a fixed body's half-space, ball or cuboid; every collider
+/// has the scene's restitution and friction and Rapier's Average combine
+/// rule, so the pair's coefficient is the scene's. Particles touch each
+/// other only with `contact.pairs` (collision groups).
 pub struct World {
     world: PhysicsWorld,
     bodies: Vec<RigidBodyHandle>,
@@ -16,6 +22,48 @@ pub struct World {
     x: Vec<f64>,
     v: Vec<f64>,
     f: Vec<f64>,
+}
+
+/// The scene's restitution and friction on a collider, combined by averaging
+/// (Rapier's default, stated): equal on both sides, the pair gets the scene's.
+fn surface(collider: ColliderBuilder, contact: &sb_contact_params) -> ColliderBuilder {
+    collider
+        .restitution(contact.restitution)
+        .friction(contact.friction)
+        .restitution_combine_rule(CoefficientCombineRule::Average)
+        .friction_combine_rule(CoefficientCombineRule::Average)
+}
+
+/// # Safety
+/// As for [`World::new`].
+unsafe fn add_contacts(world: &mut PhysicsWorld, bodies: &[RigidBodyHandle], s: &sb_scene) {
+    let others = if s.contact.pairs != 0 { Group::GROUP_1 | Group::GROUP_2 } else { Group::GROUP_2 };
+    let moving = InteractionGroups::new(Group::GROUP_1, others, InteractionTestMode::And);
+    let fixed = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+    for (i, part) in particles(s).iter().enumerate() {
+        let ball = surface(ColliderBuilder::ball(part.radius), &s.contact).density(0.0).collision_groups(moving);
+        world.insert_collider(ball, Some(bodies[i]));
+    }
+    for c in colliders(s) {
+        let (shape, at) = match c.type_ {
+            SB_COLLIDER_PLANE => {
+                let at = [c.normal[0] * c.offset, c.normal[1] * c.offset, c.normal[2] * c.offset];
+                (ColliderBuilder::new(SharedShape::halfspace(to_vector(&c.normal))), at)
+            }
+            SB_COLLIDER_SPHERE => (ColliderBuilder::ball(c.radius), c.center),
+            _ => {
+                let mut half = [0.0; 3];
+                let mut centre = [0.0; 3];
+                for d in 0..DIM {
+                    half[d] = 0.5 * (c.max[d] - c.min[d]);
+                    centre[d] = 0.5 * (c.max[d] + c.min[d]);
+                }
+                (cuboid(&half), centre)
+            }
+        };
+        let body = RigidBodyBuilder::fixed().translation(to_vector(&at));
+        world.insert(body, surface(shape, &s.contact).collision_groups(fixed));
+    }
 }
 
 impl World {
@@ -43,6 +91,9 @@ impl World {
                     .linvel(to_vector(&part.v))
             };
             bodies.push(world.insert_body(body.translation(to_vector(&part.x))));
+        }
+        if s.collider_count > 0 || s.contact.pairs != 0 {
+            add_contacts(&mut world, &bodies, s);
         }
         if native_springs {
             for sp in springs(s) {

@@ -1,0 +1,273 @@
+//! Box2D v3 as a stepbench plugin: Box2D 3.2, the rewrite of the Box2D 2.4
+//! adapters/box2d runs (a soft-step solver with substeps), built by the
+//! boxdd-sys crate (0.6.0, pinned) from its bundled C source in single
+//! precision, behind the C ABI through adapters/rust_abi. 2-D only.
+//!
+//! A particle is a dynamic body without shapes whose mass is set directly
+//! (b2Body_SetMassData), rotation locked, never asleep, no damping; a pinned
+//! particle a static body. The world's speed cap is lifted and continuous
+//! collision is off. One b2World_Step(h, substeps) per step, substeps 1
+//! unless `substeps=N`: with one substep Box2D's soft step is v += h (g +
+//! F/m), x += h v, symplectic Euler in float.
+//!
+//! Springs: `forces` applies them (the core's formula) with drag as forces
+//! each step; `distance_joint` maps each to a b2DistanceJoint spring, which
+//! Box2D gives as a frequency and a damping ratio, not N/m and N s/m. For a
+//! spring between masses m1 and m2 the pair's effective mass is
+//! m_eff = m1 m2 / (m1 + m2) (m against a pinned end), and
+//!   hertz = sqrt(k / m_eff) / (2 pi),  dampingRatio = c / (2 sqrt(k m_eff)),
+//! so m_eff (2 pi hertz)^2 = k and 2 m_eff zeta omega = c: the same spring.
+use std::ffi::c_char;
+use std::sync::OnceLock;
+
+use boxdd_sys::ffi::*;
+use stepbench_abi::*;
+
+const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+
+static METHODS: StaticMethods<2> = StaticMethods([
+    sb_method {
+        name: c"forces".as_ptr(),
+        description: c"springs and drag as forces the adapter applies each step; Box2D v3 integrates (symplectic Euler, float, 1 substep; substeps=N)".as_ptr(),
+        order: 1,
+        capabilities: CAPS,
+    },
+    sb_method {
+        name: c"distance_joint".as_ptr(),
+        description: c"springs as b2DistanceJoint springs (hertz and damping ratio from k, c and the pair's effective mass), drag as a force".as_ptr(),
+        order: 1,
+        capabilities: CAPS,
+    },
+]);
+
+/// The spring of one scene spring as Box2D states it: (hertz, damping ratio).
+pub fn joint_spring(k: f64, c: f64, m1: Option<f64>, m2: Option<f64>) -> (f64, f64) {
+    let m_eff = match (m1, m2) {
+        (Some(a), Some(b)) => a * b / (a + b),
+        (Some(a), None) | (None, Some(a)) => a,
+        (None, None) => 1.0, // both pinned: the joint never acts
+    };
+    let omega = (k / m_eff).sqrt();
+    (omega / (2.0 * std::f64::consts::PI), c / (2.0 * (k * m_eff).sqrt()))
+}
+
+struct World {
+    world: b2WorldId,
+    bodies: Vec<b2BodyId>,
+    scene: *const sb_scene,
+    native_springs: bool,
+    substeps: i32,
+    x: Vec<f64>,
+    v: Vec<f64>,
+    f: Vec<f64>,
+}
+
+fn vec2(a: &[f64]) -> b2Vec2 {
+    b2Vec2 { x: a[0] as f32, y: a[1] as f32 }
+}
+
+impl World {
+    unsafe fn new(scene: *const sb_scene, native_springs: bool, substeps: i32) -> Result<World, String> {
+        let s = &*scene;
+        let mut def = b2DefaultWorldDef();
+        def.gravity = vec2(&s.gravity);
+        def.enableSleep = false;
+        def.enableContinuous = false;
+        def.maximumLinearSpeed = 1e30; // the default caps speeds (4 m/s times the length unit per... step)
+        def.workerCount = 1;
+        let world = b2CreateWorld(&def);
+        let mut bodies = Vec::with_capacity(s.particle_count);
+        for p in particles(s) {
+            let mut body = b2DefaultBodyDef();
+            body.type_ = if p.fixed != 0 { b2BodyType_b2_staticBody } else { b2BodyType_b2_dynamicBody };
+            body.position = vec2(&p.x);
+            if p.fixed == 0 {
+                body.linearVelocity = vec2(&p.v);
+            }
+            body.linearDamping = 0.0;
+            body.angularDamping = 0.0;
+            body.enableSleep = false;
+            body.motionLocks.angularZ = true;
+            let id = b2CreateBody(world, &body);
+            if p.fixed == 0 {
+                b2Body_SetMassData(id, b2MassData { mass: p.mass as f32, center: b2Vec2 { x: 0.0, y: 0.0 }, rotationalInertia: 0.0 });
+            }
+            bodies.push(id);
+        }
+        if native_springs {
+            let ps = particles(s);
+            for sp in springs(s) {
+                let (a, b) = (sp.a as usize, sp.b as usize);
+                if sp.rest < 0.005 {
+                    b2DestroyWorld(world);
+                    return Err(format!(
+                        "box2d3: a distance joint's rest length is at least 5 mm (Box2D's linear slop); spring {a}-{b} has {}",
+                        sp.rest
+                    ));
+                }
+                let mass = |i: usize| if ps[i].fixed != 0 { None } else { Some(ps[i].mass) };
+                let (hertz, ratio) = joint_spring(sp.k, sp.damping, mass(a), mass(b));
+                let mut joint = b2DefaultDistanceJointDef();
+                joint.base.bodyIdA = bodies[a];
+                joint.base.bodyIdB = bodies[b];
+                joint.length = sp.rest as f32;
+                joint.enableSpring = true;
+                joint.hertz = hertz as f32;
+                joint.dampingRatio = ratio as f32;
+                joint.enableLimit = false;
+                joint.lowerSpringForce = -f32::MAX;
+                joint.upperSpringForce = f32::MAX;
+                b2CreateDistanceJoint(world, &joint);
+            }
+        }
+        let n = 2 * s.particle_count;
+        Ok(World { world, bodies, scene, native_springs, substeps, x: vec![0.0; n], v: vec![0.0; n], f: vec![0.0; n] })
+    }
+
+    unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
+        for (i, id) in self.bodies.iter().enumerate() {
+            let (p, w) = (b2Body_GetPosition(*id), b2Body_GetLinearVelocity(*id));
+            x[2 * i] = p.x as f64;
+            x[2 * i + 1] = p.y as f64;
+            v[2 * i] = w.x as f64;
+            v[2 * i + 1] = w.y as f64;
+        }
+    }
+
+    unsafe fn step(&mut self, h: f64) -> Result<(), String> {
+        let s = &*self.scene;
+        if s.drag > 0.0 || (!self.native_springs && s.spring_count > 0) {
+            let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
+            self.read(&mut x, &mut v);
+            if self.native_springs {
+                for (i, f) in self.f.iter_mut().enumerate() {
+                    *f = if particles(s)[i / 2].fixed != 0 { 0.0 } else { -s.drag * v[i] };
+                }
+            } else {
+                scene_forces(s, &x, &v, &mut self.f);
+            }
+            (self.x, self.v) = (x, v);
+            for (i, id) in self.bodies.iter().enumerate() {
+                if particles(s)[i].fixed == 0 {
+                    b2Body_ApplyForceToCenter(*id, vec2(&self.f[2 * i..]), true); // cleared by the step
+                }
+            }
+        }
+        b2World_Step(self.world, h as f32, self.substeps);
+        for id in &self.bodies {
+            let p = b2Body_GetPosition(*id);
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return Err(format!("box2d3: non-finite position after a step of {h} s"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for World {
+    fn drop(&mut self) {
+        unsafe { b2DestroyWorld(self.world) };
+    }
+}
+
+unsafe extern "C" fn create(
+    scene: *const sb_scene,
+    method: *const c_char,
+    options: *const sb_option,
+    option_count: usize,
+    out: *mut *mut sb_instance,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status {
+    *out = std::ptr::null_mut();
+    guard(err, err_size, || {
+        let native = match text(method) {
+            "forces" => false,
+            "distance_joint" => true,
+            other => return Err((SB_ERR_INVALID, format!("box2d3: no method \"{other}\" (forces, distance_joint)"))),
+        };
+        let mut substeps = 1;
+        for (name, value) in stepbench_abi::options(options, option_count) {
+            match name {
+                "substeps" => substeps = stepbench_abi::option_count(name, value, 1, 1000).map_err(|e| (SB_ERR_INVALID, e))?,
+                _ => return Err((SB_ERR_INVALID, format!("box2d3: unknown option \"{name}\" (substeps)"))),
+            }
+        }
+        let lacking = scene_needs(&*scene) & !CAPS;
+        if lacking != 0 {
+            return Err((SB_ERR_UNSUPPORTED, format!("box2d3: cannot express: {}", capability_names(lacking))));
+        }
+        let world = World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
+        *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
+        Ok(())
+    })
+}
+
+unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
+    guard(err, err_size, || (*(instance as *mut World)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
+}
+
+unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
+    guard(std::ptr::null_mut(), 0, || {
+        let world = &*(instance as *const World);
+        let n = 2 * world.bodies.len();
+        let (mut xs, mut vs) = (vec![0.0; n], vec![0.0; n]);
+        world.read(&mut xs, &mut vs);
+        if !x.is_null() {
+            std::ptr::copy_nonoverlapping(xs.as_ptr(), x, n);
+        }
+        if !v.is_null() {
+            std::ptr::copy_nonoverlapping(vs.as_ptr(), v, n);
+        }
+        Ok(())
+    })
+}
+
+unsafe extern "C" fn destroy(instance: *mut sb_instance) {
+    if !instance.is_null() {
+        drop(Box::from_raw(instance as *mut World));
+    }
+}
+
+static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
+/// "major.minor.revision" as b2GetVersion() reports it, NUL-terminated, in place.
+static VERSION: OnceLock<[u8; 32]> = OnceLock::new();
+
+/// The one exported symbol: the descriptor, built on the first call.
+#[no_mangle]
+pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
+    if host_abi_major != SB_ABI_MAJOR {
+        return std::ptr::null();
+    }
+    let version = VERSION.get_or_init(|| {
+        let v = unsafe { b2GetVersion() };
+        nul_terminated::<32>(&format!("{}.{}.{}", v.major, v.minor, v.revision))
+    });
+    let precision = if unsafe { b2IsDoublePrecision() } { SB_PRECISION_DOUBLE } else { SB_PRECISION_FLOAT };
+    &ENGINE
+        .get_or_init(|| {
+            StaticEngine(sb_engine {
+                abi_major: SB_ABI_MAJOR,
+                abi_minor: SB_ABI_MINOR,
+                struct_size: std::mem::size_of::<sb_engine>() as u32,
+                name: c"box2d3".as_ptr(),
+                version: version.as_ptr() as *const c_char,
+                precision,
+                capabilities: CAPS,
+                method_count: METHODS.0.len() as u32,
+                methods: METHODS.0.as_ptr(),
+                create: Some(create),
+                step: Some(step),
+                read_state: Some(read_state),
+                destroy: Some(destroy),
+                counters: None,
+                pair_method_count: 0,
+                pair_methods: std::ptr::null(),
+                pairs: None,
+                mesh_method_count: 0,
+                mesh_methods: std::ptr::null(),
+                mesh_pairs: None,
+            })
+        })
+        .0
+}
