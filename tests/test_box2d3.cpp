@@ -92,3 +92,20 @@ TEST(Box2d3, SkipsWhatItCannotExpressWithTheReason)
     EXPECT_EQ(flat.r.status, SB_RUN_SKIPPED);
     EXPECT_NE(std::string(flat.r.detail).find("cannot express: dim3"), std::string::npos) << flat.r.detail;
 }
+
+TEST(Box2d3, ADivergingRunEndsAsAFailedStepNotATrap)
+{
+    // Box2D's own checks trap (SIGILL) by default; the plugin ends the run
+    // instead: a force that would push the float state past 1e30 before the
+    // step, or Box2D's check failing inside it (its handler notes it).
+    sbtest::Scene chain("chain_2d");
+    sbtest::Run forces(chain.s, "forces", 2.0, 4000.0, 2, "box2d3");
+    EXPECT_EQ(forces.r.status, SB_RUN_FAILED);
+    EXPECT_NE(std::string(forces.r.detail).find("velocity would leave float's range"), std::string::npos)
+        << forces.r.detail;
+    sbtest::Run joint(chain.s, "distance_joint", 2.0, 4000.0, 2, "box2d3");
+    EXPECT_EQ(joint.r.status, SB_RUN_FAILED);
+    EXPECT_NE(std::string(joint.r.detail).find("box2d3: Box2D's check b2IsValidVec2( v ) failed in a step of 2 s"),
+              std::string::npos)
+        << joint.r.detail;
+}

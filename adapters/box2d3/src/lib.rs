@@ -17,7 +17,8 @@
 //! m_eff = m1 m2 / (m1 + m2) (m against a pinned end), and
 //!   hertz = sqrt(k / m_eff) / (2 pi),  dampingRatio = c / (2 sqrt(k m_eff)),
 //! so m_eff (2 pi hertz)^2 = k and 2 m_eff zeta omega = c: the same spring.
-use std::ffi::c_char;
+use std::ffi::{c_char, c_int};
+use std::sync::atomic::{AtomicPtr, Ordering};
 use std::sync::OnceLock;
 
 use boxdd_sys::ffi::*;
@@ -61,6 +62,21 @@ struct World {
     v: Vec<f64>,
     f: Vec<f64>,
 }
+
+/// The first of Box2D's own checks (B2_ASSERT) that failed since the step
+/// began: its condition's text, static in Box2D. Its default handler traps
+/// (SIGILL); ours notes the check and lets Box2D go on, and the step then
+/// ends the run as a numeric failure.
+static FAILED_CHECK: AtomicPtr<c_char> = AtomicPtr::new(std::ptr::null_mut());
+
+unsafe extern "C" fn note_failed_check(condition: *const c_char, _file: *const c_char, _line: c_int) -> c_int {
+    let _ = FAILED_CHECK.compare_exchange(std::ptr::null_mut(), condition as *mut c_char, Ordering::SeqCst, Ordering::SeqCst);
+    0 // do not break
+}
+
+/// Largest position, or velocity times h, the float state may reach before
+/// the run is ended (float's largest is 3.4e38; Box2D's own checks abort).
+const FLOAT_STATE_LIMIT: f64 = 1e30;
 
 fn vec2(a: &[f64]) -> b2Vec2 {
     b2Vec2 { x: a[0] as f32, y: a[1] as f32 }
@@ -146,6 +162,16 @@ impl World {
             } else {
                 scene_forces(s, &x, &v, &mut self.f);
             }
+            // Box2D asserts (aborts) on a non-finite velocity inside its
+            // solver: a force that would take the float state past 1e30
+            // ends the run here, as a numeric failure, instead.
+            for (i, f) in self.f.iter().enumerate() {
+                let m = particles(s)[i / 2].mass;
+                if !(v[i].abs() + h * f.abs() / m <= FLOAT_STATE_LIMIT) {
+                    (self.x, self.v) = (x, v);
+                    return Err(format!("box2d3: particle {}'s velocity would leave float's range ({:e} N on it)", i / 2, f));
+                }
+            }
             (self.x, self.v) = (x, v);
             for (i, id) in self.bodies.iter().enumerate() {
                 if particles(s)[i].fixed == 0 {
@@ -153,11 +179,17 @@ impl World {
                 }
             }
         }
+        FAILED_CHECK.store(std::ptr::null_mut(), Ordering::SeqCst);
         b2World_Step(self.world, h as f32, self.substeps);
+        let check = FAILED_CHECK.load(Ordering::SeqCst);
+        if !check.is_null() {
+            return Err(format!("box2d3: Box2D's check {} failed in a step of {h} s", text(check)));
+        }
         for id in &self.bodies {
-            let p = b2Body_GetPosition(*id);
-            if !(p.x.is_finite() && p.y.is_finite()) {
-                return Err(format!("box2d3: non-finite position after a step of {h} s"));
+            let (p, w) = (b2Body_GetPosition(*id), b2Body_GetLinearVelocity(*id));
+            let worst = [p.x, p.y, w.x * h as f32, w.y * h as f32].iter().fold(0.0f64, |a, c| a.max((*c as f64).abs()));
+            if !(worst <= FLOAT_STATE_LIMIT) {
+                return Err(format!("box2d3: the state left float's range after a step of {h} s"));
             }
         }
         Ok(())
@@ -239,6 +271,7 @@ pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> 
     if host_abi_major != SB_ABI_MAJOR {
         return std::ptr::null();
     }
+    unsafe { b2SetAssertFcn(Some(note_failed_check)) };
     let version = VERSION.get_or_init(|| {
         let v = unsafe { b2GetVersion() };
         nul_terminated::<32>(&format!("{}.{}.{}", v.major, v.minor, v.revision))
