@@ -152,16 +152,10 @@ impl World {
 
     unsafe fn step(&mut self, h: f64) -> Result<(), String> {
         let s = &*self.scene;
-        if s.drag > 0.0 || (!self.native_springs && s.spring_count > 0) {
+        if needs_adapter_forces(s, self.native_springs) {
             let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
             self.read(&mut x, &mut v);
-            if self.native_springs {
-                for (i, f) in self.f.iter_mut().enumerate() {
-                    *f = if particles(s)[i / 2].fixed != 0 { 0.0 } else { -s.drag * v[i] };
-                }
-            } else {
-                scene_forces(s, &x, &v, &mut self.f);
-            }
+            adapter_forces(s, self.native_springs, &x, &v, &mut self.f);
             // Box2D asserts (aborts) on a non-finite velocity inside its
             // solver: a force that would take the float state past 1e30
             // ends the run here, as a numeric failure, instead.
@@ -218,13 +212,7 @@ unsafe extern "C" fn create(
             "distance_joint" => true,
             other => return Err((SB_ERR_INVALID, format!("box2d3: no method \"{other}\" (forces, distance_joint)"))),
         };
-        let mut substeps = 1;
-        for (name, value) in stepbench_abi::options(options, option_count) {
-            match name {
-                "substeps" => substeps = stepbench_abi::option_count(name, value, 1, 1000).map_err(|e| (SB_ERR_INVALID, e))?,
-                _ => return Err((SB_ERR_INVALID, format!("box2d3: unknown option \"{name}\" (substeps)"))),
-            }
-        }
+        let substeps = substeps_option("box2d3", options, option_count)?;
         let lacking = scene_needs(&*scene) & !CAPS;
         if lacking != 0 {
             return Err((SB_ERR_UNSUPPORTED, format!("box2d3: cannot express: {}", capability_names(lacking))));
@@ -242,15 +230,7 @@ unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, 
 unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
     guard(std::ptr::null_mut(), 0, || {
         let world = &*(instance as *const World);
-        let n = 2 * world.bodies.len();
-        let (mut xs, mut vs) = (vec![0.0; n], vec![0.0; n]);
-        world.read(&mut xs, &mut vs);
-        if !x.is_null() {
-            std::ptr::copy_nonoverlapping(xs.as_ptr(), x, n);
-        }
-        if !v.is_null() {
-            std::ptr::copy_nonoverlapping(vs.as_ptr(), v, n);
-        }
+        copy_state(2 * world.bodies.len(), x, v, |xs, vs| world.read(xs, vs));
         Ok(())
     })
 }

@@ -113,13 +113,7 @@ unsafe extern "C" fn create(
             "spring_joint" => true,
             other => return Err((SB_ERR_INVALID, format!("rapier: no method \"{other}\" (forces, spring_joint)"))),
         };
-        let mut substeps = 1;
-        for (name, value) in stepbench_abi::options(options, option_count) {
-            match name {
-                "substeps" => substeps = stepbench_abi::option_count(name, value, 1, 1000).map_err(|e| (SB_ERR_INVALID, e))?,
-                _ => return Err((SB_ERR_INVALID, format!("rapier: unknown option \"{name}\" (substeps)"))),
-            }
-        }
+        let substeps = substeps_option("rapier", options, option_count)?;
         let s = &*scene;
         let lacking = scene_needs(s) & !CAPS;
         if lacking != 0 {
@@ -150,14 +144,7 @@ unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, 
 unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
     guard(std::ptr::null_mut(), 0, || {
         let instance = &*(instance as *const Instance);
-        let (mut xs, mut vs) = (vec![0.0; instance.dof()], vec![0.0; instance.dof()]);
-        instance.read(&mut xs, &mut vs);
-        if !x.is_null() {
-            std::ptr::copy_nonoverlapping(xs.as_ptr(), x, xs.len());
-        }
-        if !v.is_null() {
-            std::ptr::copy_nonoverlapping(vs.as_ptr(), v, vs.len());
-        }
+        copy_state(instance.dof(), x, v, |xs, vs| instance.read(xs, vs));
         Ok(())
     })
 }

@@ -128,16 +128,10 @@ impl World {
     /// The scene given to `new` is still alive.
     pub unsafe fn step(&mut self, h: f64) -> Result<(), String> {
         let s = &*self.scene;
-        if s.drag > 0.0 || (!self.native_springs && s.spring_count > 0) {
+        if needs_adapter_forces(s, self.native_springs) {
             let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
             self.read(&mut x, &mut v);
-            if self.native_springs {
-                for (i, f) in self.f.iter_mut().enumerate() {
-                    *f = if particles(s)[i / DIM].fixed != 0 { 0.0 } else { -s.drag * v[i] };
-                }
-            } else {
-                scene_forces(s, &x, &v, &mut self.f);
-            }
+            adapter_forces(s, self.native_springs, &x, &v, &mut self.f);
             (self.x, self.v) = (x, v);
             for (i, handle) in self.bodies.iter().enumerate() {
                 let body = &mut self.world.bodies[*handle];

@@ -456,3 +456,60 @@ macro_rules! static_c_str {
         BYTES.as_ptr() as *const ::std::ffi::c_char
     }};
 }
+
+// ---- what every Rust plugin's entry points share ---------------------------
+
+/// The forces an adapter applies this step: springs and drag (`forces`
+/// methods: `scene_forces`), or drag alone when the engine's own joints are
+/// the springs. Pinned particles get none.
+///
+/// # Safety
+/// As for [`particles`].
+pub unsafe fn adapter_forces(scene: &sb_scene, native_springs: bool, x: &[f64], v: &[f64], force: &mut [f64]) {
+    if !native_springs {
+        scene_forces(scene, x, v, force);
+        return;
+    }
+    let dim = scene.dim as usize;
+    let ps = particles(scene);
+    for (i, f) in force.iter_mut().enumerate() {
+        *f = if ps[i / dim].fixed != 0 { 0.0 } else { -scene.drag * v[i] };
+    }
+}
+
+/// Does this step need the adapter's forces at all?
+pub fn needs_adapter_forces(scene: &sb_scene, native_springs: bool) -> bool {
+    scene.drag > 0.0 || (!native_springs && scene.spring_count > 0)
+}
+
+/// The one option the Rust plugins take today, `substeps=N` (1 .. 1000,
+/// default 1), or SB_ERR_INVALID naming the option `engine` does not know.
+///
+/// # Safety
+/// As for [`options`].
+pub unsafe fn substeps_option(engine: &str, opts: *const sb_option, count: usize) -> Result<usize, (sb_status, String)> {
+    let mut substeps = 1;
+    for (name, value) in options(opts, count) {
+        match name {
+            "substeps" => substeps = option_count(name, value, 1, 1000).map_err(|e| (SB_ERR_INVALID, e))?,
+            _ => return Err((SB_ERR_INVALID, format!("{engine}: unknown option \"{name}\" (substeps)"))),
+        }
+    }
+    Ok(substeps)
+}
+
+/// `read_state` for a state of `dof` numbers `read` fills: copied into the
+/// host's arrays, either of which may be NULL.
+///
+/// # Safety
+/// `x` and `v` are NULL or point to `dof` writable doubles.
+pub unsafe fn copy_state(dof: usize, x: *mut f64, v: *mut f64, read: impl FnOnce(&mut [f64], &mut [f64])) {
+    let (mut xs, mut vs) = (vec![0.0; dof], vec![0.0; dof]);
+    read(&mut xs, &mut vs);
+    if !x.is_null() {
+        std::ptr::copy_nonoverlapping(xs.as_ptr(), x, dof);
+    }
+    if !v.is_null() {
+        std::ptr::copy_nonoverlapping(vs.as_ptr(), v, dof);
+    }
+}
