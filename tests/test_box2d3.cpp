@@ -3,7 +3,7 @@
 // symplectic Euler to float precision, its distance-joint spring — given to
 // Box2D as hertz and damping ratio through the pair's effective mass —
 // converges to the scene's spring, and what the rewrite changed against
-// Box2D 2.4's joint, measured; reasoned skips.
+// Box2D 2.4's joint, measured; a bouncing ball; reasoned skips.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,12 +81,35 @@ TEST(Box2d3, ItsSoftStepSpringLosesMoreThanBox2d24sAtOneSubstep)
     EXPECT_LT(final_error(v3four), 0.0);
 }
 
+TEST(Box2d3, BouncingBallApexHeights)
+{
+    // Restitution 0.8 from 1 m: apex n at 0.8^(2n) m. Box2D v3's soft
+    // contacts lose a little at each bounce, in proportion to dt: measured
+    // -0.9 %, -2.1 %, -3.0 % at dt = 1e-3 and -0.08 %, -0.17 %, -0.27 % at
+    // 1e-4 (Rapier's to 1e-4; Box2D 2.4 gains: +0.26 %, +0.75 %, +1.4 %).
+    sbtest::Scene scene("bouncing_ball_2d");
+    for (double dt : {1e-3, 1e-4}) {
+        sbtest::Run run(scene.s, "forces", dt, 0, 3001, "box2d3");
+        ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+        const std::vector<double> apex = sbtest::apex_heights(run.r, 0.1);
+        ASSERT_GE(apex.size(), 3u);
+        for (int n = 1; n <= 3; ++n) {
+            const double expected = std::pow(0.8, 2 * n);
+            EXPECT_NEAR(apex[(size_t)n - 1], expected, 1.5e-2 * n * (dt / 1e-3) * expected) << "apex " << n << " dt " << dt;
+            EXPECT_LT(apex[(size_t)n - 1], expected);  // never gains
+        }
+    }
+}
+
 TEST(Box2d3, SkipsWhatItCannotExpressWithTheReason)
 {
-    sbtest::Scene ball("bouncing_ball_2d");
-    sbtest::Run contact(ball.s, "forces", 1e-3, 0, -1, "box2d3");
+    sbtest::Parsed point(R"({"name": "point", "dim": 2, "duration": 1, "particles": [{"x": [0, 1], "v": [0, 0],
+        "mass": 1}], "colliders": [{"type": "plane", "normal": [0, 1], "offset": 0}]})");
+    ASSERT_EQ(point.error, "");
+    sbtest::Run contact(point.s, "forces", 1e-3, 0, -1, "box2d3");
     EXPECT_EQ(contact.r.status, SB_RUN_SKIPPED);
-    EXPECT_STREQ(contact.r.detail, "engine box2d3, method forces cannot express: plane_collider, restitution");
+    EXPECT_NE(std::string(contact.r.detail).find("box2d3: particle 0 is a point (radius 0)"), std::string::npos)
+        << contact.r.detail;
     sbtest::Scene three("projectile");
     sbtest::Run flat(three.s, "forces", 1e-3, 0, -1, "box2d3");
     EXPECT_EQ(flat.r.status, SB_RUN_SKIPPED);

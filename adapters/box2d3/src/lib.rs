@@ -24,7 +24,92 @@ use std::sync::OnceLock;
 use boxdd_sys::ffi::*;
 use stepbench_abi::*;
 
-const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+const CAPS: u64 = SB_CAP_DIM2
+    | SB_CAP_SPRINGS
+    | SB_CAP_SPRING_DAMPING
+    | SB_CAP_DRAG
+    | SB_CAP_PINNED
+    | SB_CAP_PLANE
+    | SB_CAP_SPHERE_COLLIDER
+    | SB_CAP_BOX_COLLIDER
+    | SB_CAP_SPHERE_CONTACTS
+    | SB_CAP_RESTITUTION
+    | SB_CAP_FRICTION;
+
+/// Half the length of the static segment a plane becomes, m.
+const PLANE_HALF_LENGTH: f32 = 1000.0;
+
+/// What the capability bits do not say but this adapter cannot do: a reason, or None.
+///
+/// # Safety
+/// As for [`stepbench_abi::particles`].
+unsafe fn cannot_express(s: &sb_scene) -> Option<String> {
+    if s.collider_count == 0 && s.contact.pairs == 0 {
+        return None;
+    }
+    if let Some(i) = particles(s).iter().position(|p| p.radius <= 0.0) {
+        return Some(format!("box2d3: particle {i} is a point (radius 0); a contact scene needs circle shapes"));
+    }
+    if let Some(i) = colliders(s).iter().position(|c| c.type_ == SB_COLLIDER_SPHERE && c.inside != 0) {
+        return Some(format!("box2d3: colliders[{i}]: particles inside a sphere (a circle shape is solid)"));
+    }
+    None
+}
+
+/// Shapes for the scene's contacts. Particles get circles of their radius
+/// (density 0: their mass is set after, by b2Body_SetMassData), colliders static shapes: a plane a
+/// 2 km segment along its line, a sphere a circle, a box a polygon (no
+/// rounding, so its surface is where the scene says). Every shape carries
+/// the scene's restitution and friction: Box2D takes the larger
+/// restitution and the geometric mean of frictions, equal on both sides,
+/// so the pair's are the scene's; the world's restitution threshold is 0.
+/// Particles meet each other only with `contact.pairs` (filter bits).
+///
+/// # Safety
+/// As for [`stepbench_abi::particles`]; `bodies` are the particles' bodies.
+unsafe fn add_contacts(world: b2WorldId, bodies: &[b2BodyId], s: &sb_scene) {
+    const PARTICLE: u64 = 1;
+    const STATIC: u64 = 2;
+    let mut def = b2DefaultShapeDef();
+    def.material.restitution = s.contact.restitution as f32;
+    def.material.friction = s.contact.friction as f32;
+    def.density = 0.0; // and updateBodyMass left on: a body whose mass is not updated is "dirty" to Box2D's checks
+    def.filter.categoryBits = PARTICLE;
+    def.filter.maskBits = if s.contact.pairs != 0 { PARTICLE | STATIC } else { STATIC };
+    for (i, p) in particles(s).iter().enumerate() {
+        let circle = b2Circle { center: b2Vec2 { x: 0.0, y: 0.0 }, radius: p.radius as f32 };
+        b2CreateCircleShape(bodies[i], &def, &circle);
+    }
+    def.filter.categoryBits = STATIC;
+    def.filter.maskBits = PARTICLE;
+    for c in colliders(s) {
+        let mut body = b2DefaultBodyDef();
+        body.type_ = b2BodyType_b2_staticBody;
+        let id = b2CreateBody(world, &body);
+        match c.type_ {
+            SB_COLLIDER_PLANE => {
+                let (nx, ny) = (c.normal[0] as f32, c.normal[1] as f32);
+                let at = b2Vec2 { x: nx * c.offset as f32, y: ny * c.offset as f32 };
+                let along = b2Vec2 { x: -ny * PLANE_HALF_LENGTH, y: nx * PLANE_HALF_LENGTH };
+                let segment = b2Segment {
+                    point1: b2Vec2 { x: at.x - along.x, y: at.y - along.y },
+                    point2: b2Vec2 { x: at.x + along.x, y: at.y + along.y },
+                };
+                b2CreateSegmentShape(id, &def, &segment);
+            }
+            SB_COLLIDER_SPHERE => {
+                let circle = b2Circle { center: vec2(&c.center), radius: c.radius as f32 };
+                b2CreateCircleShape(id, &def, &circle);
+            }
+            _ => {
+                let half = [0.5 * (c.max[0] - c.min[0]), 0.5 * (c.max[1] - c.min[1])];
+                let centre = [0.5 * (c.max[0] + c.min[0]), 0.5 * (c.max[1] + c.min[1])];
+                let polygon = b2MakeOffsetBox(half[0] as f32, half[1] as f32, vec2(&centre), b2Rot { c: 1.0, s: 0.0 });
+                b2CreatePolygonShape(id, &def, &polygon);
+            }
+        }
+    }
+}
 
 static METHODS: StaticMethods<2> = StaticMethods([
     sb_method {
@@ -91,6 +176,7 @@ impl World {
         def.enableContinuous = false;
         def.maximumLinearSpeed = 1e30; // the default caps speeds (4 m/s times the length unit per... step)
         def.workerCount = 1;
+        def.restitutionThreshold = 0.0; // the default bounces only above 1 m/s
         let world = b2CreateWorld(&def);
         let mut bodies = Vec::with_capacity(s.particle_count);
         for p in particles(s) {
@@ -104,11 +190,15 @@ impl World {
             body.angularDamping = 0.0;
             body.enableSleep = false;
             body.motionLocks.angularZ = true;
-            let id = b2CreateBody(world, &body);
+            bodies.push(b2CreateBody(world, &body));
+        }
+        if s.collider_count > 0 || s.contact.pairs != 0 {
+            add_contacts(world, &bodies, s);
+        }
+        for (p, id) in particles(s).iter().zip(&bodies) {
             if p.fixed == 0 {
-                b2Body_SetMassData(id, b2MassData { mass: p.mass as f32, center: b2Vec2 { x: 0.0, y: 0.0 }, rotationalInertia: 0.0 });
+                b2Body_SetMassData(*id, b2MassData { mass: p.mass as f32, center: b2Vec2 { x: 0.0, y: 0.0 }, rotationalInertia: 0.0 });
             }
-            bodies.push(id);
         }
         if native_springs {
             let ps = particles(s);
@@ -216,6 +306,9 @@ unsafe extern "C" fn create(
         let lacking = scene_needs(&*scene) & !CAPS;
         if lacking != 0 {
             return Err((SB_ERR_UNSUPPORTED, format!("box2d3: cannot express: {}", capability_names(lacking))));
+        }
+        if let Some(why) = cannot_express(&*scene) {
+            return Err((SB_ERR_UNSUPPORTED, why));
         }
         let world = World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
         *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
