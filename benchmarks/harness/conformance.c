@@ -567,13 +567,29 @@ static void check_repeat(const sb_engine *e, const sb_method *m, sb_conformance 
 
 /* ---- pair methods against brute force ------------------------------------ */
 
-static uint64_t next_random(uint64_t *state) /* xorshift64* */
+/* n spheres of the shipped sphere_cloud generator (the pairs kind's
+ * clouds), radii spread by half either way, into *centers (dim a sphere)
+ * and *radii, which the caller frees. 0, or -1 when it cannot be made. */
+static int sphere_cloud(int dim, size_t n, double **centers, double **radii)
 {
-    *state ^= *state >> 12, *state ^= *state << 25, *state ^= *state >> 27;
-    return *state * 2685821657736338717ull;
+    char text[256], err[512];
+    snprintf(text, sizeof text,
+             "{\"name\": \"cloud\", \"dim\": %d, \"duration\": 1, \"generator\": \"sphere_cloud\", "
+             "\"params\": {\"n\": %zu, \"radius_spread\": 0.5}}",
+             dim, n);
+    sb_scene s;
+    if (sb_scene_parse(text, strlen(text), "cloud", &s, err, sizeof err) != 0)
+        return -1;
+    *centers = calloc((size_t)dim * n + 1, sizeof(double));
+    *radii = calloc(n + 1, sizeof(double));
+    for (size_t i = 0; *centers && *radii && i < n; ++i) {
+        for (int d = 0; d < dim; ++d)
+            (*centers)[(size_t)dim * i + d] = s.particles[i].x[d];
+        (*radii)[i] = s.particles[i].radius;
+    }
+    sb_scene_free(&s);
+    return *centers && *radii ? 0 : -1;
 }
-
-static double uniform(uint64_t *state) { return (double)(next_random(state) >> 11) * 0x1p-53; }
 
 static int compare_pairs(const void *a, const void *b)
 {
@@ -644,14 +660,19 @@ static void check_pairs(const sb_engine *e, sb_conformance *c)
             static const size_t sizes[] = {500, 30, 1, 0};
             for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; ++k) {
                 const size_t n = sizes[k];
-                double *centers = calloc(3 * n + 3, sizeof(double)), *radii = calloc(n + 1, sizeof(double));
-                uint64_t state = 0x9e3779b97f4a7c15ull + k;
-                for (size_t i = 0; i < n; ++i) {
-                    for (int d = 0; d < dim; ++d)
-                        centers[(size_t)dim * i + d] = k == 1 ? 0.5 : uniform(&state);
-                    radii[i] = k == 1 ? 0.1 : 0.01 + 0.03 * uniform(&state);
+                double *centers = NULL, *radii = NULL;
+                if (k == 1) { /* coincident: every pair overlaps */
+                    centers = calloc(3 * n, sizeof(double)), radii = calloc(n, sizeof(double));
+                    for (size_t i = 0; centers && radii && i < n; ++i) {
+                        for (int d = 0; d < dim; ++d)
+                            centers[(size_t)dim * i + d] = 0.5;
+                        radii[i] = 0.1;
+                    }
+                } else if (n > 0 && sphere_cloud(dim, n, &centers, &radii) != 0) {
+                    snprintf(item, sizeof item, "n = %zu %dd: the sphere_cloud generator failed", n, dim);
+                    list_add(wrong, sizeof wrong, item);
                 }
-                if (pairs_match(e, pm, dim, n, centers, radii, &found, why, sizeof why)) {
+                if ((n == 0 || (centers && radii)) && pairs_match(e, pm, dim, n, centers, radii, &found, why, sizeof why)) {
                     snprintf(item, sizeof item, "n = %zu %dd: %s", n, dim, why);
                     list_add(wrong, sizeof wrong, item);
                 }
@@ -708,15 +729,12 @@ void sb_conformance_lifecycle(const sb_engine *e)
     for (uint32_t p = 0; e->pairs && p < e->pair_method_count; ++p) {
         const sb_method *pm = &e->pair_methods[p];
         const int dim = (pm->capabilities & SB_CAP_DIM3) || !(pm->capabilities & SB_CAP_DIM2) ? 3 : 2;
-        double centers[300], radii[100];
-        uint64_t state = 42;
-        for (size_t i = 0; i < 100; ++i) {
-            for (int d = 0; d < 3; ++d)
-                centers[3 * i + d] = uniform(&state);
-            radii[i] = 0.05;
-        }
+        double *centers = NULL, *radii = NULL;
         size_t found = 0;
         char why[300];
-        pairs_match(e, pm, dim, 100, centers, radii, &found, why, sizeof why);
+        if (sphere_cloud(dim, 100, &centers, &radii) == 0)
+            pairs_match(e, pm, dim, 100, centers, radii, &found, why, sizeof why);
+        free(centers);
+        free(radii);
     }
 }

@@ -39,23 +39,6 @@ const CAPS: u64 = SB_CAP_DIM2
 /// Half the length of the static segment a plane becomes, m.
 const PLANE_HALF_LENGTH: f32 = 1000.0;
 
-/// What the capability bits do not say but this adapter cannot do: a reason, or None.
-///
-/// # Safety
-/// As for [`stepbench_abi::particles`].
-unsafe fn cannot_express(s: &sb_scene) -> Option<String> {
-    if s.collider_count == 0 && s.contact.pairs == 0 {
-        return None;
-    }
-    if let Some(i) = particles(s).iter().position(|p| p.radius <= 0.0) {
-        return Some(format!("box2d3: particle {i} is a point (radius 0); a contact scene needs circle shapes"));
-    }
-    if let Some(i) = colliders(s).iter().position(|c| c.type_ == SB_COLLIDER_SPHERE && c.inside != 0) {
-        return Some(format!("box2d3: colliders[{i}]: particles inside a sphere (a circle shape is solid)"));
-    }
-    None
-}
-
 /// Shapes for the scene's contacts. Particles get circles of their radius
 /// (density 0: their mass is set after, by b2Body_SetMassData), colliders static shapes: a plane a
 /// 2 km segment along its line, a sphere a circle, a box a polygon (no
@@ -303,13 +286,7 @@ unsafe extern "C" fn create(
             other => return Err((SB_ERR_INVALID, format!("box2d3: no method \"{other}\" (forces, distance_joint)"))),
         };
         let substeps = substeps_option("box2d3", options, option_count)?;
-        let lacking = scene_needs(&*scene) & !CAPS;
-        if lacking != 0 {
-            return Err((SB_ERR_UNSUPPORTED, format!("box2d3: cannot express: {}", capability_names(lacking))));
-        }
-        if let Some(why) = cannot_express(&*scene) {
-            return Err((SB_ERR_UNSUPPORTED, why));
-        }
+        refuse_inexpressible("box2d3", &*scene, CAPS, "circle shape")?;
         let world = World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
         *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
         Ok(())
@@ -352,27 +329,16 @@ pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> 
     let precision = if unsafe { b2IsDoublePrecision() } { SB_PRECISION_DOUBLE } else { SB_PRECISION_FLOAT };
     &ENGINE
         .get_or_init(|| {
-            StaticEngine(sb_engine {
-                abi_major: SB_ABI_MAJOR,
-                abi_minor: SB_ABI_MINOR,
-                struct_size: std::mem::size_of::<sb_engine>() as u32,
+            engine_descriptor(EngineParts {
                 name: c"box2d3".as_ptr(),
                 version: version.as_ptr() as *const c_char,
-                precision,
+                precision: precision,
                 capabilities: CAPS,
-                method_count: METHODS.0.len() as u32,
-                methods: METHODS.0.as_ptr(),
-                create: Some(create),
-                step: Some(step),
-                read_state: Some(read_state),
-                destroy: Some(destroy),
-                counters: None,
-                pair_method_count: 0,
-                pair_methods: std::ptr::null(),
-                pairs: None,
-                mesh_method_count: 0,
-                mesh_methods: std::ptr::null(),
-                mesh_pairs: None,
+                methods: &METHODS.0,
+                create,
+                step,
+                read_state,
+                destroy,
             })
         })
         .0

@@ -65,23 +65,6 @@ const CAPS: u64 = SB_CAP_DIM2
     | SB_CAP_RESTITUTION
     | SB_CAP_FRICTION;
 
-/// What the capability bits do not say but Rapier cannot do: a reason, or None.
-///
-/// # Safety
-/// As for [`stepbench_abi::particles`].
-unsafe fn cannot_express(s: &sb_scene) -> Option<String> {
-    if s.collider_count == 0 && s.contact.pairs == 0 {
-        return None;
-    }
-    if let Some(i) = particles(s).iter().position(|p| p.radius <= 0.0) {
-        return Some(format!("rapier: particle {i} is a point (radius 0); a contact scene needs ball colliders"));
-    }
-    if let Some(i) = colliders(s).iter().position(|c| c.type_ == SB_COLLIDER_SPHERE && c.inside != 0) {
-        return Some(format!("rapier: colliders[{i}]: particles inside a sphere (a ball collider is solid)"));
-    }
-    None
-}
-
 static METHODS: StaticMethods<2> = StaticMethods([
     sb_method {
         name: c"forces".as_ptr(),
@@ -115,13 +98,7 @@ unsafe extern "C" fn create(
         };
         let substeps = substeps_option("rapier", options, option_count)?;
         let s = &*scene;
-        let lacking = scene_needs(s) & !CAPS;
-        if lacking != 0 {
-            return Err((SB_ERR_UNSUPPORTED, format!("rapier: cannot express: {}", capability_names(lacking))));
-        }
-        if let Some(why) = cannot_express(s) {
-            return Err((SB_ERR_UNSUPPORTED, why));
-        }
+        refuse_inexpressible("rapier", s, CAPS, "ball collider")?;
         let instance = match s.dim {
             2 => Instance::D2(d2::World::new(scene, native, substeps)),
             _ => Instance::D3(d3::World::new(scene, native, substeps)),
@@ -166,27 +143,16 @@ pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> 
     }
     &ENGINE
         .get_or_init(|| {
-            StaticEngine(sb_engine {
-                abi_major: SB_ABI_MAJOR,
-                abi_minor: SB_ABI_MINOR,
-                struct_size: std::mem::size_of::<sb_engine>() as u32,
+            engine_descriptor(EngineParts {
                 name: c"rapier".as_ptr(),
                 version: static_c_str!(rapier3d_f64::VERSION),
                 precision: SB_PRECISION_DOUBLE,
                 capabilities: CAPS,
-                method_count: METHODS.0.len() as u32,
-                methods: METHODS.0.as_ptr(),
-                create: Some(create),
-                step: Some(step),
-                read_state: Some(read_state),
-                destroy: Some(destroy),
-                counters: None,
-                pair_method_count: 0,
-                pair_methods: std::ptr::null(),
-                pairs: None,
-                mesh_method_count: 0,
-                mesh_methods: std::ptr::null(),
-                mesh_pairs: None,
+                methods: &METHODS.0,
+                create,
+                step,
+                read_state,
+                destroy,
             })
         })
         .0

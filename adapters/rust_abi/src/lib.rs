@@ -513,3 +513,70 @@ pub unsafe fn copy_state(dof: usize, x: *mut f64, v: *mut f64, read: impl FnOnce
         std::ptr::copy_nonoverlapping(vs.as_ptr(), v, dof);
     }
 }
+
+/// Refuses, with SB_ERR_UNSUPPORTED and a message, a scene that needs a
+/// capability outside `caps`, or, in a scene with contacts, what a plugin
+/// whose particles are solid `shape`s (a "ball collider", a "circle shape")
+/// cannot be: a point particle, or particles inside a sphere collider.
+///
+/// # Safety
+/// As for [`particles`].
+pub unsafe fn refuse_inexpressible(engine: &str, scene: &sb_scene, caps: u64, shape: &str) -> Result<(), (sb_status, String)> {
+    let lacking = scene_needs(scene) & !caps;
+    if lacking != 0 {
+        return Err((SB_ERR_UNSUPPORTED, format!("{engine}: cannot express: {}", capability_names(lacking))));
+    }
+    if scene.collider_count == 0 && scene.contact.pairs == 0 {
+        return Ok(());
+    }
+    if let Some(i) = particles(scene).iter().position(|p| p.radius <= 0.0) {
+        let why = format!("{engine}: particle {i} is a point (radius 0); a contact scene needs {shape}s");
+        return Err((SB_ERR_UNSUPPORTED, why));
+    }
+    if let Some(i) = colliders(scene).iter().position(|c| c.type_ == SB_COLLIDER_SPHERE && c.inside != 0) {
+        let why = format!("{engine}: colliders[{i}]: particles inside a sphere (a {shape} is solid)");
+        return Err((SB_ERR_UNSUPPORTED, why));
+    }
+    Ok(())
+}
+
+/// The entry points and tables of a dynamics plugin without pair or mesh
+/// queries.
+pub struct EngineParts {
+    pub name: *const c_char,
+    pub version: *const c_char,
+    pub precision: sb_precision,
+    pub capabilities: u64,
+    pub methods: &'static [sb_method],
+    pub create: sb_create_fn,
+    pub step: sb_step_fn,
+    pub read_state: sb_read_state_fn,
+    pub destroy: sb_destroy_fn,
+}
+
+/// A descriptor of this ABI version from its parts: the versions and
+/// struct size filled in, no counters, pair or mesh queries.
+pub fn engine_descriptor(parts: EngineParts) -> StaticEngine {
+    StaticEngine(sb_engine {
+        abi_major: SB_ABI_MAJOR,
+        abi_minor: SB_ABI_MINOR,
+        struct_size: std::mem::size_of::<sb_engine>() as u32,
+        name: parts.name,
+        version: parts.version,
+        precision: parts.precision,
+        capabilities: parts.capabilities,
+        method_count: parts.methods.len() as u32,
+        methods: parts.methods.as_ptr(),
+        create: Some(parts.create),
+        step: Some(parts.step),
+        read_state: Some(parts.read_state),
+        destroy: Some(parts.destroy),
+        counters: None,
+        pair_method_count: 0,
+        pair_methods: std::ptr::null(),
+        pairs: None,
+        mesh_method_count: 0,
+        mesh_methods: std::ptr::null(),
+        mesh_pairs: None,
+    })
+}
