@@ -482,18 +482,46 @@ pub fn needs_adapter_forces(scene: &sb_scene, native_springs: bool) -> bool {
     scene.drag > 0.0 || (!native_springs && scene.spring_count > 0)
 }
 
-/// The one option the Rust plugins take today, `substeps=N` (1 .. 1000,
-/// default 1), or SB_ERR_INVALID naming the option `engine` does not know.
+/// The host's options as (name, value) pairs, or SB_ERR_INVALID naming the
+/// first whose name is not in `known` (and listing those that are).
+///
+/// # Safety
+/// As for [`options`].
+pub unsafe fn known_options<'a>(
+    engine: &str,
+    opts: *const sb_option,
+    count: usize,
+    known: &[&str],
+) -> Result<Vec<(&'a str, &'a str)>, (sb_status, String)> {
+    let given = options(opts, count);
+    if let Some((name, _)) = given.iter().find(|(name, _)| !known.contains(name)) {
+        return Err((SB_ERR_INVALID, format!("{engine}: unknown option \"{name}\" ({})", known.join(", "))));
+    }
+    Ok(given)
+}
+
+/// An option's value as a number in [lo, hi], or the one-line reason.
+pub fn option_number(name: &str, value: &str, lo: f64, hi: f64) -> Result<f64, String> {
+    match value.parse::<f64>() {
+        Ok(x) if x >= lo && x <= hi => Ok(x),
+        _ => Err(format!("option {name}: expected a number in [{lo}, {hi}], got \"{value}\"")),
+    }
+}
+
+/// `substeps=N` (1 .. 1000, default 1), the option every Rust plugin takes.
+pub fn substeps_value(value: &str) -> Result<usize, (sb_status, String)> {
+    option_count("substeps", value, 1, 1000).map_err(|e| (SB_ERR_INVALID, e))
+}
+
+/// The options of a plugin whose only option is `substeps=N`: N, or
+/// SB_ERR_INVALID naming the option `engine` does not know.
 ///
 /// # Safety
 /// As for [`options`].
 pub unsafe fn substeps_option(engine: &str, opts: *const sb_option, count: usize) -> Result<usize, (sb_status, String)> {
     let mut substeps = 1;
-    for (name, value) in options(opts, count) {
-        match name {
-            "substeps" => substeps = option_count(name, value, 1, 1000).map_err(|e| (SB_ERR_INVALID, e))?,
-            _ => return Err((SB_ERR_INVALID, format!("{engine}: unknown option \"{name}\" (substeps)"))),
-        }
+    for (_, value) in known_options(engine, opts, count, &["substeps"])? {
+        substeps = substeps_value(value)?;
     }
     Ok(substeps)
 }

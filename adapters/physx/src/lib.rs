@@ -1,0 +1,136 @@
+//! NVIDIA PhysX as a stepbench plugin: PhysX 5.1.3, built by the physx-sys
+//! crate (0.11.5, pinned) from its C++ source, single precision, behind
+//! the C ABI through adapters/rust_abi. The scene mapping is in world.rs,
+//! the per-process SDK objects in sdk.rs.
+use std::ffi::c_char;
+use std::sync::OnceLock;
+
+use physx_sys::PxSolverType;
+use stepbench_abi::*;
+
+mod sdk;
+mod world;
+
+use world::{Settings, World};
+
+const CAPS: u64 = SB_CAP_DIM2
+    | SB_CAP_DIM3
+    | SB_CAP_SPRINGS
+    | SB_CAP_SPRING_DAMPING
+    | SB_CAP_DRAG
+    | SB_CAP_PINNED
+    | SB_CAP_PLANE
+    | SB_CAP_SPHERE_COLLIDER
+    | SB_CAP_BOX_COLLIDER
+    | SB_CAP_SPHERE_CONTACTS
+    | SB_CAP_RESTITUTION
+    | SB_CAP_FRICTION;
+
+static METHODS: StaticMethods<2> = StaticMethods([
+    sb_method {
+        name: c"forces".as_ptr(),
+        description: c"springs and drag as forces the adapter applies each step; PhysX integrates (symplectic Euler, float; solver=pgs|tgs, substeps=N position iterations, contact_offset=m)".as_ptr(),
+        order: 1,
+        capabilities: CAPS,
+    },
+    sb_method {
+        name: c"distance_joint".as_ptr(),
+        description: c"springs as PxDistanceJoint springs (min = max = rest, stiffness k, damping c, tolerance 0), drag as a force".as_ptr(),
+        order: 1,
+        capabilities: CAPS,
+    },
+]);
+
+const OPTIONS: [&str; 3] = ["solver", "substeps", "contact_offset"];
+
+/// The method's settings from the host's options.
+unsafe fn settings(native_springs: bool, options: *const sb_option, count: usize) -> Result<Settings, (sb_status, String)> {
+    let mut settings = Settings { native_springs, solver: PxSolverType::Pgs, substeps: 1, contact_offset: 1e-3 };
+    for (name, value) in known_options("physx", options, count, &OPTIONS)? {
+        match name {
+            "solver" => {
+                settings.solver = match value {
+                    "pgs" => PxSolverType::Pgs,
+                    "tgs" => PxSolverType::Tgs,
+                    _ => return Err((SB_ERR_INVALID, format!("option solver: expected pgs or tgs, got \"{value}\""))),
+                }
+            }
+            "substeps" => settings.substeps = substeps_value(value)?.min(255) as u32,
+            _ => settings.contact_offset = option_number(name, value, 1e-6, 1.0).map_err(|e| (SB_ERR_INVALID, e))? as f32,
+        }
+    }
+    Ok(settings)
+}
+
+unsafe extern "C" fn create(
+    scene: *const sb_scene,
+    method: *const c_char,
+    options: *const sb_option,
+    option_count: usize,
+    out: *mut *mut sb_instance,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status {
+    *out = std::ptr::null_mut();
+    guard(err, err_size, || {
+        let native = match text(method) {
+            "forces" => false,
+            "distance_joint" => true,
+            other => return Err((SB_ERR_INVALID, format!("physx: no method \"{other}\" (forces, distance_joint)"))),
+        };
+        let settings = settings(native, options, option_count)?;
+        refuse_inexpressible("physx", &*scene, CAPS, "sphere shape")?;
+        let lock = sdk::sdk().map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
+        let world = World::new(lock.as_ref().expect("created by sdk()"), scene, settings).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
+        *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
+        Ok(())
+    })
+}
+
+unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
+    guard(err, err_size, || (*(instance as *mut World)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
+}
+
+unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
+    guard(std::ptr::null_mut(), 0, || {
+        let world = &*(instance as *const World);
+        copy_state(world.dof(), x, v, |xs, vs| world.read(xs, vs));
+        Ok(())
+    })
+}
+
+unsafe extern "C" fn destroy(instance: *mut sb_instance) {
+    if instance.is_null() {
+        return;
+    }
+    let mut world = Box::from_raw(instance as *mut World);
+    if let Ok(_lock) = sdk::sdk() {
+        world.release();
+    }
+}
+
+static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
+
+/// The one exported symbol: the descriptor, built on the first call. The
+/// SDK itself is created with the first instance.
+#[no_mangle]
+pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
+    if host_abi_major != SB_ABI_MAJOR {
+        return std::ptr::null();
+    }
+    &ENGINE
+        .get_or_init(|| {
+            engine_descriptor(EngineParts {
+                name: c"physx".as_ptr(),
+                version: static_c_str!(sdk::PHYSX_VERSION_TEXT),
+                precision: SB_PRECISION_FLOAT,
+                capabilities: CAPS,
+                methods: &METHODS.0,
+                create,
+                step,
+                read_state,
+                destroy,
+            })
+        })
+        .0
+}
