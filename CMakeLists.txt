@@ -91,7 +91,7 @@ option(STEPBENCH_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${benc
 # Every adapter of the project; a suite may name one this machine left out.
 # The Rust ones are crates of the cargo workspace in adapters/ (sb_engine_NAME).
 set(STEPBENCH_ALL_ADAPTERS bullet ode box2d chipmunk fcl mujoco simbody)
-set(STEPBENCH_RUST_ENGINES rapier box2d3 physx)
+set(STEPBENCH_RUST_ENGINES rapier box2d3 physx jolt)
 
 # ---- the project ------------------------------------------------------------
 add_subdirectory(core)

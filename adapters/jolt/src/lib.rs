@@ -1,1 +1,290 @@
-pub fn x(){}
+//! Jolt Physics as a stepbench plugin: Jolt 5.0.0, built with JoltC by the
+//! joltc-sys crate (0.3.1, pinned, feature double-precision) from its C++
+//! source, behind the C ABI through adapters/rust_abi. JoltC 0.3.1 cannot
+//! set a body's mass, gravity or the physics settings, and has no
+//! constraints; those calls are the C++ shim's (shim/jolt_world.cpp, its
+//! interface shim/jolt_world.h, declared again below), compiled with
+//! Jolt's own definitions.
+//!
+//! Springs: `forces` applies them (the core's formula) with drag as forces
+//! each step; `distance_constraint` makes each a DistanceConstraint with
+//! minimum = maximum = rest length whose limits' spring is in
+//! stiffness-and-damping mode (k and c as the scene gives them). Option
+//! `substeps=N`: Jolt's collision steps per Update (default 1).
+use std::ffi::{c_char, c_int, c_uint};
+use std::sync::OnceLock;
+
+use stepbench_abi::*;
+
+// The crate that builds and links Jolt (libJolt.a, libjoltc.a); nothing of
+// its Rust bindings is called, so it is named to be linked.
+extern crate joltc_sys;
+
+#[repr(C)]
+struct sbj_world {
+    _private: [u8; 0],
+}
+
+#[repr(C)]
+struct sbj_world_settings {
+    gravity: [f64; 3],
+    restitution: f32,
+    friction: f32,
+    particle_pairs: c_int,
+    dim: c_int,
+    max_bodies: c_uint,
+    collision_steps: c_uint,
+}
+
+extern "C" {
+    fn sbj_verify_build() -> c_int;
+    fn sbj_world_new(settings: *const sbj_world_settings) -> *mut sbj_world;
+    fn sbj_world_free(w: *mut sbj_world);
+    fn sbj_add_particle(w: *mut sbj_world, x: *const f64, v: *const f64, mass: f64, radius: f64, collides: c_int, fixed: c_int) -> c_int;
+    fn sbj_add_plane(w: *mut sbj_world, normal: *const f64, offset: f64) -> c_int;
+    fn sbj_add_sphere(w: *mut sbj_world, center: *const f64, radius: f64) -> c_int;
+    fn sbj_add_box(w: *mut sbj_world, min: *const f64, max: *const f64) -> c_int;
+    fn sbj_add_spring(w: *mut sbj_world, a: c_int, b: c_int, rest: f64, k: f64, c: f64) -> c_int;
+    fn sbj_add_force(w: *mut sbj_world, particle: c_int, f: *const f64);
+    fn sbj_step(w: *mut sbj_world, h: f64, error: *mut c_int) -> c_int;
+    fn sbj_read(w: *const sbj_world, particle: c_int, x: *mut f64, v: *mut f64);
+}
+
+const CAPS: u64 = SB_CAP_DIM2
+    | SB_CAP_DIM3
+    | SB_CAP_SPRINGS
+    | SB_CAP_SPRING_DAMPING
+    | SB_CAP_DRAG
+    | SB_CAP_PINNED
+    | SB_CAP_PLANE
+    | SB_CAP_SPHERE_COLLIDER
+    | SB_CAP_BOX_COLLIDER
+    | SB_CAP_SPHERE_CONTACTS
+    | SB_CAP_RESTITUTION
+    | SB_CAP_FRICTION;
+
+static METHODS: StaticMethods<2> = StaticMethods([
+    sb_method {
+        name: c"forces".as_ptr(),
+        description: c"springs and drag as forces the adapter applies each step; Jolt integrates (symplectic Euler, positions double, velocities float; substeps=N collision steps)".as_ptr(),
+        order: 1,
+        capabilities: CAPS,
+    },
+    sb_method {
+        name: c"distance_constraint".as_ptr(),
+        description: c"springs as DistanceConstraints (min = max = rest) with stiffness-and-damping springs k, c; drag as a force".as_ptr(),
+        order: 1,
+        capabilities: CAPS,
+    },
+]);
+
+/// Jolt's default build uses these instructions throughout (JPH_USE_AVX2,
+/// -mavx2 -mbmi -mpopcnt -mlzcnt -mf16c -mfma): the first that this CPU
+/// lacks, if any.
+fn missing_cpu_feature() -> Option<&'static str> {
+    macro_rules! first_missing {
+        ($($f:tt),*) => {{ $( if !std::arch::is_x86_feature_detected!($f) { return Some($f); } )* None }};
+    }
+    first_missing!("sse4.1", "sse4.2", "avx", "avx2", "bmi1", "popcnt", "lzcnt", "f16c", "fma")
+}
+
+/// Largest position, or velocity times h, before the run is ended (Jolt's
+/// velocities are float, 3.4e38 at most).
+const FLOAT_STATE_LIMIT: f64 = 1e30;
+
+struct World {
+    world: *mut sbj_world,
+    scene: *const sb_scene,
+    native_springs: bool,
+    dim: usize,
+    x: Vec<f64>,
+    v: Vec<f64>,
+    f: Vec<f64>,
+}
+
+fn point3(a: &[f64], dim: usize) -> [f64; 3] {
+    [a[0], a[1], if dim == 3 { a[2] } else { 0.0 }]
+}
+
+impl World {
+    unsafe fn new(scene: *const sb_scene, native_springs: bool, substeps: usize) -> Result<World, String> {
+        let s = &*scene;
+        let dim = s.dim as usize;
+        let contacts = s.collider_count > 0 || s.contact.pairs != 0;
+        let settings = sbj_world_settings {
+            gravity: point3(&s.gravity, dim),
+            restitution: s.contact.restitution as f32,
+            friction: s.contact.friction as f32,
+            particle_pairs: (s.contact.pairs != 0) as c_int,
+            dim: s.dim,
+            max_bodies: (s.particle_count + s.collider_count + 16) as c_uint,
+            collision_steps: substeps as c_uint,
+        };
+        let world = World {
+            world: sbj_world_new(&settings),
+            scene,
+            native_springs,
+            dim,
+            x: vec![0.0; dim * s.particle_count],
+            v: vec![0.0; dim * s.particle_count],
+            f: vec![0.0; dim * s.particle_count],
+        };
+        for (i, p) in particles(s).iter().enumerate() {
+            let (x, v) = (point3(&p.x, dim), point3(&p.v, dim));
+            if sbj_add_particle(world.world, x.as_ptr(), v.as_ptr(), p.mass, p.radius, contacts as c_int, p.fixed) < 0 {
+                return Err(format!("jolt: particle {i}: Jolt made no body (its body limit)"));
+            }
+        }
+        for (i, c) in colliders(s).iter().enumerate() {
+            let made = match c.type_ {
+                SB_COLLIDER_PLANE => sbj_add_plane(world.world, point3(&c.normal, dim).as_ptr(), c.offset),
+                SB_COLLIDER_SPHERE => sbj_add_sphere(world.world, point3(&c.center, dim).as_ptr(), c.radius),
+                _ => {
+                    // a 2-D box is a 3-D box 2 km deep in z
+                    let (mut lo, mut hi) = ([-1000.0; 3], [1000.0; 3]);
+                    lo[..dim].copy_from_slice(&c.min[..dim]);
+                    hi[..dim].copy_from_slice(&c.max[..dim]);
+                    sbj_add_box(world.world, lo.as_ptr(), hi.as_ptr())
+                }
+            };
+            if made < 0 {
+                return Err(format!("jolt: colliders[{i}]: Jolt made no body"));
+            }
+        }
+        if native_springs {
+            for sp in springs(s) {
+                if sbj_add_spring(world.world, sp.a as c_int, sp.b as c_int, sp.rest, sp.k, sp.damping) < 0 {
+                    return Err(format!("jolt: spring {}-{}: Jolt made no DistanceConstraint", sp.a, sp.b));
+                }
+            }
+        }
+        Ok(world)
+    }
+
+    fn dof(&self) -> usize {
+        self.x.len()
+    }
+
+    unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
+        let dim = self.dim;
+        for i in 0..x.len() / dim {
+            let (mut p, mut w) = ([0.0; 3], [0.0; 3]);
+            sbj_read(self.world, i as c_int, p.as_mut_ptr(), w.as_mut_ptr());
+            x[i * dim..(i + 1) * dim].copy_from_slice(&p[..dim]);
+            v[i * dim..(i + 1) * dim].copy_from_slice(&w[..dim]);
+        }
+    }
+
+    unsafe fn step(&mut self, h: f64) -> Result<(), String> {
+        let s = &*self.scene;
+        let dim = self.dim;
+        if needs_adapter_forces(s, self.native_springs) {
+            let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
+            self.read(&mut x, &mut v);
+            adapter_forces(s, self.native_springs, &x, &v, &mut self.f);
+            (self.x, self.v) = (x, v);
+            for (i, p) in particles(s).iter().enumerate() {
+                if p.fixed == 0 {
+                    let force = point3(&self.f[i * dim..], dim);
+                    if !(force.iter().all(|c| (c * h / p.mass).abs() <= FLOAT_STATE_LIMIT)) {
+                        return Err(format!("jolt: particle {i}'s velocity would leave float's range ({:e} N on it)", force[0]));
+                    }
+                    sbj_add_force(self.world, i as c_int, force.as_ptr()); // cleared by the step
+                }
+            }
+        }
+        let mut error: c_int = 0;
+        if sbj_step(self.world, h, &mut error) != 0 {
+            return Err(format!("jolt: PhysicsSystem::Update failed (EPhysicsUpdateError {error}) in a step of {h} s"));
+        }
+        let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
+        self.read(&mut x, &mut v);
+        let worst = x.iter().chain(v.iter().map(|w| w * h).collect::<Vec<_>>().iter()).fold(0.0f64, |a, c| a.max(c.abs()));
+        (self.x, self.v) = (x, v);
+        if !(worst <= FLOAT_STATE_LIMIT) {
+            return Err(format!("jolt: the state left float's range after a step of {h} s"));
+        }
+        Ok(())
+    }
+}
+
+impl Drop for World {
+    fn drop(&mut self) {
+        unsafe { sbj_world_free(self.world) };
+    }
+}
+
+unsafe extern "C" fn create(
+    scene: *const sb_scene,
+    method: *const c_char,
+    options: *const sb_option,
+    option_count: usize,
+    out: *mut *mut sb_instance,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status {
+    *out = std::ptr::null_mut();
+    guard(err, err_size, || {
+        let native = match text(method) {
+            "forces" => false,
+            "distance_constraint" => true,
+            other => return Err((SB_ERR_INVALID, format!("jolt: no method \"{other}\" (forces, distance_constraint)"))),
+        };
+        let substeps = substeps_option("jolt", options, option_count)?;
+        if let Some(feature) = missing_cpu_feature() {
+            let why = format!("jolt: this CPU lacks {feature}, which Jolt's default build (AVX2) uses");
+            return Err((SB_ERR_UNSUPPORTED, why));
+        }
+        if sbj_verify_build() != 0 {
+            return Err((SB_ERR_INTERNAL, "jolt: the shim and the Jolt library disagree on Jolt's version or feature flags".into()));
+        }
+        refuse_inexpressible("jolt", &*scene, CAPS, "sphere shape")?;
+        let world = World::new(scene, native, substeps).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
+        *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
+        Ok(())
+    })
+}
+
+unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
+    guard(err, err_size, || (*(instance as *mut World)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
+}
+
+unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
+    guard(std::ptr::null_mut(), 0, || {
+        let world = &*(instance as *const World);
+        copy_state(world.dof(), x, v, |xs, vs| world.read(xs, vs));
+        Ok(())
+    })
+}
+
+unsafe extern "C" fn destroy(instance: *mut sb_instance) {
+    if !instance.is_null() {
+        drop(Box::from_raw(instance as *mut World));
+    }
+}
+
+static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
+
+/// The one exported symbol: the descriptor, built on the first call. No
+/// Jolt code runs before the first instance (which checks the CPU first).
+#[no_mangle]
+pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
+    if host_abi_major != SB_ABI_MAJOR {
+        return std::ptr::null();
+    }
+    &ENGINE
+        .get_or_init(|| {
+            engine_descriptor(EngineParts {
+                name: c"jolt".as_ptr(),
+                version: c"5.0.0".as_ptr(), // JPH_VERSION_MAJOR.MINOR.PATCH of joltc-sys 0.3.1+Jolt-5.0.0, checked by sbj_verify_build
+                precision: SB_PRECISION_FLOAT,
+                capabilities: CAPS,
+                methods: &METHODS.0,
+                create,
+                step,
+                read_state,
+                destroy,
+            })
+        })
+        .0
+}
