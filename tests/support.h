@@ -10,6 +10,7 @@
 extern "C" {
 #include "plugin_host.h"
 #include "simulate.h"
+#include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
 }
 
@@ -112,6 +113,15 @@ inline double relative_difference(const sb_run_result &a, const sb_run_result &b
     for (size_t k = 0; k < a.sample_count && k < b.sample_count; ++k)
         worst = std::fmax(worst, sb_max_particle_error(a.x + k * a.dof, b.x + k * b.dof, s.particle_count, s.dim));
     return worst / a.scene_size;
+}
+
+// The scene's energy at a run's last sample over its energy at the start.
+inline double energy_ratio(const Run &run, const sb_scene &s)
+{
+    const sb_run_result &r = run.r;
+    const double start = sb_scene_energy(&s, r.x, r.v);
+    const double end = sb_scene_energy(&s, r.x + (r.sample_count - 1) * r.dof, r.v + (r.sample_count - 1) * r.dof);
+    return end / start;
 }
 
 // Apex heights of a falling ball's contact point (centre minus radius, y of

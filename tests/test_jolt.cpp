@@ -10,22 +10,6 @@
 
 #include "support.h"
 
-extern "C" {
-#include "stepbench/reference.h"
-}
-
-namespace {
-
-double energy_ratio(const sbtest::Run &run, const sb_scene &s)
-{
-    const sb_run_result &r = run.r;
-    const double start = sb_scene_energy(&s, r.x, r.v);
-    const double end = sb_scene_energy(&s, r.x + (r.sample_count - 1) * r.dof, r.v + (r.sample_count - 1) * r.dof);
-    return end / start;
-}
-
-}  // namespace
-
 TEST(Jolt, ReportsItsVersionAndFloatPrecisionInTwoAndThreeDimensions)
 {
     const sb_engine &e = sbtest::engine("jolt");
@@ -62,7 +46,7 @@ TEST(Jolt, ItsDistanceConstraintSpringIsBackwardEulerPerCollisionStep)
         sbtest::Run joint(scene.s, "distance_constraint", h, 0, 201, "jolt", {option});
         ASSERT_EQ(joint.r.status, SB_RUN_OK) << joint.r.detail;
         const double s = std::stod(substeps), expected = std::pow(1.0 + (h / s) * (h / s) * w * w, -s * n);
-        EXPECT_NEAR(energy_ratio(joint, scene.s), expected, 1e-3 * expected) << substeps << " collision steps";
+        EXPECT_NEAR(sbtest::energy_ratio(joint, scene.s), expected, 1e-3 * expected) << substeps << " collision steps";
     }
 }
 
@@ -76,8 +60,8 @@ TEST(Jolt, ForcesHeldOverCollisionStepsGainEnergy)
     sbtest::Run one(scene.s, "forces", 1e-3, 0, 201, "jolt");
     sbtest::Run held(scene.s, "forces", 1e-3, 0, 201, "jolt", {four});
     ASSERT_EQ(held.r.status, SB_RUN_OK) << held.r.detail;
-    EXPECT_NEAR(energy_ratio(one, scene.s), 1.0, 0.01);
-    EXPECT_GT(energy_ratio(held, scene.s), 1.2);
+    EXPECT_NEAR(sbtest::energy_ratio(one, scene.s), 1.0, 0.01);
+    EXPECT_GT(sbtest::energy_ratio(held, scene.s), 1.2);
 }
 
 TEST(Jolt, BouncingBallApexHeights)

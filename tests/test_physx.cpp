@@ -11,19 +11,7 @@
 
 #include "support.h"
 
-extern "C" {
-#include "stepbench/reference.h"
-}
-
 namespace {
-
-double energy_ratio(const sbtest::Run &run, const sb_scene &s)
-{
-    const sb_run_result &r = run.r;
-    const double start = sb_scene_energy(&s, r.x, r.v);
-    const double end = sb_scene_energy(&s, r.x + (r.sample_count - 1) * r.dof, r.v + (r.sample_count - 1) * r.dof);
-    return end / start;
-}
 
 // The oscillator's moving particle at the end, minus the exact x(10).
 double final_error(const sbtest::Run &run)
@@ -70,7 +58,7 @@ TEST(Physx, ItsDistanceJointUnderPgsIsBackwardEulerOnTheSpring)
     sbtest::Run pgs(scene.s, "distance_joint", h, 0, 201, "physx");
     sbtest::Run pgs_four(scene.s, "distance_joint", h, 0, 201, "physx", {four});
     ASSERT_EQ(pgs.r.status, SB_RUN_OK) << pgs.r.detail;
-    EXPECT_NEAR(energy_ratio(pgs, scene.s), expected, 1e-3 * expected);
+    EXPECT_NEAR(sbtest::energy_ratio(pgs, scene.s), expected, 1e-3 * expected);
     EXPECT_NEAR(final_error(pgs), final_error(pgs_four), 1e-6);
 }
 

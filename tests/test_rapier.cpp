@@ -11,21 +11,7 @@
 
 extern "C" {
 #include "convergence.h"
-#include "stepbench/reference.h"
 }
-
-namespace {
-
-// The scene's energy at the last sample of a run, over its energy at the start.
-double energy_ratio(const sbtest::Run &run, const sb_scene &s)
-{
-    const sb_run_result &r = run.r;
-    const double start = sb_scene_energy(&s, r.x, r.v);
-    const double end = sb_scene_energy(&s, r.x + (r.sample_count - 1) * r.dof, r.v + (r.sample_count - 1) * r.dof);
-    return end / start;
-}
-
-}  // namespace
 
 TEST(Rapier, ReportsItsVersionAndDoublePrecisionInTwoAndThreeDimensions)
 {
@@ -64,7 +50,7 @@ TEST(Rapier, ItsSpringJointIsBackwardEulerOnTheSpringPerSubstep)
         sbtest::Run joint(scene.s, "spring_joint", h, 0, 201, "rapier", {option});
         ASSERT_EQ(joint.r.status, SB_RUN_OK) << joint.r.detail;
         const double s = std::stod(substeps), expected = std::pow(1.0 + (h / s) * (h / s) * w * w, -s * n);
-        EXPECT_NEAR(energy_ratio(joint, scene.s), expected, 1e-4 * expected) << substeps << " substeps";
+        EXPECT_NEAR(sbtest::energy_ratio(joint, scene.s), expected, 1e-4 * expected) << substeps << " substeps";
     }
 }
 
@@ -80,8 +66,8 @@ TEST(Rapier, ForcesHeldOverSubstepsGainEnergy)
     sbtest::Run one(scene.s, "forces", 1e-3, 0, 201, "rapier");
     sbtest::Run held(scene.s, "forces", 1e-3, 0, 201, "rapier", {four});
     ASSERT_EQ(held.r.status, SB_RUN_OK) << held.r.detail;
-    EXPECT_NEAR(energy_ratio(one, scene.s), 1.0, 0.01);
-    EXPECT_GT(energy_ratio(held, scene.s), 1.2);
+    EXPECT_NEAR(sbtest::energy_ratio(one, scene.s), 1.0, 0.01);
+    EXPECT_GT(sbtest::energy_ratio(held, scene.s), 1.2);
 }
 
 TEST(Rapier, EveryMethodIsFirstOrder)

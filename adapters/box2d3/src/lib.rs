@@ -24,17 +24,9 @@ use std::sync::OnceLock;
 use boxdd_sys::ffi::*;
 use stepbench_abi::*;
 
-const CAPS: u64 = SB_CAP_DIM2
-    | SB_CAP_SPRINGS
-    | SB_CAP_SPRING_DAMPING
-    | SB_CAP_DRAG
-    | SB_CAP_PINNED
-    | SB_CAP_PLANE
-    | SB_CAP_SPHERE_COLLIDER
-    | SB_CAP_BOX_COLLIDER
-    | SB_CAP_SPHERE_CONTACTS
-    | SB_CAP_RESTITUTION
-    | SB_CAP_FRICTION;
+mod pairs;
+
+const CAPS: u64 = SB_CAP_DIM2 | SB_CAPS_RIGID_BODY_ENGINE;
 
 /// Half the length of the static segment a plane becomes, m.
 const PLANE_HALF_LENGTH: f32 = 1000.0;
@@ -213,6 +205,13 @@ impl World {
         Ok(World { world, bodies, scene, native_springs, substeps, x: vec![0.0; n], v: vec![0.0; n], f: vec![0.0; n] })
     }
 
+}
+
+impl Instance for World {
+    fn dof(&self) -> usize {
+        2 * self.bodies.len()
+    }
+
     unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
         for (i, id) in self.bodies.iter().enumerate() {
             let (p, w) = (b2Body_GetPosition(*id), b2Body_GetLinearVelocity(*id));
@@ -278,8 +277,7 @@ unsafe extern "C" fn create(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    *out = std::ptr::null_mut();
-    guard(err, err_size, || {
+    create_instance(out, err, err_size, || {
         let native = match text(method) {
             "forces" => false,
             "distance_joint" => true,
@@ -287,59 +285,32 @@ unsafe extern "C" fn create(
         };
         let substeps = substeps_option("box2d3", options, option_count)?;
         refuse_inexpressible("box2d3", &*scene, CAPS, "circle shape")?;
-        let world = World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
-        *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
-        Ok(())
+        World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))
     })
 }
 
-unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
-    guard(err, err_size, || (*(instance as *mut World)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
-}
-
-unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
-    guard(std::ptr::null_mut(), 0, || {
-        let world = &*(instance as *const World);
-        copy_state(2 * world.bodies.len(), x, v, |xs, vs| world.read(xs, vs));
-        Ok(())
-    })
-}
-
-unsafe extern "C" fn destroy(instance: *mut sb_instance) {
-    if !instance.is_null() {
-        drop(Box::from_raw(instance as *mut World));
-    }
-}
-
-static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
 /// "major.minor.revision" as b2GetVersion() reports it, NUL-terminated, in place.
 static VERSION: OnceLock<[u8; 32]> = OnceLock::new();
 
-/// The one exported symbol: the descriptor, built on the first call.
-#[no_mangle]
-pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
-    if host_abi_major != SB_ABI_MAJOR {
-        return std::ptr::null();
-    }
+// The one exported symbol; its first call also routes Box2D's checks to
+// note_failed_check.
+plugin_entry!({
     unsafe { b2SetAssertFcn(Some(note_failed_check)) };
     let version = VERSION.get_or_init(|| {
         let v = unsafe { b2GetVersion() };
         nul_terminated::<32>(&format!("{}.{}.{}", v.major, v.minor, v.revision))
     });
-    let precision = if unsafe { b2IsDoublePrecision() } { SB_PRECISION_DOUBLE } else { SB_PRECISION_FLOAT };
-    &ENGINE
-        .get_or_init(|| {
-            engine_descriptor(EngineParts {
-                name: c"box2d3".as_ptr(),
-                version: version.as_ptr() as *const c_char,
-                precision: precision,
-                capabilities: CAPS,
-                methods: &METHODS.0,
-                create,
-                step,
-                read_state,
-                destroy,
-            })
-        })
-        .0
-}
+    EngineParts {
+        name: c"box2d3".as_ptr(),
+        version: version.as_ptr() as *const c_char,
+        precision: if unsafe { b2IsDoublePrecision() } { SB_PRECISION_DOUBLE } else { SB_PRECISION_FLOAT },
+        capabilities: CAPS,
+        methods: &METHODS.0,
+        create,
+        step: step_instance::<World>,
+        read_state: read_state_instance::<World>,
+        destroy: destroy_instance::<World>,
+        pair_methods: &pairs::PAIR_METHODS.0,
+        pairs: Some(pairs::pairs),
+    }
+});

@@ -7,6 +7,7 @@
 #define SB_JOLT_WORLD_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #ifdef __cplusplus
 extern "C" {
@@ -49,6 +50,13 @@ void sbj_add_force(sbj_world *w, int particle, const double f[3]);
 /* One PhysicsSystem::Update(h); 0, or -1 with Jolt's error code written. */
 int sbj_step(sbj_world *w, double h, int *error);
 void sbj_read(const sbj_world *w, int particle, double x[3], double v[3]);
+
+/* Pair queries (jolt_pairs.cpp): every candidate (i, j), i < j, Jolt's
+ * broad phase finds for n spheres is passed to `visit`, which returns 0 to
+ * stop. With `optimize`, OptimizeBroadPhase() runs before the queries. */
+typedef int (*sbj_pair_visit)(void *context, uint32_t i, uint32_t j);
+int sbj_pairs(const double *centers, const double *radii, size_t n, int dim, int optimize, sbj_pair_visit visit,
+              void *context, uint64_t *build_ns, uint64_t *query_ns);
 
 #ifdef __cplusplus
 }

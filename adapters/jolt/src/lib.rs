@@ -11,8 +11,7 @@
 //! minimum = maximum = rest length whose limits' spring is in
 //! stiffness-and-damping mode (k and c as the scene gives them). Option
 //! `substeps=N`: Jolt's collision steps per Update (default 1).
-use std::ffi::{c_char, c_int, c_uint};
-use std::sync::OnceLock;
+use std::ffi::{c_char, c_int, c_uint, c_void};
 
 use stepbench_abi::*;
 
@@ -48,20 +47,74 @@ extern "C" {
     fn sbj_add_force(w: *mut sbj_world, particle: c_int, f: *const f64);
     fn sbj_step(w: *mut sbj_world, h: f64, error: *mut c_int) -> c_int;
     fn sbj_read(w: *const sbj_world, particle: c_int, x: *mut f64, v: *mut f64);
+    fn sbj_pairs(
+        centers: *const f64,
+        radii: *const f64,
+        n: usize,
+        dim: c_int,
+        optimize: c_int,
+        visit: unsafe extern "C" fn(context: *mut c_void, i: u32, j: u32) -> c_int,
+        context: *mut c_void,
+        build_ns: *mut u64,
+        query_ns: *mut u64,
+    ) -> c_int;
 }
 
-const CAPS: u64 = SB_CAP_DIM2
-    | SB_CAP_DIM3
-    | SB_CAP_SPRINGS
-    | SB_CAP_SPRING_DAMPING
-    | SB_CAP_DRAG
-    | SB_CAP_PINNED
-    | SB_CAP_PLANE
-    | SB_CAP_SPHERE_COLLIDER
-    | SB_CAP_BOX_COLLIDER
-    | SB_CAP_SPHERE_CONTACTS
-    | SB_CAP_RESTITUTION
-    | SB_CAP_FRICTION;
+const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAPS_RIGID_BODY_ENGINE;
+
+const PAIR_CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY;
+
+static PAIR_METHODS: StaticMethods<2> = StaticMethods([
+    sb_method {
+        name: c"broad_phase".as_ptr(),
+        description: c"Jolt's broad phase (quad trees): static sphere bodies added in one batch, one CollideAABox query per sphere".as_ptr(),
+        order: 0,
+        capabilities: PAIR_CAPS,
+    },
+    sb_method {
+        name: c"broad_phase_optimized".as_ptr(),
+        description: c"the same after PhysicsSystem::OptimizeBroadPhase()".as_ptr(),
+        order: 0,
+        capabilities: PAIR_CAPS,
+    },
+]);
+
+/// What the shim's pair visitor needs: the spheres and the host's buffer.
+struct PairQuery<'a> {
+    centers: &'a [f64],
+    radii: &'a [f64],
+    dim: usize,
+    sink: PairSink,
+}
+
+unsafe extern "C" fn visit_pair(context: *mut c_void, i: u32, j: u32) -> c_int {
+    let q = &mut *(context as *mut PairQuery);
+    q.sink.offer(q.centers, q.radii, q.dim, i as usize, j as usize) as c_int
+}
+
+unsafe extern "C" fn pairs(
+    method: *const c_char,
+    n: usize,
+    dim: c_int,
+    centers: *const f64,
+    radii: *const f64,
+    out: *mut sb_pair_output,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status {
+    guard(err, err_size, || {
+        let (name, d, c, r) = pair_inputs("jolt", method, &PAIR_METHODS.0, n, dim, centers, radii)?;
+        require_cpu()?;
+        let mut q = PairQuery { centers: c, radii: r, dim: d, sink: PairSink::new(out) };
+        let (mut build, mut query) = (0u64, 0u64);
+        let optimize = (name == "broad_phase_optimized") as c_int;
+        let context = &mut q as *mut PairQuery as *mut c_void;
+        if sbj_pairs(c.as_ptr(), r.as_ptr(), n, dim, optimize, visit_pair, context, &mut build, &mut query) != 0 {
+            return Err((SB_ERR_NOMEM, format!("jolt: the broad phase could not take {n} bodies")));
+        }
+        q.sink.finish(n, build, query)
+    })
+}
 
 static METHODS: StaticMethods<2> = StaticMethods([
     sb_method {
@@ -86,6 +139,15 @@ fn missing_cpu_feature() -> Option<&'static str> {
         ($($f:tt),*) => {{ $( if !std::arch::is_x86_feature_detected!($f) { return Some($f); } )* None }};
     }
     first_missing!("sse4.1", "sse4.2", "avx", "avx2", "bmi1", "popcnt", "lzcnt", "f16c", "fma")
+}
+
+/// SB_ERR_UNSUPPORTED naming the instruction set this CPU lacks: no Jolt
+/// code may run on it.
+fn require_cpu() -> Result<(), (sb_status, String)> {
+    match missing_cpu_feature() {
+        Some(feature) => Err((SB_ERR_UNSUPPORTED, format!("jolt: this CPU lacks {feature}, which Jolt's default build (AVX2) uses"))),
+        None => Ok(()),
+    }
 }
 
 /// Largest position, or velocity times h, before the run is ended (Jolt's
@@ -161,6 +223,9 @@ impl World {
         Ok(world)
     }
 
+}
+
+impl Instance for World {
     fn dof(&self) -> usize {
         self.x.len()
     }
@@ -223,68 +288,34 @@ unsafe extern "C" fn create(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    *out = std::ptr::null_mut();
-    guard(err, err_size, || {
+    create_instance(out, err, err_size, || {
         let native = match text(method) {
             "forces" => false,
             "distance_constraint" => true,
             other => return Err((SB_ERR_INVALID, format!("jolt: no method \"{other}\" (forces, distance_constraint)"))),
         };
         let substeps = substeps_option("jolt", options, option_count)?;
-        if let Some(feature) = missing_cpu_feature() {
-            let why = format!("jolt: this CPU lacks {feature}, which Jolt's default build (AVX2) uses");
-            return Err((SB_ERR_UNSUPPORTED, why));
-        }
+        require_cpu()?;
         if sbj_verify_build() != 0 {
             return Err((SB_ERR_INTERNAL, "jolt: the shim and the Jolt library disagree on Jolt's version or feature flags".into()));
         }
         refuse_inexpressible("jolt", &*scene, CAPS, "sphere shape")?;
-        let world = World::new(scene, native, substeps).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
-        *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
-        Ok(())
+        World::new(scene, native, substeps).map_err(|e| (SB_ERR_UNSUPPORTED, e))
     })
 }
 
-unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
-    guard(err, err_size, || (*(instance as *mut World)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
-}
-
-unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
-    guard(std::ptr::null_mut(), 0, || {
-        let world = &*(instance as *const World);
-        copy_state(world.dof(), x, v, |xs, vs| world.read(xs, vs));
-        Ok(())
-    })
-}
-
-unsafe extern "C" fn destroy(instance: *mut sb_instance) {
-    if !instance.is_null() {
-        drop(Box::from_raw(instance as *mut World));
-    }
-}
-
-static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
-
-/// The one exported symbol: the descriptor, built on the first call. No
-/// Jolt code runs before the first instance (which checks the CPU first).
-#[no_mangle]
-pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
-    if host_abi_major != SB_ABI_MAJOR {
-        return std::ptr::null();
-    }
-    &ENGINE
-        .get_or_init(|| {
-            engine_descriptor(EngineParts {
-                name: c"jolt".as_ptr(),
-                version: c"5.0.0".as_ptr(), // JPH_VERSION_MAJOR.MINOR.PATCH of joltc-sys 0.3.1+Jolt-5.0.0, checked by sbj_verify_build
-                precision: SB_PRECISION_FLOAT,
-                capabilities: CAPS,
-                methods: &METHODS.0,
-                create,
-                step,
-                read_state,
-                destroy,
-            })
-        })
-        .0
-}
+// The one exported symbol. No Jolt code runs before the first instance or
+// pair query, which check the CPU first.
+plugin_entry!(EngineParts {
+    name: c"jolt".as_ptr(),
+    version: c"5.0.0".as_ptr(), // JPH_VERSION_MAJOR.MINOR.PATCH of joltc-sys 0.3.1+Jolt-5.0.0, checked by sbj_verify_build
+    precision: SB_PRECISION_FLOAT,
+    capabilities: CAPS,
+    methods: &METHODS.0,
+    create,
+    step: step_instance::<World>,
+    read_state: read_state_instance::<World>,
+    destroy: destroy_instance::<World>,
+    pair_methods: &PAIR_METHODS.0,
+    pairs: Some(pairs),
+});

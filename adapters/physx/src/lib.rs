@@ -3,28 +3,17 @@
 //! the C ABI through adapters/rust_abi. The scene mapping is in world.rs,
 //! the per-process SDK objects in sdk.rs.
 use std::ffi::c_char;
-use std::sync::OnceLock;
 
 use physx_sys::PxSolverType;
 use stepbench_abi::*;
 
+mod pairs;
 mod sdk;
 mod world;
 
 use world::{Settings, World};
 
-const CAPS: u64 = SB_CAP_DIM2
-    | SB_CAP_DIM3
-    | SB_CAP_SPRINGS
-    | SB_CAP_SPRING_DAMPING
-    | SB_CAP_DRAG
-    | SB_CAP_PINNED
-    | SB_CAP_PLANE
-    | SB_CAP_SPHERE_COLLIDER
-    | SB_CAP_BOX_COLLIDER
-    | SB_CAP_SPHERE_CONTACTS
-    | SB_CAP_RESTITUTION
-    | SB_CAP_FRICTION;
+const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAPS_RIGID_BODY_ENGINE;
 
 static METHODS: StaticMethods<2> = StaticMethods([
     sb_method {
@@ -71,8 +60,7 @@ unsafe extern "C" fn create(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    *out = std::ptr::null_mut();
-    guard(err, err_size, || {
+    create_instance(out, err, err_size, || {
         let native = match text(method) {
             "forces" => false,
             "distance_joint" => true,
@@ -80,57 +68,21 @@ unsafe extern "C" fn create(
         };
         let settings = settings(native, options, option_count)?;
         refuse_inexpressible("physx", &*scene, CAPS, "sphere shape")?;
-        let lock = sdk::sdk().map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
-        let world = World::new(lock.as_ref().expect("created by sdk()"), scene, settings).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
-        *out = Box::into_raw(Box::new(world)) as *mut sb_instance;
-        Ok(())
+        World::new(scene, settings).map_err(|e| (SB_ERR_UNSUPPORTED, e))
     })
 }
 
-unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
-    guard(err, err_size, || (*(instance as *mut World)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
-}
-
-unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
-    guard(std::ptr::null_mut(), 0, || {
-        let world = &*(instance as *const World);
-        copy_state(world.dof(), x, v, |xs, vs| world.read(xs, vs));
-        Ok(())
-    })
-}
-
-unsafe extern "C" fn destroy(instance: *mut sb_instance) {
-    if instance.is_null() {
-        return;
-    }
-    let mut world = Box::from_raw(instance as *mut World);
-    if let Ok(_lock) = sdk::sdk() {
-        world.release();
-    }
-}
-
-static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
-
-/// The one exported symbol: the descriptor, built on the first call. The
-/// SDK itself is created with the first instance.
-#[no_mangle]
-pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
-    if host_abi_major != SB_ABI_MAJOR {
-        return std::ptr::null();
-    }
-    &ENGINE
-        .get_or_init(|| {
-            engine_descriptor(EngineParts {
-                name: c"physx".as_ptr(),
-                version: static_c_str!(sdk::PHYSX_VERSION_TEXT),
-                precision: SB_PRECISION_FLOAT,
-                capabilities: CAPS,
-                methods: &METHODS.0,
-                create,
-                step,
-                read_state,
-                destroy,
-            })
-        })
-        .0
-}
+// The one exported symbol. The SDK itself is created with the first instance.
+plugin_entry!(EngineParts {
+    name: c"physx".as_ptr(),
+    version: static_c_str!(sdk::PHYSX_VERSION_TEXT),
+    precision: SB_PRECISION_FLOAT,
+    capabilities: CAPS,
+    methods: &METHODS.0,
+    create,
+    step: step_instance::<World>,
+    read_state: read_state_instance::<World>,
+    destroy: destroy_instance::<World>,
+    pair_methods: &pairs::PAIR_METHODS.0,
+    pairs: Some(pairs::pairs),
+});

@@ -59,7 +59,7 @@ pub fn take_error() -> Option<String> {
 
 /// The process's SDK, created on first use, locked for the caller.
 pub fn sdk() -> Result<MutexGuard<'static, Option<Sdk>>, String> {
-    let mut guard = SDK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut guard = lock();
     if guard.is_none() {
         *guard = Some(unsafe { create()? });
     }
@@ -87,10 +87,15 @@ unsafe fn create() -> Result<Sdk, String> {
     Ok(Sdk { physics, dispatcher, foundation, error_callback })
 }
 
+/// The SDK's lock without creating it (releasing a world's objects).
+pub fn lock() -> MutexGuard<'static, Option<Sdk>> {
+    SDK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
 /// Runs when the host unloads the module (its .fini_array): scenes are all
 /// released by then (the host destroys instances before unloading).
 extern "C" fn release_at_unload() {
-    let mut guard = SDK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let mut guard = lock();
     if let Some(sdk) = guard.take() {
         unsafe {
             PxDefaultCpuDispatcher_release_mut(sdk.dispatcher);

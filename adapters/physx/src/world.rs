@@ -71,10 +71,24 @@ fn vec3(a: &[f64], dim: usize) -> PxVec3 {
 }
 
 impl World {
+    /// The scene as a PhysX scene, made under the SDK's lock. A world left
+    /// half made is dropped (and released) after the lock is let go.
+    ///
     /// # Safety
-    /// `scene` stays alive and unchanged until the world is dropped; the
-    /// caller holds the SDK lock.
-    pub unsafe fn new(sdk: &Sdk, scene: *const sb_scene, settings: Settings) -> Result<World, String> {
+    /// `scene` stays alive and unchanged until the world is dropped.
+    pub unsafe fn new(scene: *const sb_scene, settings: Settings) -> Result<World, String> {
+        let (world, made) = {
+            let guard = crate::sdk::sdk()?;
+            let sdk = guard.as_ref().expect("created by sdk()");
+            let mut world = World::empty(sdk, scene, settings)?;
+            let made = world.populate(sdk.physics, settings);
+            (world, made)
+        };
+        made.map(|()| world)
+    }
+
+    /// A PhysX scene and the scene's material, nothing in it yet.
+    unsafe fn empty(sdk: &Sdk, scene: *const sb_scene, settings: Settings) -> Result<World, String> {
         let s = &*scene;
         let dim = s.dim as usize;
         let physics = sdk.physics;
@@ -97,7 +111,7 @@ impl World {
         // coefficients are the scene's (PhysX averages by default).
         PxMaterial_setRestitutionCombineMode_mut(material, PxCombineMode::Average);
         PxMaterial_setFrictionCombineMode_mut(material, PxCombineMode::Average);
-        let mut world = World {
+        Ok(World {
             scene: px_scene,
             material,
             actors: Vec::new(),
@@ -110,7 +124,15 @@ impl World {
             x: vec![0.0; dim * s.particle_count],
             v: vec![0.0; dim * s.particle_count],
             f: vec![0.0; dim * s.particle_count],
-        };
+        })
+    }
+
+    /// The particles, colliders and (`distance_joint`) joints.
+    unsafe fn populate(&mut self, physics: *mut PxPhysics, settings: Settings) -> Result<(), String> {
+        let world = self;
+        let s = &*world.scene_ptr;
+        let dim = world.dim;
+        let px_scene = world.scene;
         let contacts = s.collider_count > 0 || s.contact.pairs != 0;
         let mask = if s.contact.pairs != 0 { PARTICLE | STATIC } else { STATIC };
         let mut lock = PxRigidDynamicLockFlags::LockAngularX | PxRigidDynamicLockFlags::LockAngularY | PxRigidDynamicLockFlags::LockAngularZ;
@@ -174,7 +196,7 @@ impl World {
         }
         match take_error() {
             Some(why) => Err(format!("physx: {why}")),
-            None => Ok(world),
+            None => Ok(()),
         }
     }
 
@@ -230,12 +252,15 @@ impl World {
         self.statics.push(actor);
     }
 
-    pub fn dof(&self) -> usize {
+}
+
+impl Instance for World {
+    fn dof(&self) -> usize {
         self.dim * self.bodies.len()
     }
 
     /// Positions and velocities, dim numbers per particle.
-    pub unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
+    unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
         let dim = self.dim;
         for (i, actor) in self.actors.iter().enumerate() {
             let p = PxRigidActor_getGlobalPose(*actor).p;
@@ -256,7 +281,7 @@ impl World {
     ///
     /// # Safety
     /// The scene given to `new` is still alive.
-    pub unsafe fn step(&mut self, h: f64) -> Result<(), String> {
+    unsafe fn step(&mut self, h: f64) -> Result<(), String> {
         let s = &*self.scene_ptr;
         let dim = self.dim;
         if needs_adapter_forces(s, self.native_springs) {
@@ -287,8 +312,18 @@ impl World {
         Ok(())
     }
 
-    /// Releases everything the world made. The caller holds the SDK lock.
-    pub unsafe fn release(&mut self) {
+}
+
+impl Drop for World {
+    /// Releases everything the world made, under the SDK's lock.
+    fn drop(&mut self) {
+        let _lock = crate::sdk::lock();
+        unsafe { self.release() };
+    }
+}
+
+impl World {
+    unsafe fn release(&mut self) {
         for joint in self.joints.drain(..) {
             PxJoint_release_mut(joint);
         }

@@ -4,7 +4,6 @@
 //! `sb_plugin_entry`; every other `extern "C"` function is reached through
 //! the descriptor and catches panics at its edge.
 use std::ffi::c_char;
-use std::sync::OnceLock;
 
 use stepbench_abi::*;
 
@@ -18,6 +17,10 @@ mod d2 {
         rapier::prelude::ColliderBuilder::cuboid(half[0], half[1])
     }
     include!("world.rs");
+    pub mod pairs {
+        use super::{rapier, to_vector, DIM};
+        include!("pairs.rs");
+    }
 }
 
 mod d3 {
@@ -30,40 +33,88 @@ mod d3 {
         rapier::prelude::ColliderBuilder::cuboid(half[0], half[1], half[2])
     }
     include!("world.rs");
+    pub mod pairs {
+        use super::{rapier, to_vector, DIM};
+        include!("pairs.rs");
+    }
 }
 
-enum Instance {
+/// A Rapier world of the scene's dimension.
+enum World {
     D2(d2::World),
     D3(d3::World),
 }
 
-impl Instance {
+impl Instance for World {
     fn dof(&self) -> usize {
         match self {
-            Instance::D2(w) => 2 * w.particle_count(),
-            Instance::D3(w) => 3 * w.particle_count(),
+            World::D2(w) => 2 * w.particle_count(),
+            World::D3(w) => 3 * w.particle_count(),
         }
     }
-    fn read(&self, x: &mut [f64], v: &mut [f64]) {
+    unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
         match self {
-            Instance::D2(w) => w.read(x, v),
-            Instance::D3(w) => w.read(x, v),
+            World::D2(w) => w.read(x, v),
+            World::D3(w) => w.read(x, v),
+        }
+    }
+    unsafe fn step(&mut self, h: f64) -> Result<(), String> {
+        match self {
+            World::D2(w) => w.step(h),
+            World::D3(w) => w.step(h),
         }
     }
 }
 
-const CAPS: u64 = SB_CAP_DIM2
-    | SB_CAP_DIM3
-    | SB_CAP_SPRINGS
-    | SB_CAP_SPRING_DAMPING
-    | SB_CAP_DRAG
-    | SB_CAP_PINNED
-    | SB_CAP_PLANE
-    | SB_CAP_SPHERE_COLLIDER
-    | SB_CAP_BOX_COLLIDER
-    | SB_CAP_SPHERE_CONTACTS
-    | SB_CAP_RESTITUTION
-    | SB_CAP_FRICTION;
+const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAPS_RIGID_BODY_ENGINE;
+
+const PAIR_CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY;
+
+static PAIR_METHODS: StaticMethods<3> = StaticMethods([
+    sb_method {
+        name: c"bvh_binned".as_ptr(),
+        description: c"parry's BVH (Rapier's broad-phase tree) built with binned SAH, traversed against itself".as_ptr(),
+        order: 0,
+        capabilities: PAIR_CAPS,
+    },
+    sb_method {
+        name: c"bvh_ploc".as_ptr(),
+        description: c"the same tree built by locally-ordered clustering (PLOC)".as_ptr(),
+        order: 0,
+        capabilities: PAIR_CAPS,
+    },
+    sb_method {
+        name: c"bvh_insert".as_ptr(),
+        description: c"the same tree built by inserting the spheres one by one, as the broad phase adds colliders".as_ptr(),
+        order: 0,
+        capabilities: PAIR_CAPS,
+    },
+]);
+
+unsafe extern "C" fn pairs(
+    method: *const c_char,
+    n: usize,
+    dim: std::ffi::c_int,
+    centers: *const f64,
+    radii: *const f64,
+    out: *mut sb_pair_output,
+    err: *mut c_char,
+    err_size: usize,
+) -> sb_status {
+    guard(err, err_size, || {
+        let (name, dim, c, r) = pair_inputs("rapier", method, &PAIR_METHODS.0, n, dim, centers, radii)?;
+        let mut sink = PairSink::new(out);
+        let (build, query) = match (dim, name) {
+            (2, "bvh_insert") => d2::pairs::pairs(d2::pairs::Build::Insert, c, r, &mut sink),
+            (2, "bvh_ploc") => d2::pairs::pairs(d2::pairs::Build::Strategy(rapier2d_f64::parry::partitioning::BvhBuildStrategy::Ploc), c, r, &mut sink),
+            (2, _) => d2::pairs::pairs(d2::pairs::Build::Strategy(rapier2d_f64::parry::partitioning::BvhBuildStrategy::Binned), c, r, &mut sink),
+            (_, "bvh_insert") => d3::pairs::pairs(d3::pairs::Build::Insert, c, r, &mut sink),
+            (_, "bvh_ploc") => d3::pairs::pairs(d3::pairs::Build::Strategy(rapier3d_f64::parry::partitioning::BvhBuildStrategy::Ploc), c, r, &mut sink),
+            _ => d3::pairs::pairs(d3::pairs::Build::Strategy(rapier3d_f64::parry::partitioning::BvhBuildStrategy::Binned), c, r, &mut sink),
+        };
+        sink.finish(n, build, query)
+    })
+}
 
 static METHODS: StaticMethods<2> = StaticMethods([
     sb_method {
@@ -89,8 +140,7 @@ unsafe extern "C" fn create(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    *out = std::ptr::null_mut();
-    guard(err, err_size, || {
+    create_instance(out, err, err_size, || {
         let native = match text(method) {
             "forces" => false,
             "spring_joint" => true,
@@ -99,61 +149,24 @@ unsafe extern "C" fn create(
         let substeps = substeps_option("rapier", options, option_count)?;
         let s = &*scene;
         refuse_inexpressible("rapier", s, CAPS, "ball collider")?;
-        let instance = match s.dim {
-            2 => Instance::D2(d2::World::new(scene, native, substeps)),
-            _ => Instance::D3(d3::World::new(scene, native, substeps)),
-        };
-        *out = Box::into_raw(Box::new(instance)) as *mut sb_instance;
-        Ok(())
-    })
-}
-
-unsafe extern "C" fn step(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
-    guard(err, err_size, || {
-        let result = match &mut *(instance as *mut Instance) {
-            Instance::D2(w) => w.step(h),
-            Instance::D3(w) => w.step(h),
-        };
-        result.map_err(|e| (SB_ERR_NUMERIC, e))
-    })
-}
-
-unsafe extern "C" fn read_state(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
-    guard(std::ptr::null_mut(), 0, || {
-        let instance = &*(instance as *const Instance);
-        copy_state(instance.dof(), x, v, |xs, vs| instance.read(xs, vs));
-        Ok(())
-    })
-}
-
-unsafe extern "C" fn destroy(instance: *mut sb_instance) {
-    if !instance.is_null() {
-        drop(Box::from_raw(instance as *mut Instance));
-    }
-}
-
-static ENGINE: OnceLock<StaticEngine> = OnceLock::new();
-
-/// The one exported symbol: the descriptor, built on the first call
-/// (in place: nothing on the heap outlives an unloaded module).
-#[no_mangle]
-pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const sb_engine {
-    if host_abi_major != SB_ABI_MAJOR {
-        return std::ptr::null();
-    }
-    &ENGINE
-        .get_or_init(|| {
-            engine_descriptor(EngineParts {
-                name: c"rapier".as_ptr(),
-                version: static_c_str!(rapier3d_f64::VERSION),
-                precision: SB_PRECISION_DOUBLE,
-                capabilities: CAPS,
-                methods: &METHODS.0,
-                create,
-                step,
-                read_state,
-                destroy,
-            })
+        Ok(match s.dim {
+            2 => World::D2(d2::World::new(scene, native, substeps)),
+            _ => World::D3(d3::World::new(scene, native, substeps)),
         })
-        .0
+    })
 }
+
+// The one exported symbol.
+plugin_entry!(EngineParts {
+    name: c"rapier".as_ptr(),
+    version: static_c_str!(rapier3d_f64::VERSION),
+    precision: SB_PRECISION_DOUBLE,
+    capabilities: CAPS,
+    methods: &METHODS.0,
+    create,
+    step: step_instance::<World>,
+    read_state: read_state_instance::<World>,
+    destroy: destroy_instance::<World>,
+    pair_methods: &PAIR_METHODS.0,
+    pairs: Some(pairs),
+});

@@ -6,6 +6,8 @@
 #![allow(non_camel_case_types)]
 
 use std::ffi::{c_char, c_int, c_void};
+use std::sync::OnceLock;
+use std::time::Instant;
 
 pub const SB_ABI_MAJOR: u32 = 1;
 pub const SB_ABI_MINOR: u32 = 2;
@@ -231,6 +233,38 @@ unsafe impl Send for StaticEngine {}
 #[repr(transparent)]
 pub struct StaticMethods<const N: usize>(pub [sb_method; N]);
 unsafe impl<const N: usize> Sync for StaticMethods<N> {}
+
+/// What a rigid-body engine with sphere contacts expresses of a scene,
+/// besides its dimensions: the capabilities every Rust plugin declares.
+pub const SB_CAPS_RIGID_BODY_ENGINE: u64 = SB_CAP_SPRINGS
+    | SB_CAP_SPRING_DAMPING
+    | SB_CAP_DRAG
+    | SB_CAP_PINNED
+    | SB_CAP_PLANE
+    | SB_CAP_SPHERE_COLLIDER
+    | SB_CAP_BOX_COLLIDER
+    | SB_CAP_SPHERE_CONTACTS
+    | SB_CAP_RESTITUTION
+    | SB_CAP_FRICTION;
+
+/// Defines the plugin's one exported symbol, `sb_plugin_entry`: the
+/// descriptor `engine_descriptor($parts)` builds, made in place on the
+/// first call (nothing on the heap outlives an unloaded module); NULL for
+/// a host of another ABI major version.
+#[macro_export]
+macro_rules! plugin_entry {
+    ($parts:expr) => {
+        static ENGINE: ::std::sync::OnceLock<$crate::StaticEngine> = ::std::sync::OnceLock::new();
+
+        #[no_mangle]
+        pub extern "C" fn sb_plugin_entry(host_abi_major: u32, _host_abi_minor: u32) -> *const $crate::sb_engine {
+            if host_abi_major != $crate::SB_ABI_MAJOR {
+                return ::std::ptr::null();
+            }
+            &ENGINE.get_or_init(|| $crate::engine_descriptor($parts)).0
+        }
+    };
+}
 
 // ---- helpers at the extern "C" edge ----------------------------------------
 
@@ -542,6 +576,71 @@ pub unsafe fn copy_state(dof: usize, x: *mut f64, v: *mut f64, read: impl FnOnce
     }
 }
 
+/// A plugin's instance, as the entry points below drive it.
+pub trait Instance {
+    /// Numbers in each of x and v: the scene's dimension per particle.
+    fn dof(&self) -> usize;
+    /// Positions and velocities now.
+    ///
+    /// # Safety
+    /// The scene given at creation is alive.
+    unsafe fn read(&self, x: &mut [f64], v: &mut [f64]);
+    /// One step of h; the reason when the step fails (SB_ERR_NUMERIC).
+    ///
+    /// # Safety
+    /// As for [`Instance::read`].
+    unsafe fn step(&mut self, h: f64) -> Result<(), String>;
+}
+
+/// `create` at the edge: `*out` cleared, the instance `make` returns boxed
+/// into it, an error or a panic turned into a status and message.
+///
+/// # Safety
+/// `out` is writable; `err` as for [`write_error`].
+pub unsafe fn create_instance<T: Instance>(
+    out: *mut *mut sb_instance,
+    err: *mut c_char,
+    err_size: usize,
+    make: impl FnOnce() -> Result<T, (sb_status, String)>,
+) -> sb_status {
+    *out = std::ptr::null_mut();
+    guard(err, err_size, || {
+        *out = Box::into_raw(Box::new(make()?)) as *mut sb_instance;
+        Ok(())
+    })
+}
+
+/// The descriptor's `step` for instances of T.
+///
+/// # Safety
+/// `instance` came from [`create_instance`] with this T.
+pub unsafe extern "C" fn step_instance<T: Instance>(instance: *mut sb_instance, h: f64, err: *mut c_char, err_size: usize) -> sb_status {
+    guard(err, err_size, || (*(instance as *mut T)).step(h).map_err(|e| (SB_ERR_NUMERIC, e)))
+}
+
+/// The descriptor's `read_state` for instances of T: either array may be NULL.
+///
+/// # Safety
+/// As for [`step_instance`]; x and v NULL or `dof` doubles each.
+pub unsafe extern "C" fn read_state_instance<T: Instance>(instance: *mut sb_instance, x: *mut f64, v: *mut f64) -> sb_status {
+    guard(std::ptr::null_mut(), 0, || {
+        let instance = &*(instance as *const T);
+        copy_state(instance.dof(), x, v, |xs, vs| instance.read(xs, vs));
+        Ok(())
+    })
+}
+
+/// The descriptor's `destroy` for instances of T (its Drop releases the
+/// engine's objects).
+///
+/// # Safety
+/// As for [`step_instance`], or NULL.
+pub unsafe extern "C" fn destroy_instance<T>(instance: *mut sb_instance) {
+    if !instance.is_null() {
+        drop(Box::from_raw(instance as *mut T));
+    }
+}
+
 /// Refuses, with SB_ERR_UNSUPPORTED and a message, a scene that needs a
 /// capability outside `caps`, or, in a scene with contacts, what a plugin
 /// whose particles are solid `shape`s (a "ball collider", a "circle shape")
@@ -568,8 +667,134 @@ pub unsafe fn refuse_inexpressible(engine: &str, scene: &sb_scene, caps: u64, sh
     Ok(())
 }
 
-/// The entry points and tables of a dynamics plugin without pair or mesh
-/// queries.
+// ---- pair queries (ABI 1.1) -------------------------------------------------
+
+/// The exact test every pair method ends with: |c_i - c_j| < r_i + r_j, in
+/// double, as the host's brute force computes it.
+pub fn spheres_overlap(centers: &[f64], radii: &[f64], dim: usize, i: usize, j: usize) -> bool {
+    let d2: f64 = (0..dim).map(|k| (centers[i * dim + k] - centers[j * dim + k]).powi(2)).sum();
+    let reach = radii[i] + radii[j];
+    d2 < reach * reach
+}
+
+/// The axis-aligned box of sphere i, widened for an engine that stores
+/// boxes in float: by a relative 1e-6 of the sphere's extent, so that
+/// rounding to float never loses an overlapping pair. `lo`, `hi`: `dim`
+/// numbers each.
+pub fn float_safe_box(centers: &[f64], radii: &[f64], dim: usize, i: usize, lo: &mut [f64], hi: &mut [f64]) {
+    let extent: f64 = (0..dim).map(|k| centers[i * dim + k].abs()).sum::<f64>() + radii[i];
+    let pad = radii[i] + 1e-6 * extent + 1e-30;
+    for k in 0..dim {
+        lo[k] = centers[i * dim + k] - pad;
+        hi[k] = centers[i * dim + k] + pad;
+    }
+}
+
+/// The host's pair buffer, filled through its `grow`.
+pub struct PairSink {
+    out: *mut sb_pair_output,
+    /// Pairs the engine's broad phase proposed (the "candidates" counter).
+    pub candidates: f64,
+    failed: bool,
+}
+
+impl PairSink {
+    /// # Safety
+    /// `out` is the host's output, alive for the query.
+    pub unsafe fn new(out: *mut sb_pair_output) -> PairSink {
+        PairSink { out, candidates: 0.0, failed: false }
+    }
+
+    /// Counts candidate (i, j) and keeps it if the spheres overlap; false
+    /// once the host's buffer could not grow (stop the query).
+    pub fn offer(&mut self, centers: &[f64], radii: &[f64], dim: usize, i: usize, j: usize) -> bool {
+        if self.failed {
+            return false;
+        }
+        self.candidates += 1.0;
+        if spheres_overlap(centers, radii, dim, i, j) {
+            self.push(i.min(j) as u32, i.max(j) as u32);
+        }
+        !self.failed
+    }
+
+    fn push(&mut self, i: u32, j: u32) {
+        unsafe {
+            let out = &mut *self.out;
+            if out.count == out.capacity {
+                let wanted = if out.capacity == 0 { 1024 } else { 2 * out.capacity };
+                let grown = match out.grow {
+                    Some(grow) => grow(self.out, wanted) == 0,
+                    None => false,
+                };
+                if !grown {
+                    self.failed = true;
+                    return;
+                }
+            }
+            *out.pairs.add(2 * out.count) = i;
+            *out.pairs.add(2 * out.count + 1) = j;
+            out.count += 1;
+        }
+    }
+
+    /// How a pair query ends: build and query times and the candidates
+    /// counter on success, SB_ERR_NOMEM when the buffer could not grow.
+    pub fn finish(self, n: usize, build_ns: u64, query_ns: u64) -> Result<(), (sb_status, String)> {
+        if self.failed {
+            return Err((SB_ERR_NOMEM, format!("out of memory for the pairs of {n} spheres")));
+        }
+        unsafe {
+            let out = &mut *self.out;
+            out.build_ns = build_ns;
+            out.query_ns = query_ns;
+            out.counter_count = 1;
+            out.counters[0] = sb_counter { name: c"candidates".as_ptr(), value: self.candidates };
+        }
+        Ok(())
+    }
+}
+
+/// Nanoseconds since an arbitrary start (the monotonic clock).
+pub fn now_ns() -> u64 {
+    static START: OnceLock<Instant> = OnceLock::new();
+    START.get_or_init(Instant::now).elapsed().as_nanos() as u64
+}
+
+/// A pair query's inputs as slices, its method checked against `methods`
+/// and its dimension against `dims` (SB_CAP_DIM2 | SB_CAP_DIM3 bits).
+///
+/// # Safety
+/// `centers` and `radii` point to n·dim and n doubles (or n is 0).
+pub unsafe fn pair_inputs<'a>(
+    engine: &str,
+    method: *const c_char,
+    methods: &[sb_method],
+    n: usize,
+    dim: c_int,
+    centers: *const f64,
+    radii: *const f64,
+) -> Result<(&'a str, usize, &'a [f64], &'a [f64]), (sb_status, String)> {
+    let name = text(method);
+    let Some(m) = methods.iter().find(|m| text(m.name) == name) else {
+        let names: Vec<&str> = methods.iter().map(|m| text(m.name)).collect();
+        return Err((SB_ERR_INVALID, format!("engine {engine} has no pair method \"{name}\" ({})", names.join(", "))));
+    };
+    let bit = if dim == 2 { SB_CAP_DIM2 } else { SB_CAP_DIM3 };
+    if (dim != 2 && dim != 3) || m.capabilities & bit == 0 {
+        return Err((SB_ERR_UNSUPPORTED, format!("pair method {engine}/{name} cannot take a {dim}-D sphere set")));
+    }
+    let d = dim as usize;
+    let (c, r) = if n == 0 {
+        (&[][..], &[][..])
+    } else {
+        (std::slice::from_raw_parts(centers, n * d), std::slice::from_raw_parts(radii, n))
+    };
+    Ok((name, d, c, r))
+}
+
+/// The entry points and tables of a dynamics plugin, with its pair
+/// queries if it has any (no mesh queries).
 pub struct EngineParts {
     pub name: *const c_char,
     pub version: *const c_char,
@@ -580,10 +805,12 @@ pub struct EngineParts {
     pub step: sb_step_fn,
     pub read_state: sb_read_state_fn,
     pub destroy: sb_destroy_fn,
+    pub pair_methods: &'static [sb_method],
+    pub pairs: Option<sb_pairs_fn>,
 }
 
 /// A descriptor of this ABI version from its parts: the versions and
-/// struct size filled in, no counters, pair or mesh queries.
+/// struct size filled in, no counters or mesh queries.
 pub fn engine_descriptor(parts: EngineParts) -> StaticEngine {
     StaticEngine(sb_engine {
         abi_major: SB_ABI_MAJOR,
@@ -600,9 +827,9 @@ pub fn engine_descriptor(parts: EngineParts) -> StaticEngine {
         read_state: Some(parts.read_state),
         destroy: Some(parts.destroy),
         counters: None,
-        pair_method_count: 0,
-        pair_methods: std::ptr::null(),
-        pairs: None,
+        pair_method_count: parts.pair_methods.len() as u32,
+        pair_methods: if parts.pair_methods.is_empty() { std::ptr::null() } else { parts.pair_methods.as_ptr() },
+        pairs: parts.pairs,
         mesh_method_count: 0,
         mesh_methods: std::ptr::null(),
         mesh_pairs: None,
