@@ -36,7 +36,7 @@ PACKAGES=(
   python3-venv                         # the reports' virtual environment
   valgrind                             # the memcheck tests
   slurmctld slurmd slurm-client munge  # the Slurm test: a one-node cluster on loopback
-  clang libclang-rt-14-dev             # libFuzzer (setup.sh fuzz)
+  clang libclang-rt-14-dev             # libFuzzer (setup.sh fuzz); libclang for joltc-sys's bindgen
 )
 
 missing=()
