@@ -98,8 +98,10 @@ impl World {
         desc.filterShader = get_default_simulation_filter_shader();
         enable_custom_filter_shader(&mut desc, filter, 1);
         desc.solverType = settings.solver;
-        // Bounces at every speed (PhysX's default threshold is 2 m/s; it
-        // must be positive, and 1e-6 m/s is below any scene's speeds).
+        // Bounces at every speed. PhysX's default threshold is 0.2 x the
+        // tolerance scale's speed (10 m/s here): 2 m/s; its range excludes 0
+        // (PxSceneDesc::isValid refuses it), and 1e-6 m/s is below any
+        // scene's speeds.
         desc.bounceThresholdVelocity = 1e-6;
         let px_scene = PxPhysics_createScene_mut(physics, &desc);
         if px_scene.is_null() {
