@@ -56,7 +56,8 @@ TEST(PairEngines, EveryMethodEqualsBruteForce)
                 const auto expect = sorted(brute.pairs, brute.count);
                 sb_pair_list_free(&brute);
                 // every loaded engine that answers pair queries (the core,
-                // ODE, Bullet, Box2D, FCL, and any adapter added later)
+                // ODE, Bullet, Box2D, FCL, the Rust plugins, and any adapter
+                // added later)
                 for (size_t k = 0; k < sbtest::host().count; ++k) {
                     const sb_engine &e = sbtest::host().engines[k].engine;
                     if (!sbtest::host().engines[k].ok || !e.pairs)
@@ -70,8 +71,9 @@ TEST(PairEngines, EveryMethodEqualsBruteForce)
                         sb_pair_output out = sb_host_pair_output();
                         char err[256];
                         const sb_status st = e.pairs(method, n, dim, c.data(), r.data(), &out, err, sizeof err);
-                        if (std::string(name) == "box2d" && dim == 3) {
-                            EXPECT_EQ(st, SB_ERR_UNSUPPORTED);  // a reasoned skip
+                        const uint64_t dim_bit = dim == 2 ? SB_CAP_DIM2 : SB_CAP_DIM3;
+                        if (!(e.pair_methods[m].capabilities & dim_bit)) {  // a 2-D-only tree (Box2D 2.4 and v3)
+                            EXPECT_EQ(st, SB_ERR_UNSUPPORTED) << name << "/" << method;  // a reasoned skip
                             std::free(out.pairs);
                             continue;
                         }

@@ -253,8 +253,8 @@ impl Instance for World {
         }
         for id in &self.bodies {
             let (p, w) = (b2Body_GetPosition(*id), b2Body_GetLinearVelocity(*id));
-            let worst = [p.x, p.y, w.x * h as f32, w.y * h as f32].iter().fold(0.0f64, |a, c| a.max((*c as f64).abs()));
-            if !(worst <= FLOAT_STATE_LIMIT) {
+            // every component compared, so that a NaN fails too (f64::max would skip it)
+            if ![p.x, p.y, w.x * h as f32, w.y * h as f32].iter().all(|c| (*c as f64).abs() <= FLOAT_STATE_LIMIT) {
                 return Err(format!("box2d3: the state left float's range after a step of {h} s"));
             }
         }

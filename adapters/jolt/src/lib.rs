@@ -222,7 +222,6 @@ impl World {
         }
         Ok(world)
     }
-
 }
 
 impl Instance for World {
@@ -251,8 +250,9 @@ impl Instance for World {
             for (i, p) in particles(s).iter().enumerate() {
                 if p.fixed == 0 {
                     let force = point3(&self.f[i * dim..], dim);
-                    if !(force.iter().all(|c| (c * h / p.mass).abs() <= FLOAT_STATE_LIMIT)) {
-                        return Err(format!("jolt: particle {i}'s velocity would leave float's range ({:e} N on it)", force[0]));
+                    // `!(a <= b)`, not `a > b`: a NaN force ends the run too.
+                    if let Some(f) = force.iter().find(|f| !((*f * h / p.mass).abs() <= FLOAT_STATE_LIMIT)) {
+                        return Err(format!("jolt: particle {i}'s velocity would leave float's range ({f:e} N on it)"));
                     }
                     sbj_add_force(self.world, i as c_int, force.as_ptr()); // cleared by the step
                 }
@@ -264,9 +264,9 @@ impl Instance for World {
         }
         let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
         self.read(&mut x, &mut v);
-        let worst = x.iter().chain(v.iter().map(|w| w * h).collect::<Vec<_>>().iter()).fold(0.0f64, |a, c| a.max(c.abs()));
+        let in_range = x.iter().zip(&v).all(|(p, w)| p.abs() <= FLOAT_STATE_LIMIT && (w * h).abs() <= FLOAT_STATE_LIMIT);
         (self.x, self.v) = (x, v);
-        if !(worst <= FLOAT_STATE_LIMIT) {
+        if !in_range {
             return Err(format!("jolt: the state left float's range after a step of {h} s"));
         }
         Ok(())
