@@ -31,6 +31,7 @@
 
 #include "jolt_common.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <vector>
 
@@ -40,16 +41,65 @@ namespace {
 
 using namespace sbj;
 
+// Jolt's scratch memory for a step: a stack in one block allocated once
+// (as Jolt's TempAllocatorImpl), falling back to the heap for what does not
+// fit, where TempAllocatorImpl aborts. TempAllocatorMalloc's malloc/free of
+// large blocks every step cost syscalls (mmap/munmap) each step.
+class StackTempAllocator final : public TempAllocator {
+public:
+    explicit StackTempAllocator(uint size)
+        : base_(static_cast<uint8 *>(AlignedAllocate(size, JPH_RVECTOR_ALIGNMENT))), size_(size)
+    {
+    }
+    ~StackTempAllocator() override { AlignedFree(base_); }
+    void *Allocate(uint size) override
+    {
+        if (size == 0)
+            return nullptr;
+        const uint rounded = AlignUp(size, JPH_RVECTOR_ALIGNMENT);
+        if (top_ + rounded > size_)
+            return AlignedAllocate(size, JPH_RVECTOR_ALIGNMENT);
+        void *address = base_ + top_;
+        top_ += rounded;
+        return address;
+    }
+    void Free(void *address, uint size) override
+    {
+        if (address == nullptr)
+            return;
+        const uint8 *p = static_cast<const uint8 *>(address);
+        if (p < base_ || p >= base_ + size_) {
+            AlignedFree(address);
+            return;
+        }
+        top_ -= AlignUp(size, JPH_RVECTOR_ALIGNMENT);  // Jolt frees in reverse order
+    }
+
+private:
+    uint8 *base_;
+    uint size_, top_ = 0;
+};
+
 Vec3 vec3(const double a[3]) { return Vec3((float)a[0], (float)a[1], (float)a[2]); }
 RVec3 rvec3(const double a[3]) { return RVec3(a[0], a[1], a[2]); }
+
+// Jolt sizes its contact buffers (allocated from the temp allocator every
+// step) by the limits given to Init: 16 contacts and body pairs a body, at
+// least 1024, at most 65536; a step that needs more fails with Jolt's
+// error code rather than growing.
+uint contact_limit(uint max_bodies) { return std::clamp(16u * max_bodies, 1024u, 65536u); }
 
 }  // namespace
 
 struct sbj_world {
+    explicit sbj_world(uint max_bodies)
+        : temp_allocator(contact_limit(max_bodies) * 1024u + (1u << 20))  // a contact constraint takes < 1 KiB
+    {
+    }
     BroadPhaseLayers broad_phase_layers;
     ObjectVsBroadPhase object_vs_broad_phase;
     LayerPairs layer_pairs;
-    TempAllocatorMalloc temp_allocator;
+    StackTempAllocator temp_allocator;
     JobSystemSingleThreaded jobs{cMaxPhysicsJobs};
     PhysicsSystem system;
     std::vector<BodyID> particles, statics;
@@ -81,8 +131,9 @@ int sbj_verify_build(void) { return VerifyJoltVersionID() ? 0 : -1; }
 sbj_world *sbj_world_new(const sbj_world_settings *settings)
 {
     ensure_runtime();
-    auto *w = new sbj_world;
-    w->system.Init(settings->max_bodies, 0, 65536, 65536, w->broad_phase_layers, w->object_vs_broad_phase,
+    auto *w = new sbj_world(settings->max_bodies);
+    const uint contacts = contact_limit(settings->max_bodies);
+    w->system.Init(settings->max_bodies, 0, contacts, contacts, w->broad_phase_layers, w->object_vs_broad_phase,
                    w->layer_pairs);
     w->system.SetGravity(vec3(settings->gravity));
     PhysicsSettings physics = w->system.GetPhysicsSettings();
