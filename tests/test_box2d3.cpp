@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine_checks.h"
 #include "support.h"
 
 extern "C" {
@@ -27,14 +28,8 @@ TEST(Box2d3, WithForcesAndOneSubstepItIsSymplecticEulerInFloat)
 {
     // Its float state rounds at 2^-24 a step: after n steps within n 2^-24
     // of the trajectory's size of the core's double run.
-    for (const char *name : {"projectile_2d", "spring_oscillator_2d", "damped_oscillator_2d"}) {
-        sbtest::Scene scene(name);
-        const double dt = 1e-3, steps = scene.s.duration / dt;
-        sbtest::Run core(scene.s, "symplectic_euler", dt);
-        sbtest::Run box2d3(scene.s, "forces", dt, 0, -1, "box2d3");
-        ASSERT_EQ(box2d3.r.status, SB_RUN_OK) << name << ": " << box2d3.r.detail;
-        EXPECT_LE(sbtest::relative_difference(core.r, box2d3.r, scene.s), steps * std::ldexp(1.0, -24)) << name;
-    }
+    sbtest::expect_forces_is_symplectic_euler("box2d3", {"projectile_2d", "spring_oscillator_2d", "damped_oscillator_2d"},
+                                              sbtest::float_rounding);
 }
 
 TEST(Box2d3, TheDistanceJointSpringIsTheScenesSpring)

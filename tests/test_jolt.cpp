@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine_checks.h"
 #include "support.h"
 
 TEST(Jolt, ReportsItsVersionAndFloatPrecisionInTwoAndThreeDimensions)
@@ -23,14 +24,8 @@ TEST(Jolt, WithForcesAndOneCollisionStepItIsSymplecticEulerInFloat)
     // v += h (g + F/m) in float, x += h v in double: within n 2^-24 of the
     // core's run after n steps (measured on the oscillator: +2.744e-4 at
     // x(10), the core's +2.740e-4).
-    for (const char *name : {"projectile", "projectile_2d", "spring_oscillator", "damped_oscillator_2d", "chain"}) {
-        sbtest::Scene scene(name);
-        const double dt = 1e-3, steps = scene.s.duration / dt;
-        sbtest::Run core(scene.s, "symplectic_euler", dt);
-        sbtest::Run jolt(scene.s, "forces", dt, 0, -1, "jolt");
-        ASSERT_EQ(jolt.r.status, SB_RUN_OK) << name << ": " << jolt.r.detail;
-        EXPECT_LE(sbtest::relative_difference(core.r, jolt.r, scene.s), steps * std::ldexp(1.0, -24)) << name;
-    }
+    sbtest::expect_forces_is_symplectic_euler("jolt", {"projectile", "projectile_2d", "spring_oscillator", "damped_oscillator_2d", "chain"},
+                                              sbtest::float_rounding);
 }
 
 TEST(Jolt, ItsDistanceConstraintSpringIsBackwardEulerPerCollisionStep)
@@ -39,15 +34,7 @@ TEST(Jolt, ItsDistanceConstraintSpringIsBackwardEulerPerCollisionStep)
     // steps: the oscillator (w = 10) for 10 s at h = 1e-3, e^-1 with one
     // (measured 0.36789, -3.40e-2 m at x(10)), e^-1/4 with four (0.77880,
     // -1.01e-2 m).
-    sbtest::Scene scene("spring_oscillator");
-    const double h = 1e-3, w = 10.0, n = 1e4;
-    for (const char *substeps : {"1", "4"}) {
-        const sb_option option = {"substeps", substeps};
-        sbtest::Run joint(scene.s, "distance_constraint", h, 0, 201, "jolt", {option});
-        ASSERT_EQ(joint.r.status, SB_RUN_OK) << joint.r.detail;
-        const double s = std::stod(substeps), expected = std::pow(1.0 + (h / s) * (h / s) * w * w, -s * n);
-        EXPECT_NEAR(sbtest::energy_ratio(joint, scene.s), expected, 1e-3 * expected) << substeps << " collision steps";
-    }
+    sbtest::expect_backward_euler_per_substep("jolt", "distance_constraint", 1e-3);
 }
 
 TEST(Jolt, ForcesHeldOverCollisionStepsGainEnergy)
@@ -55,13 +42,7 @@ TEST(Jolt, ForcesHeldOverCollisionStepsGainEnergy)
     // The force given before Update acts in every collision step: with four
     // the oscillator gains (measured +1.79e-2 m at x(10), as Rapier with
     // four substeps), where one stays within h w = 1 %.
-    sbtest::Scene scene("spring_oscillator");
-    const sb_option four = {"substeps", "4"};
-    sbtest::Run one(scene.s, "forces", 1e-3, 0, 201, "jolt");
-    sbtest::Run held(scene.s, "forces", 1e-3, 0, 201, "jolt", {four});
-    ASSERT_EQ(held.r.status, SB_RUN_OK) << held.r.detail;
-    EXPECT_NEAR(sbtest::energy_ratio(one, scene.s), 1.0, 0.01);
-    EXPECT_GT(sbtest::energy_ratio(held, scene.s), 1.2);
+    sbtest::expect_forces_held_over_substeps_gain_energy("jolt");
 }
 
 TEST(Jolt, BouncingBallApexHeights)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine_checks.h"
 #include "support.h"
 
 namespace {
@@ -34,14 +35,8 @@ TEST(Physx, WithForcesItIsSymplecticEulerInFloat)
     // v += h (g + F/m), x += h v in float: within n 2^-24 of the core's
     // double run after n steps (measured on the oscillator: +2.727e-4 at
     // x(10) against the core's +2.740e-4). 2-D scenes lock z.
-    for (const char *name : {"projectile", "projectile_2d", "spring_oscillator", "damped_oscillator_2d", "chain"}) {
-        sbtest::Scene scene(name);
-        const double dt = 1e-3, steps = scene.s.duration / dt;
-        sbtest::Run core(scene.s, "symplectic_euler", dt);
-        sbtest::Run physx(scene.s, "forces", dt, 0, -1, "physx");
-        ASSERT_EQ(physx.r.status, SB_RUN_OK) << name << ": " << physx.r.detail;
-        EXPECT_LE(sbtest::relative_difference(core.r, physx.r, scene.s), steps * std::ldexp(1.0, -24)) << name;
-    }
+    sbtest::expect_forces_is_symplectic_euler("physx", {"projectile", "projectile_2d", "spring_oscillator", "damped_oscillator_2d", "chain"},
+                                              sbtest::float_rounding);
 }
 
 TEST(Physx, ItsDistanceJointUnderPgsIsBackwardEulerOnTheSpring)

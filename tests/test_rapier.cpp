@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine_checks.h"
 #include "support.h"
 
 extern "C" {
@@ -27,13 +28,8 @@ TEST(Rapier, WithForcesAndOneSubstepItIsTheCoresSymplecticEuler)
     // forces (the core's formula): the core's step in the same double
     // arithmetic. 1e-12 of the scene size (the oscillator ends on the same
     // 17 digits, x = 1.0865059848577194).
-    for (const char *name : {"projectile", "spring_oscillator", "damped_oscillator_2d", "chain"}) {
-        sbtest::Scene scene(name);
-        sbtest::Run core(scene.s, "symplectic_euler", 1e-3);
-        sbtest::Run rapier(scene.s, "forces", 1e-3, 0, -1, "rapier");
-        ASSERT_EQ(rapier.r.status, SB_RUN_OK) << name << ": " << rapier.r.detail;
-        EXPECT_LE(sbtest::relative_difference(core.r, rapier.r, scene.s), 1e-12) << name;
-    }
+    sbtest::expect_forces_is_symplectic_euler("rapier", {"projectile", "spring_oscillator", "damped_oscillator_2d", "chain"},
+                                              [](double) { return 1e-12; });
 }
 
 TEST(Rapier, ItsSpringJointIsBackwardEulerOnTheSpringPerSubstep)
@@ -43,15 +39,7 @@ TEST(Rapier, ItsSpringJointIsBackwardEulerOnTheSpringPerSubstep)
     // (1 + (h/s)^2 w^2)^(-s n). The oscillator (k = 100, m = 1, w = 10) for
     // 10 s at h = 1e-3: e^-1 with one substep, e^-1/4 with four; measured
     // 0.3678978 and 0.7788014, both within 1e-5 of the closed form.
-    sbtest::Scene scene("spring_oscillator");
-    const double h = 1e-3, w = 10.0, n = 1e4;
-    for (const char *substeps : {"1", "4"}) {
-        const sb_option option = {"substeps", substeps};
-        sbtest::Run joint(scene.s, "spring_joint", h, 0, 201, "rapier", {option});
-        ASSERT_EQ(joint.r.status, SB_RUN_OK) << joint.r.detail;
-        const double s = std::stod(substeps), expected = std::pow(1.0 + (h / s) * (h / s) * w * w, -s * n);
-        EXPECT_NEAR(sbtest::energy_ratio(joint, scene.s), expected, 1e-4 * expected) << substeps << " substeps";
-    }
+    sbtest::expect_backward_euler_per_substep("rapier", "spring_joint", 1e-4);
 }
 
 TEST(Rapier, ForcesHeldOverSubstepsGainEnergy)
@@ -61,13 +49,7 @@ TEST(Rapier, ForcesHeldOverSubstepsGainEnergy)
     // the oscillator gains energy (measured x 1.459 in 10 s, +1.8e-2 m at
     // the end), where one substep, symplectic Euler, stays within h w = 1 %
     // (measured x 1.0044).
-    sbtest::Scene scene("spring_oscillator");
-    const sb_option four = {"substeps", "4"};
-    sbtest::Run one(scene.s, "forces", 1e-3, 0, 201, "rapier");
-    sbtest::Run held(scene.s, "forces", 1e-3, 0, 201, "rapier", {four});
-    ASSERT_EQ(held.r.status, SB_RUN_OK) << held.r.detail;
-    EXPECT_NEAR(sbtest::energy_ratio(one, scene.s), 1.0, 0.01);
-    EXPECT_GT(sbtest::energy_ratio(held, scene.s), 1.2);
+    sbtest::expect_forces_held_over_substeps_gain_energy("rapier");
 }
 
 TEST(Rapier, EveryMethodIsFirstOrder)

@@ -278,11 +278,7 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = match text(method) {
-            "forces" => false,
-            "distance_joint" => true,
-            other => return Err((SB_ERR_INVALID, format!("box2d3: no method \"{other}\" (forces, distance_joint)"))),
-        };
+        let native = native_springs_method("box2d3", method, "distance_joint")?;
         let substeps = substeps_option("box2d3", options, option_count)?;
         refuse_inexpressible("box2d3", &*scene, CAPS, "circle shape")?;
         World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))

@@ -50,9 +50,8 @@ pub unsafe extern "C" fn pairs(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    guard(err, err_size, || {
-        let (name, _, c, r) = pair_inputs("box2d3", method, &PAIR_METHODS.0, n, dim, centers, radii)?;
-        let mut sink = PairSink::new(out);
+    answer_pairs("box2d3", &PAIR_METHODS.0, method, n, dim, centers, radii, out, err, err_size, |q, sink| {
+        let (c, r) = (q.centers, q.radii);
         let t0 = now_ns();
         let mut tree = b2DynamicTree_Create(n.max(16) as c_int);
         let (mut lo, mut hi) = ([0.0; 2], [0.0; 2]);
@@ -66,16 +65,16 @@ pub unsafe extern "C" fn pairs(
             b2DynamicTree_CreateProxy(&mut tree, aabb, 1, i as u64);
             boxes.push(aabb);
         }
-        if name == "dynamic_tree_rebuilt" {
+        if q.method == "dynamic_tree_rebuilt" {
             b2DynamicTree_Rebuild(&mut tree, true);
         }
         let t1 = now_ns();
         for (i, aabb) in boxes.iter().enumerate() {
-            let mut q = Query { centers: c, radii: r, me: i, sink: &mut sink };
-            b2DynamicTree_Query(&tree, *aabb, u64::MAX, Some(visit), &mut q as *mut Query as *mut c_void);
+            let mut visitor = Query { centers: c, radii: r, me: i, sink: &mut *sink };
+            b2DynamicTree_Query(&tree, *aabb, u64::MAX, Some(visit), &mut visitor as *mut Query as *mut c_void);
         }
         let t2 = now_ns();
         b2DynamicTree_Destroy(&mut tree);
-        sink.finish(n, t1 - t0, t2 - t1)
+        Ok((t1 - t0, t2 - t1))
     })
 }

@@ -80,16 +80,14 @@ static PAIR_METHODS: StaticMethods<2> = StaticMethods([
 ]);
 
 /// What the shim's pair visitor needs: the spheres and the host's buffer.
-struct PairQuery<'a> {
-    centers: &'a [f64],
-    radii: &'a [f64],
-    dim: usize,
-    sink: PairSink,
+struct Visitor<'a> {
+    query: PairQuery<'a>,
+    sink: &'a mut PairSink,
 }
 
 unsafe extern "C" fn visit_pair(context: *mut c_void, i: u32, j: u32) -> c_int {
-    let q = &mut *(context as *mut PairQuery);
-    q.sink.offer(q.centers, q.radii, q.dim, i as usize, j as usize) as c_int
+    let v = &mut *(context as *mut Visitor);
+    v.sink.offer(v.query.centers, v.query.radii, v.query.dim, i as usize, j as usize) as c_int
 }
 
 unsafe extern "C" fn pairs(
@@ -102,17 +100,17 @@ unsafe extern "C" fn pairs(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    guard(err, err_size, || {
-        let (name, d, c, r) = pair_inputs("jolt", method, &PAIR_METHODS.0, n, dim, centers, radii)?;
+    answer_pairs("jolt", &PAIR_METHODS.0, method, n, dim, centers, radii, out, err, err_size, |query, sink| {
         require_cpu()?;
-        let mut q = PairQuery { centers: c, radii: r, dim: d, sink: PairSink::new(out) };
-        let (mut build, mut query) = (0u64, 0u64);
-        let optimize = (name == "broad_phase_optimized") as c_int;
-        let context = &mut q as *mut PairQuery as *mut c_void;
-        if sbj_pairs(c.as_ptr(), r.as_ptr(), n, dim, optimize, visit_pair, context, &mut build, &mut query) != 0 {
+        let (c, r) = (query.centers, query.radii);
+        let optimize = (query.method == "broad_phase_optimized") as c_int;
+        let mut visitor = Visitor { query, sink };
+        let context = &mut visitor as *mut Visitor as *mut c_void;
+        let (mut build_ns, mut query_ns) = (0u64, 0u64);
+        if sbj_pairs(c.as_ptr(), r.as_ptr(), n, dim, optimize, visit_pair, context, &mut build_ns, &mut query_ns) != 0 {
             return Err((SB_ERR_NOMEM, format!("jolt: the broad phase could not take {n} bodies")));
         }
-        q.sink.finish(n, build, query)
+        Ok((build_ns, query_ns))
     })
 }
 
@@ -289,11 +287,7 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = match text(method) {
-            "forces" => false,
-            "distance_constraint" => true,
-            other => return Err((SB_ERR_INVALID, format!("jolt: no method \"{other}\" (forces, distance_constraint)"))),
-        };
+        let native = native_springs_method("jolt", method, "distance_constraint")?;
         let substeps = substeps_option("jolt", options, option_count)?;
         require_cpu()?;
         if sbj_verify_build() != 0 {

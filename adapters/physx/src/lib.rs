@@ -61,11 +61,7 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = match text(method) {
-            "forces" => false,
-            "distance_joint" => true,
-            other => return Err((SB_ERR_INVALID, format!("physx: no method \"{other}\" (forces, distance_joint)"))),
-        };
+        let native = native_springs_method("physx", method, "distance_joint")?;
         let settings = settings(native, options, option_count)?;
         refuse_inexpressible("physx", &*scene, CAPS, "sphere shape")?;
         World::new(scene, settings).map_err(|e| (SB_ERR_UNSUPPORTED, e))

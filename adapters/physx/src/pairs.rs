@@ -42,8 +42,8 @@ pub unsafe extern "C" fn pairs(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    guard(err, err_size, || {
-        let (name, dim, c, r) = pair_inputs("physx", method, &PAIR_METHODS.0, n, dim, centers, radii)?;
+    answer_pairs("physx", &PAIR_METHODS.0, method, n, dim, centers, radii, out, err, err_size, |q, sink| {
+        let (name, dim, c, r) = (q.method, q.dim, q.centers, q.radii);
         let kind = match name {
             "sap" => PxBroadPhaseType::Sap,
             "pabp" => PxBroadPhaseType::Pabp,
@@ -51,7 +51,6 @@ pub unsafe extern "C" fn pairs(
         };
         // The broad phase allocates through the foundation.
         let _lock = crate::sdk::sdk().map_err(|e| (SB_ERR_INTERNAL, e))?;
-        let mut sink = PairSink::new(out);
         let t0 = now_ns();
         let desc = PxBroadPhaseDesc_new(kind);
         let broad_phase = phys_PxCreateBroadPhase(&desc);
@@ -107,6 +106,6 @@ pub unsafe extern "C" fn pairs(
         if let Some(why) = crate::sdk::take_error() {
             return Err((SB_ERR_INTERNAL, format!("physx: broad phase {name}: {why}")));
         }
-        sink.finish(n, t1 - t0, t2 - t1)
+        Ok((t1 - t0, t2 - t1))
     })
 }

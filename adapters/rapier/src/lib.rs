@@ -101,18 +101,16 @@ unsafe extern "C" fn pairs(
     err: *mut c_char,
     err_size: usize,
 ) -> sb_status {
-    guard(err, err_size, || {
-        let (name, dim, c, r) = pair_inputs("rapier", method, &PAIR_METHODS.0, n, dim, centers, radii)?;
-        let mut sink = PairSink::new(out);
-        let (build, query) = match (dim, name) {
-            (2, "bvh_insert") => d2::pairs::pairs(d2::pairs::Build::Insert, c, r, &mut sink),
-            (2, "bvh_ploc") => d2::pairs::pairs(d2::pairs::Build::Strategy(rapier2d_f64::parry::partitioning::BvhBuildStrategy::Ploc), c, r, &mut sink),
-            (2, _) => d2::pairs::pairs(d2::pairs::Build::Strategy(rapier2d_f64::parry::partitioning::BvhBuildStrategy::Binned), c, r, &mut sink),
-            (_, "bvh_insert") => d3::pairs::pairs(d3::pairs::Build::Insert, c, r, &mut sink),
-            (_, "bvh_ploc") => d3::pairs::pairs(d3::pairs::Build::Strategy(rapier3d_f64::parry::partitioning::BvhBuildStrategy::Ploc), c, r, &mut sink),
-            _ => d3::pairs::pairs(d3::pairs::Build::Strategy(rapier3d_f64::parry::partitioning::BvhBuildStrategy::Binned), c, r, &mut sink),
-        };
-        sink.finish(n, build, query)
+    answer_pairs("rapier", &PAIR_METHODS.0, method, n, dim, centers, radii, out, err, err_size, |q, sink| {
+        let (c, r) = (q.centers, q.radii);
+        Ok(match (q.dim, q.method) {
+            (2, "bvh_insert") => d2::pairs::pairs(d2::pairs::Build::Insert, c, r, sink),
+            (2, "bvh_ploc") => d2::pairs::pairs(d2::pairs::Build::Strategy(rapier2d_f64::parry::partitioning::BvhBuildStrategy::Ploc), c, r, sink),
+            (2, _) => d2::pairs::pairs(d2::pairs::Build::Strategy(rapier2d_f64::parry::partitioning::BvhBuildStrategy::Binned), c, r, sink),
+            (_, "bvh_insert") => d3::pairs::pairs(d3::pairs::Build::Insert, c, r, sink),
+            (_, "bvh_ploc") => d3::pairs::pairs(d3::pairs::Build::Strategy(rapier3d_f64::parry::partitioning::BvhBuildStrategy::Ploc), c, r, sink),
+            _ => d3::pairs::pairs(d3::pairs::Build::Strategy(rapier3d_f64::parry::partitioning::BvhBuildStrategy::Binned), c, r, sink),
+        })
     })
 }
 
@@ -141,11 +139,7 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = match text(method) {
-            "forces" => false,
-            "spring_joint" => true,
-            other => return Err((SB_ERR_INVALID, format!("rapier: no method \"{other}\" (forces, spring_joint)"))),
-        };
+        let native = native_springs_method("rapier", method, "spring_joint")?;
         let substeps = substeps_option("rapier", options, option_count)?;
         let s = &*scene;
         refuse_inexpressible("rapier", s, CAPS, "ball collider")?;

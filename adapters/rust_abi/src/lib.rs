@@ -560,6 +560,20 @@ pub unsafe fn substeps_option(engine: &str, opts: *const sb_option, count: usize
     Ok(substeps)
 }
 
+/// Which of a plugin's two dynamics methods `method` names: `forces`
+/// (false) or `native`, its engine's own springs (true); SB_ERR_INVALID
+/// naming both otherwise.
+///
+/// # Safety
+/// As for [`text`].
+pub unsafe fn native_springs_method(engine: &str, method: *const c_char, native: &str) -> Result<bool, (sb_status, String)> {
+    match text(method) {
+        "forces" => Ok(false),
+        name if name == native => Ok(true),
+        other => Err((SB_ERR_INVALID, format!("{engine}: no method \"{other}\" (forces, {native})"))),
+    }
+}
+
 /// `read_state` for a state of `dof` numbers `read` fills: copied into the
 /// host's arrays, either of which may be NULL.
 ///
@@ -761,12 +775,50 @@ pub fn now_ns() -> u64 {
     START.get_or_init(Instant::now).elapsed().as_nanos() as u64
 }
 
+/// A pair query as the engine's code receives it from [`answer_pairs`]:
+/// the method (one of the plugin's), the dimension, n·dim centres, n radii.
+pub struct PairQuery<'a> {
+    pub method: &'a str,
+    pub dim: usize,
+    pub centers: &'a [f64],
+    pub radii: &'a [f64],
+}
+
+/// The descriptor's `pairs` at the edge: the method and dimension checked
+/// against `methods`, `query` run with the host's buffer behind a
+/// [`PairSink`] and returning its (build, query) times, the counters set,
+/// an error or a panic turned into a status and message.
+///
+/// # Safety
+/// The arguments are the host's, as `sb_pairs_fn` receives them.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn answer_pairs(
+    engine: &str,
+    methods: &[sb_method],
+    method: *const c_char,
+    n: usize,
+    dim: c_int,
+    centers: *const f64,
+    radii: *const f64,
+    out: *mut sb_pair_output,
+    err: *mut c_char,
+    err_size: usize,
+    query: impl FnOnce(PairQuery, &mut PairSink) -> Result<(u64, u64), (sb_status, String)>,
+) -> sb_status {
+    guard(err, err_size, || {
+        let (name, d, c, r) = pair_inputs(engine, method, methods, n, dim, centers, radii)?;
+        let mut sink = PairSink::new(out);
+        let (build_ns, query_ns) = query(PairQuery { method: name, dim: d, centers: c, radii: r }, &mut sink)?;
+        sink.finish(n, build_ns, query_ns)
+    })
+}
+
 /// A pair query's inputs as slices, its method checked against `methods`
-/// and its dimension against `dims` (SB_CAP_DIM2 | SB_CAP_DIM3 bits).
+/// and its dimension against the method's SB_CAP_DIM2 / SB_CAP_DIM3 bits.
 ///
 /// # Safety
 /// `centers` and `radii` point to n·dim and n doubles (or n is 0).
-pub unsafe fn pair_inputs<'a>(
+unsafe fn pair_inputs<'a>(
     engine: &str,
     method: *const c_char,
     methods: &[sb_method],
