@@ -52,6 +52,22 @@ endforeach()
 add_compile_definitions(STEPBENCH_VERSION="${PROJECT_VERSION}")
 
 # ---- dependencies (Debian packages; see setup.sh) ---------------------------
+# A developer's build leaves out, with one status line, an engine whose
+# library is missing, the Rust plugins without a new enough cargo, and the
+# test tools (valgrind, Slurm, Google Benchmark) it lacks. CI turns that
+# into a configure error, so a package setup.sh forgot fails CI instead of
+# silently shrinking the test count (issue 22). Every such line goes
+# through stepbench_missing; SEND_ERROR lets the configure list them all.
+option(STEPBENCH_REQUIRE_ENGINES
+       "Fail the configure when an engine, the Rust toolchain or a test tool is missing (CI)" OFF)
+function(stepbench_missing what why)
+  if(STEPBENCH_REQUIRE_ENGINES)
+    message(SEND_ERROR "stepbench: ${what} is missing: ${why} (STEPBENCH_REQUIRE_ENGINES=ON)")
+  else()
+    message(STATUS "stepbench: ${what} left out: ${why}")
+  endif()
+endfunction()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 
@@ -87,10 +103,21 @@ option(STEPBENCH_ADAPTER_SIMBODY "Build the Simbody adapter" ${STEPBENCH_HAVE_SI
 
 find_package(benchmark QUIET)
 option(STEPBENCH_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${benchmark_FOUND})
+if(NOT benchmark_FOUND)
+  stepbench_missing("the micro-benchmarks" "Google Benchmark not found (Debian package libbenchmark-dev)")
+endif()
 
 # Every adapter of the project; a suite may name one this machine left out.
 # The Rust ones are crates of the cargo workspace in adapters/ (sb_engine_NAME).
 set(STEPBENCH_ALL_ADAPTERS bullet ode box2d chipmunk fcl mujoco simbody)
+# The Debian package each one's library comes in, for the "missing" line.
+set(STEPBENCH_PACKAGE_bullet libbullet-dev)
+set(STEPBENCH_PACKAGE_ode libode-dev)
+set(STEPBENCH_PACKAGE_box2d libbox2d-dev)
+set(STEPBENCH_PACKAGE_chipmunk libchipmunk-dev)
+set(STEPBENCH_PACKAGE_fcl libfcl-dev)
+set(STEPBENCH_PACKAGE_mujoco "libmujoco-dev and libqhull-dev")
+set(STEPBENCH_PACKAGE_simbody libsimbody-dev)
 set(STEPBENCH_RUST_ENGINES rapier box2d3 physx jolt)
 
 # ---- the project ------------------------------------------------------------

@@ -11,12 +11,21 @@
 #
 # Idempotent: with everything present it installs nothing and the build is
 # incremental. BUILD_DIR (default: build) chooses the build directory of
-# build, main and test.
+# build, main and test; STEPBENCH_REQUIRE_ENGINES=ON (what .ci/run sets)
+# makes a missing engine, Rust toolchain or test tool a configure error
+# instead of a "left out" line. Each step prints how long it took.
 set -euo pipefail
 
 cd "$(dirname "$0")"
 BUILD_DIR=${BUILD_DIR:-build}
 MODE=${1:-build}
+REQUIRE=${STEPBENCH_REQUIRE_ENGINES:-OFF}
+
+# took WHAT START: one line on stderr, "setup.sh: WHAT took 2 min 05 s".
+took() {
+  local s=$((SECONDS - $2))
+  printf 'setup.sh: %s took %d min %02d s\n' "$1" $((s / 60)) $((s % 60)) >&2
+}
 
 case "$MODE" in
   build|main|test|sanitize|fuzz) ;;
@@ -39,6 +48,7 @@ PACKAGES=(
   clang libclang-rt-14-dev             # libFuzzer (setup.sh fuzz); libclang for joltc-sys's bindgen
 )
 
+start=$SECONDS
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -51,14 +61,17 @@ if ((${#missing[@]})); then
   echo "setup.sh: installing ${missing[*]}" >&2
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+  took "installing ${#missing[@]} Debian packages" "$start"
 fi
 
 # Reports: matplotlib in a virtual environment of Debian's python3 (the
 # machine's default python3 may be another one).
 if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import matplotlib" 2>/dev/null; then
   echo "setup.sh: making the reports' virtual environment (.venv)" >&2
+  start=$SECONDS
   /usr/bin/python3 -m venv .venv >&2
   .venv/bin/pip install -q --disable-pip-version-check "matplotlib==3.11.2" >&2
+  took "the virtual environment" "$start"
 fi
 
 case "$MODE" in
@@ -67,16 +80,20 @@ case "$MODE" in
     # frames; handle_segv=0 lets the crash tests see their plugin's SIGSEGV.
     # The Rust plugins stay out: their code is not instrumented, and the
     # plain build's tests already run them.
+    start=$SECONDS
     cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTEPBENCH_SANITIZE=ON \
-          -DSTEPBENCH_BENCHMARKS=OFF -DSTEPBENCH_RUST_PLUGINS=OFF >&2
+          -DSTEPBENCH_BENCHMARKS=OFF -DSTEPBENCH_RUST_PLUGINS=OFF -DSTEPBENCH_REQUIRE_ENGINES="$REQUIRE" >&2
     cmake --build build-sanitize -j 2 >&2
+    took "the sanitizer build" "$start"
+    start=$SECONDS
     # The Slurm test runs once, in the plain build: it checks scripts, not memory.
     ASAN_OPTIONS=handle_segv=0:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-sanitize --output-on-failure -j 2 -LE slurm
+    took "the sanitizer build's tests" "$start"
     exit 0 ;;
   fuzz)
     CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-          -DSTEPBENCH_FUZZ=ON -DSTEPBENCH_BENCHMARKS=OFF >&2
+          -DSTEPBENCH_FUZZ=ON -DSTEPBENCH_BENCHMARKS=OFF -DSTEPBENCH_REQUIRE_ENGINES="$REQUIRE" >&2
     cmake --build build-fuzz -j 2 --target fuzz_scene_loader fuzz_suite_loader >&2
     seconds=${FUZZ_SECONDS:-60}
     mkdir -p build-fuzz/artifacts
@@ -102,13 +119,18 @@ case "$MODE" in
     exit 0 ;;
 esac
 
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
+start=$SECONDS
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEPBENCH_REQUIRE_ENGINES="$REQUIRE" >&2
 cmake --build "$BUILD_DIR" -j 2 >&2
+took "configuring and building $BUILD_DIR (C, C++ and cargo)" "$start"
 
+start=$SECONDS
 case "$MODE" in
   main)
     "$BUILD_DIR/bin/stepbench" run default --out "$BUILD_DIR/default.jsonl"
-    "$BUILD_DIR/bin/stepbench" report "$BUILD_DIR/default.jsonl" -o reports/default ;;
+    "$BUILD_DIR/bin/stepbench" report "$BUILD_DIR/default.jsonl" -o reports/default
+    took "the default suite and its report" "$start" ;;
   test)
-    ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2 ;;
+    ctest --test-dir "$BUILD_DIR" --output-on-failure -j 2
+    took "the tests" "$start" ;;
 esac
