@@ -17,6 +17,7 @@ add_library(stepbench_core STATIC
   src/generators.c
   src/reference.c
   src/text_number.c
+  src/one_line.c
   src/json_check.c)
 target_include_directories(stepbench_core PUBLIC include PRIVATE src)
 target_compile_definitions(stepbench_core PRIVATE _POSIX_C_SOURCE=200809L)

@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli.h"
 
+#include "stepbench/one_line.h"
 #include "stepbench/scene_load.h"
 
 #include <stdarg.h>
@@ -19,17 +20,6 @@ int sb_cli_fail(const char *fmt, ...)
     sb_one_line(msg, sizeof msg); /* file names and values may hold line breaks */
     fprintf(stderr, "stepbench: %s\n", msg);
     return SB_EXIT_FAIL;
-}
-
-int sb_cli_usage(const char *command, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fprintf(stderr, "stepbench %s: ", command);
-    vfprintf(stderr, fmt, ap);
-    fprintf(stderr, " (see stepbench %s --help)\n", command);
-    va_end(ap);
-    return SB_EXIT_USAGE;
 }
 
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host)

@@ -9,14 +9,10 @@
 #include "plugin_host.h"
 #include "stepbench/scene.h"
 
-/// Exit codes: 0 success, 1 failure (bad input, run error), 2 usage error,
-/// 3 a gate of `compare` failed (the inputs were fine, the answer was no).
-enum { SB_EXIT_OK = 0, SB_EXIT_FAIL = 1, SB_EXIT_USAGE = 2, SB_EXIT_GATE = 3 };
-
 /// Prints "stepbench: <message>" on stderr; returns SB_EXIT_FAIL.
+/// (The exit codes and sb_cli_usage, the refusal of a command line, are
+/// options.h's: the parser is below this file.)
 int sb_cli_fail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-/// Prints "stepbench CMD: <message> (see stepbench CMD --help)"; returns SB_EXIT_USAGE.
-int sb_cli_usage(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /// Loads the plugin directory and the explicit plugins.
 void sb_cli_load_plugins(const sb_cli_plugins *p, sb_host *host);

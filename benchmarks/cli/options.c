@@ -2,15 +2,26 @@
 #define _POSIX_C_SOURCE 200809L
 #include "options.h"
 
+#include <stdarg.h>
 #include <string.h>
 
-#include "cli.h"
 #include "stepbench/text_number.h"
 
 /* Usage lines wrap here; help texts are written for 80 columns. */
 #define LINE_WIDTH 79
 /* Option labels wider than this put their help on the next line. */
 #define LABEL_WIDTH_MAX 18
+
+int sb_cli_usage(const char *command, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "stepbench %s: ", command);
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, " (see stepbench %s --help)\n", command);
+    va_end(ap);
+    return SB_EXIT_USAGE;
+}
 
 static int is_operand(const sb_cli_opt *o) { return (o->flags & SB_CLI_OPERAND) != 0; }
 

@@ -17,6 +17,13 @@
 
 #include "stepbench/plugin.h"
 
+/// Exit codes: 0 success, 1 failure (bad input, run error), 2 usage error,
+/// 3 a gate of `compare` failed (the inputs were fine, the answer was no).
+enum { SB_EXIT_OK = 0, SB_EXIT_FAIL = 1, SB_EXIT_USAGE = 2, SB_EXIT_GATE = 3 };
+
+/// Prints "stepbench CMD: <message> (see stepbench CMD --help)"; returns SB_EXIT_USAGE.
+int sb_cli_usage(const char *command, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
 /// What a row's value is and where it goes (the type `dest` points to).
 typedef enum sb_cli_kind {
     SB_CLI_FLAG,     ///< no value; int, set to 1

@@ -6,7 +6,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "stepbench/scene_load.h"
+#include "stepbench/one_line.h"
 
 /* jansson reads NaN/Infinity as bad tokens and 1e999 as an overflow; say
  * plainly that numbers must be finite. */

@@ -22,26 +22,6 @@ typedef struct loader {
     int dim;
 } loader;
 
-void sb_one_line(char *msg, size_t size)
-{
-    if (size == 0)
-        return;
-    char out[2048];
-    size_t o = 0;
-    for (const unsigned char *p = (const unsigned char *)msg; *p && o + 5 < sizeof out; ++p) {
-        if (*p >= 0x20 && *p != 0x7f) {
-            out[o++] = (char)*p;
-        } else if (*p == '\n' || *p == '\t' || *p == '\r') {
-            out[o++] = '\\';
-            out[o++] = *p == '\n' ? 'n' : (*p == '\t' ? 't' : 'r');
-        } else {
-            o += (size_t)snprintf(out + o, sizeof out - o, "\\x%02x", *p);
-        }
-    }
-    out[o] = '\0';
-    snprintf(msg, size, "%s", out);
-}
-
 typedef enum range { ANY, POSITIVE, NONNEGATIVE, UNIT, BELOW_ONE } range;
 
 static const char *range_text(range r)

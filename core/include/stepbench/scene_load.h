@@ -29,10 +29,6 @@ int sb_scene_parse(const char *text, size_t length, const char *label, sb_scene 
 /// reason" in err.
 int sb_read_text_file(const char *path, char **text, size_t *length, char *err, size_t err_size);
 
-/// Rewrites control characters in `msg` (in place, cut to `size`) as
-/// \n, \t, \r or \xNN, so a message quoting input stays one line.
-void sb_one_line(char *msg, size_t size);
-
 #ifdef __cplusplus
 }
 #endif
