@@ -13,6 +13,7 @@ import html
 import json
 import math
 import os
+import re
 import sys
 import tempfile
 from collections import defaultdict
@@ -25,6 +26,7 @@ except ImportError:
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.transforms import Bbox  # noqa: E402
 
 from verdict import render_verdict  # noqa: E402  (reports/verdict.py, beside this script)
 
@@ -71,7 +73,9 @@ def load(paths):
 
 
 COLOURS = plt.get_cmap("tab20")  # more curves than tab10's ten colours
-MARKERS = {"core": "o-", "ode": "s-", "bullet": "^-", "box2d": "D-"}
+# a marker per engine: with more curves than colours, two curves sharing a colour still differ
+MARKERS = {"core": "o-", "ode": "s-", "bullet": "^-", "box2d": "D-", "box2d3": "d-", "chipmunk": "p-", "jolt": "v-",
+           "mujoco": "P-", "physx": "X-", "rapier": "<-", "simbody": ">-"}
 
 
 def style(name):
@@ -154,6 +158,145 @@ def pareto(points):
     return front
 
 
+PANEL_CURVES = 6  # curves one panel holds: more, and eleven engines' curves overlap past telling apart
+
+
+def panels(names):
+    """The curve names of one plot in groups of at most PANEL_CURVES, one
+    panel each: an engine's curves together, the core's first (the
+    baseline the others are read against), an engine with more curves than
+    a panel holds split evenly over panels of its own, the rest packed in
+    alphabetical order."""
+    if len(names) <= PANEL_CURVES:
+        return [sorted(names)]
+    by_engine = defaultdict(list)
+    for name in sorted(names):
+        by_engine[name.split("/")[0]].append(name)
+    groups, current = [], []
+    for engine in sorted(by_engine, key=lambda e: (e != "core", e)):
+        mine = by_engine[engine]
+        if len(current) + len(mine) > PANEL_CURVES and current:
+            groups.append(current)
+            current = []
+        if len(mine) > PANEL_CURVES:
+            size = math.ceil(len(mine) / math.ceil(len(mine) / PANEL_CURVES))
+            groups += [mine[k:k + size] for k in range(0, len(mine), size)]
+        else:
+            current += mine
+    return groups + ([current] if current else [])
+
+
+def panel_figure(names):
+    """A figure for the curves `names`: one panel when they fit in one (at
+    the size of the report's other plots), else a panel per group of
+    panels(), two columns on shared axes so the panels compare at a glance
+    (10 in wide: the page's width, shown at about its own size). Returns the
+    figure and each group with its panel, in reading order."""
+    groups = panels(names)
+    columns = 1 if len(groups) == 1 else 2
+    rows = math.ceil(len(groups) / columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(7, 4.5) if columns == 1 else (10, 4.2 * rows),
+                             sharex=True, sharey=True, squeeze=False)
+    for ax in axes.flat[len(groups):]:
+        ax.remove()  # an odd panel count leaves one cell empty
+    return fig, list(zip(groups, axes.flat))
+
+
+def finish_panels(fig, grid, title, xlabel, ylabel, note):
+    """Titles, axis labels and legends of a panel_figure, then its layout.
+    One panel: the legend on its right, as on the report's other plots.
+    Several: each legend above its panel, where it covers nothing and names
+    the panel's engines, and `note` (what the grey and dashed lines are)
+    under the figure's title."""
+    if len(grid) == 1:
+        ax = grid[0][1]
+        ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
+        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))  # saving's tight box takes it in
+        return
+    for k, (_, ax) in enumerate(grid):
+        ax.tick_params(labelsize=8)
+        ax.legend(fontsize=8, loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=2, frameon=False)
+        if k % 2 == 0:
+            ax.set_ylabel(ylabel)
+        if k + 2 >= len(grid):  # the lowest panel of its column
+            ax.set_xlabel(xlabel)
+            ax.xaxis.set_tick_params(labelbottom=True)  # sharex hid it on a panel above an empty cell
+    fig.suptitle(f"{title}\n{note}", fontsize=10)
+    fig.tight_layout()
+
+
+def grey_others(ax, series, group, plot):
+    """Every curve of `series` (name: xs, ys) outside `group` in light grey
+    behind the panel's own, unlabelled: where the group stands among all
+    engines still shows. `plot` is the axes' method to draw with."""
+    for name, (xs, ys) in sorted(series.items()):
+        if name not in group:
+            getattr(ax, plot)(xs, ys, ".-", color="0.8", linewidth=0.8, markersize=2, zorder=1)
+
+
+def accuracy_figure(scene, curves):
+    """Error against run time: `curves` maps engine/method to its points
+    (median, fastest, slowest time in ms, max error in m, dt in s), in the
+    panels of panel_figure, each with the Pareto front of all engines."""
+    for pts in curves.values():
+        pts.sort(key=lambda p: -p[4])  # largest dt first: the curve runs from fast and coarse to slow and fine
+    fig, grid = panel_figure(list(curves))
+    front = pareto([(p[0], p[3]) for pts in curves.values() for p in pts])
+    series = {name: ([p[0] for p in pts], [p[3] for p in pts]) for name, pts in curves.items()}
+    for group, ax in grid:
+        grey_others(ax, series, group, "loglog")
+        for i, name in enumerate(group):  # tab10 ("C0"…): a panel's PANEL_CURVES colours all differ
+            pts = curves[name]
+            ax.errorbar(*series[name], xerr=[[p[0] - p[1] for p in pts], [p[2] - p[0] for p in pts]],
+                        fmt=style(name), label=name, markersize=4, color=f"C{i}", elinewidth=0.8, capsize=2,
+                        zorder=3)
+        ax.loglog([p[0] for p in front], [p[1] for p in front], "k--", linewidth=1, zorder=4,
+                  label="Pareto front" if len(grid) == 1 else None)  # several panels: the note names it
+    finish_panels(fig, grid, f"{scene}: error against run time" if len(grid) > 1 else scene,
+                  "wall time of the stepping loop (ms)", "max position error (m)",
+                  "dashed: the Pareto front of all engines; grey: the curves of the other panels")
+    fig.canvas.draw()  # labels are placed against the laid-out axes, in pixels
+    for group, ax in grid:
+        label_ends(fig, ax, [(curves[name], f"C{i}") for i, name in enumerate(group)])
+    return fig
+
+
+# Where a dt label goes beside its point, in points, most wanted first: the
+# first point of a curve (fast, coarse) sits at its upper left end, the last
+# (slow, fine) at its lower right, so each looks away from its curve first.
+FIRST_END = ((-4, 4, "right", "bottom"), (0, 6, "center", "bottom"), (-6, 0, "right", "center"),
+             (4, 4, "left", "bottom"), (-4, -4, "right", "top"), (0, -6, "center", "top"),
+             (6, 0, "left", "center"), (4, -4, "left", "top"))
+TURNED = {"left": "right", "right": "left", "top": "bottom", "bottom": "top", "center": "center"}
+LAST_END = tuple((-dx, -dy, TURNED[ha], TURNED[va]) for dx, dy, ha, va in FIRST_END)  # the same, half a turn round
+
+
+def label_ends(fig, ax, curves):
+    """Each curve's dt at its two ends, in its colour, each where it covers
+    neither a label already placed nor a point of the panel's curves and
+    stays inside the panel (the legend is outside it); a label with no such
+    place is left out (every point's dt is in the table under the plot).
+    Labelling every point put a dozen curves' labels on top of each other."""
+    renderer = fig.canvas.get_renderer()
+    inside = ax.get_window_extent(renderer)
+    taken = []
+    for pts, _ in curves:  # every marker, as a box of its size (4 points)
+        for x, y in ax.transData.transform([(p[0], p[3]) for p in pts]):
+            taken.append(Bbox.from_extents(x - 3, y - 3, x + 3, y + 3))
+    for pts, colour in curves:
+        ends = [(pts[0], FIRST_END)] + ([(pts[-1], LAST_END)] if len(pts) > 1 else [])
+        for p, places in ends:
+            for dx, dy, ha, va in places:
+                text = ax.annotate(f"{p[4]:.2g} s", (p[0], p[3]), xytext=(dx, dy), textcoords="offset points",
+                                   fontsize=7, color=colour, ha=ha, va=va, zorder=5)
+                box = text.get_window_extent(renderer)
+                if inside.contains(box.x0, box.y0) and inside.contains(box.x1, box.y1) \
+                        and not any(box.overlaps(b) for b in taken):
+                    taken.append(box)
+                    break
+                text.remove()
+
+
 def fit_slope(xs, ys):
     lx = [math.log(x) for x in xs]
     ly = [math.log(y) for y in ys]
@@ -161,6 +304,41 @@ def fit_slope(xs, ys):
     mx, my = sum(lx) / n, sum(ly) / n
     sxx = sum((x - mx) ** 2 for x in lx)
     return sum((x - mx) * (y - my) for x, y in zip(lx, ly)) / sxx if sxx > 0 else float("nan")
+
+
+# The Markdown the report writes inside its text (paragraphs and cells, the
+# same strings go to both pages): code spans, **strong**, *emphasis* (an
+# asterisk between word characters, as in a product, is left alone) and
+# [links](url). Nothing else is read as Markdown.
+CODE_SPAN = re.compile(r"`([^`]+)`")
+LINK = re.compile(r"\[([^\]]+)\]\(([^)\s]+)\)")
+STRONG = re.compile(r"\*\*(?=\S)(.+?)(?<=\S)\*\*")
+EMPHASIS = re.compile(r"(?<![\w*])\*(?=[^\s*])(.+?)(?<=[^\s*])\*(?![\w*])")
+
+
+def inline_html(text):
+    """Text holding the Markdown above as escaped HTML. Code spans are cut
+    out first, so the | and * of a case id inside one stay literal."""
+    parts = CODE_SPAN.split(str(text))
+    out = []
+    for k, part in enumerate(parts):
+        if k % 2:  # split puts every code span's content at an odd index
+            out.append(f"<code>{html.escape(part)}</code>")
+            continue
+        part = LINK.sub(r'<a href="\2">\1</a>', html.escape(part))
+        out.append(EMPHASIS.sub(r"<em>\1</em>", STRONG.sub(r"<strong>\1</strong>", part)))
+    return "".join(out)
+
+
+LONG_WORD = re.compile(r"[^\s<>]{16,}(?=[^<>]*(?:<|$))")  # outside a tag: the next bracket after it opens one
+
+
+def cell_html(x):
+    """A table cell as HTML, a long word (core/symplectic_euler_x_first, a
+    case id) given a line-break opportunity after each of its _, / and |:
+    a table is as wide as its columns' longest unbreakable words, and these
+    pushed the stability table past the page's right edge."""
+    return LONG_WORD.sub(lambda m: re.sub(r"([_/|])", r"\1<wbr>", m.group(0)), inline_html(x))
 
 
 class Report:
@@ -171,11 +349,11 @@ class Report:
 
     def heading(self, text, level=2):
         self.md.append("#" * level + " " + text + "\n")
-        self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
+        self.html.append(f"<h{level}>{inline_html(text)}</h{level}>")
 
     def para(self, text):
         self.md.append(text + "\n")
-        self.html.append(f"<p>{html.escape(text)}</p>")
+        self.html.append(f"<p>{inline_html(text)}</p>")
 
     def table(self, header, rows):
         if not rows:
@@ -186,8 +364,8 @@ class Report:
         for r in rows:
             self.md.append("| " + " | ".join(str(x).replace("|", "\\|") for x in r) + " |")  # case ids hold |
         self.md.append("")
-        cells = "".join(f"<th>{html.escape(h)}</th>" for h in header)
-        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(x))}</td>" for x in r) + "</tr>" for r in rows)
+        cells = "".join(f"<th>{inline_html(h)}</th>" for h in header)
+        body = "".join("<tr>" + "".join(f"<td>{cell_html(x)}</td>" for x in r) + "</tr>" for r in rows)
         self.html.append(f"<table><tr>{cells}</tr>{body}</table>")
 
     def figure(self, fig, name, caption):
@@ -201,7 +379,7 @@ class Report:
         with open(self.files[f"{name}.png"], "rb") as f:
             data = base64.b64encode(f.read()).decode("ascii")
         self.html.append(f'<figure><img src="data:image/png;base64,{data}" alt="{html.escape(caption)}">'
-                         f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+                         f"<figcaption>{inline_html(caption)}</figcaption></figure>")
 
     def write(self, title):
         def put(name, text):
@@ -211,10 +389,12 @@ class Report:
             self.files[name] = tmp
 
         put("README.md", "\n".join(self.md) + "\n")
+        # "monospace,monospace": a lone "monospace" shrinks code to the browser's 13 px monospace default
         style = ("body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em}"
                  "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.2em .5em}"
+                 "code{font-family:monospace,monospace;font-size:.9em;background:#f2f2f2;padding:0 .15em}"
                  "img{max-width:100%}figure{margin:1em 0}")
-        put("index.html", "<!doctype html><html><head><meta charset='utf-8'><title>" + html.escape(title)
+        put("index.html", "<!doctype html><html lang='en'><head><meta charset='utf-8'><title>" + html.escape(title)
             + f"</title><style>{style}</style></head><body>" + "\n".join(self.html) + "</body></html>\n")
         for name, tmp in self.files.items():  # every file appears whole or not at all
             os.replace(tmp, os.path.join(self.out, name))
@@ -338,7 +518,10 @@ def render(r, machines, cases, out):
         r.para("Max position error against the scene's reference (its closed form, or where it has none the "
                "core's rk4 at a step that halving changes by less than 1e-10 of the scene size; the table below "
                "says which), against the wall time of the stepping loop, one curve per engine/method traced by "
-               "dt; the Pareto front (no other point both faster and more accurate) is the dashed line. "
+               "dt, its two ends labelled with their dt where a label has room (the table below gives every "
+               "point's); the Pareto front of all engines (no other point both faster and more accurate) is the "
+               f"dashed line. A scene with more than {PANEL_CURVES} curves is drawn in panels of a few engines "
+               "each, on shared axes, every panel with the whole front and the other panels' curves in grey. "
                + timing_note([c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"]))
         references, checks = {}, {}
         for c in cases:
@@ -355,25 +538,7 @@ def render(r, machines, cases, out):
                 [[scene, ref, checks.get(scene, "—" if not ref.startswith("converged") else "not checked")]
                  for scene, ref in sorted(references.items())])
         for scene, curves in sorted(acc.items()):
-            fig, ax = plt.subplots(figsize=(7, 4.5))
-            everything = []
-            for i, (name, pts) in enumerate(sorted(curves.items())):
-                pts.sort(key=lambda p: -p[4])
-                ax.errorbar([p[0] for p in pts], [p[3] for p in pts],
-                            xerr=[[p[0] - p[1] for p in pts], [p[2] - p[0] for p in pts]], fmt=style(name),
-                            label=name, markersize=4, color=COLOURS(i % 20), elinewidth=0.8, capsize=2)
-                for t, _, _, e, dt in pts:
-                    ax.annotate(f"{dt:.2g}", (t, e), fontsize=6, alpha=0.6)
-                everything += [(p[0], p[3]) for p in pts]
-            ax.set_xscale("log")
-            ax.set_yscale("log")
-            front = pareto(everything)
-            ax.loglog([p[0] for p in front], [p[1] for p in front], "k--", linewidth=1, label="Pareto front")
-            ax.set_xlabel("wall time of the stepping loop (ms)")
-            ax.set_ylabel("max position error (m)")
-            ax.set_title(scene)
-            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-            r.figure(fig, f"accuracy_{scene}", f"{scene}: error against run time")
+            r.figure(accuracy_figure(scene, curves), f"accuracy_{scene}", f"{scene}: error against run time")
         r.table(["scene", "engine/method", "dt (s)", "max error (m)", "wall (ms)", "spread (ms)", "repeats"]
                 + (["machine"] if several else []),
                 [[c["scene"], label(c), f"{c['dt']:.3g}", f"{c['max_pos']:.3e}", f"{timing_ms(c, 'wall_ns')[0]:.3f}",
@@ -399,18 +564,18 @@ def render(r, machines, cases, out):
         for scene, cs in sorted(energy.items()):
             dts = sorted({c["dt"] for c in cs})
             middle = dts[len(dts) // 2]
-            fig, ax = plt.subplots(figsize=(7, 4.5))
             chosen = sorted((c for c in cs if c["dt"] == middle), key=label)
             rows += [[scene, label(c), f"{c['dt']:.3g}", f"{max(abs(x) for x in c['energy_rel']):.3e}",
                       f"{c['energy_rel'][-1]:.3e}"] for c in chosen]
-            for i, c in enumerate(chosen):
-                ax.plot(c["energy_t"], c["energy_rel"], style(label(c)), markersize=3, color=COLOURS(i % 20),
-                        label=label(c))
-            ax.set_yscale("symlog", linthresh=1e-8)
-            ax.set_xlabel("t (s)")
-            ax.set_ylabel("(E − E₀)/|E₀|")
-            ax.set_title(f"{scene}, dt = {middle:.3g} s")
-            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+            series = {label(c): (c["energy_t"], c["energy_rel"]) for c in chosen}
+            fig, grid = panel_figure(list(series))
+            for group, ax in grid:
+                grey_others(ax, series, group, "plot")
+                for i, name in enumerate(group):
+                    ax.plot(*series[name], style(name), markersize=3, color=f"C{i}", label=name)
+                ax.set_yscale("symlog", linthresh=1e-8)
+            finish_panels(fig, grid, f"{scene}, dt = {middle:.3g} s", "t (s)", "(E − E₀)/|E₀|",
+                          "grey: the curves of the other panels")
             r.figure(fig, f"energy_{scene}", f"{scene}: energy against time at dt = {middle:.3g} s")
         r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"], rows)
 
@@ -422,18 +587,20 @@ def render(r, machines, cases, out):
         for c in conv:
             by_scene[c["scene"]].append(c)
         for scene, cs in sorted(by_scene.items()):
-            fig, ax = plt.subplots(figsize=(7, 4.5))
-            for i, c in enumerate(sorted(cs, key=label)):
+            series, tags = {}, {}
+            for c in sorted(cs, key=label):
                 pts = [(h, e) for h, e in zip(c["dt"], c["max_pos"]) if e is not None and e > 0]
                 order = c.get("measured_order")
-                tag = f"{label(c)} (order {order:.2f})" if order is not None else f"{label(c)} (exact)" if c.get("exact") else label(c)
+                tags[label(c)] = (f"{label(c)} (order {order:.2f})" if order is not None
+                                  else f"{label(c)} (exact)" if c.get("exact") else label(c))
                 if pts:
-                    ax.loglog([p[0] for p in pts], [p[1] for p in pts], style(label(c)), markersize=3, label=tag,
-                              color=COLOURS(i % 20))
-            ax.set_xlabel("dt (s)")
-            ax.set_ylabel("max position error (m)")
-            ax.set_title(scene)
-            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+                    series[label(c)] = ([p[0] for p in pts], [p[1] for p in pts])
+            fig, grid = panel_figure(list(series))
+            for group, ax in grid:
+                grey_others(ax, series, group, "loglog")
+                for i, name in enumerate(group):
+                    ax.loglog(*series[name], style(name), markersize=3, label=tags[name], color=f"C{i}")
+            finish_panels(fig, grid, scene, "dt (s)", "max position error (m)", "grey: the curves of the other panels")
             r.figure(fig, f"convergence_{scene}", f"{scene}: error against dt")
         r.table(["scene", "engine/method", "measured order", "theoretical order", "fit range dt (s)"],
                 [[c["scene"], label(c),

@@ -5,7 +5,7 @@ engine, with the stability limit beside it.
 Only measured points count: a point reaches a tolerance when its measured
 max error is within it, and its time is its measured median; nothing is
 interpolated between the dt values a suite ran. Every cell names its case
-by a number listed under the table."""
+by a number listed under the scene's tables."""
 
 TOLERANCES = (1e-2, 1e-4, 1e-6)  # of the scene size
 
@@ -44,43 +44,62 @@ def render_verdict(r, cases, label, limit_cell, several_machines=False):
     r.heading("Verdict")
     r.para("Per scene and error tolerance (a fraction of the scene's size): the engine/method that reaches the "
            "tolerance fastest — measured max position error within it, least measured time of the stepping "
-           "loop (the median of its repeats) — and the fastest of each engine, from the accuracy cases below; "
-           "nothing is interpolated between the steps the suite ran, so a method whose coarsest step already "
-           "passes may be faster still at a larger one. *Stable to* is the largest stable dt the stability "
-           "cases measured for it on the same scene. Each cell's number is its case, listed under the table.")
+           "loop (the median of its repeats) — and, in the table under it, the fastest of each engine, from the "
+           "accuracy cases below; nothing is interpolated between the steps the suite ran, so a method whose "
+           "coarsest step already passes may be faster still at a larger one. *Stable to* is the largest stable "
+           "dt the stability cases measured for it on the same scene. Each cell's number is its case, listed "
+           "under the tables.")
     for scene in sorted({c["scene"] for c in accuracy}):
-        points = [c for c in accuracy if c["scene"] == scene]
-        size = points[0]["scene_size"]
-        engines = sorted({c["engine"] for c in points})
-        sources = Sources()
-        rows = []
+        render_scene(r, [c for c in accuracy if c["scene"] == scene], stability, label, limit_cell, several_machines)
+
+
+def render_scene(r, points, stability, label, limit_cell, several_machines):
+    """One scene's two tables: the fastest per tolerance, then each engine's
+    fastest with the tolerances as columns. One table with a column per
+    engine ran off the page at eleven engines; engines as rows keep both
+    tables a few columns wide however many engines there are. Cases are
+    numbered in reading order: the first table, then the second row by row."""
+    scene, size = points[0]["scene"], points[0]["scene_size"]
+    engines = sorted({c["engine"] for c in points})
+    sources = Sources()
+    passing = {t: [c for c in points if c["max_pos"] <= t * size] for t in TOLERANCES}
+    winner = {t: fastest(passing[t]) for t in TOLERANCES}
+
+    def where(c, best):
+        """The case's machine, † when it is not the row's fastest's; nothing with one machine."""
+        if not several_machines:
+            return ""
+        crossed = " †" if c.get("_machine") != best.get("_machine") else ""
+        return f" ({c.get('_machine') or '?'}{crossed})"
+
+    rows = []
+    for tolerance in TOLERANCES:
+        best = winner[tolerance]
+        if best is None:
+            closest = min(points, key=lambda c: c["max_pos"])
+            rows.append([bound_cell(tolerance, size),
+                         f"none (closest: {label(closest)}, {closest['max_pos']:.2g} m {sources.cite(closest)})",
+                         "—", "—", "—"])
+            continue
+        limit = stability.get((scene, label(best)))
+        rows.append([bound_cell(tolerance, size), f"{label(best)} {sources.cite(best)}{where(best, best)}",
+                     f"{best['wall_ns'] / 1e6:.3g}", f"{best['dt']:.3g}",
+                     limit_cell(limit) if limit else "not measured"])
+    r.para(f"**{scene}** (scene size {size:.3g} m)")
+    r.table(["tolerance", "fastest", "time (ms)", "dt (s)", "stable to (s)"], rows)
+
+    per_engine = []
+    for engine in engines:
+        row = [engine]
         for tolerance in TOLERANCES:
-            bound = tolerance * size
-            passing = [c for c in points if c["max_pos"] <= bound]
-            best = fastest(passing)
-            if best is None:
-                closest = min(points, key=lambda c: c["max_pos"])
-                rows.append([f"{tolerance:g} ({bound:.2g} m)",
-                             f"none (closest: {label(closest)}, {closest['max_pos']:.2g} m {sources.cite(closest)})",
-                             "—", "—", "—"] + ["—"] * len(engines))
-                continue
-            limit = stability.get((scene, label(best)))
+            mine = fastest([c for c in passing[tolerance] if c["engine"] == engine])
+            row.append(f"{label(mine).split('/', 1)[1]} {mine['wall_ns'] / 1e6:.3g} ms {sources.cite(mine)}"
+                       f"{where(mine, winner[tolerance])}" if mine else "—")  # † against the first table's row
+        per_engine.append(row)
+    r.table(["fastest of each engine"] + [f"within {bound_cell(t, size)}" for t in TOLERANCES], per_engine)
+    r.para("Cases: " + sources.line())
 
-            def where(c):
-                """The case's machine, † when it is not the row's fastest's; nothing with one machine."""
-                if not several_machines:
-                    return ""
-                crossed = " †" if c.get("_machine") != best.get("_machine") else ""
-                return f" ({c.get('_machine') or '?'}{crossed})"
 
-            row = [f"{tolerance:g} ({bound:.2g} m)", f"{label(best)} {sources.cite(best)}{where(best)}",
-                   f"{best['wall_ns'] / 1e6:.3g}", f"{best['dt']:.3g}", limit_cell(limit) if limit else "not measured"]
-            for engine in engines:
-                mine = fastest([c for c in passing if c["engine"] == engine])
-                row.append(f"{label(mine).split('/', 1)[1]} {mine['wall_ns'] / 1e6:.3g} ms {sources.cite(mine)}{where(mine)}"
-                           if mine else "—")
-            rows.append(row)
-        r.para(f"**{scene}** (scene size {size:.3g} m)")
-        r.table(["tolerance", "fastest", "time (ms)", "dt (s)", "stable to (s)"]
-                + [f"fastest {engine}" for engine in engines], rows)
-        r.para("Cases: " + sources.line())
+def bound_cell(tolerance, size):
+    """A tolerance as a fraction of the scene size and in metres."""
+    return f"{tolerance:g} ({tolerance * size:.2g} m)"

@@ -25,6 +25,23 @@ std::set<std::string> files_in(const fs::path &d)
 
 bool has(const std::string &text, const std::string &needle) { return text.find(needle) != std::string::npos; }
 
+size_t count(const std::string &text, const std::string &needle)
+{
+    size_t n = 0;
+    for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + needle.size()))
+        ++n;
+    return n;
+}
+
+// The most header cells of any table in `html`: a table's width in columns.
+size_t widest_table(const std::string &html)
+{
+    size_t widest = 0;
+    for (size_t at = html.find("<table>"); at != std::string::npos; at = html.find("<table>", at + 1))
+        widest = std::max(widest, count(html.substr(at, html.find("</tr>", at) - at), "<th>"));
+    return widest;
+}
+
 }  // namespace
 
 class Report : public Cli {};
@@ -46,12 +63,16 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_TRUE(has(md, "Cases ran one at a time")) << md;  // the fixture's record has no --jobs above 1
     // The verdict, first: at 1e-2 of the 1.1 m scene ODE's 0.3 ms run (error 4e-3 m) beats rk4's 1.25 ms;
     // at 1e-4 only rk4 reaches it, at its coarser step; at 1e-6 only rk4's finer step does. Each cell cites
-    // its case; the stability limit is the one measured on the same scene, where there is one.
+    // its case; the stability limit is the one measured on the same scene, where there is one. Under it,
+    // each engine's fastest, one row per engine (a column per engine ran off the page at eleven).
     EXPECT_LT(md.find("## Verdict"), md.find("## Machine")) << md;
-    EXPECT_TRUE(has(md, "| 0.01 (0.011 m) | ode/forces [1] | 0.3 | 0.01 | not measured | rk4 1.25 ms [2] | forces 0.3 ms "
-                        "[1] |")) << md;
-    EXPECT_TRUE(has(md, "| 0.0001 (0.00011 m) | core/rk4 [2] | 1.25 | 0.02 | 0.2812 | rk4 1.25 ms [2] | — |")) << md;
-    EXPECT_TRUE(has(md, "| 1e-06 (1.1e-06 m) | core/rk4 [3] | 2.5 | 0.01 | 0.2812 | rk4 2.5 ms [3] | — |")) << md;
+    EXPECT_TRUE(has(md, "| 0.01 (0.011 m) | ode/forces [1] | 0.3 | 0.01 | not measured |\n")) << md;
+    EXPECT_TRUE(has(md, "| 0.0001 (0.00011 m) | core/rk4 [2] | 1.25 | 0.02 | 0.2812 |\n")) << md;
+    EXPECT_TRUE(has(md, "| 1e-06 (1.1e-06 m) | core/rk4 [3] | 2.5 | 0.01 | 0.2812 |\n")) << md;
+    EXPECT_TRUE(has(md, "| fastest of each engine | within 0.01 (0.011 m) | within 0.0001 (0.00011 m) | within 1e-06 "
+                        "(1.1e-06 m) |")) << md;
+    EXPECT_TRUE(has(md, "| core | rk4 1.25 ms [2] | rk4 1.25 ms [2] | rk4 2.5 ms [3] |")) << md;
+    EXPECT_TRUE(has(md, "| ode | forces 0.3 ms [1] | — | — |")) << md;
     EXPECT_TRUE(has(md, "Cases: [1] `accuracy|spring_oscillator|ode|forces|dt=0.01` · [2] "
                         "`accuracy|spring_oscillator|core|rk4|dt=0.02` · [3] `accuracy|spring_oscillator|core|rk4|dt=0.01`"))
         << md;
@@ -100,6 +121,21 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_LT(page.find("<h2>Verdict</h2>"), page.find("<h2>Machine</h2>"));
     EXPECT_TRUE(has(page, "<td>ode/forces [1]</td>"));
     EXPECT_TRUE(has(page, "<td>box2d is 2-D; the scene is 3-D</td>"));
+    // The Markdown the text holds is HTML on the page: code spans (a case id's | and all), bold, emphasis,
+    // in paragraphs and in cells alike; no backtick or ** is left (the embedded PNGs' base64 has neither).
+    EXPECT_TRUE(has(page, "Cases: [1] <code>accuracy|spring_oscillator|ode|forces|dt=0.01</code> · [2] <code>"))
+        << page.substr(page.find("Cases:"), 200);
+    EXPECT_TRUE(has(page, "<p><strong>spring_oscillator</strong> (scene size 1.1 m)</p>"));
+    EXPECT_TRUE(has(page, "<em>Stable to</em> is the largest stable dt"));
+    EXPECT_TRUE(has(page, "<code>--jobs 1</code>"));
+    EXPECT_TRUE(has(page, "<td><strong>no</strong></td>"));
+    EXPECT_EQ(count(page, "`"), 0u);
+    EXPECT_EQ(count(page, "**"), 0u);
+    // the fixture's one accuracy plot has two curves: one panel, every dt labelled (each is an end)
+    const std::string svg = slurp(out / "accuracy_spring_oscillator.svg");
+    EXPECT_TRUE(has(svg, "id=\"axes_1\"") && !has(svg, "id=\"axes_2\""));
+    EXPECT_EQ(count(svg, "<!-- 0.01 s -->"), 2u);  // rk4's finer end and ODE's only point
+    EXPECT_EQ(count(svg, "<!-- 0.02 s -->"), 1u);
     EXPECT_EQ(slurp(out / "pairs.png").substr(1, 3), "PNG");
     EXPECT_TRUE(has(slurp(out / "pairs.svg"), "<svg"));
 }
@@ -130,12 +166,60 @@ TEST_F(Report, ShardsOfTwoMachinesAreNamedAndTheirComparisonsFlagged)
     EXPECT_TRUE(has(md, "**These results come from 2 machines**")) << md;
     EXPECT_TRUE(has(md, "| M1 | CPU A | 2 |")) << md;
     EXPECT_TRUE(has(md, "| M2 | CPU B | 2 |")) << md;
-    // the verdict: ODE's case is the fastest at 1e-2; the core's, from the other machine, is flagged
-    EXPECT_TRUE(has(md, "| 0.01 (0.011 m) | ode/forces [1] (M2) | 0.3 | 0.01 | not measured | rk4 2.5 ms [2] (M1 †) | "
-                        "forces 0.3 ms [1] (M2) |")) << md;
+    // the verdict: ODE's case is the fastest at 1e-2; the core's, from the other machine, is flagged there,
+    // and not where it is the fastest itself
+    EXPECT_TRUE(has(md, "| 0.01 (0.011 m) | ode/forces [1] (M2) | 0.3 | 0.01 | not measured |")) << md;
+    EXPECT_TRUE(has(md, "| core | rk4 2.5 ms [2] (M1 †) | rk4 2.5 ms [2] (M1) | rk4 2.5 ms [2] (M1) |")) << md;
+    EXPECT_TRUE(has(md, "| ode | forces 0.3 ms [1] (M2) | — | — |")) << md;
     // and the table of times names each case's machine
     EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.01 | 1.250e-07 | 2.500 | 2.500–2.500 | 1 | M1 |")) << md;
     EXPECT_TRUE(has(md, "| spring_oscillator | ode/forces | 0.01 | 4.000e-03 | 0.300 | 0.300–0.300 | 1 | M2 |")) << md;
+}
+
+// Eleven engines on one scene, as the default suite has: the verdict stays a few columns wide, and the
+// error-against-time plot is split into panels, each curve labelled with its dt at its ends only.
+TEST_F(Report, ElevenEnginesKeepTheVerdictNarrowAndThePlotReadable)
+{
+    std::string lines = R"({"record": "machine", "suite": "s", "jobs": 1, "cpu": "c", "cores": 2, "memory_bytes": 1, )"
+                        R"("kernel": "k", "compiler": "gcc", "commit": "c", "date": "d", "engines": []})" "\n";
+    const std::vector<std::string> curves = {"core/rk4", "core/symplectic_euler", "core/euler", "box2d/forces",
+                                             "box2d3/forces", "bullet/forces", "chipmunk/forces", "jolt/forces",
+                                             "mujoco/euler", "ode/forces", "physx/forces", "rapier/forces",
+                                             "simbody/rk_merson"};
+    const std::vector<std::string> dts = {"0.04", "0.02", "0.01", "0.005"};
+    for (size_t k = 0; k < curves.size(); ++k) {
+        const std::string engine = curves[k].substr(0, curves[k].find('/')), method = curves[k].substr(engine.size() + 1);
+        for (size_t j = 0; j < dts.size(); ++j)  // every curve within 1e-2 of the 1 m scene: a cell per engine
+            lines += R"({"case": "accuracy|s|)" + engine + "|" + method + "|dt=" + dts[j] +
+                     R"(", "kind": "accuracy", "scene": "s", "engine": ")" + engine + R"(", "method": ")" + method +
+                     R"(", "status": "ok", "dt": )" + dts[j] + R"(, "wall_ns": )" + std::to_string((k + 1) * (j + 1) * 100000) +
+                     R"(, "repeats": 1, "scene_size": 1, "max_pos": )" + std::to_string(0.008 / double(1 << (j + k % 3))) +
+                     "}\n";
+    }
+    const std::string results = write_scene("eleven.jsonl", lines);
+    const fs::path out = dir / "report";
+    const Result r = run({"report", results, "-o", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string page = slurp(out / "index.html");
+    const size_t from = page.find("<h2>Verdict</h2>");
+    const std::string verdict = page.substr(from, page.find("<h2>Machine</h2>") - from);
+    // the fastest per tolerance (5 columns), then each engine's fastest as a row (1 + 3 tolerances)
+    EXPECT_EQ(widest_table(verdict), 5u) << verdict;
+    EXPECT_TRUE(has(verdict, "<td>simbody</td><td>rk_merson 1.3 ms [")) << verdict;
+    const std::string md = slurp(out / "README.md");
+    EXPECT_TRUE(has(md, "| physx | forces 1.1 ms [")) << md;
+    // 13 curves, at most 6 a panel, the core's first: core + box2d + box2d3 + bullet, then six single
+    // curves, then simbody's
+    const std::string svg = slurp(out / "accuracy_s.svg");
+    EXPECT_TRUE(has(svg, "id=\"axes_3\"") && !has(svg, "id=\"axes_4\"")) << "three panels";
+    for (const auto &name : curves)  // every curve is in some panel's legend
+        EXPECT_EQ(count(svg, "<!-- " + name + " -->"), 1u) << name;
+    EXPECT_TRUE(has(svg, "<!-- dashed: the Pareto front of all engines; grey: the curves of the other panels -->"));
+    // dt labels at the curves' ends only (where they collide, fewer): none at the middle steps
+    EXPECT_GE(count(svg, "<!-- 0.04 s -->"), 1u);
+    EXPECT_GE(count(svg, "<!-- 0.005 s -->"), 1u);
+    EXPECT_EQ(count(svg, "<!-- 0.02"), 0u);
+    EXPECT_EQ(count(svg, "<!-- 0.01"), 0u);
 }
 
 TEST_F(Report, ANonJsonLineIsNamedAndNothingIsWritten)
