@@ -15,6 +15,7 @@ add_library(stepbench_harness STATIC
   harness/suite.c
   harness/case_run.c
   harness/case_common.c
+  harness/case_converged.c
   harness/case_kinds.c
   harness/case_accuracy.c
   harness/case_convergence.c
@@ -29,6 +30,7 @@ add_library(stepbench_harness STATIC
   harness/compare.c
   harness/conformance.c
   harness/stability_theory.c
+  harness/perturbation.c
   harness/spectral_radius.cpp)
 target_include_directories(stepbench_harness PUBLIC harness)
 string(REPLACE ";" "," STEPBENCH_ADAPTER_NAMES "${STEPBENCH_ALL_ADAPTERS};${STEPBENCH_RUST_ENGINES}")

@@ -5,13 +5,23 @@ include(GoogleTest)
 # Deliberately broken plugin modules, kept out of the real plugin directory.
 set(STEPBENCH_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
 foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error crash_step hang_step
-                       nondeterministic wrong_claims chatty)
+                       nondeterministic wrong_claims chatty runaway)
   add_library(${broken} MODULE broken_plugins/${broken}.c)
   target_link_libraries(${broken} PRIVATE stepbench_core)
   set_target_properties(${broken} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}
                                              C_VISIBILITY_PRESET hidden)
   list(APPEND STEPBENCH_BROKEN_PLUGINS ${broken})
 endforeach()
+
+# The core made 20 % slower on rk4 (the A/B check of benchmarks/README.md):
+# it loads the real core plugin and steps a shadow copy every fifth step.
+add_library(slowed_core MODULE broken_plugins/slowed_core.c)
+target_include_directories(slowed_core PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_compile_definitions(slowed_core PRIVATE SB_CORE_PLUGIN="$<TARGET_FILE:stepbench_engine_core>")
+target_link_libraries(slowed_core PRIVATE ${CMAKE_DL_LIBS})
+set_target_properties(slowed_core PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}/slowed
+                                             C_VISIBILITY_PRESET hidden)
+add_dependencies(slowed_core stepbench_engine_core)
 
 set(STEPBENCH_TEST_DEFS
   STEPBENCH_TEST_PLUGIN_DIR="${STEPBENCH_TEST_PLUGIN_DIR}"
@@ -85,6 +95,9 @@ add_test(NAME abi.host_with_other_minor_loads_core
 # "still reachable" and do not. Not in sanitizer builds (ASan and valgrind
 # do not mix).
 find_program(VALGRIND valgrind)
+if(NOT VALGRIND)
+  stepbench_missing("the memcheck tests" "valgrind not found (Debian package valgrind)")
+endif()
 if(VALGRIND AND NOT STEPBENCH_SANITIZE)
   set(SCENES ${PROJECT_SOURCE_DIR}/benchmarks/scenes)
   set(MEMCHECK ${VALGRIND} --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite
@@ -165,7 +178,7 @@ add_subdirectory(fuzz)
 find_program(STEPBENCH_SLURMCTLD slurmctld)
 find_program(STEPBENCH_MUNGED munged PATHS /usr/sbin)
 if(NOT STEPBENCH_SLURMCTLD OR NOT STEPBENCH_MUNGED)
-  message(STATUS "stepbench: the Slurm test left out: slurmctld or munged not found (setup.sh installs them)")
+  stepbench_missing("the Slurm test" "slurmctld or munged not found (Debian packages slurmctld and munge)")
 else()
   add_test(NAME slurm.smoke_suite_as_a_4_task_array
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/smoke_array.sh $<TARGET_FILE:stepbench> ${PROJECT_SOURCE_DIR})

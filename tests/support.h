@@ -75,14 +75,18 @@ struct Parsed {
     ~Parsed() { sb_scene_free(&s); }
 };
 
-// One run; throws on an invalid request.
+// One run; throws on an invalid request. check_interval (steps between the
+// harness's bound checks, 0: its default) as long as the run leaves the
+// engine's own checks to end a diverging run.
 struct Run {
     sb_run_result r{};
     Run(const sb_scene &scene, const char *method, double dt, double duration = 0.0,
         long long samples = -1, const char *engine_name = "core",
-        const std::vector<sb_option> &options = {})
+        const std::vector<sb_option> &options = {}, long long check_interval = 0)
     {
         sb_run_config cfg = sb_run_config_default();
+        if (check_interval > 0)
+            cfg.check_interval = check_interval;
         cfg.dt = dt;
         cfg.duration = duration;
         cfg.samples = samples;

@@ -115,13 +115,15 @@ TEST(Box2d3, ADivergingRunEndsAsAFailedStepNotATrap)
 {
     // Box2D's own checks trap (SIGILL) by default; the plugin ends the run
     // instead: a force that would push the float state past 1e30 before the
-    // step, or Box2D's check failing inside it (its handler notes it).
+    // step, or Box2D's check failing inside it (its handler notes it). The
+    // harness checks its bound only at the end here (it would otherwise
+    // call the run unstable first), so the plugin's checks are what is tested.
     sbtest::Scene chain("chain_2d");
-    sbtest::Run forces(chain.s, "forces", 2.0, 4000.0, 2, "box2d3");
+    sbtest::Run forces(chain.s, "forces", 2.0, 4000.0, 2, "box2d3", {}, 2000);
     EXPECT_EQ(forces.r.status, SB_RUN_FAILED);
     EXPECT_NE(std::string(forces.r.detail).find("velocity would leave float's range"), std::string::npos)
         << forces.r.detail;
-    sbtest::Run joint(chain.s, "distance_joint", 2.0, 4000.0, 2, "box2d3");
+    sbtest::Run joint(chain.s, "distance_joint", 2.0, 4000.0, 2, "box2d3", {}, 2000);
     EXPECT_EQ(joint.r.status, SB_RUN_FAILED);
     EXPECT_NE(std::string(joint.r.detail).find("box2d3: Box2D's check b2IsValidVec2( v ) failed in a step of 2 s"),
               std::string::npos)

@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -94,21 +95,29 @@ TEST_F(Cli, SamplesZeroAndOutFile)
     EXPECT_EQ(leftovers("result.json").size(), 0u);  // no temporary file left
 }
 
-TEST_F(Cli, DivergedRunEndsCleanlyAtTheExactStep)
+TEST_F(Cli, UnstableRunEndsCleanlyAtTheExactStep)
 {
     // RK4 on the stiff chain at dt = 0.01: h w ~ 450 for the 1e8 N/m link.
+    // No closed form: it is unstable when a particle leaves 10 x the
+    // scene's free-flight size (the 0.9 m chain, hung at rest) from its
+    // start, long before the state overflows; the step is the first one.
     const Result r = run({"simulate", kScenes + "stiff_chain.json", "--method", "rk4", "--dt", "0.01"});
     ASSERT_EQ(r.status, 0) << r.err;
     json_t *j = parse(r.out);
     ASSERT_NE(j, nullptr);
-    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "diverged");
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "unstable");
     const long long taken = json_integer_value(json_object_get(j, "steps_taken"));
     EXPECT_GT(taken, 0);
     EXPECT_LT(taken, 200);
-    char expect[128];
-    std::snprintf(expect, sizeof expect, "state became non-finite at step %lld (t = %.9g s)", taken,
-                  (double)taken * 0.01);
-    EXPECT_STREQ(json_string_value(json_object_get(j, "status_detail")), expect);
+    const std::string detail = json_string_value(json_object_get(j, "status_detail"));
+    char tail[128];
+    std::snprintf(tail, sizeof tail, " m), at step %lld (t = %.9g s)", taken, (double)taken * 0.01);
+    EXPECT_EQ(detail.rfind("particle ", 0), 0u) << detail;
+    // the free-flight size: the 0.9 m horizontal chain and its free fall over
+    // the scene's 2 s, g t^2 / 2 = 19.62 m: the diagonal, 19.6 m
+    EXPECT_NE(detail.find(" m from its start, beyond 10 x the scene's free-flight size (19.6"), std::string::npos)
+        << detail;
+    EXPECT_EQ(detail.substr(detail.size() - std::strlen(tail)), tail) << detail;
     json_t *samples = json_object_get(j, "samples");
     ASSERT_GE(json_array_size(samples), 1u);  // the samples before it are kept
     for (size_t s = 0; s < json_array_size(samples); ++s)
@@ -278,7 +287,7 @@ TEST_F(Cli, ImplicitMethodsReportCountersAndTheStiffChainVerdicts)
     ASSERT_EQ(r.status, 0) << r.err;
     j = parse(r.out);
     ASSERT_NE(j, nullptr);
-    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "diverged");
+    EXPECT_STREQ(json_string_value(json_object_get(j, "status")), "unstable");  // far past rk4's 6.3e-5 s limit
     json_decref(j);
 }
 

@@ -1,7 +1,8 @@
 // stepbench compare: the Mann–Whitney interval against its closed forms,
 // and the command on synthetic results whose answer is known (equal,
 // clearly slower, noise only, status flips, other machines), bad input,
-// and a CI-style gate on two real runs of a suite.
+// a CI-style gate on two real runs of a suite, and A/B runs (run
+// --baseline, compare --ab).
 #include "cli_support.h"
 
 #include <cmath>
@@ -324,3 +325,132 @@ TEST_F(Cli, CompareGatesACiStyleCheckOnTwoRealRuns)
     EXPECT_TRUE(seen);
     json_decref(j);
 }
+
+namespace {
+
+// The records of a results file, in file order: (id, engine, max_pos).
+struct Row {
+    std::string id, engine;
+    double max_pos;
+};
+std::vector<Row> rows_of(const fs::path &results)
+{
+    std::vector<Row> out;
+    std::istringstream in(slurp(results));
+    std::string line;
+    while (std::getline(in, line)) {
+        json_error_t e;
+        json_t *j = json_loads(line.c_str(), 0, &e);
+        if (j && json_object_get(j, "case"))
+            out.push_back({json_string_value(json_object_get(j, "case")), json_string_value(json_object_get(j, "engine")),
+                           json_number_value(json_object_get(j, "max_pos"))});
+        json_decref(j);
+    }
+    return out;
+}
+
+// A plugin directory holding only the build's core, as another build's would.
+fs::path baseline_dir(const fs::path &dir)
+{
+    const fs::path base = dir / "base_plugins";
+    fs::create_directories(base);
+    fs::copy_file(fs::path(STEPBENCH_PLUGIN_DIR) / "sb_engine_core.so", base / "sb_engine_core.so");
+    return base;
+}
+
+const char *const ab_suite = R"({"name": "ab", "groups": [
+    {"kind": "accuracy", "scenes": ["spring_oscillator"], "engines": {"core": ["rk4", "symplectic_euler"]},
+     "dt": [0.01, 0.005], "repeats": 3}]})";
+
+}  // namespace
+
+TEST_F(Cli, AnABRunTimesEveryCaseBesideItsBaselineTwin)
+{
+    const std::string suite = write_scene("ab.json", ab_suite);
+    const fs::path out = dir / "ab.jsonl";
+    Result r = run({"run", suite, "--out", out.string(), "--baseline", baseline_dir(dir).string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<Row> rows = rows_of(out);
+    // 4 cases and their 4 twins, each twin right after its case (one timing
+    // set per dt: rk4, rk4@base, symplectic_euler, symplectic_euler@base)
+    ASSERT_EQ(rows.size(), 8u);
+    for (size_t k = 0; k < rows.size(); k += 2) {
+        EXPECT_EQ(rows[k].engine, "core") << rows[k].id;
+        EXPECT_EQ(rows[k + 1].engine, "core@base") << rows[k + 1].id;
+        std::string twin = rows[k].id;
+        twin.replace(twin.find("|core|"), 6, "|core@base|");
+        EXPECT_EQ(rows[k + 1].id, twin);
+        EXPECT_EQ(rows[k].max_pos, rows[k + 1].max_pos) << rows[k].id;  // the same build: the same answer
+    }
+    r = run({"compare", "--ab", out.string(), "--json"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    json_error_t e;
+    json_t *j = json_loads(r.out.c_str(), 0, &e);
+    ASSERT_NE(j, nullptr) << r.out;
+    json_t *summary = json_object_get(j, "summary");
+    EXPECT_EQ(json_integer_value(json_object_get(summary, "timed")), 4);
+    EXPECT_EQ(json_integer_value(json_object_get(summary, "status_changes")), 0);
+    EXPECT_EQ(json_integer_value(json_object_get(summary, "error_changes")), 0);
+    EXPECT_EQ(json_integer_value(json_object_get(summary, "only_old")), 0);
+    EXPECT_EQ(json_integer_value(json_object_get(summary, "only_new")), 0);
+    EXPECT_STREQ(json_string_value(json_object_get(j, "machine_differences")), "");
+    EXPECT_STREQ(json_string_value(json_object_get(json_array_get(json_object_get(j, "cases"), 0), "case")),
+                 "accuracy|spring_oscillator|core|rk4|dt=0.01");
+    json_decref(j);
+    // --engines core keeps the twins
+    r = run({"run", suite, "--out", (dir / "list.txt").string(), "--baseline", baseline_dir(dir / "b2").string(),
+             "--engines", "core", "--list"});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8) << r.out;
+}
+
+TEST_F(Cli, TheSlowedCoreStepsExactlyAsTheCore)
+{
+    // The A/B check's 20 %-slower core (tests/broken_plugins/slowed_core.c)
+    // must change the time and nothing else: against the real core as its
+    // baseline every case has the same status and the same error.
+    const std::string suite = write_scene("ab.json", ab_suite);
+    const fs::path out = dir / "ab.jsonl";
+    const Result r = run({"run", suite, "--out", out.string(), "--plugin-dir",
+                          std::string(STEPBENCH_TEST_PLUGIN_DIR) + "/slowed", "--baseline", STEPBENCH_PLUGIN_DIR});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<Row> rows = rows_of(out);
+    ASSERT_EQ(rows.size(), 8u);
+    for (size_t k = 0; k < rows.size(); k += 2)
+        EXPECT_EQ(rows[k].max_pos, rows[k + 1].max_pos) << rows[k].id;
+    const Result c = run({"compare", "--ab", out.string(), "--fail-on-status-change"});
+    EXPECT_EQ(c.status, 0) << c.err;
+    EXPECT_NE(c.out.find("0 status changes; 0 error changes; 0 cases only in OLD, 0 only in NEW."), std::string::npos)
+        << c.out;
+}
+
+TEST_F(Cli, ABRunsRefuseWhatIsNotABaseline)
+{
+    const std::string suite = write_scene("ab.json", ab_suite);
+    const fs::path out = dir / "ab.jsonl", empty = dir / "empty";
+    fs::create_directories(empty);
+    const std::string plain = write_scene("plain.jsonl", results({base}));
+    struct Expect {
+        std::vector<std::string> args;
+        int status;
+        std::string err;
+    };
+    const std::vector<Expect> cases = {
+        {{"run", suite, "--out", out.string(), "--baseline", (dir / "nope").string()}, 1,
+         "stepbench: --baseline " + (dir / "nope").string() + ": not a directory of plugins that can be read\n"},
+        {{"run", suite, "--out", out.string(), "--baseline", empty.string()}, 1,
+         "stepbench: --baseline " + empty.string() + ": no plugin there could be loaded\n"},
+        {{"compare", "--ab", plain}, 1,
+         "stepbench: " + plain + ": no case of an engine named NAME@base: not an A/B run (stepbench run --baseline)\n"},
+        {{"compare", "--ab", plain, plain}, 2,
+         "stepbench compare: --ab takes one results file (its NAME@base cases are the old), got two (see stepbench "
+         "compare --help)\n"},
+    };
+    for (const Expect &x : cases) {
+        const Result r = run(x.args);
+        EXPECT_EQ(r.status, x.status) << x.args[0] << " " << x.args.back();
+        EXPECT_EQ(r.err, x.err);
+        EXPECT_FALSE(fs::exists(out));
+    }
+}
+

@@ -243,7 +243,15 @@ TEST(Engines, EveryShippedSceneRunsOrIsSkippedWithAReason)
                     EXPECT_NE(std::string(run.r.detail), "") << what;  // always with its reason
                     continue;
                 }
-                // stiff_chain diverges for explicit methods only after more steps
+                // dt = 1e-3 is 22 times stiff_chain's explicit limit (4.5e-5 s):
+                // those runs leave 10 x its free-flight size within the ten
+                // steps (it has no closed form) and must say where
+                if (std::string(name) == "stiff_chain" && run.r.status == SB_RUN_UNSTABLE) {
+                    EXPECT_NE(std::string(run.r.detail).find("from its start, beyond 10 x the scene's free-flight size"),
+                              std::string::npos)
+                        << what << ": " << run.r.detail;
+                    continue;
+                }
                 EXPECT_EQ(run.r.status, SB_RUN_OK) << what << ": " << run.r.detail;
                 EXPECT_EQ(run.r.steps_taken, 10) << what;
                 EXPECT_EQ(run.r.sample_count, 2u) << what;

@@ -334,10 +334,15 @@ TEST(Implicit, StiffChainStaysBoundedWhereExplicitMethodsDiverge)
                 EXPECT_LT(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), bound) << method;
             }
     }
+    // the explicit ones leave that bound within a few steps (and would go
+    // on to overflow): unstable, with the particle and the step
     for (const char *method : {"rk4", "symplectic_euler"}) {
         sbtest::Run run(scene.s, method, 0.01);
-        EXPECT_EQ(run.r.status, SB_RUN_DIVERGED) << method;
-        EXPECT_NE(std::string(run.r.detail).find("state became non-finite at step"), std::string::npos);
+        EXPECT_EQ(run.r.status, SB_RUN_UNSTABLE) << method;
+        EXPECT_NEAR(run.r.bound_size, std::hypot(0.9, 0.5 * 9.81 * 2.0 * 2.0), 1e-9);  // the chain and its 2 s fall
+        EXPECT_NE(std::string(run.r.detail).find("from its start, beyond 10 x the scene's free-flight size (19.6 m), at step"),
+                  std::string::npos)
+            << run.r.detail;
     }
 }
 

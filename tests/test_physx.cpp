@@ -153,10 +153,12 @@ TEST(Physx, SkipsWhatItCannotExpressAndRefusesBadOptions)
 TEST(Physx, ADivergingRunEndsAsAFailedStep)
 {
     // Far past its stable step the float state overflows: the run ends at
-    // that step with the reason, never with a crash.
+    // that step with the reason, never with a crash. (The harness's bound,
+    // checked every 256 steps, would call it unstable first: it checks
+    // only at the end here, so the plugin's own check is what is tested.)
     sbtest::Scene chain("chain");
     for (const char *method : {"forces", "distance_joint"}) {
-        sbtest::Run run(chain.s, method, 2.0, 4000.0, 2, "physx");
+        sbtest::Run run(chain.s, method, 2.0, 4000.0, 2, "physx", {}, 2000);
         EXPECT_EQ(run.r.status, SB_RUN_FAILED) << method;
         EXPECT_NE(std::string(run.r.detail).find("physx: the state left float's range after a step of 2 s"),
                   std::string::npos)

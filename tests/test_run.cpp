@@ -265,6 +265,42 @@ TEST_F(Cli, AGrowthThatANonlinearityCapsIsNotCalledStable)
         json_decref(kv.second);
 }
 
+TEST_F(Cli, ASlowGrowthPastTheLimitIsCaughtByItsRate)
+{
+    // Forward Euler on damped_oscillator (w = 10, zeta = 0.1): its damped
+    // limit is 2 zeta / w = 0.02 s, and at (1 + eps) times it the growth a
+    // step is only about 2 zeta^2 eps (4e-4 at eps = 2 %): the radial
+    // spring caps the oscillation after a two-fold growth, long before a
+    // million-fold, so the million-fold test alone read 1.305 x the theory.
+    // The growth-rate test (perturbation.h) brings every explicit method
+    // within 3 %, and the record carries the rates it judged by.
+    const fs::path suite = dir / "rate.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "rate", "groups": [{"kind": "stability", "scenes": ["damped_oscillator"],
+        "engines": {"core": ["euler", "midpoint", "rk4"]}, "dt_max": 1}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    for (const char *m : {"euler", "midpoint", "rk4"}) {
+        json_t *c = by_id[std::string("stability|damped_oscillator|core|") + m + "|max=1"];
+        ASSERT_NE(c, nullptr) << m;
+        const double limit = json_number_value(json_object_get(c, "limit_dt"));
+        const double theory = json_number_value(json_object_get(c, "theory_dt"));
+        EXPECT_NEAR(limit / theory, 1.0, 0.03) << m << ": " << limit << " vs " << theory;  // the issue's goal
+        // accepted: a growth over the run's last two thirds below 1.5 x, i.e.
+        // at most ln(1.5) over the 1333 steps between the thirds' centres
+        const double at_limit = json_number_value(json_object_get(c, "growth_per_step"));
+        EXPECT_LE(at_limit, std::exp(std::log(1.5) / 1333.0)) << m;
+        EXPECT_TRUE(json_is_number(json_object_get(c, "own_growth_per_step"))) << m;
+    }
+    // forward Euler just past its limit: growing, but by under 1 % a step
+    const double past = json_number_value(json_object_get(
+        by_id["stability|damped_oscillator|core|euler|max=1"], "unbounded_growth_per_step"));
+    EXPECT_GT(past, 1.0);
+    EXPECT_LT(past, 1.01);
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}
+
 // A stiffness sweep on the undamped-theory oscillator: every spring gets
 // each k, the measured limit follows 2/omega = 2 sqrt(m/k) (so a 100-fold
 // k is a 10-fold smaller dt), and the theory the harness reports is that
@@ -429,6 +465,36 @@ TEST_F(Cli, ExtremeCasesRecordEveryOutcome)
     }
     EXPECT_GT(json_number_value(json_object_get(by_id["extreme|extreme_offset_2d|box2d|forces|dt=0.001"], "max_pos")),
               1e-2);
+    for (auto &kv : by_id)
+        json_decref(kv.second);
+}
+
+TEST_F(Cli, AParticleThrownAwayIsUnstableEvenWithoutAReference)
+{
+    // The runaway plugin keeps every particle at its start but throws the
+    // last one to x = 1e20 m at step 10: finite throughout, on a scene with
+    // no closed form. Every kind judges it by the same bound: 10 x the
+    // scene's free-flight size (here the 0.1 m rest length: nothing moves
+    // in free flight without gravity or velocity) from the start.
+    const fs::path suite = dir / "runaway.json", out = dir / "out.jsonl";
+    std::ofstream(suite) << R"({"name": "x", "groups": [
+        {"kind": "extreme", "scenes": ["extreme_coincident_ends"], "engines": {"runaway": ["only"]},
+         "dt": [0.01], "shows": "one particle thrown away"},
+        {"kind": "accuracy", "scenes": ["extreme_coincident_ends"], "engines": {"runaway": ["only"]}, "dt": [0.01]}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string(), "--plugin", plugin("runaway")});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    for (const char *id : {"extreme|extreme_coincident_ends|runaway|only|dt=0.01",
+                           "accuracy|extreme_coincident_ends|runaway|only|dt=0.01"}) {
+        ASSERT_NE(by_id[id], nullptr) << id;
+        EXPECT_EQ(std::string(json_string_value(json_object_get(by_id[id], "status"))), "unstable") << id;
+        EXPECT_EQ(std::string(json_string_value(json_object_get(by_id[id], "status_detail"))),
+                  "particle 1 is 1e+20 m from its start, beyond 10 x the scene's free-flight size (0.1 m), "
+                  "at step 10 (t = 0.1 s)")
+            << id;
+    }
+    EXPECT_EQ(json_number_value(json_object_get(by_id["extreme|extreme_coincident_ends|runaway|only|dt=0.01"], "bound")),
+              1.0);
     for (auto &kv : by_id)
         json_decref(kv.second);
 }

@@ -85,6 +85,24 @@ TEST(Stability, OscillatorLimits)
     sb_scene_free(&scene);
 }
 
+// A scene without a closed form is bounded by 10 x its free-flight size
+// from the start (simulate.h): the extent of x0 + v0 t + g t^2 / 2 over the
+// duration. Thrown at (10, 10) m/s under g = 9.81 for 2 s, a particle
+// covers x in [0, 20] and y in [0, 100/(2 g)] (from its start to the apex
+// at t = 10/g; it lands at y = 0.38), so the size is the diagonal of that
+// box; a pinned particle adds only its spot.
+TEST(Stability, FreeFlightSizeIsTheExtentOfTheThrow)
+{
+    const std::string json = R"({"duration": 2, "dim": 2, "gravity": [0, -9.81],
+        "particles": [{"x": [0, 0], "v": [10, 10]}, {"x": [0, 0], "fixed": true}]})";
+    sbtest::Parsed p(json);
+    ASSERT_EQ(p.error, "");
+    const double g = 9.81, apex = 100.0 / (2.0 * g);
+    EXPECT_NEAR(sb_free_flight_size(&p.s, 2.0), std::hypot(20.0, apex), 1e-12);
+    // over the first second it has not reached the apex (t = 1.019 s)
+    EXPECT_NEAR(sb_free_flight_size(&p.s, 1.0), std::hypot(10.0, 10.0 - 0.5 * g), 1e-12);
+}
+
 // The harness's theory needs omega_max = sqrt(largest eigenvalue of M^-1 K).
 // Closed forms: a mass on a pinned spring, sqrt(k/m); two free masses m1,
 // m2 on one spring, sqrt(k (1/m1 + 1/m2)) (the reduced mass); a pinned chain

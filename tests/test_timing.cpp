@@ -111,10 +111,13 @@ TEST(Timing, ASetRunsItsRepeatsRoundRobinAfterEveryWarmUp)
     FILE *out = open_memstream(&text, &length);
     ASSERT_EQ(sb_run_case_set(set, 3, &sbtest::host(), out), 0);
     std::fclose(out);
+    // rounds alternate their order (A B, B A, ...), so a drift steady over
+    // a round falls on neighbours alike
     const std::vector<std::string> expected = {
         "begin A",  "begin short", "begin B",                     // every warm-up first
-        "repeat A", "repeat short", "repeat B",                   // repeat 1 of each
-        "repeat A", "repeat B", "repeat A", "repeat B",           // "short" is done after one
+        "repeat A", "repeat short", "repeat B",                   // repeat 1 of each, forwards
+        "repeat B", "repeat A",                                   // repeat 2 backwards; "short" did one
+        "repeat A", "repeat B",                                   // repeat 3 forwards again
         "end A",    "end short",    "end B"};                     // records in the order given
     EXPECT_EQ(calls, expected);
     const std::string lines = text;

@@ -1,6 +1,7 @@
-/* stepbench compare OLD.jsonl NEW.jsonl — what changed between two runs of
- * a suite: time ratios with intervals, status and error changes, and exit
- * statuses a CI job gates on (compare.h does the comparing). */
+/* stepbench compare OLD.jsonl NEW.jsonl (or --ab AB.jsonl, the two builds
+ * of one A/B run) — what changed between two runs of a suite: time ratios
+ * with intervals, status and error changes, and exit statuses a CI job
+ * gates on (compare.h does the comparing). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -223,11 +224,14 @@ static void write_json(FILE *out, const sb_comparison *c)
 int sb_cmd_compare(int argc, char **argv)
 {
     const char *old_path = NULL, *new_path = NULL, *out_path = NULL;
-    int as_json = 0, fail_on_status = 0;
+    int as_json = 0, fail_on_status = 0, ab = 0;
     double fail_on_slower = 0.0, level = 0.95;
     const sb_cli_opt opts[] = {
         {.name = "OLD.jsonl", .kind = SB_CLI_STRING, .dest = &old_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
-        {.name = "NEW.jsonl", .kind = SB_CLI_STRING, .dest = &new_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
+        {.name = "NEW.jsonl", .kind = SB_CLI_STRING, .dest = &new_path, .flags = SB_CLI_OPERAND},
+        {.name = "--ab", .kind = SB_CLI_FLAG, .dest = &ab,
+         .help = "one results file of an A/B run (stepbench run --baseline):\n"
+                 "every case of NAME@base is OLD, its twin on NAME is NEW"},
         {.name = "--json", .kind = SB_CLI_FLAG, .dest = &as_json, .help = "JSON instead of Markdown"},
         SB_CLI_OUT_OPTION(&out_path),
         {.name = "--fail-on-slower", .kind = SB_CLI_CUSTOM, .dest = &fail_on_slower, .value = "R",
@@ -247,21 +251,42 @@ int sb_cmd_compare(int argc, char **argv)
         "interval from the repeats, every status change (ok -> unstable, a new\n"
         "skip, a changed stability limit, a missing case), every error change,\n"
         "and a summary with the geometric-mean time ratio. Runs on different\n"
-        "machines are compared with a warning naming the fields that differ.\n",
+        "machines are compared with a warning naming the fields that differ.\n"
+        "With --ab the one file of an A/B run is both: the baseline build's\n"
+        "cases (NAME@base) against the current build's, timed in the same run.\n",
         opts,
         "Exit status: 0; 3 when a --fail-on-* gate fails (the reason on stderr);\n"
         "1 when a file cannot be read; 2 for a bad command line.\n"};
     const int parsed = sb_cli_parse(&command, argc, argv);
     if (parsed != SB_CLI_RUN)
         return parsed;
+    if (ab && new_path)
+        return sb_cli_usage("compare", "--ab takes one results file (its NAME@base cases are the old), got two");
+    if (!ab && !new_path)
+        return sb_cli_usage("compare", "missing NEW.jsonl");
     char err[1024];
     sb_results old_results, new_results;
-    if (sb_results_load(old_path, &old_results, err, sizeof err) != 0)
-        return sb_cli_fail("%s", err);
-    if (sb_results_load(new_path, &new_results, err, sizeof err) != 0) {
-        sb_results_free(&old_results);
-        return sb_cli_fail("%s", err);
+    if (ab) {
+        sb_results all;
+        if (sb_results_load(old_path, &all, err, sizeof err) != 0)
+            return sb_cli_fail("%s", err);
+        const int split = sb_results_split_baseline(&all, SB_BASELINE_SUFFIX, &old_results, &new_results, err,
+                                                    sizeof err);
+        sb_results_free(&all);
+        if (split != 0)
+            return sb_cli_fail("%s: %s", old_path, err);
+    } else {
+        if (sb_results_load(old_path, &old_results, err, sizeof err) != 0)
+            return sb_cli_fail("%s", err);
+        if (sb_results_load(new_path, &new_results, err, sizeof err) != 0) {
+            sb_results_free(&old_results);
+            return sb_cli_fail("%s", err);
+        }
     }
+    /* what the Markdown names OLD and NEW by */
+    char old_label[1100], new_label[1100];
+    snprintf(old_label, sizeof old_label, ab ? "%s (engines NAME@base)" : "%s", old_path);
+    snprintf(new_label, sizeof new_label, ab ? "%s (engines NAME)" : "%s", ab ? old_path : new_path);
     sb_comparison c;
     int status = SB_EXIT_OK;
     if (sb_compare(&old_results, &new_results, level, &c) != 0) {
@@ -277,7 +302,7 @@ int sb_cmd_compare(int argc, char **argv)
             if (as_json)
                 write_json(out, &c);
             else
-                write_markdown(out, &c, &old_results, &new_results, old_path, new_path);
+                write_markdown(out, &c, &old_results, &new_results, old_label, new_label);
             if (out_path && sb_atomic_commit(&af, err, sizeof err) != 0)
                 status = sb_cli_fail("%s", err);
         }

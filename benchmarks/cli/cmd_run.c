@@ -83,9 +83,18 @@ static int parse_shard(const char *value, void *dest, char *message, size_t mess
     return 0;
 }
 
+/* --engines a,b: a baseline twin (a@base) goes with its engine. */
+static int engine_wanted(const char *engines, const char *engine)
+{
+    char own[64];
+    const char *suffix = strstr(engine, SB_BASELINE_SUFFIX);
+    snprintf(own, sizeof own, "%.*s", suffix ? (int)(suffix - engine) : (int)strlen(engine), engine);
+    return sb_name_in_list(engines, engine) || sb_name_in_list(engines, own);
+}
+
 int sb_cmd_run(int argc, char **argv)
 {
-    const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL, *references = NULL;
+    const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL, *references = NULL, *baseline = NULL;
     int resume = 0, list = 0;
     long long timeout = 600, shard[2] = {1, 1}, jobs = 1;
     sb_cli_plugins plugins = {0};
@@ -106,6 +115,11 @@ int sb_cmd_run(int argc, char **argv)
         {.name = "--references", .kind = SB_CLI_STRING, .dest = &references, .value = "DIR",
          .help = "cache of converged rk4 references, one file per scene\n"
                  "content hash (default: references/ beside FILE)"},
+        {.name = "--baseline", .kind = SB_CLI_STRING, .dest = &baseline, .value = "DIR",
+         .help = "also load the plugins of DIR (another build's plugin\n"
+                 "directory), each engine NAME as NAME@base, and run every\n"
+                 "case on both, the two side by side in one timing set (A/B;\n"
+                 "stepbench compare --ab pairs them)"},
         SB_CLI_PLUGIN_OPTIONS(&plugins),
         {0}};
     const sb_cli_command command = {
@@ -141,6 +155,20 @@ int sb_cmd_run(int argc, char **argv)
     sb_host host = {0};
     sb_cli_load_plugins(&plugins, &host);
     char err[1024];
+    if (baseline) {
+        const size_t before = host.count;
+        if (sb_host_load_dir_renamed(&host, baseline, SB_BASELINE_SUFFIX) != 0) {
+            sb_host_close(&host);
+            return sb_cli_fail("--baseline %s: not a directory of plugins that can be read", baseline);
+        }
+        size_t accepted = 0;
+        for (size_t i = before; i < host.count; ++i)
+            accepted += host.engines[i].ok;
+        if (!accepted) {
+            sb_host_close(&host);
+            return sb_cli_fail("--baseline %s: no plugin there could be loaded", baseline);
+        }
+    }
     sb_suite suite;
     if (sb_suite_load(suite_path, &host, sb_cli_scenes_dir(), &suite, err, sizeof err) != 0) {
         sb_host_close(&host);
@@ -154,7 +182,7 @@ int sb_cmd_run(int argc, char **argv)
         read_done(out_path, &done, &done_count, &has_machine);
     size_t *todo = malloc(sizeof(size_t) * (suite.count + 1)), todo_count = 0, skipped_done = 0;
     for (size_t k = 0; k < suite.count; ++k) {
-        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !sb_name_in_list(engines, suite.cases[k].engine))
+        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !engine_wanted(engines, suite.cases[k].engine))
             continue;
         int already = 0;
         for (size_t d = 0; d < done_count && !already; ++d)

@@ -9,53 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "converged_reference.h"
-#include "reference_check.h"
+#include "case_converged.h"
 #include "simulate.h"
 #include "stepbench/scene.h"
-
-/* Errors of an accuracy case on a scene without a closed form, against the
- * converged rk4 table (converged_reference.h); `reference` says which, or
- * why there is none. */
-typedef struct converged_errors {
-    int ok;
-    char reference[384];
-    char check[320];  /* the reference checked by Simbody (reference_check.h) */
-    double max_pos, rms_pos, scene_size;
-    size_t times;
-} converged_errors;
-
-static converged_errors measure_converged(const sb_host *host, const sb_engine *e, const char *method,
-                                          const sb_option *options, size_t option_count, const sb_scene *s, double dt)
-{
-    converged_errors out = {0};
-    const sb_loaded_engine *core = sb_host_find(host, "core");
-    sb_converged_reference ref;
-    char err[320];
-    if (s->reference == SB_REFERENCE_NONE) {
-        snprintf(out.reference, sizeof out.reference, "none: the scene turns references off");
-        return out;
-    }
-    if (sb_converged_reference_get(core ? &core->engine : NULL, s, sb_case_reference_cache(), &ref, err, sizeof err) != 0) {
-        snprintf(out.reference, sizeof out.reference, "none: %s", err);
-        return out;
-    }
-    if (sb_converged_reference_compare(&ref, &core->engine, e, method, options, option_count, s, dt, &out.max_pos, &out.rms_pos,
-                                       &out.times, err, sizeof err) != 0) {
-        snprintf(out.reference, sizeof out.reference, "none: %s", err);
-    } else {
-        out.ok = 1;
-        out.scene_size = sb_converged_reference_size(&ref, s);
-        sb_converged_reference_describe(&ref, out.reference, sizeof out.reference);
-        const sb_loaded_engine *checker = sb_host_find(host, SB_REFERENCE_CHECK_ENGINE);
-        sb_reference_check check;
-        sb_reference_check_get(&ref, &core->engine, checker ? &checker->engine : NULL, s, sb_case_reference_cache(),
-                               &check);
-        snprintf(out.check, sizeof out.check, "%s", check.text);
-    }
-    sb_converged_reference_free(&ref);
-    return out;
-}
 
 /* Energy against time for a conservative scene: one more run, untimed,
  * sampled at 41 points, (E(t) - E0) / |E0| at each — the report's energy
@@ -175,15 +131,11 @@ static void accuracy_end(void *state, const sb_case_context *cx)
         sb_case_status(j, "failed", a ? a->err : "out of memory");
     } else {
         sb_run_result *r = &a->r;
-        converged_errors ce = {0};
+        sb_case_converged ce = {0};
         if (!r->has_reference && r->status == SB_RUN_OK)
-            ce = measure_converged(cx->host, e, c->method, a->options, a->option_count, s, dt);
-        if (ce.ok && !(ce.max_pos <= 10.0 * ce.scene_size)) {
-            /* the bound of DESIGN.md §6, as sb_simulate applies it to closed forms */
-            char detail[256];
-            snprintf(detail, sizeof detail,
-                     "position error %.3g m exceeds 10 x the scene size (%.3g m) of the converged reference",
-                     ce.max_pos, ce.scene_size);
+            ce = sb_case_converged_errors(cx->host, e, c->method, a->options, a->option_count, s, dt);
+        char detail[256];
+        if (sb_case_converged_unstable(&ce, detail, sizeof detail)) {
             sb_case_status(j, "unstable", detail);
         } else {
             sb_case_status(j, sb_run_status_name(r->status), r->detail);
@@ -218,19 +170,8 @@ static void accuracy_end(void *state, const sb_case_context *cx)
             else
                 sb_json_null(j);
         } else if (r->status == SB_RUN_OK) {
-            sb_json_key(j, "reference");
-            sb_json_string(j, ce.reference);
+            sb_case_converged_write(j, &ce);
             if (ce.ok) {
-                sb_json_key(j, "max_pos");
-                sb_json_number(j, ce.max_pos);
-                sb_json_key(j, "rms_pos");
-                sb_json_number(j, ce.rms_pos);
-                sb_json_key(j, "scene_size");
-                sb_json_number(j, ce.scene_size);
-                sb_json_key(j, "reference_times");
-                sb_json_integer(j, (long long)ce.times);
-                sb_json_key(j, "reference_check");
-                sb_json_string(j, ce.check);
                 sb_json_key(j, "energy_drift");
                 if (r->has_energy)
                     sb_json_number(j, r->energy_drift);

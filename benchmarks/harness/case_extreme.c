@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "converged_reference.h"
+#include "case_converged.h"
 #include "simulate.h"
 #include "stepbench/scene_load.h"
 
@@ -24,8 +24,12 @@ static double max_displacement(const sb_run_result *r, const sb_scene *s)
 }
 
 /* One run of a stiff or extreme case, whatever comes of it: ok with its
- * error, diverged or unstable at a step, rejected (the engine or the
- * harness refuses the case) with the reason, or a step that failed. */
+ * error (against the closed form, else the converged rk4 reference where
+ * one can be had, else "none" and why), diverged or unstable at a step —
+ * the one bound of DESIGN.md §6 for every kind: 10 x the scene size from
+ * the closed form or the converged reference, else 10 x the free-flight
+ * size from the start (simulate.h) — rejected (the engine or the harness
+ * refuses the case) with the reason, or a step that failed. */
 static void run_extreme(const sb_case_context *cx)
 {
     sb_json *j = cx->j;
@@ -52,7 +56,14 @@ static void run_extreme(const sb_case_context *cx)
         sb_run_result_free(&r);
         return;
     }
-    sb_case_status(j, sb_run_status_name(r.status), r.detail);
+    sb_case_converged ce = {0};
+    if (!r.has_reference && r.status == SB_RUN_OK)
+        ce = sb_case_converged_errors(cx->host, e, c->method, options, cfg.option_count, s, dt);
+    char detail[256];
+    if (sb_case_converged_unstable(&ce, detail, sizeof detail))
+        sb_case_status(j, "unstable", detail);
+    else
+        sb_case_status(j, sb_run_status_name(r.status), r.detail);
     sb_json_key(j, "dt");
     sb_json_number(j, dt);
     sb_json_key(j, "steps");
@@ -61,12 +72,18 @@ static void run_extreme(const sb_case_context *cx)
     sb_json_integer(j, (long long)r.steps_taken);
     sb_json_key(j, "wall_ns");
     sb_json_integer(j, (long long)r.wall_ns);
-    sb_json_key(j, "reference");
-    sb_json_string(j, r.reference);
-    if (r.has_reference && r.status == SB_RUN_OK) {
-        sb_json_key(j, "max_pos");
-        sb_json_number(j, r.max_pos);
+    if (!r.has_reference && r.status == SB_RUN_OK) {
+        sb_case_converged_write(j, &ce);
+    } else {
+        sb_json_key(j, "reference");
+        sb_json_string(j, r.reference);
+        if (r.has_reference && r.status == SB_RUN_OK) {
+            sb_json_key(j, "max_pos");
+            sb_json_number(j, r.max_pos);
+        }
     }
+    sb_json_key(j, "bound");  /* m: beyond it the run is unstable */
+    sb_json_number(j, 10.0 * r.bound_size);
     sb_json_key(j, "max_displacement");
     sb_json_number(j, max_displacement(&r, s));
     if (r.sample_count > 0) {
@@ -82,7 +99,7 @@ static void run_extreme(const sb_case_context *cx)
             sb_json_number(j, x[d]);
         sb_json_end_array(j);
     }
-    const double max_pos = r.has_reference && r.status == SB_RUN_OK ? r.max_pos : -1.0;
+    const double max_pos = r.has_reference && r.status == SB_RUN_OK ? r.max_pos : ce.ok ? ce.max_pos : -1.0;
     sb_run_result_free(&r);
     if (c->baseline[0]) {
         /* the same engine, method and dt on the ordinary scene: how many

@@ -132,14 +132,20 @@ int sb_run_case_set(const sb_case *const *cases, size_t count, const sb_host *ho
         return -1;
     for (size_t i = 0; i < count; ++i)
         slot_open(&slots[i], cases[i], host);
-    /* round-robin: repeat r of every case before repeat r + 1 of any */
-    for (int any = 1; any;) {
+    /* Round-robin: repeat r of every case before repeat r + 1 of any,
+     * forwards in even rounds and backwards in odd ones (A B, B A, ...),
+     * so a drift of the machine that is steady over a round falls on
+     * neighbours alike -- such as a case and its baseline twin, which the
+     * suite puts side by side. */
+    for (int any = 1, round = 0; any; ++round) {
         any = 0;
-        for (size_t i = 0; i < count; ++i)
+        for (size_t n = 0; n < count; ++n) {
+            const size_t i = round % 2 ? count - 1 - n : n;
             if (slots[i].active) {
                 slots[i].active = cases[i]->kind->timing->repeat(slots[i].timed);
                 any |= slots[i].active;
             }
+        }
     }
     for (size_t i = 0; i < count; ++i)
         slot_close(&slots[i], out);

@@ -10,6 +10,7 @@
 
 #include "converged_reference.h"
 #include "simulate.h"
+#include "perturbation.h"
 #include "stability_theory.h"
 #include "stepbench/reference.h"
 
@@ -53,35 +54,81 @@ typedef struct converged_bound {
     double bound;  /* 10 x the scene size of the table */
 } converged_bound;
 
-/* Samples a run keeps for the perturbation test (closed-form scenes; on a
- * converged table the table's times are used). */
-#define GROWTH_SAMPLES 41
-/* The perturbation, and how far it may grow: 1e-9 of the scene size on
- * every coordinate the motion can reach; a stable run keeps two such
- * neighbours within a few times that (the difference follows the linear
- * dynamics, which decay or oscillate), an unstable one multiplies it by
- * its growth per step until a nonlinearity caps both runs — then they are
- * O(the scene size) apart. 1e-3 of the scene size is a 1e6-fold growth. */
-#define PERTURBATION 1e-9
-#define GROWN 1e-3
+/* What the perturbation tests found at one trial dt. */
+typedef struct trial_growth {
+    int measured;       /* the run stayed inside the bound, so its perturbation was run */
+    double delta0;      /* m: the perturbation (a fraction of the scene size, by precision) */
+    sb_growth run, own; /* δ(t) of the case, and of the scene's exact dynamics */
+    int own_known;      /* own holds the scene's own growth */
+    int rate_tested;    /* the growth-rate test applied (the scene's own growth was small) */
+} trial_growth;
 
-/* A copy of the scene with every free particle moved by `delta` along the
- * axes its motion can reach (signs varying so no mode is missed); the
- * particles array is the copy's own. NULL when out of memory. */
-static sb_particle *perturbed_particles(const sb_scene *s, double delta)
+/* How the growth-rate test knows the scene's own growth (perturbation.h). */
+#define OWN_FROM_CLOSED_FORM NAN /* the closed form of the perturbed scene, over the whole run */
+#define NO_RATE_TEST INFINITY    /* the million-fold test alone */
+
+/* Runs the case from its start and from the perturbed start, sampled at
+ * the growth steps of its first `window` steps (perturbation.h), and judges
+ * δ(t): 1 stable, 0 not (million-fold, or growing beyond the scene's own),
+ * -1 the runs could not be made (why says so). `main` is the case's run
+ * when it was sampled at those steps already, else NULL and it is run
+ * here. own_rate: the scene's own G a second (the converged reference's
+ * rk4 run), OWN_FROM_CLOSED_FORM or NO_RATE_TEST. */
+static int growth_verdict(const sb_engine *e, const char *method, const sb_scene *s, const sb_run_config *cfg,
+                          const sb_run_result *main, double size, double own_rate, trial_growth *tg, char *why,
+                          size_t why_size)
 {
-    sb_particle *p = malloc(sizeof(sb_particle) * (s->particle_count + 1));
-    if (!p)
-        return NULL;
-    memcpy(p, s->particles, sizeof(sb_particle) * s->particle_count);
-    for (size_t i = 0; i < s->particle_count; ++i) {
-        if (p[i].fixed)
-            continue;
-        for (int d = 0; d < s->dim; ++d)
-            if (!sb_scene_axis_is_flat(s, d))
-                p[i].x[d] += delta * (0.5 + 0.5 * sin(1.0 + 3.0 * (double)i + (double)d));
+    char err[256];
+    sb_run_result mine = {0}, q;
+    if (!main) {
+        if (sb_simulate(e, method, s, cfg, &mine, err, sizeof err) != 0) {
+            snprintf(why, why_size, "%s", err);
+            return -1;
+        }
+        main = &mine;
     }
-    return p;
+    const int in_float = e->precision == SB_PRECISION_FLOAT;
+    const double delta0 = (in_float ? SB_PERTURBATION_FLOAT : SB_PERTURBATION) * size;
+    const double grown = (in_float ? SB_PERTURBATION_GROWN_FLOAT : SB_PERTURBATION_GROWN) * size;
+    sb_scene near = *s;
+    near.particles = sb_perturbed_particles(s, delta0);
+    int verdict = 1;
+    if (!near.particles) {
+        snprintf(why, why_size, "out of memory for the perturbed scene");
+        verdict = -1;
+    } else if (sb_simulate(e, method, &near, cfg, &q, err, sizeof err) != 0) {
+        snprintf(why, why_size, "%s", err);
+        verdict = -1;
+    } else {
+        tg->measured = 1;
+        tg->delta0 = delta0;
+        const int both = main->status == SB_RUN_OK && q.status == SB_RUN_OK && main->sample_count == q.sample_count;
+        tg->run = both ? sb_growth_of(main->x, q.x, q.sample_count, q.dof, s, cfg->sample_steps)
+                       : (sb_growth){INFINITY, INFINITY, 0.0, INFINITY};
+        if (isnan(own_rate)) {
+            tg->own_known = sb_growth_of_closed_form(s, &near, cfg->dt, cfg->sample_steps, cfg->sample_step_count,
+                                                     &tg->own) == 0;
+        } else if (isfinite(own_rate)) {
+            tg->own_known = 1;
+            tg->own = tg->run;
+            tg->own.growth = own_rate * tg->run.span_steps * cfg->dt;
+            tg->own.per_step = exp(own_rate * cfg->dt);
+        }
+        /* The rate test needs dynamics that keep a neighbour close: where
+         * the scene's own motion grows a perturbation (a chaotic swing),
+         * how much faster an inaccurate run's grows is no sign of
+         * instability, and the million-fold test decides alone. */
+        tg->rate_tested = tg->own_known && tg->own.growth <= SB_GROWTH_EXCESS;
+        const double own = tg->own.growth > 0.0 ? tg->own.growth : 0.0;
+        if (!(tg->run.apart <= grown) ||
+            (tg->rate_tested && !(tg->run.growth - own <= SB_GROWTH_EXCESS)))
+            verdict = 0;
+        sb_run_result_free(&q);
+    }
+    free(near.particles);
+    if (main == &mine)
+        sb_run_result_free(&mine);
+    return verdict;
 }
 
 /* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
@@ -89,30 +136,43 @@ static sb_particle *perturbed_particles(const sb_scene *s, double delta)
  * (an implicit solve not converging at a large dt) means the method cannot
  * take that step: not bounded, and the first such reason is kept in
  * step_failure so the record says the limit was set by it. A run that
- * stays inside the bound while a 1e-9 perturbation of it grows a
- * million-fold is not stable but capped: 0, and *capped says by how much
- * it grew (relative to the scene size). */
+ * stays inside the bound while a small perturbation of it grows (a
+ * million-fold, or faster than the scene's own, perturbation.h) is not
+ * stable but capped: 0, with the evidence in *tg. The perturbation is
+ * followed over the whole run where a closed form gives the scene's own
+ * growth at every time, else over the scene's duration, where the
+ * converged reference measured it. */
 static int bounded(const sb_engine *e, const char *method, const sb_scene *s, double dt, const converged_bound *cb,
-                   int growth_test, char *why, size_t why_size, char *step_failure, size_t step_failure_size,
-                   double *capped)
+                   int growth_test, double own_rate, char *why, size_t why_size, char *step_failure,
+                   size_t step_failure_size, trial_growth *tg)
 {
-    *capped = 0.0;
+    memset(tg, 0, sizeof *tg);
     const double steps = fmax(2000.0, ceil(s->duration / dt));
-    sb_run_config cfg = sb_run_config_default();
-    cfg.dt = dt;
-    cfg.duration = steps * dt;
-    cfg.samples = GROWTH_SAMPLES;
+    const double window = isnan(own_rate) ? steps : fmin(steps, fmax(1.0, floor(s->duration / dt + 1e-9)));
+    int64_t growth_steps[SB_GROWTH_SAMPLES];
+    sb_run_config bound_cfg = sb_run_config_default(), growth_cfg;
+    bound_cfg.dt = dt;
+    bound_cfg.duration = steps * dt;
+    growth_cfg = bound_cfg;
+    growth_cfg.duration = window * dt;
+    growth_cfg.sample_steps = growth_steps;
+    growth_cfg.sample_step_count = sb_growth_sample_steps((int64_t)window, growth_steps);
+    const int shared = window == steps && !cb->ref; /* the bound's run is the growth test's main run */
+    if (shared) {
+        bound_cfg.sample_steps = growth_steps;
+        bound_cfg.sample_step_count = growth_cfg.sample_step_count;
+    }
     /* against a converged table: the same run, sampled where it meets the
      * table (all within the scene's duration, so within this run) */
     sb_reference_times times;
     if (cb->ref) {
         sb_converged_reference_times(s, dt, &times);
-        cfg.sample_steps = times.steps;
-        cfg.sample_step_count = times.count;
+        bound_cfg.sample_steps = times.steps;
+        bound_cfg.sample_step_count = times.count;
     }
     sb_run_result r;
     char err[256];
-    if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0) {
+    if (sb_simulate(e, method, s, &bound_cfg, &r, err, sizeof err) != 0) {
         snprintf(why, why_size, "%s", err);
         return -1;
     }
@@ -136,30 +196,9 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
             verdict = max_pos <= cb->bound;
         }
     }
-    if (verdict == 1 && growth_test) {
-        /* the same run from a neighbouring start: does the difference grow? */
-        const double size = r.scene_size > 0.0 ? r.scene_size : 1.0;
-        sb_scene near = *s;
-        near.particles = perturbed_particles(s, PERTURBATION * size);
-        sb_run_result q;
-        if (!near.particles) {
-            snprintf(why, why_size, "out of memory for the perturbed scene");
-            verdict = -1;
-        } else if (sb_simulate(e, method, &near, &cfg, &q, err, sizeof err) != 0) {
-            snprintf(why, why_size, "%s", err);
-            verdict = -1;
-        } else {
-            double apart = q.status == SB_RUN_OK ? 0.0 : INFINITY;
-            for (size_t k = 0; k < r.sample_count && k < q.sample_count && isfinite(apart); ++k)
-                apart = fmax(apart, sb_max_particle_error(r.x + k * r.dof, q.x + k * q.dof, s->particle_count, s->dim));
-            if (!(apart <= GROWN * size)) {
-                *capped = apart / size;
-                verdict = 0;
-            }
-            sb_run_result_free(&q);
-        }
-        free(near.particles);
-    }
+    if (verdict == 1 && growth_test)
+        verdict = growth_verdict(e, method, s, &growth_cfg, shared ? &r : NULL,
+                                 r.scene_size > 0.0 ? r.scene_size : 1.0, own_rate, tg, why, why_size);
     sb_run_result_free(&r);
     return verdict;
 }
@@ -171,24 +210,52 @@ typedef struct search {
     const char *method;
     const sb_scene *s;
     const converged_bound *cb;
-    int growth_test;             /* the perturbation test applies to this scene */
+    int growth_test;             /* the perturbation tests apply to this scene */
+    double own_rate;             /* the scene's own growth G a second (NAN: from the closed form; INFINITY: none) */
     char why[512];               /* why a trial could not run */
     char step_failure[512];      /* the first step that failed, if any */
     double capped_dt;            /* the largest dt the bound alone accepted while its perturbation grew */
-    double capped_growth;        /* and how far it grew, relative to the scene size */
+    double capped_growth;        /* and how far it grew, relative to its start */
+    trial_growth last;           /* the perturbation tests of the last trial */
 } search;
+
+static search search_of(const sb_engine *e, const char *method, const sb_scene *s, const converged_bound *cb,
+                        int growth_test, double own_rate)
+{
+    search sr;
+    memset(&sr, 0, sizeof sr);
+    sr.e = e, sr.method = method, sr.s = s, sr.cb = cb, sr.growth_test = growth_test, sr.own_rate = own_rate;
+    return sr;
+}
 
 /* One trial at dt: bounded() of the case, the capped evidence kept. */
 static int try_dt(search *sr, double dt)
 {
-    double capped = 0.0;
-    const int b = bounded(sr->e, sr->method, sr->s, dt, sr->cb, sr->growth_test, sr->why, sizeof sr->why,
-                          sr->step_failure, sizeof sr->step_failure, &capped);
-    if (capped > 0.0 && dt > sr->capped_dt) {
+    const int b = bounded(sr->e, sr->method, sr->s, dt, sr->cb, sr->growth_test, sr->own_rate, sr->why, sizeof sr->why,
+                          sr->step_failure, sizeof sr->step_failure, &sr->last);
+    if (b == 0 && sr->last.measured && dt > sr->capped_dt) {
         sr->capped_dt = dt;
-        sr->capped_growth = capped;
+        sr->capped_growth = sr->last.run.apart / sr->last.delta0;
     }
     return b;
+}
+
+/* The growth figures of a trial for the record: the growth a step of δ(t)
+ * at that dt, and the scene's own. */
+static void write_growth(sb_json *j, const char *key, const char *own_key, const trial_growth *tg)
+{
+    sb_json_key(j, key);
+    if (tg->measured && isfinite(tg->run.per_step)) /* 0: δ decayed to nothing */
+        sb_json_number(j, tg->run.per_step);
+    else
+        sb_json_null(j);
+    if (own_key) {
+        sb_json_key(j, own_key);
+        if (tg->measured && tg->own_known && isfinite(tg->own.per_step))
+            sb_json_number(j, tg->own.per_step);
+        else
+            sb_json_null(j);
+    }
 }
 
 /* The largest stable dt of a case (stability and stiffness kinds): from
@@ -206,7 +273,9 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
     if (closed_form) {
         snprintf(criterion, sizeof criterion, "finite and within 10 x the scene size of the closed form");
     } else if (s->reference == SB_REFERENCE_NONE) {
-        snprintf(criterion, sizeof criterion, "finite (the scene turns references off: divergence only)");
+        snprintf(criterion, sizeof criterion,
+                 "finite, and every particle within 10 x the free-flight size of its start (the scene turns "
+                 "references off)");
     } else {
         const sb_loaded_engine *core = sb_host_find(host, "core");
         if (sb_converged_reference_get(core ? &core->engine : NULL, s, sb_case_reference_cache(), &table, err, sizeof err) == 0) {
@@ -216,27 +285,53 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
                      "scene's duration",
                      cb.bound / 10.0);
         } else {
-            snprintf(criterion, sizeof criterion, "finite (no closed form, no converged reference: %s)", err);
+            snprintf(criterion, sizeof criterion,
+                     "finite, and every particle within 10 x the free-flight size of its start (no closed form, "
+                     "no converged reference: %s)",
+                     err);
         }
     }
-    /* The perturbation test tells a capped growth from a stable run only
-     * where the scene's own motion does not amplify a perturbation: a
-     * closed form (linear or smooth motion), or a converged table whose rk4
-     * run keeps a perturbed neighbour close. A folding cloth amplifies it
-     * physically; there the bound alone decides, and the criterion says so. */
-    search sr = {e, c->method, s, &cb, closed_form, "", "", 0.0, 0.0};
+    /* The perturbation tests tell a capped growth from a stable run only
+     * where the scene's own motion does not amplify a perturbation
+     * (perturbation.h): a closed form (linear or smooth motion, its own
+     * growth known exactly), or a converged table whose rk4 run keeps a
+     * perturbed neighbour within the million-fold test over the scene's
+     * duration — its own growth G a second then measured by that run (the
+     * reference run itself judged by the million-fold test alone). A
+     * folding cloth amplifies it physically; there the bound alone
+     * decides, and the criterion says so. */
+    search sr = search_of(e, c->method, s, &cb, closed_form, OWN_FROM_CLOSED_FORM);
+    double own_growth = 0.0; /* the converged reference's G over the scene's duration */
     if (!closed_form && cb.ref) {
         const converged_bound none = {NULL, NULL, 0.0};
         const sb_loaded_engine *core = sb_host_find(host, "core");
-        search reference = {core ? &core->engine : NULL, "rk4", s, &none, 1, "", "", 0.0, 0.0};
+        search reference = search_of(core ? &core->engine : NULL, "rk4", s, &none, 1, NO_RATE_TEST);
         sr.growth_test = core && try_dt(&reference, cb.ref->dt) == 1;
+        if (sr.growth_test) {
+            own_growth = reference.last.run.growth;
+            sr.own_rate = own_growth / (reference.last.run.span_steps * cb.ref->dt);
+        }
     }
-    strncat(criterion,
-            sr.growth_test ? "; and a 1e-9 perturbation of the start grows less than a million-fold"
-                           : "; no perturbation test (the scene's own motion amplifies perturbations)",
-            sizeof criterion - strlen(criterion) - 1);
+    char tests[400];
+    if (!sr.growth_test)
+        snprintf(tests, sizeof tests, "; no perturbation test (the scene's own motion amplifies perturbations)");
+    else if (closed_form)
+        snprintf(tests, sizeof tests, "; and a perturbation of the start (1e-9 of the scene size, 1e-4 in float) "
+                                      "grows less than a million-fold (1000-fold in float), and from the first third "
+                                      "of the run to the last less than 1.5 x more than the closed form's");
+    else if (own_growth <= SB_GROWTH_EXCESS)
+        snprintf(tests, sizeof tests, "; and a perturbation of the start (1e-9 of the scene size, 1e-4 in float) "
+                                      "grows less than a million-fold (1000-fold in float), and from the first third "
+                                      "of the scene's duration to the last less than 1.5 x more than the reference's");
+    else
+        snprintf(tests, sizeof tests, "; and a perturbation of the start (1e-9 of the scene size, 1e-4 in float) "
+                                      "grows less than a million-fold (1000-fold in float) over the scene's duration "
+                                      "(no growth-rate test: the scene's own motion grows it %.3g x)", exp(own_growth));
+    strncat(criterion, tests, sizeof criterion - strlen(criterion) - 1);
+    trial_growth at_lo = {0}, at_hi = {0}; /* the perturbation tests at the limit and just past it */
     double hi = sb_case_whole_step(s->duration, c->dt_max), lo = 0.0;
     int b = try_dt(&sr, hi);
+    at_hi = sr.last;
     if (b < 0) {
         sb_case_status(j, strstr(sr.why, "cannot express") ? "skipped" : "failed", sr.why);
     } else if (b == 1) {
@@ -253,7 +348,9 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
             if (b != 0)
                 break;
             hi = lo;
+            at_hi = sr.last;
         }
+        at_lo = sr.last;
         while (b == 1 && (hi - lo) > 0.01 * lo) {
             const double mid = 0.5 * (lo + hi);
             const int bm = try_dt(&sr, mid);
@@ -263,9 +360,9 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
                 break;
             }
             if (bm)
-                lo = mid;
+                lo = mid, at_lo = sr.last;
             else
-                hi = mid;
+                hi = mid, at_hi = sr.last;
         }
         if (b != 1) {
             sb_case_status(j, "failed", b < 0 ? sr.why : "not bounded down to dt = 1e-9 s");
@@ -288,7 +385,14 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
                 sb_json_key(j, "capped_dt");
                 sb_json_number(j, sr.capped_dt);
                 sb_json_key(j, "capped_growth");
-                sb_json_number(j, sr.capped_growth / PERTURBATION);
+                sb_json_number(j, sr.capped_growth);
+            }
+            if (sr.growth_test) {
+                /* how fast δ(t) grew a step at the limit and just past it,
+                 * beside the scene's own: the evidence for a limit the
+                 * theory does not predict */
+                write_growth(j, "growth_per_step", "own_growth_per_step", &at_lo);
+                write_growth(j, "unbounded_growth_per_step", NULL, &at_hi);
             }
             write_theory(j, c, s);
         }

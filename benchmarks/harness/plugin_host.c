@@ -66,7 +66,8 @@ static sb_loaded_engine *append(sb_host *host)
     return e;
 }
 
-void sb_host_load_file(sb_host *host, const char *path)
+/* Loads one plugin file as engine NAME + suffix ("" for its own name). */
+static void load_file(sb_host *host, const char *path, const char *suffix)
 {
     sb_loaded_engine *e = append(host);
     if (!e)
@@ -87,6 +88,16 @@ void sb_host_load_file(sb_host *host, const char *path)
     memcpy(&entry, &sym, sizeof entry); /* object pointer -> function pointer, POSIX-sanctioned */
     const sb_engine *desc = entry(SB_ABI_MAJOR, SB_ABI_MINOR);
     if (sb_host_accept(desc, path, &e->engine, e->error, sizeof e->error) == 0) {
+        if (*suffix) {
+            const size_t n = strlen(e->engine.name) + strlen(suffix) + 1;
+            e->renamed = malloc(n);
+            if (!e->renamed) {
+                snprintf(e->error, sizeof e->error, "plugin %s: out of memory; not loaded", path);
+                return;
+            }
+            snprintf(e->renamed, n, "%s%s", e->engine.name, suffix);
+            e->engine.name = e->renamed;
+        }
         for (size_t i = 0; i + 1 < host->count; ++i) {
             if (host->engines[i].ok && strcmp(host->engines[i].engine.name, e->engine.name) == 0) {
                 snprintf(e->error, sizeof e->error,
@@ -99,17 +110,28 @@ void sb_host_load_file(sb_host *host, const char *path)
     }
 }
 
-void sb_host_load_dir(sb_host *host, const char *dir)
+void sb_host_load_file(sb_host *host, const char *path)
+{
+    load_file(host, path, "");
+}
+
+int sb_host_load_dir_renamed(sb_host *host, const char *dir, const char *suffix)
 {
     sb_names files;
     if (sb_list_files(dir, ".so", &files) != 0)
-        return; /* no plugin directory: nothing to load */
+        return -1;
     for (size_t i = 0; i < files.count; ++i) {
         char path[1024];
         snprintf(path, sizeof path, "%s/%s", dir, files.names[i]);
-        sb_host_load_file(host, path);
+        load_file(host, path, suffix);
     }
     sb_names_free(&files);
+    return 0;
+}
+
+void sb_host_load_dir(sb_host *host, const char *dir)
+{
+    sb_host_load_dir_renamed(host, dir, ""); /* no plugin directory: nothing to load */
 }
 
 const char *sb_host_default_dir(char *buf, size_t size)
@@ -141,6 +163,8 @@ void sb_host_close(sb_host *host)
             dlclose(host->engines[i].handle);
     }
 #endif
+    for (size_t i = 0; i < host->count; ++i)
+        free(host->engines[i].renamed);
     free(host->engines);
     memset(host, 0, sizeof *host);
 }

@@ -23,7 +23,13 @@ typedef struct sb_loaded_engine {
     int ok;              ///< descriptor accepted
     char error[512];     ///< why not, when !ok
     sb_engine engine;    ///< the descriptor's fields the host knows (zero beyond struct_size)
+    char *renamed;       ///< the host's name for it when loaded under a suffix (engine.name points here), else NULL
 } sb_loaded_engine;
+
+/// The suffix of a baseline build's engines: `stepbench run --baseline DIR`
+/// loads DIR's plugins beside the current ones, each engine NAME as
+/// NAME@base, so two builds are timed in one run (A/B).
+#define SB_BASELINE_SUFFIX "@base"
 
 typedef struct sb_host {
     sb_loaded_engine *engines;
@@ -40,6 +46,10 @@ int sb_host_accept(const sb_engine *desc, const char *label, sb_engine *out, cha
 void sb_host_load_file(sb_host *host, const char *path);
 /// Loads every *.so in a directory, sorted by name. Missing directory: no-op.
 void sb_host_load_dir(sb_host *host, const char *dir);
+/// The same, every engine's name followed by `suffix` (SB_BASELINE_SUFFIX).
+/// 0; -1 when `dir` cannot be listed (a baseline that is not there is an
+/// error, unlike a missing default directory).
+int sb_host_load_dir_renamed(sb_host *host, const char *dir, const char *suffix);
 /// The default plugin directory: $STEPBENCH_PLUGIN_DIR, else
 /// lib/stepbench/plugins of the command's tree. Written into buf.
 const char *sb_host_default_dir(char *buf, size_t size);

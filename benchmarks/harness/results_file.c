@@ -92,3 +92,59 @@ void sb_results_free(sb_results *r)
     free(r->cases);
     *r = (sb_results){0};
 }
+
+/* The id of a baseline twin with its engine's own name: the engine is one
+ * |-separated field of the id (suite.c), "|core@base|" -> "|core|". */
+static void own_id(const char *id, const char *engine, size_t suffix_at, char *out, size_t size)
+{
+    char field[80];
+    snprintf(field, sizeof field, "|%s|", engine);
+    const char *at = strstr(id, field);
+    if (!at) {
+        snprintf(out, size, "%s", id);
+        return;
+    }
+    snprintf(out, size, "%.*s|%.*s|%s", (int)(at - id), id, (int)suffix_at, engine, at + strlen(field));
+}
+
+int sb_results_split_baseline(const sb_results *all, const char *suffix, sb_results *base, sb_results *current,
+                              char *err, size_t err_size)
+{
+    *base = (sb_results){0};
+    *current = (sb_results){0};
+    int rc = 0;
+    for (size_t k = 0; rc == 0 && k < all->machine_count; ++k) {
+        rc |= push(&base->machines, &base->machine_count, json_incref(all->machines[k]));
+        rc |= push(&current->machines, &current->machine_count, json_incref(all->machines[k]));
+    }
+    for (size_t k = 0; rc == 0 && k < all->case_count; ++k) {
+        json_t *c = all->cases[k];
+        const char *engine = json_string_value(json_object_get(c, "engine"));
+        const char *at = engine ? strstr(engine, suffix) : NULL;
+        if (!at || at[strlen(suffix)] != '\0') {
+            rc = push(&current->cases, &current->case_count, json_incref(c));
+            continue;
+        }
+        json_t *twin = json_deep_copy(c);
+        char id[1024], name[80];
+        own_id(json_string_value(json_object_get(c, "case")), engine, (size_t)(at - engine), id, sizeof id);
+        snprintf(name, sizeof name, "%.*s", (int)(at - engine), engine);
+        if (!twin || json_object_set_new(twin, "case", json_string(id)) ||
+            json_object_set_new(twin, "engine", json_string(name)) ||
+            push(&base->cases, &base->case_count, twin)) {
+            json_decref(twin);
+            rc = -1;
+        }
+    }
+    if (rc == 0 && base->case_count == 0) {
+        snprintf(err, err_size, "no case of an engine named NAME%s: not an A/B run (stepbench run --baseline)", suffix);
+        rc = -1;
+    } else if (rc != 0) {
+        snprintf(err, err_size, "out of memory");
+    }
+    if (rc != 0) {
+        sb_results_free(base);
+        sb_results_free(current);
+    }
+    return rc;
+}

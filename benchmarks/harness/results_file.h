@@ -25,6 +25,13 @@ int sb_results_load(const char *path, sb_results *out, char *err, size_t err_siz
 json_t *sb_results_find(const sb_results *r, const char *id);
 void sb_results_free(sb_results *r);
 
+/// One A/B results file (`stepbench run --baseline`) as two: `base` holds
+/// the cases of engines NAME + suffix, renamed NAME (in their id too), and
+/// `current` every other case; both share the machine records. 0, or -1
+/// with one line in err (no baseline case: not an A/B run; out of memory).
+int sb_results_split_baseline(const sb_results *all, const char *suffix, sb_results *base, sb_results *current,
+                              char *err, size_t err_size);
+
 #ifdef __cplusplus
 }
 #endif

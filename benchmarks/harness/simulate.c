@@ -41,9 +41,10 @@ static uint64_t now_ns(void)
     return (uint64_t)ts.tv_sec * 1000000000ull + (uint64_t)ts.tv_nsec;
 }
 
-double sb_max_particle_error(const double *x, const double *xref, size_t particles, int dim)
+double sb_worst_particle_error(const double *x, const double *xref, size_t particles, int dim, size_t *which)
 {
     double worst = 0.0;
+    size_t at = 0;
     for (size_t i = 0; i < particles; ++i) {
         double e2 = 0.0;
         for (int d = 0; d < dim; ++d) {
@@ -51,10 +52,19 @@ double sb_max_particle_error(const double *x, const double *xref, size_t particl
             e2 += e * e;
         }
         /* NaN must count as the worst error, which fmax would drop. */
-        if (!(e2 <= worst * worst))
+        if (!(e2 <= worst * worst)) {
             worst = sqrt(e2);
+            at = i;
+        }
     }
+    if (which)
+        *which = at;
     return worst;
+}
+
+double sb_max_particle_error(const double *x, const double *xref, size_t particles, int dim)
+{
+    return sb_worst_particle_error(x, xref, particles, dim, NULL);
 }
 
 void sb_extent_init(sb_extent *e)
@@ -108,6 +118,34 @@ double sb_scene_size(const sb_scene *s, const sb_reference *ref, double duration
     return sb_extent_scene_size(&e, s);
 }
 
+double sb_free_flight_size(const sb_scene *s, double duration)
+{
+    /* x0 + v0 t + g t^2 / 2 is a parabola per coordinate: its extent over
+     * [0, duration] is that of its ends and its vertex, if inside. */
+    sb_extent e;
+    sb_extent_init(&e);
+    for (size_t i = 0; i < s->particle_count; ++i) {
+        const sb_particle *p = &s->particles[i];
+        sb_extent_add(&e, p->x, 1, s->dim);
+        if (p->fixed)
+            continue;
+        double at_end[3] = {0, 0, 0};
+        for (int d = 0; d < s->dim; ++d) {
+            const double g = s->gravity[d], v = p->v[d];
+            at_end[d] = p->x[d] + v * duration + 0.5 * g * duration * duration;
+            const double vertex_t = g != 0.0 ? -v / g : -1.0;
+            if (vertex_t > 0.0 && vertex_t < duration) {
+                double at_vertex[3];
+                memcpy(at_vertex, p->x, sizeof at_vertex);
+                at_vertex[d] = p->x[d] + v * vertex_t + 0.5 * g * vertex_t * vertex_t;
+                sb_extent_add(&e, at_vertex, 1, s->dim);
+            }
+        }
+        sb_extent_add(&e, at_end, 1, s->dim);
+    }
+    return sb_extent_scene_size(&e, s);
+}
+
 static int all_finite(const double *a, size_t n)
 {
     for (size_t i = 0; i < n; ++i)
@@ -128,23 +166,25 @@ static void missing_capabilities(uint64_t missing, char *out, size_t size)
     }
 }
 
+/* The bound of DESIGN.md §6, one for every run: against the closed form
+ * when the scene has one, else against where each particle started. */
 typedef struct checker {
     const sb_scene *scene;
-    const sb_reference *ref; /* NULL: no bound */
-    double bound;
-    double *xref, *vref;
+    const sb_reference *ref; /* NULL: no closed form, distance from the start */
+    double bound;            /* m */
+    double *xref, *vref;     /* the closed form at t, or the start (x(0)) */
 } checker;
 
-/* 0: fine; 1: non-finite; 2: beyond the bound. *error gets the error. */
+/* 0: fine; 1: non-finite; 2: beyond the bound. *error gets the distance
+ * and *particle the particle it is the largest for. */
 static int check_state(const checker *c, const double *x, const double *v, size_t dof, double t,
-                       double *error)
+                       double *error, size_t *particle)
 {
     if (!all_finite(x, dof) || !all_finite(v, dof))
         return 1;
-    if (!c->ref)
-        return 0;
-    sb_reference_eval(c->ref, t, c->xref, c->vref);
-    *error = sb_max_particle_error(x, c->xref, c->scene->particle_count, c->scene->dim);
+    if (c->ref)
+        sb_reference_eval(c->ref, t, c->xref, c->vref);
+    *error = sb_worst_particle_error(x, c->xref, c->scene->particle_count, c->scene->dim, particle);
     return *error > c->bound ? 2 : 0;
 }
 
@@ -153,7 +193,7 @@ static int check_state(const checker *c, const double *x, const double *v, size_
  * reproduces the timed run without slowing it. Returns the step, or 0. */
 static int64_t replay_first_failure(const sb_engine *e, const char *method, const sb_scene *scene,
                                     const sb_run_config *cfg, const checker *c, int64_t limit,
-                                    size_t dof, double *error)
+                                    size_t dof, double *error, size_t *particle)
 {
     sb_instance *inst = NULL;
     char err[256];
@@ -168,7 +208,7 @@ static int64_t replay_first_failure(const sb_engine *e, const char *method, cons
         if (e->step(inst, cfg->dt, err, sizeof err) != SB_OK)
             break;
         e->read_state(inst, x, v);
-        if (check_state(c, x, v, dof, (double)k * cfg->dt, error) != 0) {
+        if (check_state(c, x, v, dof, (double)k * cfg->dt, error, particle) != 0) {
             found = k;
             break;
         }
@@ -291,7 +331,11 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     r->has_reference = has_ref;
     snprintf(r->reference, sizeof r->reference, "%s", has_ref ? sb_reference_describe(&ref) : "none");
     r->scene_size = sb_scene_size(scene, has_ref ? &ref : NULL, duration);
-    checker chk = {scene, has_ref ? &ref : NULL, SB_UNBOUNDED_FACTOR * r->scene_size, xref, vref};
+    /* Without a closed form the bound is 10 x the free-flight size from the
+     * start (xref holds x(0), read below): a particle thrown off to 1e25 m
+     * while the rest settle is unstable, not ok. */
+    r->bound_size = has_ref ? r->scene_size : sb_free_flight_size(scene, duration);
+    checker chk = {scene, has_ref ? &ref : NULL, SB_UNBOUNDED_FACTOR * r->bound_size, xref, vref};
     const int track_energy = sb_scene_conserves_energy(scene);
 
     sb_instance *inst = NULL;
@@ -318,26 +362,37 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     for (;;) {
         /* Checkpoint at step k: read, check, sample. */
         e->read_state(inst, x, v);
+        if (k == 0 && !has_ref)
+            memcpy(xref, x, sizeof(double) * dof); /* the start each particle is measured from */
         double error = 0.0;
+        size_t particle = 0;
         const double t = (double)k * dt;
-        const int bad = check_state(&chk, x, v, dof, t, &error);
+        const int bad = check_state(&chk, x, v, dof, t, &error, &particle);
         if (k == 0)
             e0 = sb_scene_energy(scene, x, v);
         if (bad) {
             double xe = 0.0;
-            const int64_t first = replay_first_failure(e, method, scene, cfg, &chk, k, dof, &xe);
+            size_t xp = 0;
+            const int64_t first = replay_first_failure(e, method, scene, cfg, &chk, k, dof, &xe, &xp);
             const int64_t at = first ? first : k;
             if (first)
-                error = xe;
+                error = xe, particle = xp;
             if (bad == 1) {
                 r->status = SB_RUN_DIVERGED;
                 snprintf(r->detail, sizeof r->detail, "state became non-finite at step %lld (t = %.9g s)",
                          (long long)at, (double)at * dt);
+            } else if (has_ref) {
+                r->status = SB_RUN_UNSTABLE;
+                snprintf(r->detail, sizeof r->detail,
+                         "position error %.3g m of particle %zu exceeds %g x the scene size (%.3g m) at step %lld "
+                         "(t = %.9g s)",
+                         error, particle, SB_UNBOUNDED_FACTOR, r->bound_size, (long long)at, (double)at * dt);
             } else {
                 r->status = SB_RUN_UNSTABLE;
                 snprintf(r->detail, sizeof r->detail,
-                         "position error %.3g m exceeds %g x the scene size (%.3g m) at step %lld (t = %.9g s)",
-                         error, SB_UNBOUNDED_FACTOR, r->scene_size, (long long)at, (double)at * dt);
+                         "particle %zu is %.3g m from its start, beyond %g x the scene's free-flight size "
+                         "(%.3g m), at step %lld (t = %.9g s)",
+                         particle, error, SB_UNBOUNDED_FACTOR, r->bound_size, (long long)at, (double)at * dt);
             }
             r->steps_taken = at;
             break;

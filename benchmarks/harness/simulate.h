@@ -5,9 +5,10 @@
  * error against the scene's closed-form reference when it has one. It ends
  * a run early and cleanly when the state becomes non-finite ("diverged") or
  * when the position error breaks the stability criterion of DESIGN.md §6
- * ("unstable": error above 10 x the scene size); a deterministic replay then
- * finds the exact first step at which it happened, so the timed loop never
- * pays for per-step checks.
+ * ("unstable": error above 10 x the scene size; for a scene without a
+ * closed form, a particle farther than 10 x the scene's free-flight size
+ * from where it started); a deterministic replay then finds the exact first
+ * step and the particle, so the timed loop never pays for per-step checks.
  */
 #ifndef STEPBENCH_SIMULATE_H
 #define STEPBENCH_SIMULATE_H
@@ -61,7 +62,8 @@ typedef struct sb_run_result {
     /* reference */
     int has_reference;
     char reference[96];
-    double scene_size;         ///< m, for the stability bound
+    double scene_size;         ///< m: sb_scene_size (the closed form's extent, else the start's)
+    double bound_size;         ///< m: what the bound is 10 x: scene_size, or sb_free_flight_size without a closed form
     double max_pos, rms_pos;   ///< m, over samples (and the final state)
     int has_energy;
     double energy_drift;       ///< max |E - E0| / |E0| over samples
@@ -95,6 +97,15 @@ double sb_extent_scene_size(const sb_extent *extent, const sb_scene *scene);
 
 /// Largest particle position error |x_i - xref_i| (dof-long arrays).
 double sb_max_particle_error(const double *x, const double *xref, size_t particles, int dim);
+/// The same, and in *which (when not NULL) the particle it is largest for.
+double sb_worst_particle_error(const double *x, const double *xref, size_t particles, int dim, size_t *which);
+
+/// The size a scene without a closed form is bounded by: the extent of its
+/// particles' free flight, x0 + v0 t + g t^2 / 2 over [0, duration] (where
+/// they would go if nothing but gravity acted), or the longest spring rest
+/// length, at least 1e-3 m. A thrown or falling particle then stays inside
+/// 10 x it; one an integrator throws away (to 1e25 m) does not.
+double sb_free_flight_size(const sb_scene *scene, double duration);
 
 #ifdef __cplusplus
 }

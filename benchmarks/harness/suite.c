@@ -87,11 +87,31 @@ static int integer(const sb_json_check *c, json_t *o, const char *path, const ch
 
 /* A sweep: the dt list of an accuracy group or the k list of a stiffness
  * group, [v, ...] or a geometric {"from", "to", "count"}. */
-/* The cases of one scene, engine and method: one per value of the kind's
- * sweep (dt or k), or one; ids from the kind's row. */
-static int push_sweep(const sb_json_check *c, const char *path, sb_suite *s, size_t *cap, sb_case *k,
-                      const double *values, size_t count)
+/* Whether a baseline build's twin engine has the case's method too (an
+ * older build may lack a newer method: then it has no twin case). */
+static int twin_has_method(const sb_engine *twin, const sb_case *k)
 {
+    const uint32_t count = k->kind->sphere_sets ? twin->pair_method_count : twin->method_count;
+    const sb_method *list = k->kind->sphere_sets ? twin->pair_methods : twin->methods;
+    if (count == 0)
+        return strcmp(k->method, "none") == 0;
+    for (uint32_t m = 0; m < count; ++m)
+        if (strcmp(list[m].name, k->method) == 0)
+            return 1;
+    return 0;
+}
+
+/* The cases of one scene, engine and method: one per value of the kind's
+ * sweep (dt or k), or one; ids from the kind's row. With a baseline build
+ * loaded (`run --baseline`), each case is followed by its twin on
+ * ENGINE@base, so the two join one timing set side by side. */
+static int push_sweep(const sb_json_check *c, const char *path, const sb_host *host, sb_suite *s, size_t *cap,
+                      sb_case *k, const double *values, size_t count)
+{
+    char twin_name[sizeof k->engine];
+    snprintf(twin_name, sizeof twin_name, "%s%s", k->engine, SB_BASELINE_SUFFIX);
+    const sb_loaded_engine *twin = strstr(k->engine, SB_BASELINE_SUFFIX) ? NULL : sb_host_find(host, twin_name);
+    const int with_twin = twin && twin_has_method(&twin->engine, k);
     const size_t cases = k->kind->sweep == SB_CASE_SWEEP_NONE ? 1 : count;
     for (size_t d = 0; d < cases; ++d) {
         if (k->kind->sweep == SB_CASE_SWEEP_DT)
@@ -101,6 +121,13 @@ static int push_sweep(const sb_json_check *c, const char *path, sb_suite *s, siz
         k->kind->id(k, k->id, sizeof k->id);
         if (push_case(s, cap, k))
             return sb_json_fail(c, path, "out of memory");
+        if (with_twin) {
+            sb_case t = *k;
+            snprintf(t.engine, sizeof t.engine, "%s", twin_name);
+            t.kind->id(&t, t.id, sizeof t.id);
+            if (push_case(s, cap, &t))
+                return sb_json_fail(c, path, "out of memory");
+        }
     }
     return 0;
 }
@@ -309,7 +336,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                         return sb_json_fail(c, pmi, "expected a method name, got %s", sb_json_type_name(jm));
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", json_string_value(jm));
-                    if (push_sweep(c, pmi, s, cap, &k, dts, dt_count))
+                    if (push_sweep(c, pmi, host, s, cap, &k, dts, dt_count))
                         return -1;
                 }
                 continue;
@@ -331,7 +358,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", list[m].name);
-                    if (push_sweep(c, pmi, s, cap, &k, dts, dt_count))
+                    if (push_sweep(c, pmi, host, s, cap, &k, dts, dt_count))
                         return -1;
                 }
                 if (!found && count == 0 && strcmp(want, "*") == 0) {
@@ -340,7 +367,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "none");
-                    if (push_sweep(c, pmi, s, cap, &k, dts, dt_count))
+                    if (push_sweep(c, pmi, host, s, cap, &k, dts, dt_count))
                         return -1;
                 }
                 if (!found)
