@@ -14,14 +14,18 @@ foreach(broken IN ITEMS wrong_major no_entry truncated create_error step_error c
 endforeach()
 
 # The core made 20 % slower on rk4 (the A/B check of benchmarks/README.md):
-# it loads the real core plugin and steps a shadow copy every fifth step.
-add_library(slowed_core MODULE broken_plugins/slowed_core.c)
-target_include_directories(slowed_core PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
-target_compile_definitions(slowed_core PRIVATE SB_CORE_PLUGIN="$<TARGET_FILE:stepbench_engine_core>")
-target_link_libraries(slowed_core PRIVATE ${CMAKE_DL_LIBS})
-set_target_properties(slowed_core PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}/slowed
-                                             C_VISIBILITY_PRESET hidden)
-add_dependencies(slowed_core stepbench_engine_core)
+# it loads the real core plugin and steps a shadow copy every fifth step;
+# "wrapped" is the same forwarding with nothing slowed, its baseline.
+foreach(variant IN ITEMS slowed wrapped)
+  add_library(${variant}_core MODULE broken_plugins/slowed_core.c)
+  target_include_directories(${variant}_core PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+  target_compile_definitions(${variant}_core PRIVATE SB_CORE_PLUGIN="$<TARGET_FILE:stepbench_engine_core>"
+                             $<$<STREQUAL:${variant},wrapped>:SLOWED_METHOD="">)
+  target_link_libraries(${variant}_core PRIVATE ${CMAKE_DL_LIBS})
+  set_target_properties(${variant}_core PROPERTIES PREFIX "" OUTPUT_NAME sb_engine_core
+                        LIBRARY_OUTPUT_DIRECTORY ${STEPBENCH_TEST_PLUGIN_DIR}/${variant} C_VISIBILITY_PRESET hidden)
+  add_dependencies(${variant}_core stepbench_engine_core)
+endforeach()
 
 set(STEPBENCH_TEST_DEFS
   STEPBENCH_TEST_PLUGIN_DIR="${STEPBENCH_TEST_PLUGIN_DIR}"

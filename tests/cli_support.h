@@ -92,6 +92,24 @@ class Cli : public ::testing::Test {
         return found;
     }
 
+    // Command lines that must be refused: each with its exit status and
+    // its whole stderr (one line), nothing on stdout, and no file at `out`.
+    struct CommandRefusal {
+        std::vector<std::string> args;
+        int status;
+        std::string err;
+    };
+    void expect_refusals(const std::vector<CommandRefusal> &cases, const fs::path &out)
+    {
+        for (const CommandRefusal &x : cases) {
+            const Result r = run(x.args);
+            EXPECT_EQ(r.status, x.status) << x.args[0] << " ... " << x.args.back();
+            EXPECT_EQ(r.err, x.err);
+            EXPECT_EQ(r.out, "");
+            EXPECT_FALSE(fs::exists(out)) << x.args[0] << " ... " << x.args.back();
+        }
+    }
+
     // One bad scene: exact message (after "stepbench: FILE"), exit 1,
     // nothing written.
     void expect_rejected(const std::string &json, const std::string &message,

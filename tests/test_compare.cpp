@@ -85,6 +85,39 @@ TEST(RatioInterval, FiveAgainstFiveTakesTheThirdFromEachEnd)
     EXPECT_DOUBLE_EQ(r.high, 1.5);
 }
 
+TEST(RatioInterval, PairedRatiosTakeTheSignTestInterval)
+{
+    // Nine rounds; each pair's ratio new_i / old_i. Sorted: 0.8, 1.1, 1.15,
+    // 1.2, 1.2, 1.25, 1.3, 1.35, 1.9: the median 1.2. B ~ Binomial(9, 1/2):
+    // [r_(1), r_(9)] covers 1 - 2/512, [r_(2), r_(8)] 1 - 2 (1 + 9)/512 =
+    // 96.1 %, [r_(3), r_(7)] 1 - 2 (1 + 9 + 36)/512 = 82.0 %.
+    const double old_t[] = {10, 10, 10, 20, 20, 20, 40, 40, 40};  // the machine's drift, round by round
+    const double new_t[] = {12, 8, 11.5, 24, 25, 38, 44, 52, 54};
+    sb_ratio r;
+    ASSERT_EQ(sb_paired_ratio_interval(old_t, new_t, 9, 0.95, &r), 0);
+    EXPECT_DOUBLE_EQ(r.estimate, 1.2);
+    EXPECT_NEAR(r.confidence, 1.0 - 20.0 / 512.0, 1e-12);
+    EXPECT_DOUBLE_EQ(r.low, 1.1);
+    EXPECT_DOUBLE_EQ(r.high, 1.35);
+    ASSERT_EQ(sb_paired_ratio_interval(old_t, new_t, 9, 0.8, &r), 0);
+    EXPECT_NEAR(r.confidence, 1.0 - 92.0 / 512.0, 1e-12);
+    EXPECT_DOUBLE_EQ(r.low, 1.15);
+    EXPECT_DOUBLE_EQ(r.high, 1.3);
+    // the same times unpaired: the drift swamps the change, the interval holds 1
+    ASSERT_EQ(sb_ratio_interval(old_t, 9, new_t, 9, 0.95, &r), 0);
+    EXPECT_LT(r.low, 1.0);
+    // three pairs: the whole range covers only 1 - 2/8 = 75 %
+    ASSERT_EQ(sb_paired_ratio_interval(old_t, new_t, 3, 0.95, &r), 0);
+    EXPECT_DOUBLE_EQ(r.confidence, 0.75);
+    EXPECT_DOUBLE_EQ(r.low, 0.8);
+    EXPECT_DOUBLE_EQ(r.high, 1.2);
+    // an even count: the geometric mean of the middle two
+    ASSERT_EQ(sb_paired_ratio_interval(old_t, new_t, 2, 0.95, &r), 0);
+    EXPECT_NEAR(r.estimate, std::sqrt(0.8 * 1.2), 1e-12);
+    const double zero[] = {0.0};
+    EXPECT_EQ(sb_paired_ratio_interval(zero, new_t, 1, 0.95, &r), -1);
+}
+
 TEST(RatioInterval, OneAgainstOneHasNoInterval)
 {
     const double a = 2.0, b = 3.0;
@@ -241,12 +274,7 @@ TEST_F(Cli, CompareRefusesBadInputWithoutWritingAnything)
     const std::string bad = write_scene("bad.jsonl", results({base}) + "{\"case\": \n");
     const std::string neither = write_scene("neither.jsonl", "{\"x\": 1}\n");
     const fs::path out = dir / "out.md";
-    struct Expect {
-        std::vector<std::string> args;
-        int status;
-        std::string err;
-    };
-    const std::vector<Expect> cases = {
+    expect_refusals({
         {{"compare", a, (dir / "nope.jsonl").string(), "--out", out.string()}, 1,
          "stepbench: " + (dir / "nope.jsonl").string() + ": cannot read: No such file or directory\n"},
         {{"compare", bad, a, "--out", out.string()}, 1,
@@ -258,14 +286,7 @@ TEST_F(Cli, CompareRefusesBadInputWithoutWritingAnything)
          "stepbench compare: --level: expected a confidence between 0 and 1, got \"1\" (see stepbench compare "
          "--help)\n"},
         {{"compare", a}, 2, "stepbench compare: missing NEW.jsonl (see stepbench compare --help)\n"},
-    };
-    for (const Expect &x : cases) {
-        const Result r = run(x.args);
-        EXPECT_EQ(r.status, x.status) << x.args.back();
-        EXPECT_EQ(r.err, x.err);
-        EXPECT_EQ(r.out, "");
-        EXPECT_FALSE(fs::exists(out));
-    }
+    }, out);
 }
 
 TEST_F(Cli, CompareGatesACiStyleCheckOnTwoRealRuns)
@@ -368,9 +389,15 @@ TEST_F(Cli, AnABRunTimesEveryCaseBesideItsBaselineTwin)
 {
     const std::string suite = write_scene("ab.json", ab_suite);
     const fs::path out = dir / "ab.jsonl";
-    Result r = run({"run", suite, "--out", out.string(), "--baseline", baseline_dir(dir).string()});
+    Result r = run({"run", suite, "--out", out.string(), "--baseline", baseline_dir(dir).string(), "--repeats", "4"});
     ASSERT_EQ(r.status, 0) << r.err;
     const std::vector<Row> rows = rows_of(out);
+    // --repeats 4 over the group's 3, in every record
+    const std::string text = slurp(out);
+    size_t fours = 0;
+    for (size_t at = text.find("\"repeats\":4,"); at != std::string::npos; at = text.find("\"repeats\":4,", at + 1))
+        ++fours;
+    EXPECT_EQ(fours, 8u);
     // 4 cases and their 4 twins, each twin right after its case (one timing
     // set per dt: rk4, rk4@base, symplectic_euler, symplectic_euler@base)
     ASSERT_EQ(rows.size(), 8u);
@@ -394,6 +421,8 @@ TEST_F(Cli, AnABRunTimesEveryCaseBesideItsBaselineTwin)
     EXPECT_EQ(json_integer_value(json_object_get(summary, "only_old")), 0);
     EXPECT_EQ(json_integer_value(json_object_get(summary, "only_new")), 0);
     EXPECT_STREQ(json_string_value(json_object_get(j, "machine_differences")), "");
+    EXPECT_TRUE(json_is_true(json_object_get(j, "paired")));  // twins' repeats paired round by round
+    EXPECT_DOUBLE_EQ(json_number_value(json_object_get(j, "level")), 0.8);  // --ab's default
     EXPECT_STREQ(json_string_value(json_object_get(json_array_get(json_object_get(j, "cases"), 0), "case")),
                  "accuracy|spring_oscillator|core|rk4|dt=0.01");
     json_decref(j);
@@ -407,12 +436,14 @@ TEST_F(Cli, AnABRunTimesEveryCaseBesideItsBaselineTwin)
 TEST_F(Cli, TheSlowedCoreStepsExactlyAsTheCore)
 {
     // The A/B check's 20 %-slower core (tests/broken_plugins/slowed_core.c)
-    // must change the time and nothing else: against the real core as its
-    // baseline every case has the same status and the same error.
+    // must change the time and nothing else: against its baseline, the same
+    // forwarding with nothing slowed, every case has the same status and
+    // the same error (both the real core's, bit for bit).
     const std::string suite = write_scene("ab.json", ab_suite);
     const fs::path out = dir / "ab.jsonl";
     const Result r = run({"run", suite, "--out", out.string(), "--plugin-dir",
-                          std::string(STEPBENCH_TEST_PLUGIN_DIR) + "/slowed", "--baseline", STEPBENCH_PLUGIN_DIR});
+                          std::string(STEPBENCH_TEST_PLUGIN_DIR) + "/slowed", "--baseline",
+                          std::string(STEPBENCH_TEST_PLUGIN_DIR) + "/wrapped"});
     ASSERT_EQ(r.status, 0) << r.err;
     const std::vector<Row> rows = rows_of(out);
     ASSERT_EQ(rows.size(), 8u);
@@ -430,12 +461,7 @@ TEST_F(Cli, ABRunsRefuseWhatIsNotABaseline)
     const fs::path out = dir / "ab.jsonl", empty = dir / "empty";
     fs::create_directories(empty);
     const std::string plain = write_scene("plain.jsonl", results({base}));
-    struct Expect {
-        std::vector<std::string> args;
-        int status;
-        std::string err;
-    };
-    const std::vector<Expect> cases = {
+    expect_refusals({
         {{"run", suite, "--out", out.string(), "--baseline", (dir / "nope").string()}, 1,
          "stepbench: --baseline " + (dir / "nope").string() + ": not a directory of plugins that can be read\n"},
         {{"run", suite, "--out", out.string(), "--baseline", empty.string()}, 1,
@@ -445,12 +471,6 @@ TEST_F(Cli, ABRunsRefuseWhatIsNotABaseline)
         {{"compare", "--ab", plain, plain}, 2,
          "stepbench compare: --ab takes one results file (its NAME@base cases are the old), got two (see stepbench "
          "compare --help)\n"},
-    };
-    for (const Expect &x : cases) {
-        const Result r = run(x.args);
-        EXPECT_EQ(r.status, x.status) << x.args[0] << " " << x.args.back();
-        EXPECT_EQ(r.err, x.err);
-        EXPECT_FALSE(fs::exists(out));
-    }
+    }, out);
 }
 

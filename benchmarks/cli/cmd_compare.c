@@ -92,12 +92,21 @@ static void write_markdown(FILE *out, const sb_comparison *c, const sb_results *
     fprintf(out, "; %zu slower and %zu faster beyond their interval; %zu status changes; %zu error changes; "
                  "%zu cases only in OLD, %zu only in NEW.\n\n",
             c->slower, c->faster, c->status_changes, c->error_changes, c->only_old, c->only_new);
-    fprintf(out, "Ratio: the median of all new/old ratios of the two cases' repeats (Hodges–Lehmann); interval: "
-                 "the distribution-free Mann–Whitney interval on the same ratios, aiming at %.0f %% (fewer "
-                 "repeats give less: 3 against 3 at most 90 %%, its level is given when short); *slower* or "
-                 "*faster* when the whole interval lies beyond 1 and its level is at least %.0f %% (1 repeat "
-                 "against any number, or 2 against 2, is too few).\n",
-            100.0 * c->level, 100.0 * SB_VERDICT_CONFIDENCE);
+    if (c->paired)
+        fprintf(out, "Ratio (A/B, one run): repeat i of a case and of its twin ran side by side in one round, so "
+                     "each pair's new/old ratio has that round's drift of the machine divided out; the ratio is "
+                     "the median of the paired ratios, the interval the sign-test interval of their order "
+                     "statistics, aiming at %.0f %% (fewer pairs give less: 5 pairs 93.8 %%, its level is given "
+                     "when short); *slower* or *faster* when the whole interval lies beyond 1 and its level is "
+                     "at least %.0f %% (3 pairs, 75 %%, are too few: run A/B with --repeats 5 or more).\n",
+                100.0 * c->level, 100.0 * SB_VERDICT_CONFIDENCE);
+    else
+        fprintf(out, "Ratio: the median of all new/old ratios of the two cases' repeats (Hodges–Lehmann); interval: "
+                     "the distribution-free Mann–Whitney interval on the same ratios, aiming at %.0f %% (fewer "
+                     "repeats give less: 3 against 3 at most 90 %%, its level is given when short); *slower* or "
+                     "*faster* when the whole interval lies beyond 1 and its level is at least %.0f %% (1 repeat "
+                     "against any number, or 2 against 2, is too few).\n",
+                100.0 * c->level, 100.0 * SB_VERDICT_CONFIDENCE);
     if (c->timed) {
         fprintf(out, "\n## Time\n\n| case | old (ms) | new (ms) | ratio | interval | |\n|---|---|---|---|---|---|\n");
         for (size_t k = 0; k < c->count; ++k) {
@@ -159,6 +168,8 @@ static void write_json(FILE *out, const sb_comparison *c)
     sb_json_string(&j, c->machine_differences);
     sb_json_key(&j, "level");
     sb_json_number(&j, c->level);
+    sb_json_key(&j, "paired");
+    sb_json_bool(&j, c->paired);
     sb_json_key(&j, "summary");
     sb_json_object(&j);
     sb_json_key(&j, "timed");
@@ -225,7 +236,7 @@ int sb_cmd_compare(int argc, char **argv)
 {
     const char *old_path = NULL, *new_path = NULL, *out_path = NULL;
     int as_json = 0, fail_on_status = 0, ab = 0;
-    double fail_on_slower = 0.0, level = 0.95;
+    double fail_on_slower = 0.0, level = 0.0; /* 0: the default, 0.95 (0.8 with --ab) */
     const sb_cli_opt opts[] = {
         {.name = "OLD.jsonl", .kind = SB_CLI_STRING, .dest = &old_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
         {.name = "NEW.jsonl", .kind = SB_CLI_STRING, .dest = &new_path, .flags = SB_CLI_OPERAND},
@@ -242,7 +253,9 @@ int sb_cmd_compare(int argc, char **argv)
          .help = "exit 3 when a status or a stability limit changed,\n"
                  "or a case of OLD is missing from NEW"},
         {.name = "--level", .kind = SB_CLI_CUSTOM, .dest = &level, .value = "P", .parse = parse_level,
-         .expected = "a confidence between 0 and 1", .help = "confidence the intervals aim at (default 0.95)"},
+         .expected = "a confidence between 0 and 1", .help = "confidence the intervals aim at (default 0.95; 0.8\n"
+                 "with --ab, where the paired ratios of 9 rounds then\n"
+                 "take the 3rd from each end)"},
         {0}};
     const sb_cli_command command = {
         "compare",
@@ -260,6 +273,12 @@ int sb_cmd_compare(int argc, char **argv)
     const int parsed = sb_cli_parse(&command, argc, argv);
     if (parsed != SB_CLI_RUN)
         return parsed;
+    if (level == 0.0)
+        /* A/B: pairs that share a round are tight, but a disturbed round
+         * is an outlier on one side; at 80 % nine rounds' interval drops
+         * the two farthest each way, and --fail-on-slower's ratio keeps
+         * noise from passing the gate (benchmarks/README.md, A/B) */
+        level = ab ? 0.8 : 0.95;
     if (ab && new_path)
         return sb_cli_usage("compare", "--ab takes one results file (its NAME@base cases are the old), got two");
     if (!ab && !new_path)
@@ -289,7 +308,7 @@ int sb_cmd_compare(int argc, char **argv)
     snprintf(new_label, sizeof new_label, ab ? "%s (engines NAME)" : "%s", ab ? old_path : new_path);
     sb_comparison c;
     int status = SB_EXIT_OK;
-    if (sb_compare(&old_results, &new_results, level, &c) != 0) {
+    if (sb_compare(&old_results, &new_results, level, ab, &c) != 0) {
         status = sb_cli_fail("out of memory comparing %s and %s", old_path, new_path);
     } else {
         sb_atomic_file af = {0};

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "case_kind.h"
 #include "case_run.h"
 #include "cli.h"
 #include "stepbench_commit.h" /* generated: STEPBENCH_COMMIT */
@@ -96,7 +97,7 @@ int sb_cmd_run(int argc, char **argv)
 {
     const char *suite_path = NULL, *out_path = "results.jsonl", *engines = NULL, *references = NULL, *baseline = NULL;
     int resume = 0, list = 0;
-    long long timeout = 600, shard[2] = {1, 1}, jobs = 1;
+    long long timeout = 600, shard[2] = {1, 1}, jobs = 1, repeats = 0;
     sb_cli_plugins plugins = {0};
     const sb_cli_opt opts[] = {
         {.name = "SUITE", .kind = SB_CLI_STRING, .dest = &suite_path, .flags = SB_CLI_OPERAND | SB_CLI_REQUIRED},
@@ -115,6 +116,9 @@ int sb_cmd_run(int argc, char **argv)
         {.name = "--references", .kind = SB_CLI_STRING, .dest = &references, .value = "DIR",
          .help = "cache of converged rk4 references, one file per scene\n"
                  "content hash (default: references/ beside FILE)"},
+        {.name = "--repeats", .kind = SB_CLI_INTEGER, .dest = &repeats, .value = "N", .min = 1, .max = 1000,
+         .help = "timed repeats of every timed case (accuracy, pairs),\n"
+                 "whatever its group says: 5 or more for an A/B run"},
         {.name = "--baseline", .kind = SB_CLI_STRING, .dest = &baseline, .value = "DIR",
          .help = "also load the plugins of DIR (another build's plugin\n"
                  "directory), each engine NAME as NAME@base, and run every\n"
@@ -174,6 +178,10 @@ int sb_cmd_run(int argc, char **argv)
         sb_host_close(&host);
         return sb_cli_fail("%s", err);
     }
+    if (repeats > 0)
+        for (size_t k = 0; k < suite.count; ++k)
+            if (suite.cases[k].kind->timing)
+                suite.cases[k].repeats = (int)repeats;
     /* which cases: shard, engines, not yet done */
     char **done = NULL;
     size_t done_count = 0;

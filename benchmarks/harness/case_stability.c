@@ -108,7 +108,7 @@ static int growth_verdict(const sb_engine *e, const char *method, const sb_scene
         if (isnan(own_rate)) {
             tg->own_known = sb_growth_of_closed_form(s, &near, cfg->dt, cfg->sample_steps, cfg->sample_step_count,
                                                      &tg->own) == 0;
-        } else if (isfinite(own_rate)) {
+        } else if (own_rate < NO_RATE_TEST) { /* -inf too: the reference's perturbation decayed to nothing */
             tg->own_known = 1;
             tg->own = tg->run;
             tg->own.growth = own_rate * tg->run.span_steps * cfg->dt;
@@ -129,6 +129,45 @@ static int growth_verdict(const sb_engine *e, const char *method, const sb_scene
     if (main == &mine)
         sb_run_result_free(&mine);
     return verdict;
+}
+
+/* The sorted union of two increasing step lists; its count. */
+static size_t merge_steps(const int64_t *a, size_t na, const int64_t *b, size_t nb, int64_t *out)
+{
+    size_t i = 0, j = 0, n = 0;
+    while (i < na || j < nb) {
+        const int64_t next = j >= nb || (i < na && a[i] <= b[j]) ? a[i] : b[j];
+        i += i < na && a[i] == next;
+        j += j < nb && b[j] == next;
+        out[n++] = next;
+    }
+    return n;
+}
+
+/* A copy of run r (sampled at `all`) holding only its samples at `want`
+ * (a subset of `all`, both increasing): what one run sampled for two
+ * purposes gives each. 0, or -1 when out of memory. */
+static int pick_samples(const sb_run_result *r, const int64_t *all, const int64_t *want, size_t n_want,
+                        sb_run_result *view)
+{
+    *view = *r;
+    view->sample_count = 0;
+    view->t = malloc(sizeof(double) * (n_want ? n_want : 1));
+    view->x = malloc(sizeof(double) * (r->dof ? r->dof : 1) * (n_want ? n_want : 1));
+    view->v = malloc(sizeof(double) * (r->dof ? r->dof : 1) * (n_want ? n_want : 1));
+    if (!view->t || !view->x || !view->v) {
+        sb_run_result_free(view);
+        return -1;
+    }
+    for (size_t k = 0, w = 0; k < r->sample_count && w < n_want; ++k) {
+        if (all[k] != want[w])
+            continue;
+        view->t[w] = r->t[k];
+        memcpy(view->x + w * r->dof, r->x + k * r->dof, sizeof(double) * r->dof);
+        memcpy(view->v + w * r->dof, r->v + k * r->dof, sizeof(double) * r->dof);
+        view->sample_count = ++w;
+    }
+    return 0;
 }
 
 /* Bounded by DESIGN.md §6 over max(duration, 2000 steps): 1 yes, 0 no,
@@ -157,23 +196,34 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
     growth_cfg.duration = window * dt;
     growth_cfg.sample_steps = growth_steps;
     growth_cfg.sample_step_count = sb_growth_sample_steps((int64_t)window, growth_steps);
-    const int shared = window == steps && !cb->ref; /* the bound's run is the growth test's main run */
-    if (shared) {
-        bound_cfg.sample_steps = growth_steps;
-        bound_cfg.sample_step_count = growth_cfg.sample_step_count;
-    }
-    /* against a converged table: the same run, sampled where it meets the
-     * table (all within the scene's duration, so within this run) */
+    /* When the growth test spans the whole run, the bound's run is its main
+     * run too: sampled at the growth steps and, against a converged table,
+     * where it meets the table (all within the scene's duration) as well. */
+    const int shared = window == steps;
     sb_reference_times times;
+    int64_t merged[SB_GROWTH_SAMPLES + SB_REFERENCE_INTERVALS + 1];
+    bound_cfg.sample_steps = growth_steps;
+    bound_cfg.sample_step_count = shared ? growth_cfg.sample_step_count : 0;
     if (cb->ref) {
         sb_converged_reference_times(s, dt, &times);
-        bound_cfg.sample_steps = times.steps;
-        bound_cfg.sample_step_count = times.count;
+        bound_cfg.sample_step_count = merge_steps(times.steps, times.count, growth_steps,
+                                                  bound_cfg.sample_step_count, merged);
+        bound_cfg.sample_steps = merged;
     }
-    sb_run_result r;
+    if (bound_cfg.sample_step_count == 0)
+        bound_cfg.sample_steps = NULL, bound_cfg.samples = 0;
+    sb_run_result r, table_view = {0}, growth_view = {0};
     char err[256];
     if (sb_simulate(e, method, s, &bound_cfg, &r, err, sizeof err) != 0) {
         snprintf(why, why_size, "%s", err);
+        return -1;
+    }
+    if ((cb->ref && pick_samples(&r, bound_cfg.sample_steps, times.steps, times.count, &table_view) != 0) ||
+        (shared && pick_samples(&r, bound_cfg.sample_steps, growth_steps, growth_cfg.sample_step_count,
+                                &growth_view) != 0)) {
+        sb_run_result_free(&r);
+        sb_run_result_free(&table_view);
+        snprintf(why, why_size, "out of memory for the samples of a run");
         return -1;
     }
     const sb_run_status status = r.status;
@@ -188,8 +238,8 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
     if (verdict == 1 && cb->ref) {
         /* finite throughout; and within the bound of the reference? */
         double max_pos = 0.0, rms_pos = 0.0;
-        if (sb_converged_reference_errors(cb->ref, cb->core, s, dt, &times, &r, &max_pos, &rms_pos, err, sizeof err) !=
-            0) {
+        if (sb_converged_reference_errors(cb->ref, cb->core, s, dt, &times, &table_view, &max_pos, &rms_pos, err,
+                                          sizeof err) != 0) {
             snprintf(why, why_size, "comparison with the converged reference at dt = %.6g s: %s", dt, err);
             verdict = -1;
         } else {
@@ -197,9 +247,11 @@ static int bounded(const sb_engine *e, const char *method, const sb_scene *s, do
         }
     }
     if (verdict == 1 && growth_test)
-        verdict = growth_verdict(e, method, s, &growth_cfg, shared ? &r : NULL,
+        verdict = growth_verdict(e, method, s, &growth_cfg, shared ? &growth_view : NULL,
                                  r.scene_size > 0.0 ? r.scene_size : 1.0, own_rate, tg, why, why_size);
     sb_run_result_free(&r);
+    sb_run_result_free(&table_view);
+    sb_run_result_free(&growth_view);
     return verdict;
 }
 
@@ -307,9 +359,11 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
         const sb_loaded_engine *core = sb_host_find(host, "core");
         search reference = search_of(core ? &core->engine : NULL, "rk4", s, &none, 1, NO_RATE_TEST);
         sr.growth_test = core && try_dt(&reference, cb.ref->dt) == 1;
-        if (sr.growth_test) {
+        if (sr.growth_test && reference.last.run.span_steps > 0.0) {
             own_growth = reference.last.run.growth;
             sr.own_rate = own_growth / (reference.last.run.span_steps * cb.ref->dt);
+        } else if (sr.growth_test) {
+            sr.own_rate = NO_RATE_TEST; /* too few steps to measure a rate */
         }
     }
     char tests[400];
@@ -319,7 +373,7 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
         snprintf(tests, sizeof tests, "; and a perturbation of the start (1e-9 of the scene size, 1e-4 in float) "
                                       "grows less than a million-fold (1000-fold in float), and from the first third "
                                       "of the run to the last less than 1.5 x more than the closed form's");
-    else if (own_growth <= SB_GROWTH_EXCESS)
+    else if (sr.own_rate < NO_RATE_TEST && own_growth <= SB_GROWTH_EXCESS)
         snprintf(tests, sizeof tests, "; and a perturbation of the start (1e-9 of the scene size, 1e-4 in float) "
                                       "grows less than a million-fold (1000-fold in float), and from the first third "
                                       "of the scene's duration to the last less than 1.5 x more than the reference's");

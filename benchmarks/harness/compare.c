@@ -67,11 +67,14 @@ static double median_of(json_t *c)
     return json_number_value(json_object_get(c, "wall_ns"));
 }
 
-static void time_case(sb_compared_case *cc, json_t *o, json_t *n, double level)
+static void time_case(sb_compared_case *cc, json_t *o, json_t *n, double level, int paired)
 {
     double *a = NULL, *b = NULL;
     const size_t m = times_of(o, &a), k = times_of(n, &b);
-    if (m && k && sb_ratio_interval(a, m, b, k, level, &cc->ratio) == 0) {
+    cc->paired = paired && m == k;
+    if (m && k &&
+            (cc->paired ? sb_paired_ratio_interval(a, b, m, level, &cc->ratio)
+                    : sb_ratio_interval(a, m, b, k, level, &cc->ratio)) == 0) {
         cc->timed = 1;
         cc->old_ns = median_of(o);
         cc->new_ns = median_of(n);
@@ -136,7 +139,7 @@ static void error_change(sb_compared_case *cc, json_t *o, json_t *n)
         number_change(o, n, "max_pos", "max error", "%.4g", " m", out, size);
 }
 
-static void compare_case(sb_compared_case *cc, json_t *o, json_t *n, double level)
+static void compare_case(sb_compared_case *cc, json_t *o, json_t *n, double level, int paired)
 {
     json_t *either = n ? n : o;
     cc->id = json_string_value(json_object_get(either, "case"));
@@ -150,7 +153,7 @@ static void compare_case(sb_compared_case *cc, json_t *o, json_t *n, double leve
     if (n && !cc->new_status)
         cc->new_status = "?";
     if (o && n)
-        time_case(cc, o, n, level);
+        time_case(cc, o, n, level, paired);
     status_change(cc, o, n);
     error_change(cc, o, n);
 }
@@ -212,10 +215,12 @@ static void machine_differences(const sb_results *a, const sb_results *b, char *
 #undef SAY
 }
 
-int sb_compare(const sb_results *old_results, const sb_results *new_results, double level, sb_comparison *out)
+int sb_compare(const sb_results *old_results, const sb_results *new_results, double level, int paired,
+               sb_comparison *out)
 {
     *out = (sb_comparison){0};
     out->level = level;
+    out->paired = paired;
     out->geomean_ratio = NAN;
     const size_t most = old_results->case_count + new_results->case_count;
     out->cases = calloc(most ? most : 1, sizeof *out->cases);
@@ -224,12 +229,12 @@ int sb_compare(const sb_results *old_results, const sb_results *new_results, dou
     for (size_t k = 0; k < new_results->case_count; ++k) {
         json_t *n = new_results->cases[k];
         compare_case(&out->cases[out->count++], sb_results_find(old_results, json_string_value(json_object_get(n, "case"))),
-                     n, level);
+                     n, level, paired);
     }
     for (size_t k = 0; k < old_results->case_count; ++k) {
         json_t *o = old_results->cases[k];
         if (!sb_results_find(new_results, json_string_value(json_object_get(o, "case"))))
-            compare_case(&out->cases[out->count++], o, NULL, level);
+            compare_case(&out->cases[out->count++], o, NULL, level, paired);
     }
     double log_sum = 0.0;
     for (size_t k = 0; k < out->count; ++k) {

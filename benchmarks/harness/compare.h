@@ -31,6 +31,7 @@ typedef struct sb_compared_case {
     double old_ns, new_ns;               ///< the medians of the repeats
     size_t old_repeats, new_repeats;
     sb_ratio ratio;                      ///< new / old
+    int paired;                          ///< ratio from repeats paired by round (an A/B run), not all pairs
     sb_time_verdict verdict;
     char status_change[384];             ///< "" or what changed: status, presence, stability limit
     char error_change[256];              ///< "" or what changed: max error, fitted order, pair count
@@ -41,13 +42,18 @@ typedef struct sb_comparison {
     size_t count;
     char machine_differences[1024];      ///< "" or "cpu (\"A\" / \"B\"); cores (2 / 4); ..."
     double level;                        ///< the confidence aimed at
+    int paired;                          ///< an A/B run: each case's repeats paired with its twin's, round by round
     size_t timed, slower, faster, status_changes, error_changes, only_old, only_new;
     double geomean_ratio;                ///< of the timed cases' ratios (NaN when none)
 } sb_comparison;
 
 /// Compares; the comparison points into both results, which must outlive
-/// it. 0, or -1 when out of memory.
-int sb_compare(const sb_results *old_results, const sb_results *new_results, double level, sb_comparison *out);
+/// it. `paired`: the two are the builds of one A/B run (results_file.h), so
+/// repeat i of a case and of its twin ran in the same round and each
+/// case's ratio is the paired one (sb_paired_ratio_interval; the unpaired
+/// when the repeat counts differ). 0, or -1 when out of memory.
+int sb_compare(const sb_results *old_results, const sb_results *new_results, double level, int paired,
+               sb_comparison *out);
 void sb_comparison_free(sb_comparison *c);
 
 #ifdef __cplusplus

@@ -116,3 +116,50 @@ int sb_ratio_interval(const double *old_times, size_t m, const double *new_times
     free(d);
     return 0;
 }
+
+/* The paired ratio (ratio_interval.h). Repeat i of the new case and of
+ * the old one ran side by side in one round, so r_i = new_i / old_i has
+ * the round's drift divided out. Under "the median ratio is ρ" each r_i
+ * lies above ρ with probability 1/2, independently: the number above is
+ * Binomial(n, 1/2), and the order statistics give the sign-test interval
+ *     P(r_(k) <= ρ <= r_(n+1-k)) = 1 - 2 P(B <= k - 1)
+ * (Hollander & Wolfe, §3.6), with the median of the r_i the estimate. */
+int sb_paired_ratio_interval(const double *old_times, const double *new_times, size_t n, double level, sb_ratio *out)
+{
+    *out = (sb_ratio){0};
+    if (n == 0)
+        return -1;
+    double *r = malloc(sizeof *r * n);
+    if (!r)
+        return -1;
+    for (size_t i = 0; i < n; ++i) {
+        if (!(old_times[i] > 0.0) || !(new_times[i] > 0.0)) {
+            free(r);
+            return -1;
+        }
+        r[i] = new_times[i] / old_times[i];
+    }
+    qsort(r, n, sizeof *r, compare_double);
+    out->estimate = n % 2 ? r[n / 2] : sqrt(r[n / 2 - 1] * r[n / 2]);
+    /* P(B <= j) for B ~ Binomial(n, 1/2), accumulated term by term */
+    double below = 0.0, term = pow(0.5, (double)n); /* C(n, 0) / 2^n */
+    size_t k = 0;
+    for (size_t j = 0; 2 * (j + 1) <= n; ++j) {
+        below += term;                                /* P(B <= j) */
+        term *= (double)(n - j) / (double)(j + 1);    /* C(n, j + 1) / 2^n */
+        const double coverage = 1.0 - 2.0 * below;    /* of [r_(j+1), r_(n-j)] */
+        if (k == 0 || coverage >= level) {
+            k = j + 1;
+            out->confidence = coverage;
+        }
+        if (coverage < level)
+            break;
+    }
+    if (k > 0) {
+        out->low = r[k - 1];
+        out->high = r[n - k];
+    }
+    free(r);
+    return 0;
+}
+

@@ -26,6 +26,17 @@ typedef struct sb_ratio {
 int sb_ratio_interval(const double *old_times, size_t m, const double *new_times, size_t n, double level,
                       sb_ratio *out);
 
+/// The ratio of two cases timed side by side, repeat i of each in the same
+/// round (an A/B run): the median of the n paired ratios new_i / old_i,
+/// and the sign-test interval of order statistics around it, aiming at
+/// `level` (k the largest with coverage 1 - 2 P(B <= k - 1) >= level, B ~
+/// Binomial(n, 1/2); the whole range, with its coverage, when even that is
+/// short: 3 pairs give 75 %, 5 pairs 93.8 %). A drift of the machine
+/// between rounds cancels in each pair, which no unpaired interval can use.
+/// 0, or -1 when n is 0, a time is not > 0, or memory runs out.
+int sb_paired_ratio_interval(const double *old_times, const double *new_times, size_t n, double level,
+                             sb_ratio *out);
+
 #ifdef __cplusplus
 }
 #endif

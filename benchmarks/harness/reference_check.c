@@ -78,6 +78,12 @@ void sb_reference_check_get(const sb_converged_reference *ref, const sb_engine *
         snprintf(out->text, sizeof out->text, "not checked: engine %s is not loaded", SB_REFERENCE_CHECK_ENGINE);
         return;
     }
+    if (scene->particle_count > SB_REFERENCE_CHECK_MAX_PARTICLES) {
+        snprintf(out->text, sizeof out->text,
+                 "not checked: %zu particles, above the %d a check by %s takes in minutes", scene->particle_count,
+                 SB_REFERENCE_CHECK_MAX_PARTICLES, SB_REFERENCE_CHECK_ENGINE);
+        return;
+    }
     char path[1100] = "";
     if (cache_dir) {
         check_path(cache_dir, ref->hash, path, sizeof path);
@@ -93,8 +99,13 @@ void sb_reference_check_get(const sb_converged_reference *ref, const sb_engine *
     const double interval = ref->duration / SB_REFERENCE_INTERVALS;
     if (sb_converged_reference_compare(ref, core, checker, SB_REFERENCE_CHECK_METHOD, &option, 1, scene, interval,
                                        &out->max_pos, &rms, &compared, err, sizeof err) != 0) {
-        snprintf(out->text, sizeof out->text, "not checked: %s %s failed: %s", SB_REFERENCE_CHECK_ENGINE,
-                 SB_REFERENCE_CHECK_METHOD, err);
+        const char *inexpressible = strstr(err, "cannot express: ");
+        if (inexpressible) /* a scene Simbody's adapter cannot build: no failure, and said plainly */
+            snprintf(out->text, sizeof out->text, "not checked: %s cannot express %s", SB_REFERENCE_CHECK_ENGINE,
+                     inexpressible + strlen("cannot express: "));
+        else
+            snprintf(out->text, sizeof out->text, "not checked: %s %s failed: %s", SB_REFERENCE_CHECK_ENGINE,
+                     SB_REFERENCE_CHECK_METHOD, err);
     } else {
         out->ok = 1;
         out->relative = out->max_pos / sb_converged_reference_size(ref, scene);

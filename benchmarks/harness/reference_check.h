@@ -24,6 +24,11 @@ extern "C" {
 #define SB_REFERENCE_CHECK_ENGINE "simbody"
 #define SB_REFERENCE_CHECK_METHOD "rk_merson"
 #define SB_REFERENCE_CHECK_ACCURACY 1e-12
+/// Scenes of more particles are not checked: Simbody's error-controlled
+/// run costs tens of µs a particle-step, and a 1000-particle chain with a
+/// stiff link ran past 10 minutes unfinished (the 8- and 10-particle
+/// chains take seconds).
+#define SB_REFERENCE_CHECK_MAX_PARTICLES 100
 
 typedef struct sb_reference_check {
     int ok;             ///< 1: measured; 0: not (why in text)

@@ -2,10 +2,13 @@
  * a plugin named "core" that loads the real core plugin and forwards
  * every call, except that an instance of SLOWED_METHOD also steps a
  * shadow copy of itself every fifth step -- one fifth more of the same
- * work, on the same state sizes, and nothing else changed. Run against
- * the real core as the baseline (stepbench run --plugin-dir DIR-WITH-THIS
- * --baseline THE-BUILD'S-PLUGINS), every case of SLOWED_METHOD should be
- * flagged about 1.2 x slower and no other case. */
+ * work, on the same state sizes, and nothing else changed. Built twice
+ * (tests/CMakeLists.txt): test_plugins/slowed/ with SLOWED_METHOD "rk4",
+ * test_plugins/wrapped/ with "" (no method slowed: the same forwarding,
+ * whose indirection alone costs a few per cent on a 2-particle step). Run
+ * against the wrapped one as the baseline (stepbench run --plugin-dir
+ * .../slowed --baseline .../wrapped), every rk4 case should be flagged
+ * about 1.2 x slower and no other case. */
 #define _POSIX_C_SOURCE 200809L
 #include <dlfcn.h>
 #include <stdlib.h>
@@ -16,7 +19,9 @@
 #ifndef SB_CORE_PLUGIN
 #error "SB_CORE_PLUGIN (the real core plugin's path) is set by tests/CMakeLists.txt"
 #endif
+#ifndef SLOWED_METHOD
 #define SLOWED_METHOD "rk4"
+#endif
 #define SHADOW_EVERY 5
 
 static const sb_engine *core;
@@ -34,7 +39,7 @@ static sb_status slowed_create(const sb_scene *scene, const char *method, const 
     if (!inst)
         return SB_ERR_NOMEM;
     sb_status st = core->create(scene, method, options, count, &inst->run, err, err_size);
-    if (st == SB_OK && strcmp(method, SLOWED_METHOD) == 0)
+    if (st == SB_OK && *SLOWED_METHOD && strcmp(method, SLOWED_METHOD) == 0)
         st = core->create(scene, method, options, count, &inst->shadow, err, err_size);
     if (st != SB_OK) {
         if (inst->run)
