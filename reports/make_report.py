@@ -103,6 +103,39 @@ def ratio_cell(c):
     return f"{c['limit_dt'] / c['theory_dt']:.3f}" if c.get("limit_dt") and c.get("theory_dt") else "—"
 
 
+def growth_cell(c):
+    """How fast a perturbation of the start grew a step at the limit and just
+    past it, beside the scene's own (perturbation.h); "" without the test."""
+    if c.get("growth_per_step") is None and c.get("unbounded_growth_per_step") is None:
+        return ""
+    def rate(g):
+        return "—" if g is None else ("decays to 0" if g == 0 else f"{g:.5f}")
+    own = c.get("own_growth_per_step")
+    return (f"{rate(c.get('growth_per_step'))} / {rate(c.get('unbounded_growth_per_step'))}"
+            + (f" (own {rate(own)})" if own is not None else ""))
+
+
+def limit_note(c):
+    """Why a measured limit lies more than 3 % from its theory, from the
+    record's own evidence; "" within 3 % or without a theory."""
+    if not c.get("limit_dt") or not c.get("theory_dt"):
+        return ""
+    ratio = c["limit_dt"] / c["theory_dt"]
+    if abs(ratio - 1.0) <= 0.03:
+        return ""
+    if c.get("step_failure") and ratio < 1.0:
+        return "limited by steps the engine could not take, not by growth"
+    past = c.get("unbounded_growth_per_step")
+    if ratio < 1.0:
+        return (f"a perturbation grew {past:.5f}× a step just past the measured limit, faster than the scene's own"
+                if past is not None else "the run left the bound below the theory's limit")
+    if c.get("growth_per_step") is None:
+        return ("no perturbation test on this scene (its own motion amplifies perturbations), so the bound alone "
+                "decides and a capped growth can pass it")
+    return (f"at the measured limit a perturbation grows {c['growth_per_step']:.5f}× a step, below the 1.5× over "
+            "the run the test can tell from the scene's own growth: a longer run would bring the limit down")
+
+
 def theory_cell(c):
     """The stability theory of a case as a table cell."""
     kind = c.get("theory")
@@ -417,6 +450,24 @@ def extreme_detail(c):
     return text
 
 
+def extreme_reference(members):
+    """What the group's errors are measured against, said once: the closed
+    form, the converged reference (and its check), or why there is none."""
+    refs = sorted({c.get("reference", "") for c in members if c.get("status") == "ok" and c.get("reference")})
+    if not refs:
+        return ""
+    ref = refs[0]
+    if ref.startswith("none"):
+        why = ref.split(":", 1)[1].strip() if ":" in ref else ""
+        return f"No reference{': ' + why if why else ''}."
+    kind, _, rest = ref.partition(":")
+    what = "the converged reference" if kind == "converged" else f"the {kind}"
+    check = next((c.get("reference_check") for c in members if c.get("reference_check")), None)
+    if check and not check.startswith("not checked"):
+        check = f"checked by {check}"
+    return f"Errors against {what} ({rest.strip()})" + (f"; {check}." if check else ".")
+
+
 def extreme_summary(members):
     """One sentence on what the case showed, from its outcomes."""
     by = defaultdict(list)
@@ -615,12 +666,17 @@ def render(r, machines, cases, out):
         r.heading("Stability limits")
         r.para("The largest dt for which a run stays bounded (finite, and within 10 × the scene size of the closed "
                "form or the converged reference), over the scene's duration or 2000 steps, whichever is longer, "
-               "and stable: the same run from a start moved by 1e-9 of the scene size stays within 1e-3 of the "
-               "scene size of it (a million-fold growth is an instability, whatever caps it); bracketed by "
-               "halving and bisected to 1 %. Where the scene's own motion amplifies perturbations (no closed "
-               "form, and its converged rk4 run fails the same test: the folding cloth) the bound alone decides, "
-               "and the criterion says so. \"capped\": the largest dt the bound alone would have accepted, and "
-               "how far its perturbation grew — a growth a nonlinearity held inside the bound.")
+               "and stable: the same run from a start moved by 1e-9 of the scene size (1e-4 in float, where "
+               "1e-9 is below an ulp) neither drifts a million-fold away (to 1e-3 of the scene size; a "
+               "thousand-fold in float), nor grows from the first third of the run to the last by more than "
+               "1.5× beyond the scene's own growth over the same times (the closed form of the perturbed "
+               "scene, or the converged reference over the scene's duration) — the test that catches a slow "
+               "growth a nonlinearity caps long before a million-fold. Where the scene's own motion grows a "
+               "perturbation (a chaotic swing) the growth-rate test is off, and where its converged rk4 run "
+               "fails the million-fold test too (the folding cloth) the bound alone decides; the criterion "
+               "says which. Bracketed by halving and bisected to 1 %. \"capped\": the largest dt the bound "
+               "alone would have accepted, and how far its perturbation grew; \"growth a step\": the "
+               "perturbation's growth factor a step at the limit and just past it, beside the scene's own.")
         r.para("Theory is the limit of the scene's damped linearisation at its initial state, "
                "x'' = −M⁻¹K x − M⁻¹C x' (K = −∂F/∂x, C = −∂F/∂v: spring damping along the links and drag): "
                "for an explicit stepper the largest dt at which its own one-step map on that linear system "
@@ -637,10 +693,12 @@ def render(r, machines, cases, out):
                "or was capped by a nonlinearity (a spring swinging through its anchor, an engine's "
                "translation cap).")
         r.table(["scene", "engine/method", "largest stable dt (s)", "first unstable dt (s)", "theory (s)",
-                 "measured / theory", "capped", "theory basis", "criterion"],
+                 "measured / theory", "capped", "growth a step: at the limit / past it", "theory basis",
+                 "criterion"],
                 [[c["scene"], label(c), limit_cell(c),
-                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c), ratio_cell(c),
-                  capped_cell(c),
+                  f"{c['unbounded_dt']:.4g}" if c.get("unbounded_dt") else "—", theory_cell(c),
+                  ratio_cell(c) + (f" ({limit_note(c)})" if limit_note(c) else ""),
+                  capped_cell(c), growth_cell(c),
                   c.get("theory_basis", ""),
                   c.get("criterion", "") + (f"; steps failed at larger dt (first {c['step_failure']})" if c.get("step_failure") else "")]
                  for c in sorted(stab, key=lambda c: (c["scene"], label(c)))])
@@ -738,19 +796,27 @@ def render(r, machines, cases, out):
     if extreme:
         r.heading("Extreme cases")
         r.para("Each stiff or extreme case on every engine/method that can express it, run once: `ok` with its "
-               "error against the closed form where the scene has one (else the largest displacement from the "
-               "start and the final position), `diverged` or `unstable` at the step it happened, `rejected` with "
-               "the reason the engine or the harness refused it.")
+               "error against the closed form where the scene has one, else against the converged rk4 reference "
+               "(checked by Simbody) where one can be had, else \"no reference\" and why — with the largest "
+               "displacement from the start and the final position either way; `diverged` or `unstable` at the "
+               "step it happened; `rejected` with the reason the engine or the harness refused it. Every run "
+               "has one bound: within 10 × the scene size of the closed form or the converged reference, and "
+               "without either every particle within 10 × the scene's free-flight size (the extent of x₀ + v₀t "
+               "+ gt²/2 over the run) of its start — a particle thrown to 1e25 m is `unstable`, not `ok`.")
         groups = defaultdict(list)
         for c in extreme:
             groups[(c.get("shows", ""), c["scene"])].append(c)
         for (shows, scene), members in sorted(groups.items(), key=lambda kv: kv[0][1]):
-            r.para(f"**{scene}** — {shows}. {extreme_summary(members)}")
+            r.para(f"**{scene}** — {shows}. {extreme_summary(members)} {extreme_reference(members)}")
             r.table(["engine/method", "dt (s)", "outcome", "max error (m)", "max displacement (m)", "final position",
                      "detail"],
                     [[label(c), f"{c['dt']:.3g}" if "dt" in c else "—", c["status"],
-                      f"{c['max_pos']:.3e}" if c.get("max_pos") is not None else "—",
-                      f"{c['max_displacement']:.3e}" if c.get("max_displacement") is not None else "—",
+                      f"{c['max_pos']:.3e}" if c.get("max_pos") is not None
+                      else "no reference" if str(c.get("reference", "")).startswith("none") and c["status"] == "ok"
+                      else "—",
+                      # a run that ended before its first sample after the start has none to show
+                      f"{c['max_displacement']:.3e}" if c.get("max_displacement") is not None
+                      and (c["status"] == "ok" or c["max_displacement"] > 0) else "—",
                       ", ".join(f"{x:.6g}" for x in c["final_x"]) if c.get("final_x") else "—",
                       extreme_detail(c)]
                      for c in sorted(members, key=lambda c: (label(c), -c.get("dt", 0)))])
