@@ -6,6 +6,7 @@
 #include "cli_support.h"
 
 #include <cmath>
+#include <set>
 
 #include "ratio_interval.h"
 
@@ -431,6 +432,23 @@ TEST_F(Cli, AnABRunTimesEveryCaseBesideItsBaselineTwin)
              "--engines", "core", "--list"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8) << r.out;
+    // shards deal out the 4 cases and keep each twin with its case
+    for (const char *shard : {"1/2", "2/2"}) {
+        r = run({"run", suite, "--out", (dir / "list.txt").string(), "--baseline", (dir / "b2" / "base_plugins").string(),
+                 "--shard", shard, "--list"});
+        ASSERT_EQ(r.status, 0) << r.err;
+        std::set<std::string> ids;
+        std::istringstream in(r.out);
+        for (std::string line; std::getline(in, line);)
+            ids.insert(line);
+        EXPECT_EQ(ids.size(), 4u) << r.out;
+        for (const std::string &id : ids)
+            if (id.find("|core|") != std::string::npos) {
+                std::string twin = id;
+                twin.replace(twin.find("|core|"), 6, "|core@base|");
+                EXPECT_EQ(ids.count(twin), 1u) << shard << ": " << id << " without its twin";
+            }
+    }
 }
 
 TEST_F(Cli, TheSlowedCoreStepsExactlyAsTheCore)

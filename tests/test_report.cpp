@@ -86,7 +86,12 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     EXPECT_TRUE(has(md, "| spring_oscillator | core/rk4 | 0.02 | 2.500e-06 | -2.500e-06 |")) << md;
     // measured beside theory: 1.9921875 / 2 = 0.996, and the capped evidence
     EXPECT_TRUE(has(md, "| drag_decay | core/euler | 1.992 | 2.012 | 2 | 0.996 | bounded to 2.05 s, perturbation "
-                        "× 3.2e+09 | 2/k, k = c/m = 1 1/s |")) << md;
+                        "× 3.2e+09 |  | 2/k, k = c/m = 1 1/s |")) << md;
+    // a limit past its theory by more than 3 % carries its growth a step and the words that explain it
+    EXPECT_TRUE(has(md, "| damped_oscillator | core/euler | 0.261 | 0.2636 | 0.2 | 1.305 (at the measured limit a "
+                        "perturbation grows 1.00029× a step, below the 1.5× over the run the test can tell from the "
+                        "scene's own growth: a longer run would bring the limit down) |  | 1.00029 / 1.00050 (own "
+                        "0.99990) |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/symplectic_euler | 1e+04 | 0.0195 | 0.02 | 0.975 |")) << md;
     EXPECT_TRUE(has(md, "| damped_oscillator | core/implicit_euler | 100 | > 10 | none (A-stable) | — |")) << md;
     // 1 ms at n = 1000, 4 ms at n = 2000: the fitted exponent is log2(4) = 2
@@ -108,7 +113,7 @@ TEST_F(Report, FixtureBecomesMarkdownHtmlAndPlotsHoldingItsNumbers)
     // Extreme cases: their table and sentence, every outcome a result (a
     // diverging extreme case is not listed among the problems).
     EXPECT_TRUE(has(md, "## Extreme cases")) << md;
-    EXPECT_TRUE(has(md, "| bullet/forces ccd=on | 0.001 | ok | — | 1.500e+00 | -2.001, 0, 0 |  |")) << md;
+    EXPECT_TRUE(has(md, "| bullet/forces ccd=on | 0.001 | ok | no reference | 1.500e+00 | -2.001, 0, 0 |  |")) << md;
     EXPECT_TRUE(has(md, "| ode/forces ccd=on | — | rejected | — | — | — | engine ode has no continuous collision "
                         "detection (ccd=on) |")) << md;
     EXPECT_TRUE(has(md, "**extreme_tunnelling** — a thin wall. Outcome: 1 of 2 ran to the end; every one ends at "

@@ -189,8 +189,13 @@ int sb_cmd_run(int argc, char **argv)
     if (resume)
         read_done(out_path, &done, &done_count, &has_machine);
     size_t *todo = malloc(sizeof(size_t) * (suite.count + 1)), todo_count = 0, skipped_done = 0;
+    /* Shards deal out cases; a baseline twin goes with the case before it,
+     * so that a pair is never timed on two machines. */
+    size_t unit = 0, units = 0;
     for (size_t k = 0; k < suite.count; ++k) {
-        if ((long long)(k % (size_t)shard_n) != shard_i - 1 || !engine_wanted(engines, suite.cases[k].engine))
+        if (!strstr(suite.cases[k].engine, SB_BASELINE_SUFFIX))
+            unit = units++;
+        if ((long long)(unit % (size_t)shard_n) != shard_i - 1 || !engine_wanted(engines, suite.cases[k].engine))
             continue;
         int already = 0;
         for (size_t d = 0; d < done_count && !already; ++d)
