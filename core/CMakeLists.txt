@@ -14,11 +14,18 @@ add_library(stepbench_core STATIC
   src/mesh.c
   src/scene.c
   src/scene_load.c
+  src/scene_fields.c
   src/generators.c
   src/reference.c
   src/text_number.c
   src/one_line.c
-  src/json_check.c)
+  src/json_check.c
+  src/rigid/quaternion.c
+  src/rigid/elliptic.c
+  src/rigid/torque_free.c
+  src/rigid/rigid_steppers.c
+  src/rigid/symmetric_eigen.c
+  src/rigid/body_load.c)
 target_include_directories(stepbench_core PUBLIC include PRIVATE src)
 target_compile_definitions(stepbench_core PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench_core PUBLIC PkgConfig::JANSSON ${MATH_LIBRARY})

@@ -146,7 +146,7 @@ TEST_F(Cli, BadScenesAreRejectedWithTheirPath)
                     ": particles[0].vx: unknown field; expected one of x, v, mass, radius, fixed");
     expect_rejected(R"({"duration": 1, "colour": "red", )" + kParticle + "}",
                     ": colour: unknown field; expected one of name, dim, gravity, duration, samples, "
-                    "particles, springs, drag, colliders, contact, reference, generator, params");
+                    "particles, springs, bodies, joints, drag, colliders, contact, reference, generator, params");
     expect_rejected(R"({"duration": "10", )" + kParticle + "}",
                     ": duration: expected a number > 0, got a string");
     expect_rejected(R"({"duration": 1, "particles": [{"x": [0, "a", 0]}]})",

@@ -119,3 +119,59 @@ TEST_F(Cli, RefusedStepsAndDurationsOnTheCommandLine)
         EXPECT_TRUE(leftovers("").empty());
     }
 }
+
+TEST_F(Cli, EveryRefusedRigidBodyInputGivesItsOneLineError)
+{
+    // one body that is fine apart from what each case changes
+    const auto body = [](const std::string &fields) {
+        return R"({"duration": 1, "bodies": [{"mass": 1, "x": [0, 0, 0], )" + fields + "}]}";
+    };
+    const std::string rod = R"({"mass": 1, "x": [0, -0.5, 0], "shape": {"type": "box", "half_extents": [0.05, 0.5, 0.05]}})";
+    const auto joint = [&](const std::string &fields) {
+        return R"({"duration": 1, "bodies": [)" + rod + ", " + rod + R"(], "joints": [{)" + fields + "}]}";
+    };
+    const std::vector<Refusal> refusals = {
+        {body(R"("inertia": [1, 2, 3], "q": [1, 0.5, 0, 0])"),
+         ": bodies[0].q: expected a unit quaternion (w, x, y, z), got one of norm 1.11803399"},
+        {body(R"("inertia": [1, 2, 3], "q": [1, 0, 0])"), ": bodies[0].q: expected an array of 4 numbers, got an array of 3"},
+        {body(R"("inertia": [1, 2, 4])"),
+         ": bodies[0].inertia: expected principal moments with I1 + I2 >= I3 in every ordering (the triangle "
+         "inequality of a body), got [1, 2, 4]: 1 + 2 < 4"},
+        {body(R"("inertia": [1, 0, 1])"),
+         ": bodies[0].inertia: expected a positive definite inertia, got principal moments [1, 0, 1]"},
+        {body(R"("inertia": {"tensor": [[2, 0, 0], [0, 2, 3], [0, 3, 2]]})"),
+         ": bodies[0].inertia.tensor: expected a positive definite inertia, got principal moments [2, -1, 5]"},
+        {body(R"("inertia": {"tensor": [[2, 0.5, 0], [0, 2, 0], [0, 0, 2]]})"),
+         ": bodies[0].inertia.tensor: expected a symmetric tensor, got [0][1] = 0.5 and [1][0] = 0"},
+        {body(R"("inertia": {"principal": [1, 1, 1], "frame": [2, 0, 0, 0]})"),
+         ": bodies[0].inertia.frame: expected a unit quaternion (w, x, y, z), got one of norm 2"},
+        {body(R"("v": [0, 0, 0])"), ": bodies[0].inertia: missing; expected the inertia, or a shape to derive it from"},
+        {body(R"("shape": {"type": "cone"})"),
+         ": bodies[0].shape.type: expected one of \"sphere\", \"box\", \"capsule\", got \"cone\""},
+        {body(R"("shape": {"type": "box", "half_extents": [1, 0, 1]})"),
+         ": bodies[0].shape.half_extents[1]: expected a number > 0, got 0"},
+        {body(R"("inertia": [1, 1, 1], "omega_frame": "lab")"),
+         ": bodies[0].omega_frame: expected one of \"world\", \"body\", got \"lab\""},
+        {R"({"duration": 1, "dim": 2, "bodies": [{"mass": 1, "x": [0, 0], "inertia": 1, "q": [1, 0, 0, 0]}]})",
+         ": bodies[0].q: unknown field; expected one of mass, inertia, shape, x, angle, v, omega"},
+        // joints
+        {joint(R"("type": "hinge", "a": 0, "b": 2, "anchor": [0, 0, 0], "axis": [0, 0, 1])"),
+         ": joints[0].b: expected a body index in [0, 1] or \"world\", got 2"},
+        {joint(R"("type": "hinge", "a": 1, "b": 1, "anchor": [0, 0, 0], "axis": [0, 0, 1])"),
+         ": joints[0].b: expected a body other than a (1), got 1"},
+        {joint(R"("type": "hinge", "a": 0, "anchor": [0, 0, 0], "axis": [0, 0, 0])"),
+         ": joints[0].axis: expected a non-zero vector, got [0, 0, 0]"},
+        {joint(R"("type": "ball", "a": 0, "anchor": [0, 1, 0])"),
+         ": joints[0].anchor: expected a point body 0 reaches (within 0.504975 m of its centre, its shape's bounding "
+         "radius), got one 1.5 m from it"},
+        {joint(R"("type": "slider", "a": 0, "anchor": [0, 0, 0])"),
+         ": joints[0].type: expected one of \"hinge\", \"ball\", got \"slider\""},
+        {R"({"duration": 1, "dim": 2, "bodies": [{"mass": 1, "x": [0, 0], "inertia": 1}], "joints": [{"type": "ball", "a": 0, "anchor": [0, 0]}]})",
+         ": joints[0].type: a 2-D scene's joints are hinges (about z), got \"ball\""},
+        {R"({"duration": 1, "bodies": [{"mass": 1, "x": [0, 0, 0], "inertia": [1, 1, 1]}], "joints": [{"type": "ball", "a": 0, "anchor": [0, 0.1, 0]}]})",
+         ": joints[0].anchor: body 0 has no shape, so it reaches only its centre; got an anchor 0.1 m from it"},
+        {R"({"duration": 1, "joints": [], "particles": []})", ": particles: expected at least one particle, got an empty array"},
+    };
+    for (const auto &r : refusals)
+        expect_rejected(r.json, r.message);
+}

@@ -25,6 +25,8 @@ void sb_scene_free(sb_scene *s)
     free(s->particles);
     free(s->springs);
     free(s->colliders);
+    free(s->bodies);
+    free(s->joints);
     *s = sb_scene_default();
 }
 
@@ -55,6 +57,10 @@ uint64_t sb_scene_needs(const sb_scene *s)
         needs |= SB_CAP_RESTITUTION;
     if (contacts && s->contact.friction > 0.0)
         needs |= SB_CAP_FRICTION;
+    if (s->body_count)
+        needs |= SB_CAP_RIGID_BODIES;
+    for (size_t i = 0; i < s->joint_count; ++i)
+        needs |= s->joints[i].type == SB_JOINT_HINGE ? SB_CAP_HINGE_JOINTS : SB_CAP_BALL_JOINTS;
     return needs;
 }
 
@@ -63,6 +69,6 @@ const char *sb_capability_name(unsigned index)
     static const char *const names[SB_CAP_COUNT] = {
         "dim2",   "dim3",           "springs",         "spring_damping", "drag",
         "pinned", "plane_collider", "sphere_collider", "box_collider",   "sphere_contacts",
-        "restitution", "friction",  "pair_query"};
+        "restitution", "friction",  "pair_query", "rigid_bodies", "hinge_joints", "ball_joints"};
     return index < SB_CAP_COUNT ? names[index] : "unknown";
 }

@@ -14,203 +14,10 @@
 #include <string.h>
 
 #include "generators.h"
+#include "rigid/body_load.h"
+#include "scene_fields.h"
 #include "stepbench/json_check.h"
 #include "stepbench/reference.h"
-
-typedef struct loader {
-    sb_json_check check; /* the file named in messages, where they go */
-    int dim;
-} loader;
-
-typedef enum range { ANY, POSITIVE, NONNEGATIVE, UNIT, BELOW_ONE } range;
-
-static const char *range_text(range r)
-{
-    switch (r) {
-    case ANY: return "a finite number";
-    case POSITIVE: return "a number > 0";
-    case NONNEGATIVE: return "a number >= 0";
-    case UNIT: return "a number in [0, 1]";
-    case BELOW_ONE: return "a number in [0, 1)";
-    }
-    return "a number";
-}
-
-static int in_range(double x, range r)
-{
-    if (!isfinite(x))
-        return 0;
-    switch (r) {
-    case ANY: return 1;
-    case POSITIVE: return x > 0.0;
-    case NONNEGATIVE: return x >= 0.0;
-    case UNIT: return x >= 0.0 && x <= 1.0;
-    case BELOW_ONE: return x >= 0.0 && x < 1.0;
-    }
-    return 0;
-}
-
-/* A number at obj[key]; *out keeps its default when the key is absent
- * and not required. */
-static int read_number(loader *L, json_t *obj, const char *parent, const char *key, range r,
-                       int required, double *out)
-{
-    char p[SB_JSON_PATH_MAX];
-    sb_json_path_key(p, parent, key);
-    json_t *j = json_object_get(obj, key);
-    if (!j) {
-        if (required)
-            return sb_json_fail(&L->check, p, "missing; expected %s", range_text(r));
-        return 0;
-    }
-    if (!json_is_number(j))
-        return sb_json_fail(&L->check, p, "expected %s, got %s", range_text(r), sb_json_type_name(j));
-    const double x = json_number_value(j);
-    if (!in_range(x, r))
-        return sb_json_fail(&L->check, p, "expected %s, got %g", range_text(r), x);
-    *out = x;
-    return 0;
-}
-
-static int read_integer(loader *L, json_t *obj, const char *parent, const char *key,
-                        long long lo, long long hi, int required, long long *out)
-{
-    char p[SB_JSON_PATH_MAX];
-    sb_json_path_key(p, parent, key);
-    json_t *j = json_object_get(obj, key);
-    if (!j) {
-        if (required)
-            return sb_json_fail(&L->check, p, "missing; expected an integer in [%lld, %lld]", lo, hi);
-        return 0;
-    }
-    if (!json_is_integer(j))
-        return sb_json_fail(&L->check, p, "expected an integer in [%lld, %lld], got %s", lo, hi, sb_json_type_name(j));
-    const long long x = (long long)json_integer_value(j);
-    if (x < lo || x > hi)
-        return sb_json_fail(&L->check, p, "expected an integer in [%lld, %lld], got %lld", lo, hi, x);
-    *out = x;
-    return 0;
-}
-
-static int read_bool(loader *L, json_t *obj, const char *parent, const char *key, int *out)
-{
-    char p[SB_JSON_PATH_MAX];
-    sb_json_path_key(p, parent, key);
-    json_t *j = json_object_get(obj, key);
-    if (!j)
-        return 0;
-    if (!json_is_boolean(j))
-        return sb_json_fail(&L->check, p, "expected true or false, got %s", sb_json_type_name(j));
-    *out = json_is_true(j);
-    return 0;
-}
-
-/* A string that must be one of `choices`; *out gets its index. */
-static int read_enum(loader *L, json_t *obj, const char *parent, const char *key,
-                     const char *const *choices, int required, int *out)
-{
-    char p[SB_JSON_PATH_MAX], list[256] = "";
-    sb_json_path_key(p, parent, key);
-    for (const char *const *c = choices; *c; ++c) {
-        if (c != choices)
-            strncat(list, ", ", sizeof list - strlen(list) - 1);
-        strncat(list, "\"", sizeof list - strlen(list) - 1);
-        strncat(list, *c, sizeof list - strlen(list) - 1);
-        strncat(list, "\"", sizeof list - strlen(list) - 1);
-    }
-    json_t *j = json_object_get(obj, key);
-    if (!j) {
-        if (required)
-            return sb_json_fail(&L->check, p, "missing; expected one of %s", list);
-        return 0;
-    }
-    if (!json_is_string(j))
-        return sb_json_fail(&L->check, p, "expected one of %s, got %s", list, sb_json_type_name(j));
-    for (int i = 0; choices[i]; ++i) {
-        if (strcmp(json_string_value(j), choices[i]) == 0) {
-            *out = i;
-            return 0;
-        }
-    }
-    return sb_json_fail(&L->check, p, "expected one of %s, got \"%s\"", list, json_string_value(j));
-}
-
-/* A vector of L->dim numbers; in 2-D a third component is allowed if zero. */
-static int read_vector(loader *L, json_t *obj, const char *parent, const char *key,
-                       int required, double out[3])
-{
-    char p[SB_JSON_PATH_MAX];
-    sb_json_path_key(p, parent, key);
-    json_t *j = json_object_get(obj, key);
-    const char *expect = L->dim == 2 ? "an array of 2 numbers" : "an array of 3 numbers";
-    if (!j) {
-        if (required)
-            return sb_json_fail(&L->check, p, "missing; expected %s", expect);
-        return 0;
-    }
-    if (!json_is_array(j))
-        return sb_json_fail(&L->check, p, "expected %s, got %s", expect, sb_json_type_name(j));
-    const size_t len = json_array_size(j);
-    if (!(len == (size_t)L->dim || (L->dim == 2 && len == 3)))
-        return sb_json_fail(&L->check, p, "expected %s, got an array of %zu", expect, len);
-    double v[3] = {0, 0, 0};
-    for (size_t i = 0; i < len; ++i) {
-        char pi[SB_JSON_PATH_MAX];
-        sb_json_path_index(pi, p, i);
-        json_t *e = json_array_get(j, i);
-        if (!json_is_number(e))
-            return sb_json_fail(&L->check, pi, "expected a finite number, got %s", sb_json_type_name(e));
-        v[i] = json_number_value(e);
-        if (!isfinite(v[i]))
-            return sb_json_fail(&L->check, pi, "expected a finite number, got %g", v[i]);
-    }
-    if (L->dim == 2 && v[2] != 0.0) {
-        char pz[SB_JSON_PATH_MAX];
-        sb_json_path_index(pz, p, 2);
-        return sb_json_fail(&L->check, pz, "a 2-D scene needs z = 0, got %g", v[2]);
-    }
-    memcpy(out, v, sizeof v);
-    return 0;
-}
-
-static json_t *read_object(loader *L, json_t *obj, const char *parent, const char *key, int *rc)
-{
-    char p[SB_JSON_PATH_MAX];
-    sb_json_path_key(p, parent, key);
-    json_t *j = json_object_get(obj, key);
-    *rc = 0;
-    if (j && !json_is_object(j)) {
-        *rc = sb_json_fail(&L->check, p, "expected an object, got %s", sb_json_type_name(j));
-        return NULL;
-    }
-    return j;
-}
-
-static json_t *read_array(loader *L, json_t *obj, const char *key, int required, int *rc)
-{
-    json_t *j = json_object_get(obj, key);
-    *rc = 0;
-    if (!j) {
-        if (required)
-            *rc = sb_json_fail(&L->check, key, "missing; expected an array");
-        return NULL;
-    }
-    if (!json_is_array(j)) {
-        *rc = sb_json_fail(&L->check, key, "expected an array, got %s", sb_json_type_name(j));
-        return NULL;
-    }
-    return j;
-}
-
-static int element_object(loader *L, json_t *arr, size_t i, const char *key, char *path,
-                          json_t **out)
-{
-    sb_json_path_index(path, key, i);
-    *out = json_array_get(arr, i);
-    if (!json_is_object(*out))
-        return sb_json_fail(&L->check, path, "expected an object, got %s", sb_json_type_name(*out));
-    return 0;
-}
 
 /* ---- particles, springs, colliders, contact ---------------------------- */
 
@@ -229,11 +36,11 @@ static int read_particles(loader *L, json_t *arr, sb_scene *s)
         json_t *o;
         sb_particle *q = &s->particles[i];
         q->mass = 1.0;
-        if (element_object(L, arr, i, "particles", p, &o) || sb_json_check_keys(&L->check, o, p, keys) ||
-            read_vector(L, o, p, "x", 1, q->x) || read_vector(L, o, p, "v", 0, q->v) ||
-            read_number(L, o, p, "mass", POSITIVE, 0, &q->mass) ||
-            read_number(L, o, p, "radius", NONNEGATIVE, 0, &q->radius) ||
-            read_bool(L, o, p, "fixed", &q->fixed))
+        if (field_element(L, arr, i, "particles", p, &o) || sb_json_check_keys(&L->check, o, p, keys) ||
+            field_vector(L, o, p, "x", 1, q->x) || field_vector(L, o, p, "v", 0, q->v) ||
+            field_number(L, o, p, "mass", POSITIVE, 0, &q->mass) ||
+            field_number(L, o, p, "radius", NONNEGATIVE, 0, &q->radius) ||
+            field_bool(L, o, p, "fixed", &q->fixed))
             return -1;
     }
     return 0;
@@ -255,21 +62,21 @@ static int read_springs(loader *L, json_t *arr, sb_scene *s)
         json_t *o;
         long long a = 0, b = 0;
         sb_spring *sp = &s->springs[i];
-        if (element_object(L, arr, i, "springs", p, &o) || sb_json_check_keys(&L->check, o, p, keys))
+        if (field_element(L, arr, i, "springs", p, &o) || sb_json_check_keys(&L->check, o, p, keys))
             return -1;
         sb_json_path_key(pb, p, "a");
         json_t *ja = json_object_get(o, "a");
         if (ja && json_is_integer(ja) && (json_integer_value(ja) < 0 || json_integer_value(ja) > last))
             return sb_json_fail(&L->check, pb, "expected a particle index in [0, %lld], got %lld", last,
                         (long long)json_integer_value(ja));
-        if (read_integer(L, o, p, "a", 0, last, 1, &a))
+        if (field_integer(L, o, p, "a", 0, last, 1, &a))
             return -1;
         sb_json_path_key(pb, p, "b");
         json_t *jb = json_object_get(o, "b");
         if (jb && json_is_integer(jb) && (json_integer_value(jb) < 0 || json_integer_value(jb) > last))
             return sb_json_fail(&L->check, pb, "expected a particle index in [0, %lld], got %lld", last,
                         (long long)json_integer_value(jb));
-        if (read_integer(L, o, p, "b", 0, last, 1, &b))
+        if (field_integer(L, o, p, "b", 0, last, 1, &b))
             return -1;
         if (a == b)
             return sb_json_fail(&L->check, pb, "expected a particle other than a (%lld), got %lld", a, b);
@@ -282,9 +89,9 @@ static int read_springs(loader *L, json_t *arr, sb_scene *s)
             d2 += diff * diff;
         }
         sp->rest = sqrt(d2);
-        if (read_number(L, o, p, "k", NONNEGATIVE, 1, &sp->k) ||
-            read_number(L, o, p, "rest", NONNEGATIVE, 0, &sp->rest) ||
-            read_number(L, o, p, "damping", NONNEGATIVE, 0, &sp->damping))
+        if (field_number(L, o, p, "k", NONNEGATIVE, 1, &sp->k) ||
+            field_number(L, o, p, "rest", NONNEGATIVE, 0, &sp->rest) ||
+            field_number(L, o, p, "damping", NONNEGATIVE, 0, &sp->damping))
             return -1;
     }
     return 0;
@@ -308,13 +115,13 @@ static int read_colliders(loader *L, json_t *arr, sb_scene *s)
         json_t *o;
         int type = 0;
         sb_collider *c = &s->colliders[i];
-        if (element_object(L, arr, i, "colliders", p, &o) ||
-            read_enum(L, o, p, "type", types, 1, &type))
+        if (field_element(L, arr, i, "colliders", p, &o) ||
+            field_enum(L, o, p, "type", types, 1, &type))
             return -1;
         c->type = (sb_collider_type)(type + 1);
         if (c->type == SB_COLLIDER_PLANE) {
-            if (sb_json_check_keys(&L->check, o, p, plane_keys) || read_vector(L, o, p, "normal", 1, c->normal) ||
-                read_number(L, o, p, "offset", ANY, 0, &c->offset))
+            if (sb_json_check_keys(&L->check, o, p, plane_keys) || field_vector(L, o, p, "normal", 1, c->normal) ||
+                field_number(L, o, p, "offset", ANY, 0, &c->offset))
                 return -1;
             const double len = sqrt(c->normal[0] * c->normal[0] + c->normal[1] * c->normal[1] +
                                     c->normal[2] * c->normal[2]);
@@ -324,13 +131,13 @@ static int read_colliders(loader *L, json_t *arr, sb_scene *s)
             for (int d = 0; d < 3; ++d)
                 c->normal[d] /= len;
         } else if (c->type == SB_COLLIDER_SPHERE) {
-            if (sb_json_check_keys(&L->check, o, p, sphere_keys) || read_vector(L, o, p, "center", 1, c->center) ||
-                read_number(L, o, p, "radius", POSITIVE, 1, &c->radius) ||
-                read_bool(L, o, p, "inside", &c->inside))
+            if (sb_json_check_keys(&L->check, o, p, sphere_keys) || field_vector(L, o, p, "center", 1, c->center) ||
+                field_number(L, o, p, "radius", POSITIVE, 1, &c->radius) ||
+                field_bool(L, o, p, "inside", &c->inside))
                 return -1;
         } else {
-            if (sb_json_check_keys(&L->check, o, p, box_keys) || read_vector(L, o, p, "min", 1, c->min) ||
-                read_vector(L, o, p, "max", 1, c->max))
+            if (sb_json_check_keys(&L->check, o, p, box_keys) || field_vector(L, o, p, "min", 1, c->min) ||
+                field_vector(L, o, p, "max", 1, c->max))
                 return -1;
             if (L->dim == 2) {
                 /* a 2-D box is a rectangle: unbounded across the plane */
@@ -357,10 +164,10 @@ static int read_contact(loader *L, json_t *o, sb_scene *s)
     static const char *const modes[] = {"backup", "project", NULL};
     int mode = (int)s->contact.mode;
     if (sb_json_check_keys(&L->check, o, "contact", keys) ||
-        read_number(L, o, "contact", "restitution", UNIT, 0, &s->contact.restitution) ||
-        read_number(L, o, "contact", "friction", NONNEGATIVE, 0, &s->contact.friction) ||
-        read_enum(L, o, "contact", "mode", modes, 0, &mode) ||
-        read_bool(L, o, "contact", "pairs", &s->contact.pairs))
+        field_number(L, o, "contact", "restitution", UNIT, 0, &s->contact.restitution) ||
+        field_number(L, o, "contact", "friction", NONNEGATIVE, 0, &s->contact.friction) ||
+        field_enum(L, o, "contact", "mode", modes, 0, &mode) ||
+        field_bool(L, o, "contact", "pairs", &s->contact.pairs))
         return -1;
     s->contact.mode = (sb_contact_mode)mode;
     return 0;
@@ -435,15 +242,15 @@ static int read_params(loader *L, json_t *params, const param_spec *specs, void 
         char *field = (char *)out + sp->offset;
         switch (sp->kind) {
         case P_REAL:
-            if (read_number(L, params, "params", sp->name, sp->r, 0, (double *)field))
+            if (field_number(L, params, "params", sp->name, sp->r, 0, (double *)field))
                 return -1;
             break;
         case P_INT:
-            if (read_integer(L, params, "params", sp->name, sp->lo, sp->hi, 0, (long long *)field))
+            if (field_integer(L, params, "params", sp->name, sp->lo, sp->hi, 0, (long long *)field))
                 return -1;
             break;
         case P_ENUM:
-            if (read_enum(L, params, "params", sp->name, sp->choices, 0, (int *)field))
+            if (field_enum(L, params, "params", sp->name, sp->choices, 0, (int *)field))
                 return -1;
             break;
         }
@@ -456,13 +263,13 @@ static int run_generator(loader *L, json_t *root, sb_scene *s)
     static const char *const generators[] = {"chain", "cloth", "sphere_cloud", NULL};
     int which = 0, rc = 0;
     char msg[384];
-    if (read_enum(L, root, "", "generator", generators, 1, &which))
+    if (field_enum(L, root, "", "generator", generators, 1, &which))
         return -1;
     if (json_object_get(root, "particles"))
         return sb_json_fail(&L->check, "particles", "not allowed with a generator (the generator makes them)");
     if (json_object_get(root, "springs"))
         return sb_json_fail(&L->check, "springs", "not allowed with a generator (the generator makes them)");
-    json_t *params = read_object(L, root, "", "params", &rc);
+    json_t *params = field_object(L, root, "", "params", &rc);
     if (rc)
         return -1;
     if (which == 0) {
@@ -511,7 +318,7 @@ static char *name_from_label(const char *label)
 static int read_scene(loader *L, json_t *root, sb_scene *s)
 {
     static const char *const keys[] = {"name",   "dim",       "gravity",   "duration",
-                                       "samples", "particles", "springs",  "drag",
+                                       "samples", "particles", "springs",  "bodies", "joints", "drag",
                                        "colliders", "contact", "reference", "generator",
                                        "params", NULL};
     static const char *const reference_keys[] = {"kind", NULL};
@@ -542,10 +349,10 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
     s->dim = (int)dim;
     L->dim = s->dim;
 
-    if (read_vector(L, root, "", "gravity", 0, s->gravity) ||
-        read_number(L, root, "", "duration", POSITIVE, 1, &s->duration) ||
-        read_integer(L, root, "", "samples", 0, 100000000, 0, &samples) ||
-        read_number(L, root, "", "drag", NONNEGATIVE, 0, &s->drag))
+    if (field_vector(L, root, "", "gravity", 0, s->gravity) ||
+        field_number(L, root, "", "duration", POSITIVE, 1, &s->duration) ||
+        field_integer(L, root, "", "samples", 0, 100000000, 0, &samples) ||
+        field_number(L, root, "", "drag", NONNEGATIVE, 0, &s->drag))
         return -1;
     if (samples == 1)
         return sb_json_fail(&L->check, "samples", "expected 0 (no samples) or at least 2 (both ends included), got 1");
@@ -557,28 +364,35 @@ static int read_scene(loader *L, json_t *root, sb_scene *s)
     } else {
         if (json_object_get(root, "params"))
             return sb_json_fail(&L->check, "params", "only allowed with a generator");
-        json_t *particles = read_array(L, root, "particles", 1, &rc);
-        if (rc || read_particles(L, particles, s))
+        /* particles, rigid bodies or both */
+        json_t *bodies = field_array(L, root, "bodies", 0, &rc);
+        if (rc || (bodies && read_bodies(L, bodies, s)))
             return -1;
-        json_t *springs = read_array(L, root, "springs", 0, &rc);
+        json_t *particles = field_array(L, root, "particles", s->body_count == 0, &rc);
+        if (rc || (particles && read_particles(L, particles, s)))
+            return -1;
+        json_t *joints = field_array(L, root, "joints", 0, &rc);
+        if (rc || (joints && read_joints(L, joints, s)))
+            return -1;
+        json_t *springs = field_array(L, root, "springs", 0, &rc);
         if (rc || (springs && read_springs(L, springs, s)))
             return -1;
     }
 
-    json_t *colliders = read_array(L, root, "colliders", 0, &rc);
+    json_t *colliders = field_array(L, root, "colliders", 0, &rc);
     if (rc || (colliders && read_colliders(L, colliders, s)))
         return -1;
-    json_t *contact = read_object(L, root, "", "contact", &rc);
+    json_t *contact = field_object(L, root, "", "contact", &rc);
     if (rc || (contact && read_contact(L, contact, s)))
         return -1;
 
-    json_t *reference = read_object(L, root, "", "reference", &rc);
+    json_t *reference = field_object(L, root, "", "reference", &rc);
     if (rc)
         return -1;
     if (reference) {
         int kind = 0;
         if (sb_json_check_keys(&L->check, reference, "reference", reference_keys) ||
-            read_enum(L, reference, "reference", "kind", reference_kinds, 1, &kind))
+            field_enum(L, reference, "reference", "kind", reference_kinds, 1, &kind))
             return -1;
         s->reference = kind == 2 ? SB_REFERENCE_NONE : SB_REFERENCE_AUTO;
         if (kind == 1) {

@@ -5,9 +5,11 @@
 use crate::plugin::{
     sb_status, SB_CAP_BOX_COLLIDER, SB_CAP_DIM2, SB_CAP_DIM3, SB_CAP_DRAG, SB_CAP_FRICTION, SB_CAP_NAMES, SB_CAP_PINNED,
     SB_CAP_PLANE, SB_CAP_RESTITUTION, SB_CAP_SPHERE_COLLIDER, SB_CAP_SPHERE_CONTACTS, SB_CAP_SPRINGS,
-    SB_CAP_SPRING_DAMPING, SB_ERR_UNSUPPORTED,
+    SB_CAP_SPRING_DAMPING, SB_ERR_UNSUPPORTED, SB_CAP_RIGID_BODIES, SB_CAP_HINGE_JOINTS, SB_CAP_BALL_JOINTS,
 };
-use crate::scene::{colliders, particles, sb_scene, springs, SB_COLLIDER_PLANE, SB_COLLIDER_SPHERE};
+use crate::scene::{
+    bodies, colliders, joints, particles, sb_scene, springs, SB_COLLIDER_PLANE, SB_COLLIDER_SPHERE, SB_JOINT_HINGE,
+};
 
 /// What a scene needs of an engine: the Rust twin of `sb_scene_needs`
 /// (core/src/scene.c), so a plugin refuses exactly what the host would skip.
@@ -44,6 +46,12 @@ pub unsafe fn scene_needs(scene: &sb_scene) -> u64 {
     }
     if contacts && scene.contact.friction > 0.0 {
         needs |= SB_CAP_FRICTION;
+    }
+    if !bodies(scene).is_empty() {
+        needs |= SB_CAP_RIGID_BODIES;
+    }
+    for j in joints(scene) {
+        needs |= if j.type_ == SB_JOINT_HINGE { SB_CAP_HINGE_JOINTS } else { SB_CAP_BALL_JOINTS };
     }
     needs
 }

@@ -37,10 +37,14 @@ pub const SB_CAP_SPHERE_CONTACTS: u64 = 1 << 9;
 pub const SB_CAP_RESTITUTION: u64 = 1 << 10;
 pub const SB_CAP_FRICTION: u64 = 1 << 11;
 pub const SB_CAP_PAIR_QUERY: u64 = 1 << 12;
+pub const SB_CAP_RIGID_BODIES: u64 = 1 << 13;
+pub const SB_CAP_HINGE_JOINTS: u64 = 1 << 14;
+pub const SB_CAP_BALL_JOINTS: u64 = 1 << 15;
 /// The names of the capability bits, in bit order (scene.c's table).
-pub const SB_CAP_NAMES: [&str; 13] = [
+pub const SB_CAP_NAMES: [&str; 16] = [
     "dim2", "dim3", "springs", "spring_damping", "drag", "pinned", "plane_collider", "sphere_collider",
-    "box_collider", "sphere_contacts", "restitution", "friction", "pair_query",
+    "box_collider", "sphere_contacts", "restitution", "friction", "pair_query", "rigid_bodies", "hinge_joints",
+    "ball_joints",
 ];
 
 #[repr(C)]

@@ -66,9 +66,13 @@ enum {
     SB_CAP_SPHERE_CONTACTS = 1u << 9,
     SB_CAP_RESTITUTION = 1u << 10,
     SB_CAP_FRICTION = 1u << 11,
-    SB_CAP_PAIR_QUERY = 1u << 12
+    SB_CAP_PAIR_QUERY = 1u << 12,
+    /* ABI 1.3: rigid bodies (sb_scene.bodies) and their joints */
+    SB_CAP_RIGID_BODIES = 1u << 13,
+    SB_CAP_HINGE_JOINTS = 1u << 14,
+    SB_CAP_BALL_JOINTS = 1u << 15
 };
-#define SB_CAP_COUNT 13
+#define SB_CAP_COUNT 16
 
 /// Name of capability bit `index` (0 .. SB_CAP_COUNT-1), e.g. "springs".
 const char *sb_capability_name(unsigned index);

@@ -1,7 +1,8 @@
 /* stepbench — the engine-agnostic scene model.
  *
  * A scene is what every engine is asked to simulate: particles, springs,
- * drag, static colliders and contact parameters, in SI units with y up.
+ * drag, static colliders and contact parameters, rigid bodies and joints,
+ * in SI units with y up.
  * This struct crosses the plugin ABI (plugin.h), so it is plain data:
  * fields are only ever added at the end and `struct_size` tells a plugin
  * how much of it the host filled in.
@@ -74,6 +75,57 @@ typedef enum sb_reference_kind {
     SB_REFERENCE_NONE = 1   ///< no reference: errors are not computed
 } sb_reference_kind;
 
+typedef enum sb_shape_type {
+    SB_SHAPE_NONE = 0,     ///< no shape (the body collides with nothing; joints need a shape)
+    SB_SHAPE_SPHERE = 1,
+    SB_SHAPE_BOX = 2,
+    SB_SHAPE_CAPSULE = 3   ///< a segment along the body's y axis, swept by a sphere
+} sb_shape_type;
+
+/// A body's shape, centred on its centre of mass, in the body frame. Later
+/// issues collide it; today it may supply the inertia and tells how far
+/// the body reaches (a joint's anchor must lie within it).
+typedef struct sb_shape {
+    sb_shape_type type;
+    double radius;           ///< sphere, capsule: m, > 0
+    double half_extents[3];  ///< box: half sizes along the body's x, y, z (m, > 0)
+    double half_length;      ///< capsule: half the length of its axis (m, > 0)
+} sb_shape;
+
+/// A rigid body. Its frame has its origin at the centre of mass; its
+/// inertia is principal moments in a principal frame whose orientation in
+/// the body frame is `inertia_frame` (identity unless the scene gave a full
+/// tensor or a frame). A 2-D body turns about z only: q is a turn about z,
+/// omega = (0, 0, w), and inertia[2] is its moment.
+typedef struct sb_body {
+    double mass;              ///< kg, > 0
+    double inertia[3];        ///< principal moments about the centre of mass, kg m^2 (I1 + I2 >= I3, every ordering)
+    double inertia_frame[4];  ///< the principal axes in the body frame, (w, x, y, z), unit
+    sb_shape shape;
+    double x[3];              ///< initial centre of mass, world (m)
+    double q[4];              ///< initial orientation, body to world, (w, x, y, z), unit
+    double v[3];              ///< initial velocity of the centre of mass, world (m/s)
+    double omega[3];          ///< initial angular velocity, WORLD frame (rad/s; a body-frame input is turned by q)
+} sb_body;
+
+typedef enum sb_joint_type {
+    SB_JOINT_HINGE = 1,  ///< one rotation about `axis` through `anchor`
+    SB_JOINT_BALL = 2    ///< every rotation about `anchor`
+} sb_joint_type;
+
+/// The index standing for the world in sb_joint.b.
+#define SB_WORLD UINT32_MAX
+
+/// A joint between bodies a and b (b = SB_WORLD: between a and the world),
+/// given as it is at t = 0: each body keeps the anchor's and the axis's
+/// place in its own frame.
+typedef struct sb_joint {
+    sb_joint_type type;
+    uint32_t a, b;      ///< body indices, a != b; b may be SB_WORLD
+    double anchor[3];   ///< world position of the joint at t = 0 (m)
+    double axis[3];     ///< hinge: unit axis, world frame at t = 0 (normalised on load)
+} sb_joint;
+
 typedef struct sb_scene {
     uint32_t struct_size;       ///< sizeof(sb_scene) as the host compiled it
     const char *name;           ///< scene name (owned by the scene)
@@ -90,6 +142,11 @@ typedef struct sb_scene {
     sb_collider *colliders;
     sb_contact_params contact;
     sb_reference_kind reference;
+    /* ABI 1.3: rigid bodies and joints (a host of 1.2 fills struct_size up to here) */
+    size_t body_count;
+    sb_body *bodies;
+    size_t joint_count;
+    sb_joint *joints;
 } sb_scene;
 
 /// A scene with the documented defaults and no particles.
