@@ -25,7 +25,8 @@ add_library(stepbench_core STATIC
   src/rigid/torque_free.c
   src/rigid/rigid_steppers.c
   src/rigid/symmetric_eigen.c
-  src/rigid/body_load.c)
+  src/rigid/body_load.c
+  src/rigid/rigid_world.c)
 target_include_directories(stepbench_core PUBLIC include PRIVATE src)
 target_compile_definitions(stepbench_core PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench_core PUBLIC PkgConfig::JANSSON ${MATH_LIBRARY})

@@ -104,6 +104,11 @@ int main(void)
     FIELD(sb_pair_output, query_ns);
     FIELD(sb_pair_output, counter_count);
     FIELD(sb_pair_output, counters);
+    SIZE(sb_body_state);
+    FIELD(sb_body_state, x);
+    FIELD(sb_body_state, q);
+    FIELD(sb_body_state, v);
+    FIELD(sb_body_state, omega);
     SIZE(sb_engine);
     FIELD(sb_engine, abi_major);
     FIELD(sb_engine, abi_minor);
@@ -125,5 +130,6 @@ int main(void)
     FIELD(sb_engine, mesh_method_count);
     FIELD(sb_engine, mesh_methods);
     FIELD(sb_engine, mesh_pairs);
+    FIELD(sb_engine, read_bodies);
     return 0;
 }

@@ -13,6 +13,8 @@ extern "C" {
 #include "stepbench/torque_free.h"
 }
 
+#include "support.h"
+
 namespace {
 
 TEST(Elliptic, QuarterPeriodsAndAmplitudeAgreeWithTheirDefinitions)
@@ -290,6 +292,115 @@ TEST(Quaternion, RotationsComposeAndInvert)
     const double identity[4] = {1, 0, 0, 0}, negated[4] = {-q[0], -q[1], -q[2], -q[3]};
     EXPECT_NEAR(sb_quat_angle_between(identity, q), M_PI / 2, 1e-15);
     EXPECT_NEAR(sb_quat_angle_between(q, negated), 0, 1e-15);  // q and -q are one orientation
+}
+
+}  // namespace
+
+// The same box through the plugin ABI: the core plugin steps a scene's bodies
+// with the rigid-body stepper of the method's name and reads them back in
+// the scene's frames (ABI 1.3 read_bodies).
+namespace {
+
+struct PluginRun {
+    double energy_ratio, momentum_ratio, L_angle;
+};
+
+PluginRun run_core_plugin(const std::string &bodies, const char *method)
+{
+    const std::string json = R"({"duration": 10, "gravity": [0, 0, 0], "bodies": [)" + bodies + "]}";
+    sbtest::Parsed p(json);
+    EXPECT_EQ(p.error, "");
+    const sb_engine &core = sbtest::engine("core");
+    sb_instance *inst = nullptr;
+    char err[512] = "";
+    EXPECT_EQ(core.create(&p.s, method, nullptr, 0, &inst, err, sizeof err), SB_OK) << err;
+    sb_body_state start, end;
+    core.read_bodies(inst, &start);
+    for (int n = 0; n < 10000; ++n)
+        core.step(inst, 1e-3, err, sizeof err);
+    core.read_bodies(inst, &end);
+    core.destroy(inst);
+    // world-frame omega and the world inertia from the scene's principal frame
+    const sb_body &b = p.s.bodies[0];
+    auto energy_and_L = [&](const sb_body_state &st, double L[3]) {
+        double qp[4], w[3];
+        sb_quat_mul(st.q, b.inertia_frame, qp);
+        sb_quat_rotate_inverse(qp, st.omega, w);
+        const double body_L[3] = {b.inertia[0] * w[0], b.inertia[1] * w[1], b.inertia[2] * w[2]};
+        sb_quat_rotate(qp, body_L, L);
+        return 0.5 * (body_L[0] * w[0] + body_L[1] * w[1] + body_L[2] * w[2]);
+    };
+    double L0[3], L1[3];
+    const double e0 = energy_and_L(start, L0), e1 = energy_and_L(end, L1);
+    return {e1 / e0, std::sqrt(L1[0] * L1[0] + L1[1] * L1[1] + L1[2] * L1[2]) /
+                         std::sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]),
+            angle_between(L0, L1)};
+}
+
+TEST(RigidPlugin, TheCoreStepsTheProbesBoxThroughTheAbiInAnyFrame)
+{
+    // the box as the probes had it: principal axes along the body axes, body-frame omega
+    PluginRun plain = run_core_plugin(
+        R"({"mass": 1, "inertia": [1, 2, 3], "x": [0, 0, 0], "omega": [0.01, 2, 0], "omega_frame": "body"})",
+        "symplectic_euler");
+    EXPECT_NEAR(plain.energy_ratio, 1.002313284, 5e-10);
+    EXPECT_NEAR(plain.momentum_ratio, 1.001156015, 5e-10);
+    EXPECT_NEAR(plain.L_angle, 4.1e-4, 0.05e-4);
+    // the same body given by its tensor in a body frame turned 30 degrees
+    // about x from the principal one, and turned back by q: the motion is
+    // the same, so are the invariants (to round-off of the frame changes)
+    const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+    const double yy = 2 * c * c + 3 * s * s, zz = 2 * s * s + 3 * c * c, yz = c * s * (2 - 3);
+    char turned[512];
+    std::snprintf(turned, sizeof turned,
+                  R"({"mass": 1, "inertia": {"tensor": [[1, 0, 0], [0, %.17g, %.17g], [0, %.17g, %.17g]]},
+                      "q": [%.17g, %.17g, 0, 0], "x": [0, 0, 0], "omega": [0.01, 2, 0]})",
+                  yy, yz, yz, zz, std::cos(-M_PI / 12), std::sin(-M_PI / 12));
+    PluginRun other = run_core_plugin(turned, "symplectic_euler");
+    EXPECT_NEAR(other.energy_ratio, plain.energy_ratio, 1e-12);
+    EXPECT_NEAR(other.momentum_ratio, plain.momentum_ratio, 1e-12);
+    // a particle-only method has no rigid-body version: refused as unsupported, with its reason
+    sbtest::Parsed p(R"({"duration": 1, "bodies": [{"mass": 1, "inertia": [1, 1, 1], "x": [0, 0, 0]}]})");
+    const sb_engine &core = sbtest::engine("core");
+    sb_instance *inst = nullptr;
+    char err[512] = "";
+    EXPECT_EQ(core.create(&p.s, "bdf2", nullptr, 0, &inst, err, sizeof err), SB_ERR_UNSUPPORTED);
+    EXPECT_STREQ(err, "method bdf2 has no rigid-body version in the core");
+}
+
+}  // namespace
+
+#include "conformance.h"
+
+namespace {
+
+// The read_bodies check of `stepbench conformance`, on the core and on the
+// core's descriptor with its read-back removed: a claim of rigid bodies
+// without the read-back fails, naming it.
+std::string read_bodies_line(const sb_engine &e, sb_check_result *result)
+{
+    sb_conformance c{};
+    const sb_conformance_options o = {STEPBENCH_SOURCE_DIR "/benchmarks/scenes", "symplectic_euler", 5};
+    sb_conformance_run(&e, &o, &c);
+    std::string figure = "no read_bodies line";
+    for (size_t i = 0; i < c.count; ++i)
+        if (std::string(c.lines[i].check) == "read_bodies") {
+            figure = c.lines[i].figure;
+            *result = c.lines[i].result;
+        }
+    sb_conformance_free(&c);
+    return figure;
+}
+
+TEST(RigidPlugin, ConformanceChecksTheReadBackOfBodies)
+{
+    sb_engine core = sbtest::engine("core");
+    sb_check_result result = SB_CHECK_SKIP;
+    const std::string pass = read_bodies_line(core, &result);
+    EXPECT_EQ(result, SB_CHECK_PASS) << pass;
+    core.read_bodies = nullptr;
+    EXPECT_EQ(read_bodies_line(core, &result), "claims rigid_bodies but has no read_bodies");
+    EXPECT_EQ(result, SB_CHECK_FAIL);
 }
 
 }  // namespace

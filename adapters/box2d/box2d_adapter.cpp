@@ -424,7 +424,7 @@ static sb_engine box2d_engine = {
     SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters,
     (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, box2d_pairs,
-    0, nullptr, nullptr /* no mesh queries yet */};
+    0, nullptr, nullptr /* no mesh queries yet */, nullptr /* no rigid bodies yet */};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

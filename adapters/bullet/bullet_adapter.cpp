@@ -581,7 +581,7 @@ static sb_engine bullet_engine = {
     SB_PRECISION_DOUBLE, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr,
     (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, bullet_pairs,
-    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, bullet_mesh_pairs};
+    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, bullet_mesh_pairs, nullptr};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

@@ -331,7 +331,7 @@ static sb_engine chipmunk_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "chipmunk", chipmunk_version,
     SB_PRECISION_DOUBLE, CHIPMUNK_CAPS, (uint32_t)(sizeof chipmunk_methods / sizeof chipmunk_methods[0]),
     chipmunk_methods, chipmunk_create, chipmunk_step, chipmunk_read_state, chipmunk_destroy, NULL,
-    0, NULL, NULL, 0, NULL, NULL};
+    0, NULL, NULL, 0, NULL, NULL, NULL};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

@@ -259,7 +259,7 @@ static sb_engine fcl_engine = {
     SB_PRECISION_DOUBLE, SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY, 0, nullptr,
     fcl_create, fcl_step, fcl_read_state, fcl_destroy, nullptr,
     (uint32_t)kPairMethodCount, kPairMethods, fcl_pairs,
-    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, fcl_mesh_pairs};
+    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, fcl_mesh_pairs, nullptr};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t) { return &fcl_engine; }
 

@@ -393,7 +393,7 @@ static sb_engine mujoco_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "mujoco", mujoco_version,
     SB_PRECISION_DOUBLE, MUJOCO_CAPS, (uint32_t)METHOD_COUNT, mujoco_methods,
     mujoco_create, mujoco_step, mujoco_read_state, mujoco_destroy, NULL,
-    0, NULL, NULL, 0, NULL, NULL};
+    0, NULL, NULL, 0, NULL, NULL, NULL};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

@@ -340,7 +340,7 @@ static sb_engine ode_engine = {
     SB_PRECISION_DOUBLE, ODE_CAPS, (uint32_t)(sizeof ode_methods / sizeof ode_methods[0]), ode_methods,
     ode_create, ode_step, ode_read_state, ode_destroy, NULL,
     4, ode_pair_methods, ode_pairs,
-    1, ode_mesh_methods, ode_mesh_pairs};
+    1, ode_mesh_methods, ode_mesh_pairs, NULL};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

@@ -308,7 +308,7 @@ static sb_engine simbody_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "simbody", simbody_version,
     SB_PRECISION_DOUBLE, kCaps, (uint32_t)kMethodCount, kMethods,
     simbody_create, simbody_step, simbody_read_state, simbody_destroy, simbody_counters,
-    0, nullptr, nullptr, 0, nullptr, nullptr};
+    0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "convergence.h"
+#include "stepbench/quaternion.h"
 #include "stepbench/scene_load.h"
 #include "stepbench/sphere_tree.h"
 
@@ -518,6 +519,111 @@ static void check_read_state(const sb_engine *e, const sb_method *m, sb_conforma
                            "%s numbers per array, nothing past them, either array alone", sizes);
 }
 
+/* ---- read_bodies (ABI 1.3) ------------------------------------------------ */
+
+/* Two free bodies spinning under gravity, the second with its principal
+ * axes turned in its body frame: read back at the start they must be the
+ * scene's state (orientation of the scene's body frame, world-frame omega),
+ * and after 100 steps of 1e-3 s keep a unit quaternion and, torque-free,
+ * their rotational energy and |L| to 1e-3 (any first-order method keeps
+ * them to ~h |omega|^2 over 0.1 s), with nothing written past the bodies. */
+static const char kBodyProbe[] =
+    "{\"name\": \"probe_rigid_bodies\", \"duration\": 1, \"samples\": 0, \"bodies\": ["
+    "{\"mass\": 2, \"inertia\": [1, 2, 3], \"x\": [0.1, 1, 0.2], \"v\": [0.3, 0, 0.1], \"omega\": [0.2, 1.5, 0.3]},"
+    "{\"mass\": 1, \"inertia\": {\"principal\": [0.5, 0.7, 1.1], \"frame\": [0.9238795325112867, 0, 0.3826834323650898, 0]},"
+    " \"x\": [-0.4, 1.5, 0.6], \"q\": [0.8660254037844387, 0.5, 0, 0], \"omega\": [-1, 0.4, 0.8]}]}";
+
+static double rotational_energy(const sb_body *b, const sb_body_state *st, double L[3])
+{
+    /* omega in the principal frame: q_p = q f, omega_p = q_p^-1 omega q_p */
+    double qp[4], w[3];
+    sb_quat_mul(st->q, b->inertia_frame, qp);
+    sb_quat_rotate_inverse(qp, st->omega, w);
+    const double body_L[3] = {b->inertia[0] * w[0], b->inertia[1] * w[1], b->inertia[2] * w[2]};
+    sb_quat_rotate(qp, body_L, L);
+    return 0.5 * (body_L[0] * w[0] + body_L[1] * w[1] + body_L[2] * w[2]);
+}
+
+static void check_read_bodies(const sb_engine *e, const sb_method *m, sb_conformance *c)
+{
+    if (!(m->capabilities & SB_CAP_RIGID_BODIES))
+        return;
+    if (!e->read_bodies) {
+        sb_conformance_add(c, "read_bodies", m->name, SB_CHECK_FAIL, "claims rigid_bodies but has no read_bodies");
+        return;
+    }
+    sb_scene s;
+    char err[512] = "";
+    if (sb_scene_parse(kBodyProbe, sizeof kBodyProbe - 1, "probe", &s, err, sizeof err) != 0) {
+        sb_conformance_add(c, "read_bodies", m->name, SB_CHECK_FAIL, "probe scene: %s", err);
+        return;
+    }
+    enum { PAD = 2 };
+    sb_body_state start[2 + PAD], end[2 + PAD];
+    memset(start, 0x5a, sizeof start);
+    memset(end, 0x5a, sizeof end);
+    const sb_body_state sentinel = start[2];
+    sb_instance *inst = NULL;
+    char wrong[500] = "", item[200];
+    if (e->create(&s, m->name, NULL, 0, &inst, err, sizeof err) != SB_OK || !inst) {
+        sb_conformance_add(c, "read_bodies", m->name, SB_CHECK_FAIL, "create: %s", err);
+        sb_scene_free(&s);
+        return;
+    }
+    const sb_status first = e->read_bodies(inst, start);
+    for (int k = 0; k < 100; ++k)
+        e->step(inst, 1e-3, err, sizeof err);
+    const sb_status last = e->read_bodies(inst, end);
+    e->destroy(inst);
+    const double tolerance = e->precision == SB_PRECISION_FLOAT ? 1e-6 : 1e-12;
+    double worst_start = 0.0, worst_drift = 0.0, worst_norm = 0.0;
+    for (size_t i = 0; i < 2; ++i) {
+        const sb_body *b = &s.bodies[i];
+        const double sign = start[i].q[0] * b->q[0] + start[i].q[1] * b->q[1] + start[i].q[2] * b->q[2] +
+                                    start[i].q[3] * b->q[3] < 0 ? -1.0 : 1.0;
+        for (int d = 0; d < 3; ++d) {
+            worst_start = fmax(worst_start, fabs(start[i].x[d] - b->x[d]));
+            worst_start = fmax(worst_start, fabs(start[i].v[d] - b->v[d]));
+            worst_start = fmax(worst_start, fabs(start[i].omega[d] - b->omega[d]));
+        }
+        for (int d = 0; d < 4; ++d)
+            worst_start = fmax(worst_start, fabs(sign * start[i].q[d] - b->q[d]));
+        double L0[3], L1[3];
+        const double e0 = rotational_energy(b, &start[i], L0), e1 = rotational_energy(b, &end[i], L1);
+        const double m0 = sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
+        const double m1 = sqrt(L1[0] * L1[0] + L1[1] * L1[1] + L1[2] * L1[2]);
+        worst_drift = fmax(worst_drift, fmax(fabs(e1 / e0 - 1.0), fabs(m1 / m0 - 1.0)));
+        const double n = sqrt(end[i].q[0] * end[i].q[0] + end[i].q[1] * end[i].q[1] + end[i].q[2] * end[i].q[2] +
+                              end[i].q[3] * end[i].q[3]);
+        worst_norm = fmax(worst_norm, fabs(n - 1.0));
+    }
+    const int overrun = memcmp(&start[2], &sentinel, sizeof sentinel) != 0 || memcmp(&end[2], &sentinel, sizeof sentinel) != 0;
+    if (first != SB_OK || last != SB_OK)
+        list_add(wrong, sizeof wrong, "read_bodies refused");
+    if (!(worst_start <= tolerance)) {
+        snprintf(item, sizeof item, "the start read back %.3g from the scene's (frames: q of the body frame, world omega)",
+                 worst_start);
+        list_add(wrong, sizeof wrong, item);
+    }
+    if (!(worst_drift <= 1e-3)) {
+        snprintf(item, sizeof item, "a torque-free body's E or |L| changed by %.3g in 0.1 s", worst_drift);
+        list_add(wrong, sizeof wrong, item);
+    }
+    if (!(worst_norm <= 100 * tolerance)) {
+        snprintf(item, sizeof item, "|q| is %.3g from 1", worst_norm);
+        list_add(wrong, sizeof wrong, item);
+    }
+    if (overrun)
+        list_add(wrong, sizeof wrong, "written past the scene's bodies");
+    if (wrong[0])
+        sb_conformance_add(c, "read_bodies", m->name, SB_CHECK_FAIL, "%s", wrong);
+    else
+        sb_conformance_add(c, "read_bodies", m->name, SB_CHECK_PASS,
+                           "2 bodies: the start to %.1g, E and |L| kept to %.1g over 100 steps, |q| 1 to %.1g",
+                           worst_start, worst_drift, worst_norm);
+    sb_scene_free(&s);
+}
+
 /* ---- repeat: bit-identical runs ------------------------------------------ */
 
 static void check_repeat(const sb_engine *e, const sb_method *m, sb_conformance *c)
@@ -707,6 +813,7 @@ void sb_conformance_run(const sb_engine *e, const sb_conformance_options *o, sb_
         check_capabilities(e, m, c);
         check_order(e, m, o, c, &smallest);
         check_read_state(e, m, c);
+        check_read_bodies(e, m, c);
         check_repeat(e, m, c);
     }
     check_precision(e, smallest, c);

@@ -306,6 +306,14 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         return 0;
     }
 
+    if (scene->body_count > 0) {
+        /* Engines step bodies and report them (ABI 1.3 read_bodies); the
+         * samples, references and bounds of rigid bodies come next (issue 23). */
+        r->status = SB_RUN_SKIPPED;
+        snprintf(r->detail, sizeof r->detail, "the harness does not measure rigid bodies yet: engine %s steps them "
+                 "through the plugin ABI, but no kind samples or judges them", e->name);
+        return 0;
+    }
     const double sample_bytes = (double)samples * (2.0 * (double)dof + 1.0) * 8.0;
     const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
     if (pages > 0 && page > 0 && sample_bytes > 0.5 * (double)pages * (double)page) {

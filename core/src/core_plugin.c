@@ -6,10 +6,12 @@
 #include <string.h>
 #include <time.h>
 
+#include "rigid/rigid_world.h"
 #include "stepbench/contacts.h"
 #include "stepbench/eigen_solvers.h"
 #include "stepbench/implicit.h"
 #include "stepbench/plugin.h"
+#include "stepbench/rigid_body.h"
 #include "stepbench/mesh.h"
 #include "stepbench/sphere_tree.h"
 #include "stepbench/stepper.h"
@@ -28,6 +30,7 @@ struct sb_instance {
     sb_implicit_state *implicit; /* implicit steppers */
     sb_linear_solver eigen;      /* when solver=eigen_cg|eigen_ldlt */
     sb_contacts *contacts;       /* scenes with colliders or sphere contacts */
+    sb_rigid_world *rigid;       /* scenes with rigid bodies (then no system) */
     unsigned long long steps;
 };
 
@@ -143,6 +146,7 @@ static void core_destroy(sb_instance *inst)
 {
     if (!inst)
         return;
+    sb_rigid_world_destroy(inst->rigid);
     sb_implicit_destroy(inst->implicit);
     sb_contacts_destroy(inst->contacts);
     if (inst->eigen.context)
@@ -152,10 +156,40 @@ static void core_destroy(sb_instance *inst)
     free(inst);
 }
 
+/* A scene of rigid bodies: the rigid-body stepper of the method's name. */
+static sb_status create_rigid(const sb_scene *scene, const char *method, size_t option_count, sb_instance **out,
+                              char *err, size_t err_size)
+{
+    const sb_rigid_stepper_info *stepper = sb_rigid_stepper_find(method);
+    if (!stepper) {
+        snprintf(err, err_size, "method %s has no rigid-body version in the core", method);
+        return sb_stepper_find(method) ? SB_ERR_UNSUPPORTED : SB_ERR_INVALID;
+    }
+    if (option_count > 0) {
+        snprintf(err, err_size, "method %s takes no option on rigid bodies", method);
+        return SB_ERR_INVALID;
+    }
+    sb_instance *inst = calloc(1, sizeof *inst);
+    if (!inst) {
+        snprintf(err, err_size, "out of memory");
+        return SB_ERR_NOMEM;
+    }
+    int unsupported = 0;
+    inst->rigid = sb_rigid_world_create(scene, stepper, &unsupported, err, err_size);
+    if (!inst->rigid) {
+        free(inst);
+        return unsupported ? SB_ERR_UNSUPPORTED : SB_ERR_NOMEM;
+    }
+    *out = inst;
+    return SB_OK;
+}
+
 static sb_status core_create(const sb_scene *scene, const char *method, const sb_option *options,
                              size_t option_count, sb_instance **out, char *err, size_t err_size)
 {
     *out = NULL;
+    if (scene->struct_size >= sizeof(sb_scene) && scene->body_count > 0)
+        return create_rigid(scene, method, option_count, out, err, err_size);
     const sb_stepper_info *stepper = sb_stepper_find(method);
     if (!stepper) {
         snprintf(err, err_size, "engine core has no method \"%s\"", method);
@@ -232,6 +266,11 @@ static int advance(void *context, double *x, double *v, double t, double h)
 
 static sb_status core_step(sb_instance *inst, double h, char *err, size_t err_size)
 {
+    if (inst->rigid) {
+        sb_rigid_world_step(inst->rigid, h);
+        inst->steps++;
+        return SB_OK;
+    }
     const double t = sb_system_time(inst->system);
     double *x = sb_system_positions(inst->system), *v = sb_system_velocities(inst->system);
     const int rc = inst->contacts ? sb_contacts_step(inst->contacts, advance, inst, x, v, t, h)
@@ -247,6 +286,8 @@ static sb_status core_step(sb_instance *inst, double h, char *err, size_t err_si
 
 static sb_status core_read_state(sb_instance *inst, double *positions, double *velocities)
 {
+    if (inst->rigid)
+        return SB_OK; /* no particles beside the bodies */
     const size_t bytes = sizeof(double) * sb_system_dof(inst->system);
     if (positions)
         memcpy(positions, sb_system_positions(inst->system), bytes);
@@ -259,6 +300,8 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
 {
     sb_counter all[20];
     size_t n = 0;
+    if (inst->rigid)
+        return 0;
     all[n++] = (sb_counter){"force_evals", (double)sb_system_force_evals(inst->system)};
     if (inst->implicit) {
         const sb_implicit_counters *c = sb_implicit_get_counters(inst->implicit);
@@ -281,6 +324,13 @@ static size_t core_counters(sb_instance *inst, sb_counter *out, size_t capacity)
     for (size_t i = 0; i < n && i < capacity; ++i)
         out[i] = all[i];
     return n;
+}
+
+static sb_status core_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    if (inst->rigid)
+        sb_rigid_world_read(inst->rigid, out);
+    return SB_OK;
 }
 
 /* ---- pair queries (ABI 1.1) ------------------------------------------- */
@@ -405,10 +455,11 @@ static sb_status core_mesh_pairs(const char *method, const sb_mesh_view *va, con
 
 static sb_engine core_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "core", STEPBENCH_VERSION,
-    SB_PRECISION_DOUBLE, CORE_CAPS, 0, core_methods,
+    SB_PRECISION_DOUBLE, CORE_CAPS | SB_CAP_RIGID_BODIES, 0, core_methods,
     core_create, core_step, core_read_state, core_destroy, core_counters,
     (uint32_t)(sizeof core_pair_methods / sizeof core_pair_methods[0]), core_pair_methods, core_pairs,
-    (uint32_t)(sizeof core_mesh_methods / sizeof core_mesh_methods[0]), core_mesh_methods, core_mesh_pairs};
+    (uint32_t)(sizeof core_mesh_methods / sizeof core_mesh_methods[0]), core_mesh_methods, core_mesh_pairs,
+    core_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {
@@ -417,7 +468,9 @@ SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint3
     const size_t count = sb_stepper_count() < MAX_METHODS ? sb_stepper_count() : MAX_METHODS;
     for (size_t i = 0; i < count; ++i) {
         const sb_stepper_info *s = sb_stepper_at(i);
-        core_methods[i] = (sb_method){s->name, s->description, s->order, CORE_CAPS};
+        /* a stepper with a rigid-body version (rigid_steppers.c) steps bodies too */
+        const uint64_t rigid = sb_rigid_stepper_find(s->name) ? SB_CAP_RIGID_BODIES : 0;
+        core_methods[i] = (sb_method){s->name, s->description, s->order, CORE_CAPS | rigid};
     }
     core_engine.method_count = (uint32_t)count;
     return &core_engine;

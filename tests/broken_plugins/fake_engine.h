@@ -68,6 +68,6 @@ static void fake_destroy(sb_instance *inst)
 #define FAKE_ENGINE(name)                                                                              \
     {SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), name, "0-test", SB_PRECISION_DOUBLE,    \
      SB_CAP_DIM2 | SB_CAP_DIM3, 1, fake_methods, fake_create, fake_step, fake_read_state, fake_destroy, \
-     NULL, 0, NULL, NULL, 0, NULL, NULL}
+     NULL, 0, NULL, NULL, 0, NULL, NULL, NULL}
 
 #endif

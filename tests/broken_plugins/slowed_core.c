@@ -66,6 +66,11 @@ static sb_status slowed_read_state(sb_instance *inst, double *x, double *v)
     return core->read_state(inst->run, x, v);
 }
 
+static sb_status slowed_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    return core->read_bodies(inst->run, out);
+}
+
 static void slowed_destroy(sb_instance *inst)
 {
     if (!inst)
@@ -99,6 +104,7 @@ SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t major, uint32_t minor
         slowed.read_state = slowed_read_state;
         slowed.destroy = slowed_destroy;
         slowed.counters = core->counters ? slowed_counters : NULL;
+        slowed.read_bodies = core->read_bodies ? slowed_read_bodies : NULL;
     }
     return &slowed;
 }

@@ -53,6 +53,7 @@ pub fn engine_descriptor(parts: EngineParts) -> StaticEngine {
         mesh_method_count: 0,
         mesh_methods: std::ptr::null(),
         mesh_pairs: None,
+        read_bodies: None,
     })
 }
 

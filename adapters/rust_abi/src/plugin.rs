@@ -10,7 +10,7 @@ use std::ffi::{c_char, c_int, c_void};
 use crate::scene::sb_scene;
 
 pub const SB_ABI_MAJOR: u32 = 1;
-pub const SB_ABI_MINOR: u32 = 2;
+pub const SB_ABI_MINOR: u32 = 3;
 
 pub type sb_status = c_int;
 pub const SB_OK: sb_status = 0;
@@ -126,6 +126,17 @@ pub type sb_mesh_pairs_fn = unsafe extern "C" fn(
     err_size: usize,
 ) -> sb_status;
 
+/// A rigid body's state (ABI 1.3), in the frames of the scene's `sb_body`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct sb_body_state {
+    pub x: [f64; 3],
+    pub q: [f64; 4],
+    pub v: [f64; 3],
+    pub omega: [f64; 3],
+}
+pub type sb_read_bodies_fn = unsafe extern "C" fn(instance: *mut sb_instance, out: *mut sb_body_state) -> sb_status;
+
 #[repr(C)]
 pub struct sb_engine {
     pub abi_major: u32,
@@ -150,4 +161,6 @@ pub struct sb_engine {
     pub mesh_method_count: u32,
     pub mesh_methods: *const sb_method,
     pub mesh_pairs: Option<sb_mesh_pairs_fn>,
+    // ---- ABI 1.3 ----
+    pub read_bodies: Option<sb_read_bodies_fn>,
 }

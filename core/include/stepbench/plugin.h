@@ -17,6 +17,8 @@
  *   1.0  descriptor, create/step/read_state/destroy, counters
  *   1.1  optional pair queries: pair_method_count, pair_methods, pairs
  *   1.2  optional mesh queries: mesh_method_count, mesh_methods, mesh_pairs
+ *   1.3  rigid bodies: the scene's bodies and joints (scene.h), capability
+ *        bits rigid_bodies, hinge_joints, ball_joints, optional read_bodies
  */
 #ifndef STEPBENCH_PLUGIN_H
 #define STEPBENCH_PLUGIN_H
@@ -32,7 +34,7 @@ extern "C" {
 
 #define SB_ABI_MAJOR 1
 #ifndef SB_ABI_MINOR /* overridable only so a test can build an "older/newer" host */
-#define SB_ABI_MINOR 2
+#define SB_ABI_MINOR 3
 #endif
 
 #define SB_PLUGIN_ENTRY_NAME "sb_plugin_entry"
@@ -118,6 +120,16 @@ typedef struct sb_pair_output {
     sb_counter counters[8];   ///< e.g. candidates, node tests
 } sb_pair_output;
 
+/// A rigid body's state as an engine reports it (ABI 1.3), in the frames of
+/// the scene's sb_body: q turns the scene's body frame (not the principal
+/// frame, where the scene gives one) into the world.
+typedef struct sb_body_state {
+    double x[3];      ///< centre of mass, world (m)
+    double q[4];      ///< orientation, body to world, (w, x, y, z), unit
+    double v[3];      ///< velocity of the centre of mass, world (m/s)
+    double omega[3];  ///< angular velocity, WORLD frame (rad/s)
+} sb_body_state;
+
 typedef struct sb_engine {
     uint32_t abi_major;    ///< SB_ABI_MAJOR the plugin was built against
     uint32_t abi_minor;    ///< SB_ABI_MINOR the plugin was built against
@@ -160,7 +172,12 @@ typedef struct sb_engine {
     /// intersect, as the method finds them, with build and query times.
     sb_status (*mesh_pairs)(const char *method, const sb_mesh_view *a, const sb_mesh_view *b, sb_pair_output *out,
                             char *err, size_t err_size);
-    /* ABI 1.3+: append new fields here, never reorder. */
+
+    /* ---- ABI 1.3 ---- */
+    /// Optional (NULL: the engine has no rigid bodies): copies the state of
+    /// each of the scene's body_count bodies, in scene order.
+    sb_status (*read_bodies)(sb_instance *instance, sb_body_state *out);
+    /* ABI 1.4+: append new fields here, never reorder. */
 } sb_engine;
 
 /// The one symbol each plugin module exports. The host passes its own

@@ -108,6 +108,11 @@ fn main() {
     field!(sb_pair_output, query_ns, "query_ns");
     field!(sb_pair_output, counter_count, "counter_count");
     field!(sb_pair_output, counters, "counters");
+    size!(sb_body_state);
+    field!(sb_body_state, x, "x");
+    field!(sb_body_state, q, "q");
+    field!(sb_body_state, v, "v");
+    field!(sb_body_state, omega, "omega");
     size!(sb_engine);
     field!(sb_engine, abi_major, "abi_major");
     field!(sb_engine, abi_minor, "abi_minor");
@@ -129,4 +134,5 @@ fn main() {
     field!(sb_engine, mesh_method_count, "mesh_method_count");
     field!(sb_engine, mesh_methods, "mesh_methods");
     field!(sb_engine, mesh_pairs, "mesh_pairs");
+    field!(sb_engine, read_bodies, "read_bodies");
 }
