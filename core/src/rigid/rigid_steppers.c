@@ -200,8 +200,9 @@ static void gyroscopic_jacobian(const double inertia[3], const double w[3], doub
  * (BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY, computeGyroscopicImpulseImplicit_Body)
  * and what MuJoCo's implicit integrator does with the bias force's
  * velocity derivative. Backward Euler damps: E and |L| decay slowly (by
- * 2.3e-3 and 1.2e-3 in 10 s on the box above), and the rotation is
- * stable at any h. */
+ * 2.3e-3 and 1.2e-3 in 10 s on the box above). One Newton step is not the
+ * backward Euler solution, so A-stability is not inherited: its stability
+ * limit is still to be measured. */
 static void step_implicit_gyroscopic(sb_rigid_body *bodies, size_t count, const double g[3], double h)
 {
     for (size_t n = 0; n < count; ++n) {
