@@ -323,12 +323,9 @@ PluginRun run_core_plugin(const std::string &bodies, const char *method)
     // world-frame omega and the world inertia from the scene's principal frame
     const sb_body &b = p.s.bodies[0];
     auto energy_and_L = [&](const sb_body_state &st, double L[3]) {
-        double qp[4], w[3];
-        sb_quat_mul(st.q, b.inertia_frame, qp);
-        sb_quat_rotate_inverse(qp, st.omega, w);
-        const double body_L[3] = {b.inertia[0] * w[0], b.inertia[1] * w[1], b.inertia[2] * w[2]};
-        sb_quat_rotate(qp, body_L, L);
-        return 0.5 * (body_L[0] * w[0] + body_L[1] * w[1] + body_L[2] * w[2]);
+        const sb_rigid_body r = sb_rigid_from_body_state(&b, &st);
+        sb_rigid_angular_momentum_world(&r, L);
+        return sb_rigid_rotational_energy(&r);
     };
     double L0[3], L1[3];
     const double e0 = energy_and_L(start, L0), e1 = energy_and_L(end, L1);
@@ -404,3 +401,80 @@ TEST(RigidPlugin, ConformanceChecksTheReadBackOfBodies)
 }
 
 }  // namespace
+
+#include "rigid_checks.h"
+
+TEST(RigidPlugin, TheProbesRowThroughThePluginIsTheSteppersOwn)
+{
+    // tumbling_box.json is the probe's box: through the ABI, read back every
+    // step, the core's symplectic Euler gives the row its stepper gives
+    // (MuJoCo Euler's 1.002313284 / 1.001156015 / 4.1e-4 rad / 5.792 s)
+    sbtest::BodyRun r = sbtest::probe_row("core", "symplectic_euler");
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_NEAR(r.energy_ratio, 1.002313284, 5e-10);
+    EXPECT_NEAR(r.momentum_ratio, 1.001156015, 5e-10);
+    EXPECT_NEAR(r.momentum_angle, 4.07e-4, 5e-6);
+    EXPECT_NEAR(r.first_flip, 5.792, 5e-4);
+    EXPECT_EQ(r.worst_drift.anchor_gap, 0.0);  // no joints
+}
+
+TEST(BodyMeasures, JointDriftIsZeroForARigidMotionAndTheGapOtherwise)
+{
+    // double_pendulum: body 0 hinged to the world at the origin, body 1 to
+    // body 0 at (1, 0, 0); both hinges about z
+    sbtest::Scene p("double_pendulum");
+    ASSERT_EQ(p.s.joint_count, 2u);
+    auto state_of = [&](size_t i) {
+        const sb_body &b = p.s.bodies[i];
+        return sb_body_state{{b.x[0], b.x[1], b.x[2]}, {b.q[0], b.q[1], b.q[2], b.q[3]}, {0, 0, 0}, {0, 0, 0}};
+    };
+    std::vector<sb_body_state> st = {state_of(0), state_of(1)};
+    EXPECT_EQ(sb_bodies_joint_drift(&p.s, st.data()).anchor_gap, 0.0);
+    // the whole pendulum turned by 0.7 rad about the z axis through the
+    // origin: every joint still holds
+    const double turn[4] = {std::cos(0.35), 0, 0, std::sin(0.35)};
+    for (sb_body_state &s : st) {
+        double x[3], q[4];
+        sb_quat_rotate(turn, s.x, x);
+        sb_quat_mul(turn, s.q, q);
+        std::copy(x, x + 3, s.x);
+        std::copy(q, q + 4, s.q);
+    }
+    sb_joint_drift held = sb_bodies_joint_drift(&p.s, st.data());
+    EXPECT_LT(held.anchor_gap, 1e-15);
+    EXPECT_LT(held.axis_angle, 1e-15);
+    // the second link moved 1 mm along z and tilted 0.01 rad about x: the
+    // gap at its anchor is the move plus the tilt's swing of its 0.5 m arm
+    st[1].x[2] += 1e-3;
+    const double tilt[4] = {std::cos(0.005), std::sin(0.005), 0, 0};
+    double q[4];
+    sb_quat_mul(tilt, st[1].q, q);
+    std::copy(q, q + 4, st[1].q);
+    sb_joint_drift moved = sb_bodies_joint_drift(&p.s, st.data());
+    EXPECT_NEAR(moved.axis_angle, 0.01, 1e-14);
+    EXPECT_GT(moved.anchor_gap, 1e-3);
+    EXPECT_LT(moved.anchor_gap, 1e-3 + 0.5 * 0.01 + 1e-12);
+}
+
+TEST(BodyMeasures, EnergyAndMomentumOfTheHeavyTopAreItsOwn)
+{
+    // heavy_top.json at t = 0: E = T + m g z; L about the pivot has its
+    // steady precession's vertical part I1' phidot sin^2 theta + I3 w3 cos theta
+    sbtest::Scene top("heavy_top");
+    const sb_body &b = top.s.bodies[0];
+    sb_body_state st{{b.x[0], b.x[1], b.x[2]}, {b.q[0], b.q[1], b.q[2], b.q[3]}, {b.v[0], b.v[1], b.v[2]},
+                     {b.omega[0], b.omega[1], b.omega[2]}};
+    const double m = 1, l = 0.1, I1 = 0.005, I3 = 0.004, w3 = 100, th = std::acos(-1.0) / 6, g = 9.81;
+    const double I1p = I1 + m * l * l;
+    const double a = I1p * std::cos(th), bq = -I3 * w3, c = m * g * l;
+    const double phidot = (-bq - std::sqrt(bq * bq - 4 * a * c)) / (2 * a);
+    double L[3];
+    sb_bodies_angular_momentum(&top.s, &st, L);
+    EXPECT_NEAR(L[2], I1p * phidot * std::sin(th) * std::sin(th) + I3 * w3 * std::cos(th), 1e-12);
+    const double psidot = w3 - phidot * std::cos(th);
+    // T = (I1 w_perp^2 + I3 w3^2) / 2 about the COM plus m v^2 / 2
+    const double w_perp = phidot * std::sin(th), v = phidot * l * std::sin(th);
+    EXPECT_NEAR(sb_bodies_energy(&top.s, &st),
+                0.5 * I1 * w_perp * w_perp + 0.5 * I3 * w3 * w3 + 0.5 * m * v * v + m * g * l * std::cos(th), 1e-12);
+    (void)psidot;
+}

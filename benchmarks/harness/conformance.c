@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "convergence.h"
-#include "stepbench/quaternion.h"
+#include "stepbench/rigid_body.h"
 #include "stepbench/scene_load.h"
 #include "stepbench/sphere_tree.h"
 
@@ -533,15 +533,12 @@ static const char kBodyProbe[] =
     "{\"mass\": 1, \"inertia\": {\"principal\": [0.5, 0.7, 1.1], \"frame\": [0.9238795325112867, 0, 0.3826834323650898, 0]},"
     " \"x\": [-0.4, 1.5, 0.6], \"q\": [0.8660254037844387, 0.5, 0, 0], \"omega\": [-1, 0.4, 0.8]}]}";
 
+/* A reported state's rotational energy and world angular momentum. */
 static double rotational_energy(const sb_body *b, const sb_body_state *st, double L[3])
 {
-    /* omega in the principal frame: q_p = q f, omega_p = q_p^-1 omega q_p */
-    double qp[4], w[3];
-    sb_quat_mul(st->q, b->inertia_frame, qp);
-    sb_quat_rotate_inverse(qp, st->omega, w);
-    const double body_L[3] = {b->inertia[0] * w[0], b->inertia[1] * w[1], b->inertia[2] * w[2]};
-    sb_quat_rotate(qp, body_L, L);
-    return 0.5 * (body_L[0] * w[0] + body_L[1] * w[1] + body_L[2] * w[2]);
+    const sb_rigid_body r = sb_rigid_from_body_state(b, st);
+    sb_rigid_angular_momentum_world(&r, L);
+    return sb_rigid_rotational_energy(&r);
 }
 
 static void check_read_bodies(const sb_engine *e, const sb_method *m, sb_conformance *c)

@@ -8,6 +8,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "pi.h"
+
 sb_chain_params sb_chain_params_default(void)
 {
     sb_chain_params p = {10, 1.0, -1.0, 100.0, 0.0, 1.0, 0.0, -1, -1.0};
@@ -211,12 +213,11 @@ int sb_generate_cloud(const sb_cloud_params *p, sb_scene *scene, char *err, size
         return -1;
     scene->spring_count = 0;
     const int dim = scene->dim;
-    const double pi = 3.14159265358979323846;
     /* Two spheres overlap when their centres are closer than r_i + r_j ~ 2r,
      * so each has (n - 1) V(2r) / L^dim partners on average in a cube of
      * side L (boundary effects ignored): L^dim = (n - 1) V(2r) / neighbours. */
     const double reach = 2.0 * p->radius;
-    const double ball = dim == 2 ? pi * reach * reach : 4.0 / 3.0 * pi * reach * reach * reach;
+    const double ball = dim == 2 ? SB_PI * reach * reach : 4.0 / 3.0 * SB_PI * reach * reach * reach;
     const double others = n > 1 ? (double)(n - 1) : 1.0;
     const double side = root_dim(others * ball / p->neighbours, dim);
 

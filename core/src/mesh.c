@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "pi.h"
+
 void sb_mesh_free(sb_mesh *m)
 {
     free(m->vertices);
@@ -25,8 +27,6 @@ static int mesh_alloc(sb_mesh *m, size_t vertices, size_t triangles)
     m->triangle_count = triangles;
     return 0;
 }
-
-static const double pi = 3.14159265358979323846;
 
 /* Grid of (rows x cols) vertices, quads split into two triangles; wrap:
  * columns wrap around (the last column joins the first). */
@@ -57,9 +57,9 @@ int sb_mesh_uv_sphere(sb_mesh *m, double radius, int slices, int stacks)
     if (mesh_alloc(m, vertices, triangles) != 0)
         return -1;
     for (int r = 0; r < rings; ++r) {
-        const double theta = pi * (double)(r + 1) / (double)stacks;
+        const double theta = SB_PI * (double)(r + 1) / (double)stacks;
         for (int c = 0; c < slices; ++c) {
-            const double phi = 2.0 * pi * (double)c / (double)slices;
+            const double phi = 2.0 * SB_PI * (double)c / (double)slices;
             double *v = m->vertices + 3 * (size_t)(r * slices + c);
             v[0] = radius * sin(theta) * cos(phi);
             v[1] = radius * cos(theta);
@@ -89,9 +89,9 @@ int sb_mesh_torus(sb_mesh *m, double major, double minor, int n, int mm)
     if (mesh_alloc(m, (size_t)(n * mm), (size_t)(2 * n * mm)) != 0)
         return -1;
     for (int i = 0; i < n; ++i) {
-        const double u = 2.0 * pi * (double)i / (double)n;
+        const double u = 2.0 * SB_PI * (double)i / (double)n;
         for (int j = 0; j < mm; ++j) {
-            const double w = 2.0 * pi * (double)j / (double)mm;
+            const double w = 2.0 * SB_PI * (double)j / (double)mm;
             double *v = m->vertices + 3 * (size_t)(i * mm + j);
             v[0] = (major + minor * cos(w)) * cos(u);
             v[1] = (major + minor * cos(w)) * sin(u);

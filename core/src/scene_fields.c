@@ -116,6 +116,21 @@ int field_enum(loader *L, json_t *obj, const char *parent, const char *key,
 }
 
 /* A vector of L->dim numbers; in 2-D a third component is allowed if zero. */
+int finite_numbers(loader *L, json_t *array, const char *path, double *out)
+{
+    for (size_t i = 0; i < json_array_size(array); ++i) {
+        char pi[SB_JSON_PATH_MAX];
+        sb_json_path_index(pi, path, i);
+        json_t *e = json_array_get(array, i);
+        if (!json_is_number(e))
+            return sb_json_fail(&L->check, pi, "expected a finite number, got %s", sb_json_type_name(e));
+        out[i] = json_number_value(e);
+        if (!isfinite(out[i]))
+            return sb_json_fail(&L->check, pi, "expected a finite number, got %g", out[i]);
+    }
+    return 0;
+}
+
 int field_vector(loader *L, json_t *obj, const char *parent, const char *key,
                        int required, double out[3])
 {
@@ -134,16 +149,8 @@ int field_vector(loader *L, json_t *obj, const char *parent, const char *key,
     if (!(len == (size_t)L->dim || (L->dim == 2 && len == 3)))
         return sb_json_fail(&L->check, p, "expected %s, got an array of %zu", expect, len);
     double v[3] = {0, 0, 0};
-    for (size_t i = 0; i < len; ++i) {
-        char pi[SB_JSON_PATH_MAX];
-        sb_json_path_index(pi, p, i);
-        json_t *e = json_array_get(j, i);
-        if (!json_is_number(e))
-            return sb_json_fail(&L->check, pi, "expected a finite number, got %s", sb_json_type_name(e));
-        v[i] = json_number_value(e);
-        if (!isfinite(v[i]))
-            return sb_json_fail(&L->check, pi, "expected a finite number, got %g", v[i]);
-    }
+    if (finite_numbers(L, j, p, v))
+        return -1;
     if (L->dim == 2 && v[2] != 0.0) {
         char pz[SB_JSON_PATH_MAX];
         sb_json_path_index(pz, p, 2);
@@ -151,6 +158,21 @@ int field_vector(loader *L, json_t *obj, const char *parent, const char *key,
     }
     memcpy(out, v, sizeof v);
     return 0;
+}
+
+int field_numbers(loader *L, json_t *obj, const char *parent, const char *key, size_t n, int required, double *out)
+{
+    char p[SB_JSON_PATH_MAX];
+    sb_json_path_key(p, parent, key);
+    json_t *j = json_object_get(obj, key);
+    if (!j)
+        return required ? sb_json_fail(&L->check, p, "missing; expected an array of %zu numbers", n) : 0;
+    if (!json_is_array(j))
+        return sb_json_fail(&L->check, p, "expected an array of %zu numbers, got %s", n, sb_json_type_name(j));
+    if (json_array_size(j) != n)
+        return sb_json_fail(&L->check, p, "expected an array of %zu numbers, got an array of %zu", n,
+                            json_array_size(j));
+    return finite_numbers(L, j, p, out);
 }
 
 json_t *field_object(loader *L, json_t *obj, const char *parent, const char *key, int *rc)

@@ -28,6 +28,10 @@ int field_enum(loader *L, json_t *obj, const char *parent, const char *key, cons
                int required, int *out);
 /* A vector of L->dim numbers; in 2-D a third component is allowed if zero. */
 int field_vector(loader *L, json_t *obj, const char *parent, const char *key, int required, double out[3]);
+/* Exactly n finite numbers at obj[key], in any dimension (quaternions, moments). */
+int field_numbers(loader *L, json_t *obj, const char *parent, const char *key, size_t n, int required, double *out);
+/* Every element of `array` (at `path`) a finite number, into out. */
+int finite_numbers(loader *L, json_t *array, const char *path, double *out);
 /* obj[key] if it is an object (NULL when absent; *rc = -1 when not an object). */
 json_t *field_object(loader *L, json_t *obj, const char *parent, const char *key, int *rc);
 /* root[key] if it is an array (NULL when absent; *rc = -1 when required and absent, or not an array). */

@@ -308,5 +308,6 @@ plugin_entry!({
         destroy: destroy_instance::<World>,
         pair_methods: &pairs::PAIR_METHODS.0,
         pairs: Some(pairs::pairs),
+        read_bodies: None,
     }
 });

@@ -312,4 +312,5 @@ plugin_entry!(EngineParts {
     destroy: destroy_instance::<World>,
     pair_methods: &PAIR_METHODS.0,
     pairs: Some(pairs),
+    read_bodies: None,
 });

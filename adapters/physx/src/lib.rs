@@ -81,4 +81,5 @@ plugin_entry!(EngineParts {
     destroy: destroy_instance::<World>,
     pair_methods: &pairs::PAIR_METHODS.0,
     pairs: Some(pairs::pairs),
+    read_bodies: None,
 });

@@ -8,13 +8,14 @@
 use std::ffi::c_char;
 
 use crate::plugin::{
-    sb_create_fn, sb_destroy_fn, sb_engine, sb_method, sb_pairs_fn, sb_precision, sb_read_state_fn, sb_step_fn,
+    sb_create_fn, sb_destroy_fn, sb_engine, sb_method, sb_pairs_fn, sb_precision, sb_read_bodies_fn, sb_read_state_fn,
+    sb_step_fn,
     SB_ABI_MAJOR, SB_ABI_MINOR, SB_CAP_BOX_COLLIDER, SB_CAP_DRAG, SB_CAP_FRICTION, SB_CAP_PINNED, SB_CAP_PLANE,
     SB_CAP_RESTITUTION, SB_CAP_SPHERE_COLLIDER, SB_CAP_SPHERE_CONTACTS, SB_CAP_SPRINGS, SB_CAP_SPRING_DAMPING,
 };
 
 /// The entry points and tables of a dynamics plugin, with its pair
-/// queries if it has any (no mesh queries).
+/// queries and rigid bodies if it has them (no mesh queries).
 pub struct EngineParts {
     pub name: *const c_char,
     pub version: *const c_char,
@@ -27,6 +28,8 @@ pub struct EngineParts {
     pub destroy: sb_destroy_fn,
     pub pair_methods: &'static [sb_method],
     pub pairs: Option<sb_pairs_fn>,
+    /// ABI 1.3: `read_bodies_instance::<T>` for an engine with rigid bodies.
+    pub read_bodies: Option<sb_read_bodies_fn>,
 }
 
 /// A descriptor of this ABI version from its parts: the versions and
@@ -53,7 +56,7 @@ pub fn engine_descriptor(parts: EngineParts) -> StaticEngine {
         mesh_method_count: 0,
         mesh_methods: std::ptr::null(),
         mesh_pairs: None,
-        read_bodies: None,
+        read_bodies: parts.read_bodies,
     })
 }
 

@@ -1,12 +1,12 @@
 //! A plugin's instance behind the ABI's opaque `sb_instance`: the
 //! `Instance` trait an engine's state implements, and the descriptor's
-//! `create`, `step`, `read_state` and `destroy` written once for every
-//! instance type, each behind `guard`.
+//! `create`, `step`, `read_state`, `read_bodies` and `destroy` written once
+//! for every instance type, each behind `guard`.
 
 use std::ffi::c_char;
 
 use crate::edge::guard;
-use crate::plugin::{sb_instance, sb_status, SB_ERR_NUMERIC};
+use crate::plugin::{sb_body_state, sb_instance, sb_status, SB_ERR_INTERNAL, SB_ERR_NUMERIC};
 
 /// `read_state` for a state of `dof` numbers `read` fills: copied into the
 /// host's arrays, either of which may be NULL.
@@ -38,6 +38,20 @@ pub trait Instance {
     /// # Safety
     /// As for [`Instance::read`].
     unsafe fn step(&mut self, h: f64) -> Result<(), String>;
+    /// The scene's rigid bodies now (ABI 1.3), `out.len()` = the scene's
+    /// body_count, in its frames: q of the scene's body frame, world omega.
+    /// An engine without rigid bodies keeps the default (never called: its
+    /// descriptor's read_bodies is None).
+    ///
+    /// # Safety
+    /// As for [`Instance::read`].
+    unsafe fn read_bodies(&self, _out: &mut [sb_body_state]) -> Result<(), String> {
+        Err("this engine has no rigid bodies".into())
+    }
+    /// How many rigid bodies the instance has (the scene's body_count).
+    fn body_count(&self) -> usize {
+        0
+    }
 }
 
 /// `create` at the edge: `*out` cleared, the instance `make` returns boxed
@@ -75,6 +89,22 @@ pub unsafe extern "C" fn read_state_instance<T: Instance>(instance: *mut sb_inst
         let instance = &*(instance as *const T);
         copy_state(instance.dof(), x, v, |xs, vs| instance.read(xs, vs));
         Ok(())
+    })
+}
+
+/// The descriptor's `read_bodies` for instances of T: `body_count` states.
+///
+/// # Safety
+/// As for [`step_instance`]; `out` points to `body_count` writable states.
+pub unsafe extern "C" fn read_bodies_instance<T: Instance>(instance: *mut sb_instance, out: *mut sb_body_state) -> sb_status {
+    guard(std::ptr::null_mut(), 0, || {
+        let instance = &*(instance as *const T);
+        let n = instance.body_count();
+        if n == 0 {
+            return Ok(());
+        }
+        let states = std::slice::from_raw_parts_mut(out, n);
+        instance.read_bodies(states).map_err(|e| (SB_ERR_INTERNAL, e))
     })
 }
 

@@ -12,6 +12,8 @@
 
 #include <stddef.h>
 
+#include "stepbench/plugin.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -30,6 +32,20 @@ typedef struct sb_rigid_body {
     double inertia[3];  ///< principal moments about the centre of mass (kg m^2), > 0
     sb_rigid_state state;
 } sb_rigid_body;
+
+/// The body a scene's `body` is in a reported `state` (plugin.h's frames:
+/// q of the scene's body frame, world omega), in its principal frame:
+///   q_principal = q_body f,  omega_principal = q_principal^-1 omega_world q_principal
+/// with f = body->inertia_frame. What every invariant of a read-back is
+/// computed on.
+sb_rigid_body sb_rigid_from_body_state(const sb_body *body, const sb_body_state *state);
+
+/// The reverse: a principal-frame body as plugin.h's sb_body_state of the
+/// scene's `body`.
+sb_body_state sb_rigid_to_body_state(const sb_body *body, const sb_rigid_body *rigid);
+
+/// Rotational kinetic energy, (I1 w1^2 + I2 w2^2 + I3 w3^2) / 2 (J).
+double sb_rigid_rotational_energy(const sb_rigid_body *body);
 
 /// Kinetic energy, translational plus rotational (J).
 double sb_rigid_kinetic_energy(const sb_rigid_body *body);

@@ -20,9 +20,9 @@
 #include <string.h>
 
 #include "stepbench/quaternion.h"
+#include "../pi.h"
 #include "symmetric_eigen.h"
 
-#define PI 3.14159265358979323846
 #define QUATERNION_TOLERANCE 1e-6  /* |q| within this of 1: a unit quaternion written to 6 digits */
 #define REACH_SLACK 1e-9           /* relative: an anchor on the surface reaches */
 
@@ -31,28 +31,14 @@ static double norm3(const double v[3])
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
-/* A vector of exactly n numbers at obj[key] (any dimension: quaternions,
- * 3 x 3 rows in a 2-D scene's reader are not scene vectors). */
-static int fixed_array(loader *L, json_t *obj, const char *parent, const char *key, size_t n, int required, double *out)
+/* A quaternion read at `path` made unit, or refused when it is far from
+ * unit (a typo rather than rounding). */
+static int check_unit_quaternion(loader *L, const char *path, double q[4])
 {
-    char p[SB_JSON_PATH_MAX];
-    sb_json_path_key(p, parent, key);
-    json_t *j = json_object_get(obj, key);
-    if (!j)
-        return required ? sb_json_fail(&L->check, p, "missing; expected an array of %zu numbers", n) : 0;
-    if (!json_is_array(j) || json_array_size(j) != n)
-        return json_is_array(j) ? sb_json_fail(&L->check, p, "expected an array of %zu numbers, got an array of %zu", n,
-                                               json_array_size(j))
-                                : sb_json_fail(&L->check, p, "expected an array of %zu numbers, got %s", n,
-                                               sb_json_type_name(j));
-    for (size_t i = 0; i < n; ++i) {
-        json_t *e = json_array_get(j, i);
-        char pi[SB_JSON_PATH_MAX];
-        sb_json_path_index(pi, p, i);
-        if (!json_is_number(e) || !isfinite(json_number_value(e)))
-            return sb_json_fail(&L->check, pi, "expected a finite number, got %s", sb_json_type_name(e));
-        out[i] = json_number_value(e);
-    }
+    const double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    if (fabs(n - 1.0) > QUATERNION_TOLERANCE)
+        return sb_json_fail(&L->check, path, "expected a unit quaternion (w, x, y, z), got one of norm %.9g", n);
+    sb_quat_normalize(q);
     return 0;
 }
 
@@ -89,9 +75,9 @@ static void shape_inertia(const sb_shape *sh, int dim, double m, double I[3])
         else if (sh->type == SB_SHAPE_BOX)
             iz = m * (e[0] * e[0] + e[1] * e[1]) / 3.0;
         else {  /* a stadium along y: rectangle 2r x 2h and two half-discs */
-            const double rect = 4.0 * h * r, disc = PI * r * r;
+            const double rect = 4.0 * h * r, disc = SB_PI * r * r;
             const double mr = m * rect / (rect + disc), md = m - mr;
-            iz = mr * (4.0 * h * h + 4.0 * r * r) / 12.0 + md * (0.5 * r * r + h * h + 8.0 * h * r / (3.0 * PI));
+            iz = mr * (4.0 * h * h + 4.0 * r * r) / 12.0 + md * (0.5 * r * r + h * h + 8.0 * h * r / (3.0 * SB_PI));
         }
         I[0] = I[1] = 0.5 * iz;
         I[2] = iz;
@@ -137,7 +123,7 @@ static int read_inertia(loader *L, json_t *o, const char *p, sb_body *b)
         return 0;
     }
     if (json_is_array(j))
-        return fixed_array(L, o, p, "inertia", 3, 1, b->inertia) || check_moments(L, q, b->inertia);
+        return field_numbers(L, o, p, "inertia", 3, 1, b->inertia) || check_moments(L, q, b->inertia);
     if (!json_is_object(j))
         return sb_json_fail(&L->check, q, "expected [I1, I2, I3], {\"principal\", \"frame\"} or {\"tensor\"}, got %s",
                             sb_json_type_name(j));
@@ -149,15 +135,10 @@ static int read_inertia(loader *L, json_t *o, const char *p, sb_body *b)
     if (!tensor) {
         char f[SB_JSON_PATH_MAX];
         sb_json_path_key(f, q, "frame");
-        if (fixed_array(L, j, q, "principal", 3, 1, b->inertia) || check_moments(L, q, b->inertia) ||
-            fixed_array(L, j, q, "frame", 4, 0, b->inertia_frame))
+        if (field_numbers(L, j, q, "principal", 3, 1, b->inertia) || check_moments(L, q, b->inertia) ||
+            field_numbers(L, j, q, "frame", 4, 0, b->inertia_frame))
             return -1;
-        const double n = sqrt(b->inertia_frame[0] * b->inertia_frame[0] + b->inertia_frame[1] * b->inertia_frame[1] +
-                              b->inertia_frame[2] * b->inertia_frame[2] + b->inertia_frame[3] * b->inertia_frame[3]);
-        if (fabs(n - 1.0) > QUATERNION_TOLERANCE)
-            return sb_json_fail(&L->check, f, "expected a unit quaternion (w, x, y, z), got one of norm %.9g", n);
-        sb_quat_normalize(b->inertia_frame);
-        return 0;
+        return check_unit_quaternion(L, f, b->inertia_frame);
     }
     char t[SB_JSON_PATH_MAX];
     sb_json_path_key(t, q, "tensor");
@@ -170,15 +151,8 @@ static int read_inertia(loader *L, json_t *o, const char *p, sb_body *b)
         sb_json_path_index(row, t, r);
         if (!json_is_array(jr) || json_array_size(jr) != 3)
             return sb_json_fail(&L->check, row, "expected a row of 3 numbers");
-        for (size_t c = 0; c < 3; ++c) {
-            json_t *e = json_array_get(jr, c);
-            if (!json_is_number(e) || !isfinite(json_number_value(e))) {
-                char cell[SB_JSON_PATH_MAX];
-                sb_json_path_index(cell, row, c);
-                return sb_json_fail(&L->check, cell, "expected a finite number, got %s", sb_json_type_name(e));
-            }
-            A[r][c] = json_number_value(e);
-        }
+        if (finite_numbers(L, jr, row, A[r]))
+            return -1;
     }
     const double scale = fabs(A[0][0]) + fabs(A[1][1]) + fabs(A[2][2]);
     for (int r = 0; r < 3; ++r)
@@ -264,13 +238,11 @@ static int read_body(loader *L, json_t *o, const char *p, sb_body *b)
     int frame = 0;
     char pq[SB_JSON_PATH_MAX];
     sb_json_path_key(pq, p, "q");
-    if (fixed_array(L, o, p, "q", 4, 0, b->q) || fixed_array(L, o, p, "omega", 3, 0, b->omega) ||
+    if (field_numbers(L, o, p, "q", 4, 0, b->q) || field_numbers(L, o, p, "omega", 3, 0, b->omega) ||
         field_enum(L, o, p, "omega_frame", frames, 0, &frame))
         return -1;
-    const double n = sqrt(b->q[0] * b->q[0] + b->q[1] * b->q[1] + b->q[2] * b->q[2] + b->q[3] * b->q[3]);
-    if (fabs(n - 1.0) > QUATERNION_TOLERANCE)
-        return sb_json_fail(&L->check, pq, "expected a unit quaternion (w, x, y, z), got one of norm %.9g", n);
-    sb_quat_normalize(b->q);
+    if (check_unit_quaternion(L, pq, b->q))
+        return -1;
     if (frame == 1)  /* body frame in the file, world frame in the scene */
         sb_quat_rotate(b->q, b->omega, b->omega);
     return 0;

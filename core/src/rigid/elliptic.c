@@ -23,7 +23,8 @@
 #include <float.h>
 #include <math.h>
 
-#define PI 3.14159265358979323846
+#include "../pi.h"
+
 #define AGM_STEPS 40  /* quadratic convergence: 6 steps reach 1e-16 unless m is within 1e-300 of 1 */
 
 double sb_elliptic_k(double m)
@@ -36,7 +37,7 @@ double sb_elliptic_k(double m)
         b = sqrt(a * b);
         a = an;
     }
-    return PI / (a + b);  /* pi / (2 AGM), AGM ~ (a + b)/2 */
+    return SB_PI / (a + b);  /* pi / (2 AGM), AGM ~ (a + b)/2 */
 }
 
 /* Carlson's RF(x, y, z) for x, y, z >= 0, at most one of them zero. */
@@ -60,8 +61,8 @@ static double carlson_rf(double x, double y, double z)
 
 double sb_elliptic_f(double phi, double m)
 {
-    double turns = nearbyint(phi / PI);  /* phi = turns pi + rest, |rest| <= pi/2 */
-    double rest = phi - turns * PI;
+    double turns = nearbyint(phi / SB_PI);  /* phi = turns pi + rest, |rest| <= pi/2 */
+    double rest = phi - turns * SB_PI;
     double s = sin(rest), c = cos(rest);
     double f = s * carlson_rf(c * c, 1.0 - m * s * s, 1.0);
     return turns == 0.0 ? f : f + 2.0 * turns * sb_elliptic_k(m);

@@ -33,11 +33,16 @@ static void euler_rate(const double inertia[3], const double w[3], double out[3]
         out[i] = -g[i] / inertia[i];
 }
 
+double sb_rigid_rotational_energy(const sb_rigid_body *b)
+{
+    const double *w = b->state.omega;
+    return 0.5 * (b->inertia[0] * w[0] * w[0] + b->inertia[1] * w[1] * w[1] + b->inertia[2] * w[2] * w[2]);
+}
+
 double sb_rigid_kinetic_energy(const sb_rigid_body *b)
 {
-    const double *v = b->state.v, *w = b->state.omega;
-    return 0.5 * b->mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) +
-           0.5 * (b->inertia[0] * w[0] * w[0] + b->inertia[1] * w[1] * w[1] + b->inertia[2] * w[2] * w[2]);
+    const double *v = b->state.v;
+    return 0.5 * b->mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + sb_rigid_rotational_energy(b);
 }
 
 void sb_rigid_angular_momentum_world(const sb_rigid_body *b, double L[3])

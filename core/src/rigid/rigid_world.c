@@ -1,18 +1,11 @@
-/* The scene's bodies as the rigid steppers see them.
- *
- * The steppers keep each body in its principal frame (diagonal inertia,
- * body-frame omega). A scene's body frame may differ from it by the
- * rotation f = inertia_frame (principal axes in body coordinates), so
- *   q_principal = q_body f,     omega_principal = q_principal^-1 omega_world q_principal,
- * and back for the read-back: q_body = q_principal f^-1, omega_world =
- * q_principal omega_principal q_principal^-1.
- */
+/* The scene's bodies as the rigid steppers see them: each body in its
+ * principal frame (diagonal inertia, body-frame omega), turned from and to
+ * the scene's frames as rigid_body.h's sb_rigid_from_body_state says. */
 #include "rigid_world.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "stepbench/quaternion.h"
 
 struct sb_rigid_world {
     const sb_scene *scene;
@@ -45,15 +38,9 @@ sb_rigid_world *sb_rigid_world_create(const sb_scene *s, const sb_rigid_stepper_
     w->count = s->body_count;
     for (size_t i = 0; i < w->count; ++i) {
         const sb_body *b = &s->bodies[i];
-        sb_rigid_body *r = &w->bodies[i];
-        r->mass = b->mass;
-        for (int d = 0; d < 3; ++d) {
-            r->inertia[d] = b->inertia[d];
-            r->state.x[d] = b->x[d];
-            r->state.v[d] = b->v[d];
-        }
-        sb_quat_mul(b->q, b->inertia_frame, r->state.q);
-        sb_quat_rotate_inverse(r->state.q, b->omega, r->state.omega);
+        const sb_body_state start = {{b->x[0], b->x[1], b->x[2]}, {b->q[0], b->q[1], b->q[2], b->q[3]},
+                                     {b->v[0], b->v[1], b->v[2]}, {b->omega[0], b->omega[1], b->omega[2]}};
+        w->bodies[i] = sb_rigid_from_body_state(b, &start);
     }
     return w;
 }
@@ -65,17 +52,8 @@ void sb_rigid_world_step(sb_rigid_world *w, double h)
 
 void sb_rigid_world_read(const sb_rigid_world *w, sb_body_state *out)
 {
-    for (size_t i = 0; i < w->count; ++i) {
-        const sb_rigid_state *s = &w->bodies[i].state;
-        const double *f = w->scene->bodies[i].inertia_frame;
-        const double f_inverse[4] = {f[0], -f[1], -f[2], -f[3]};
-        for (int d = 0; d < 3; ++d) {
-            out[i].x[d] = s->x[d];
-            out[i].v[d] = s->v[d];
-        }
-        sb_quat_mul(s->q, f_inverse, out[i].q);
-        sb_quat_rotate(s->q, s->omega, out[i].omega);
-    }
+    for (size_t i = 0; i < w->count; ++i)
+        out[i] = sb_rigid_to_body_state(&w->scene->bodies[i], &w->bodies[i]);
 }
 
 void sb_rigid_world_destroy(sb_rigid_world *w)

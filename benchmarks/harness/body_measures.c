@@ -1,0 +1,87 @@
+/* Invariants and joint drift of read-back body states (body_measures.h). */
+#include "body_measures.h"
+
+#include <math.h>
+
+#include "stepbench/quaternion.h"
+#include "stepbench/rigid_body.h"
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    const double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    out[0] = c[0], out[1] = c[1], out[2] = c[2];
+}
+
+double sb_vector_angle(const double a[3], const double b[3])
+{
+    double c[3];
+    cross3(a, b, c);
+    return atan2(sqrt(dot3(c, c)), dot3(a, b));
+}
+
+double sb_bodies_energy(const sb_scene *s, const sb_body_state *states)
+{
+    double e = 0.0;
+    for (size_t i = 0; i < s->body_count; ++i) {
+        const sb_rigid_body r = sb_rigid_from_body_state(&s->bodies[i], &states[i]);
+        e += sb_rigid_kinetic_energy(&r) - r.mass * dot3(s->gravity, r.state.x);
+    }
+    return e;
+}
+
+void sb_bodies_angular_momentum(const sb_scene *s, const sb_body_state *states, double L[3])
+{
+    L[0] = L[1] = L[2] = 0.0;
+    for (size_t i = 0; i < s->body_count; ++i) {
+        const sb_rigid_body r = sb_rigid_from_body_state(&s->bodies[i], &states[i]);
+        double spin[3], orbit[3];
+        const double p[3] = {r.mass * r.state.v[0], r.mass * r.state.v[1], r.mass * r.state.v[2]};
+        sb_rigid_angular_momentum_world(&r, spin);
+        cross3(r.state.x, p, orbit);
+        for (int d = 0; d < 3; ++d)
+            L[d] += spin[d] + orbit[d];
+    }
+}
+
+/* Where body `index` carries a point and a direction it held at t = 0: the
+ * world's (SB_WORLD) stay where they were. */
+static void carried(const sb_scene *s, const sb_body_state *states, uint32_t index, const double point0[3],
+                    const double dir0[3], double point[3], double dir[3])
+{
+    if (index == SB_WORLD) {
+        for (int d = 0; d < 3; ++d)
+            point[d] = point0[d], dir[d] = dir0[d];
+        return;
+    }
+    const sb_body *b = &s->bodies[index];
+    const sb_body_state *st = &states[index];
+    const double arm0[3] = {point0[0] - b->x[0], point0[1] - b->x[1], point0[2] - b->x[2]};
+    double local_arm[3], local_dir[3], arm[3];
+    sb_quat_rotate_inverse(b->q, arm0, local_arm);
+    sb_quat_rotate_inverse(b->q, dir0, local_dir);
+    sb_quat_rotate(st->q, local_arm, arm);
+    sb_quat_rotate(st->q, local_dir, dir);
+    for (int d = 0; d < 3; ++d)
+        point[d] = st->x[d] + arm[d];
+}
+
+sb_joint_drift sb_bodies_joint_drift(const sb_scene *s, const sb_body_state *states)
+{
+    sb_joint_drift drift = {0.0, 0.0};
+    for (size_t j = 0; j < s->joint_count; ++j) {
+        const sb_joint *jt = &s->joints[j];
+        double pa[3], pb[3], na[3], nb[3];
+        carried(s, states, jt->a, jt->anchor, jt->axis, pa, na);
+        carried(s, states, jt->b, jt->anchor, jt->axis, pb, nb);
+        const double gap[3] = {pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]};
+        drift.anchor_gap = fmax(drift.anchor_gap, sqrt(dot3(gap, gap)));
+        if (jt->type == SB_JOINT_HINGE)
+            drift.axis_angle = fmax(drift.axis_angle, sb_vector_angle(na, nb));
+    }
+    return drift;
+}

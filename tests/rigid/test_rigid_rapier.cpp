@@ -1,0 +1,2 @@
+// rapier's rigid bodies and joints through its adapter (issue 23).
+#include "rigid_checks.h"
