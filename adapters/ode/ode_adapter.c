@@ -25,6 +25,11 @@
  *     (dContactBounce, bounce_vel = 0: no threshold) and Coulomb friction
  *     mu; ODE keeps its soft-contact ERP 0.2 and CFM 1e-10, so a resting
  *     contact sinks slightly and is pushed out over a few steps.
+ *   - rigid bodies and hinge/ball joints (methods gyro_implicit, gyro_off,
+ *     quick_gyro_implicit): ode_bodies.c, which says how they map. Those
+ *     methods step a scene of bodies alone; on a scene of free particles
+ *     (what their caps let through) they run as `forces` does, with
+ *     dWorldQuickStep for the quick one.
  */
 #include <ode/ode.h>
 #include <stdint.h>
@@ -33,6 +38,7 @@
 #include <string.h>
 
 #include "adapter_common.h"
+#include "ode_bodies.h"
 
 #define ODE_CAPS                                                                                   \
     (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED | \
@@ -49,6 +55,7 @@ static const sb_method ode_methods[] = {
      ODE_CAPS},
     {"dball", "springs as dDBall joints with ERP = hk/(hk+c), CFM = 1/(hk+c) (implicit); drag as forces", 1,
      ODE_CAPS},
+    ODE_BODY_METHOD_ENTRIES,
 };
 
 struct sb_instance {
@@ -61,6 +68,7 @@ struct sb_instance {
     double *x, *v, *f;     /* dof-long scratch */
     dSpaceID space;        /* NULL without contacts */
     dJointGroupID contacts;
+    ode_bodies *rigid;     /* a scene of rigid bodies: everything else unused */
 };
 
 static int ode_initialised;
@@ -108,6 +116,7 @@ static void ode_destroy(sb_instance *inst)
 {
     if (!inst)
         return;
+    ode_bodies_destroy(inst->rigid);
     if (inst->contacts)
         dJointGroupDestroy(inst->contacts);
     if (inst->space)
@@ -120,14 +129,52 @@ static void ode_destroy(sb_instance *inst)
     free(inst);
 }
 
+/* A rigid-body method takes what its caps claim (3-D bodies, hinge and
+ * ball joints; free particles) and refuses the rest with the reason. The
+ * scene is read no further than the host filled it. */
+static sb_status body_method_fits(const sb_scene *scene, const char *method, char *err, size_t err_size)
+{
+    sb_scene known = sb_scene_default();
+    known.body_count = 0;
+    known.joint_count = 0;
+    memcpy(&known, scene, scene->struct_size < sizeof known ? scene->struct_size : sizeof known);
+    const uint64_t lacking = sb_scene_needs(&known) & ~(uint64_t)ODE_BODY_CAPS;
+    if (lacking & SB_CAP_DIM2) {
+        snprintf(err, err_size, "method %s is 3-D (ODE's bodies turn in 3-D here): a 2-D scene is skipped", method);
+        return SB_ERR_UNSUPPORTED;
+    }
+    for (unsigned c = 0; c < SB_CAP_COUNT; ++c)
+        if (lacking & (1ull << c)) {
+            snprintf(err, err_size, "method %s cannot express %s (it steps rigid bodies and joints; forces and dball "
+                     "step particle scenes)", method, sb_capability_name(c));
+            return SB_ERR_UNSUPPORTED;
+        }
+    return SB_OK;
+}
+
 static sb_status ode_create(const sb_scene *scene, const char *method, const sb_option *options,
                             size_t option_count, sb_instance **out, char *err, size_t err_size)
 {
     *out = NULL;
     const int joints = strcmp(method, "dball") == 0;
-    if (!joints && strcmp(method, "forces") != 0) {
+    const int body_method = ode_body_method(method);
+    if (!joints && body_method < 0 && strcmp(method, "forces") != 0) {
         snprintf(err, err_size, "engine ode has no method \"%s\"", method);
         return SB_ERR_INVALID;
+    }
+    ode_body_settings settings;
+    if (body_method >= 0) {
+        if (ode_body_settings_parse(body_method, options, option_count, &settings, err, err_size) != 0)
+            return SB_ERR_INVALID;
+        const sb_status fits = body_method_fits(scene, method, err, err_size);
+        if (fits != SB_OK)
+            return fits;
+    }
+    const int has_bodies = scene->struct_size >= sizeof(sb_scene) && scene->body_count > 0;
+    if (has_bodies && body_method < 0) {
+        snprintf(err, err_size, "method %s has no rigid bodies (gyro_implicit, gyro_off and quick_gyro_implicit step them)",
+                 method);
+        return SB_ERR_UNSUPPORTED;
     }
     if (!ode_initialised) {
         dInitODE2(0);
@@ -139,8 +186,22 @@ static sb_status ode_create(const sb_scene *scene, const char *method, const sb_
         return SB_ERR_NOMEM;
     }
     inst->scene = scene;
+    if (has_bodies) {
+        const sb_status st = ode_bodies_create(scene, method, &settings, &inst->rigid, err, err_size);
+        if (st != SB_OK) {
+            ode_destroy(inst);
+            return st;
+        }
+        *out = inst;
+        return SB_OK;
+    }
     inst->use_joints = joints;
     inst->iterations = 20;
+    if (body_method >= 0) { /* free particles: the forces mapping, options already read */
+        inst->quickstep = settings.quickstep;
+        inst->iterations = settings.iterations;
+        option_count = 0;
+    }
     for (size_t i = 0; i < option_count; ++i) {
         const sb_option *o = &options[i];
         if (strcmp(o->name, "solver") == 0) {
@@ -191,6 +252,10 @@ static sb_status ode_create(const sb_scene *scene, const char *method, const sb_
     dWorldSetAutoDisableFlag(inst->world, 0);
     dWorldSetDamping(inst->world, 0.0, 0.0);
     dWorldSetQuickStepNumIterations(inst->world, inst->iterations);
+    if (body_method >= 0) {
+        dWorldSetERP(inst->world, settings.erp);
+        dWorldSetCFM(inst->world, settings.cfm);
+    }
     for (size_t i = 0; i < n; ++i) {
         const sb_particle *p = &scene->particles[i];
         if (p->fixed)
@@ -275,6 +340,13 @@ static sb_status ode_create(const sb_scene *scene, const char *method, const sb_
     return SB_OK;
 }
 
+static sb_status ode_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    if (inst->rigid)
+        ode_bodies_read(inst->rigid, out);
+    return SB_OK; /* a particle scene has no bodies */
+}
+
 static sb_status ode_read_state(sb_instance *inst, double *positions, double *velocities)
 {
     const sb_scene *s = inst->scene;
@@ -294,6 +366,8 @@ static sb_status ode_read_state(sb_instance *inst, double *positions, double *ve
 
 static sb_status ode_step(sb_instance *inst, double h, char *err, size_t err_size)
 {
+    if (inst->rigid)
+        return ode_bodies_step(inst->rigid, h, err, err_size);
     const sb_scene *s = inst->scene;
     const size_t dim = (size_t)s->dim;
     if (inst->use_joints && inst->joint_h != h)
@@ -337,10 +411,10 @@ static sb_status ode_pairs(const char *method, size_t n, int dim, const double *
 
 static sb_engine ode_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "ode", ode_version,
-    SB_PRECISION_DOUBLE, ODE_CAPS, (uint32_t)(sizeof ode_methods / sizeof ode_methods[0]), ode_methods,
+    SB_PRECISION_DOUBLE, ODE_CAPS | ODE_BODY_CAPS, (uint32_t)(sizeof ode_methods / sizeof ode_methods[0]), ode_methods,
     ode_create, ode_step, ode_read_state, ode_destroy, NULL,
     4, ode_pair_methods, ode_pairs,
-    1, ode_mesh_methods, ode_mesh_pairs, NULL};
+    1, ode_mesh_methods, ode_mesh_pairs, ode_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

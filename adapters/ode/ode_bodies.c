@@ -1,0 +1,254 @@
+/* ODE 0.16's rigid bodies and joints as stepbench's (issue 23).
+ *
+ * Mapping of a scene of bodies:
+ *   - each sb_body is a dBody whose frame is the scene's body frame: its
+ *     origin the centre of mass (dMassSetParameters with c = 0: ODE asserts
+ *     the centre of mass at the body origin), its inertia tensor in that
+ *     frame I_body = R diag(I1, I2, I3) R^T, R the rotation of the scene's
+ *     inertia_frame (the principal axes in the body frame);
+ *   - dBodySetQuaternion takes (w, x, y, z) turning the body frame into the
+ *     world, as the scene's q; dBodySetAngularVel and dBodyGetAngularVel
+ *     are world-frame omega, as plugin.h's; so the read-back is ODE's own
+ *     state with no change of frame;
+ *   - a hinge is a dJointCreateHinge, a ball a dJointCreateBall, attached
+ *     to (a, b), or to (a, 0) when b is the world; anchor and axis are set
+ *     in world coordinates after dJointAttach, at the bodies' t = 0 pose,
+ *     and ODE keeps them in each body's frame. Maximal coordinates: every
+ *     body keeps 6 dof and each joint adds constraint rows, held by the
+ *     LCP solve and pushed back by the world's ERP (Baumgarte: a fraction
+ *     erp of the position error corrected per step) with CFM softening the
+ *     rows, so the joints drift by a measured amount;
+ *   - one dWorldStep (or dWorldQuickStep) per step: velocities from the
+ *     forces and constraint impulses, then x += h v and, with ODE's
+ *     default infinitesimal rotation mode (dBodySetFiniteRotationMode 0),
+ *     q += h/2 (0, w) q renormalised: symplectic Euler;
+ *   - the gyroscopic term: dBodySetGyroscopicMode 1 (ODE's default) takes
+ *     the body's w x I w implicitly (one linearised step of
+ *     I (w' - w)/h = -w' x I w', Lacoursiere); 0 drops it, so a
+ *     torque-free body's world omega stays constant (E and |L| kept
+ *     exactly, the body never flips).
+ * Every default that changes the answer is set here, not inherited:
+ * auto-disable (sleeping) off, linear and angular damping 0, the angular
+ * speed cap dInfinity, the world's ERP/CFM from the options (ODE's 0.2 and
+ * 1e-10 by default), quickstep's iterations (ODE's 20) and
+ * over-relaxation (ODE's 1.3, not an option).
+ */
+#include "ode_bodies.h"
+
+#include <math.h>
+#include <ode/ode.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "adapter_common.h"
+#include "stepbench/quaternion.h"
+
+struct ode_bodies {
+    const sb_scene *scene; /* borrowed: the host keeps it alive */
+    dWorldID world;        /* owns the bodies and joints */
+    dBodyID *bodies;       /* scene order */
+    int quickstep;
+};
+
+static const char *const kBodyMethods[ODE_BODY_METHOD_COUNT] = {"gyro_implicit", "gyro_off", "quick_gyro_implicit"};
+
+int ode_body_method(const char *name)
+{
+    for (int m = 0; m < ODE_BODY_METHOD_COUNT; ++m)
+        if (strcmp(name, kBodyMethods[m]) == 0)
+            return m;
+    return -1;
+}
+
+int ode_body_settings_parse(int method, const sb_option *options, size_t option_count, ode_body_settings *out,
+                            char *err, size_t err_size)
+{
+    const char *name = kBodyMethods[method];
+    *out = (ode_body_settings){method != 1, method == 2, 20, 0.2, 1e-10};
+    for (size_t i = 0; i < option_count; ++i) {
+        const sb_option *o = &options[i];
+        if (strcmp(o->name, "erp") == 0) {
+            if (sb_adapter_option_positive(o, &out->erp, err, err_size) != 0)
+                return -1;
+            if (out->erp > 1.0) {
+                snprintf(err, err_size, "option erp: expected a number in (0, 1], got \"%s\"", o->value);
+                return -1;
+            }
+        } else if (strcmp(o->name, "cfm") == 0) {
+            if (sb_adapter_option_positive(o, &out->cfm, err, err_size) != 0)
+                return -1;
+        } else if (strcmp(o->name, "iterations") == 0 && out->quickstep) {
+            if (sb_adapter_option_count(o, &out->iterations, err, err_size) != 0)
+                return -1;
+        } else {
+            snprintf(err, err_size, "method %s has no option \"%s\" (options: erp, cfm%s)", name, o->name,
+                     out->quickstep ? ", iterations" : "");
+            return -1;
+        }
+    }
+    return 0;
+}
+
+void ode_bodies_destroy(ode_bodies *b)
+{
+    if (!b)
+        return;
+    if (b->world)
+        dWorldDestroy(b->world); /* destroys its bodies and joints */
+    free(b->bodies);
+    free(b);
+}
+
+/* The inertia tensor in the body frame: I_body = R diag(I) R^T, R's
+ * columns the principal axes (the inertia_frame turning e_j). */
+static void body_frame_tensor(const sb_body *body, double T[3][3])
+{
+    double R[3][3];
+    for (int j = 0; j < 3; ++j) {
+        const double e[3] = {j == 0, j == 1, j == 2};
+        double col[3];
+        sb_quat_rotate(body->inertia_frame, e, col);
+        for (int i = 0; i < 3; ++i)
+            R[i][j] = col[i];
+    }
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) {
+            double s = 0.0;
+            for (int j = 0; j < 3; ++j)
+                s += R[i][j] * body->inertia[j] * R[k][j];
+            T[i][k] = s;
+        }
+    /* exactly symmetric, as dMassSetParameters stores one triangle */
+    T[1][0] = T[0][1], T[2][0] = T[0][2], T[2][1] = T[1][2];
+}
+
+sb_status ode_bodies_create(const sb_scene *scene, const char *method, const ode_body_settings *settings,
+                            ode_bodies **out, char *err, size_t err_size)
+{
+    *out = NULL;
+    if (scene->dim != 3) {
+        snprintf(err, err_size, "method %s is 3-D: ODE's bodies turn in 3-D, a %d-D scene is skipped", method,
+                 scene->dim);
+        return SB_ERR_UNSUPPORTED;
+    }
+    if (scene->particle_count || scene->spring_count || scene->collider_count || scene->contact.pairs) {
+        snprintf(err, err_size,
+                 "method %s steps rigid bodies alone: the scene also has %zu particles, %zu springs, %zu colliders%s",
+                 method, scene->particle_count, scene->spring_count, scene->collider_count,
+                 scene->contact.pairs ? " and sphere contacts" : "");
+        return SB_ERR_UNSUPPORTED;
+    }
+    const size_t n = scene->body_count;
+    for (size_t k = 0; k < scene->joint_count; ++k) {
+        const sb_joint *j = &scene->joints[k];
+        if (j->type != SB_JOINT_HINGE && j->type != SB_JOINT_BALL) {
+            snprintf(err, err_size, "joints[%zu]: unknown joint type %d", k, (int)j->type);
+            return SB_ERR_INVALID;
+        }
+        if (j->a >= n || (j->b != SB_WORLD && j->b >= n) || j->a == j->b) {
+            snprintf(err, err_size, "joints[%zu]: bodies a = %u, b = %u do not name two of the %zu bodies", k, j->a,
+                     j->b, n);
+            return SB_ERR_INVALID;
+        }
+    }
+    ode_bodies *b = calloc(1, sizeof *b);
+    if (b)
+        b->bodies = calloc(n ? n : 1, sizeof(dBodyID));
+    if (!b || !b->bodies) {
+        free(b);
+        snprintf(err, err_size, "out of memory for %zu bodies", n);
+        return SB_ERR_NOMEM;
+    }
+    b->scene = scene;
+    b->quickstep = settings->quickstep;
+    b->world = dWorldCreate();
+    dWorldSetGravity(b->world, scene->gravity[0], scene->gravity[1], scene->gravity[2]);
+    dWorldSetERP(b->world, settings->erp);
+    dWorldSetCFM(b->world, settings->cfm);
+    dWorldSetAutoDisableFlag(b->world, 0);
+    dWorldSetLinearDamping(b->world, 0.0);
+    dWorldSetAngularDamping(b->world, 0.0);
+    dWorldSetMaxAngularSpeed(b->world, dInfinity);
+    dWorldSetQuickStepNumIterations(b->world, settings->iterations);
+    for (size_t i = 0; i < n; ++i) {
+        const sb_body *body = &scene->bodies[i];
+        double T[3][3];
+        body_frame_tensor(body, T);
+        dMass m;
+        dMassSetParameters(&m, body->mass, 0, 0, 0, T[0][0], T[1][1], T[2][2], T[0][1], T[0][2], T[1][2]);
+        if (!dMassCheck(&m)) { /* dBodySetMass would assert */
+            snprintf(err, err_size, "bodies[%zu]: ODE refuses its mass %g and inertia (%g, %g, %g)", i, body->mass,
+                     body->inertia[0], body->inertia[1], body->inertia[2]);
+            ode_bodies_destroy(b);
+            return SB_ERR_INVALID;
+        }
+        dBodyID id = dBodyCreate(b->world);
+        dBodySetMass(id, &m);
+        dBodySetPosition(id, body->x[0], body->x[1], body->x[2]);
+        const dQuaternion q = {body->q[0], body->q[1], body->q[2], body->q[3]}; /* (w, x, y, z) both */
+        dBodySetQuaternion(id, q);
+        dBodySetLinearVel(id, body->v[0], body->v[1], body->v[2]);
+        dBodySetAngularVel(id, body->omega[0], body->omega[1], body->omega[2]); /* world frame both */
+        dBodySetAutoDisableFlag(id, 0);
+        dBodySetDamping(id, 0.0, 0.0);
+        dBodySetMaxAngularSpeed(id, dInfinity);
+        dBodySetFiniteRotationMode(id, 0);
+        dBodySetGyroscopicMode(id, settings->gyroscopic);
+        dBodySetGravityMode(id, 1);
+        b->bodies[i] = id;
+    }
+    for (size_t k = 0; k < scene->joint_count; ++k) {
+        const sb_joint *j = &scene->joints[k];
+        const dBodyID a = b->bodies[j->a], other = j->b == SB_WORLD ? 0 : b->bodies[j->b];
+        dJointID id;
+        if (j->type == SB_JOINT_HINGE) {
+            id = dJointCreateHinge(b->world, 0);
+            dJointAttach(id, a, other);
+            dJointSetHingeAnchor(id, j->anchor[0], j->anchor[1], j->anchor[2]);
+            dJointSetHingeAxis(id, j->axis[0], j->axis[1], j->axis[2]);
+        } else {
+            id = dJointCreateBall(b->world, 0);
+            dJointAttach(id, a, other);
+            dJointSetBallAnchor(id, j->anchor[0], j->anchor[1], j->anchor[2]);
+        }
+    }
+    *out = b;
+    return SB_OK;
+}
+
+sb_status ode_bodies_step(ode_bodies *b, double h, char *err, size_t err_size)
+{
+    const int ok = b->quickstep ? dWorldQuickStep(b->world, h) : dWorldStep(b->world, h);
+    if (!ok) {
+        snprintf(err, err_size, "%s returned failure (out of memory in ODE's step)",
+                 b->quickstep ? "dWorldQuickStep" : "dWorldStep");
+        return SB_ERR_INTERNAL;
+    }
+    for (size_t i = 0; i < b->scene->body_count; ++i) {
+        const dReal *x = dBodyGetPosition(b->bodies[i]), *w = dBodyGetAngularVel(b->bodies[i]);
+        if (!isfinite(x[0] + x[1] + x[2] + w[0] + w[1] + w[2])) {
+            snprintf(err, err_size, "bodies[%zu]: non-finite state after %s with h = %g s", i,
+                     b->quickstep ? "dWorldQuickStep" : "dWorldStep", h);
+            return SB_ERR_NUMERIC;
+        }
+    }
+    return SB_OK;
+}
+
+void ode_bodies_read(const ode_bodies *b, sb_body_state *out)
+{
+    for (size_t i = 0; i < b->scene->body_count; ++i) {
+        const dBodyID id = b->bodies[i];
+        const dReal *x = dBodyGetPosition(id), *q = dBodyGetQuaternion(id), *v = dBodyGetLinearVel(id),
+                    *w = dBodyGetAngularVel(id);
+        sb_body_state *s = &out[i];
+        for (int d = 0; d < 3; ++d) {
+            s->x[d] = x[d];
+            s->v[d] = v[d];
+            s->omega[d] = w[d];
+        }
+        for (int d = 0; d < 4; ++d)
+            s->q[d] = q[d];
+    }
+}
