@@ -35,6 +35,11 @@
 //     splits only those deeper than 4 cm; shallower ones get a Baumgarte
 //     push that adds energy: with it a ball with restitution 0.8 bounced
 //     back to 99 % of its height). Pinned particles do not collide.
+// Rigid bodies and joints (issue 23) are the body methods of
+// bullet_bodies.cpp (btRigidBody: gyro_implicit_body, gyro_implicit_world,
+// gyro_explicit, gyro_off) and bullet_multibody.cpp (btMultiBody:
+// multibody); the particle methods refuse a scene with bodies, and a body
+// method runs a scene of free particles (no bodies) as `forces` does.
 // Every entry point catches C++ exceptions at the extern "C" edge.
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
@@ -58,6 +63,8 @@ extern "C" {
 #include "adapter_common.h"
 #include "stepbench/mesh.h"
 }
+
+#include "bullet_bodies.h"
 
 namespace {
 
@@ -92,6 +99,7 @@ struct sb_instance {
     std::vector<std::unique_ptr<btRigidBody>> statics;  // colliders
     std::vector<std::unique_ptr<btTypedConstraint>> constraints;
     std::vector<double> x, v, f;
+    std::unique_ptr<sb_bullet::BodyWorld> body_world;  // a body method's scene of rigid bodies
 
     ~sb_instance()
     {
@@ -111,13 +119,71 @@ namespace {
 void copy_error(char *err, size_t size, const char *what) { std::snprintf(err, size, "%s", what); }
 
 sb_status create(const sb_scene *scene, const char *method, const sb_option *options, size_t option_count,
+                 sb_instance **out, char *err, size_t err_size);
+
+// A body method: what it cannot express is refused with the capability's
+// name; a scene of bodies gets its body world, a scene of free particles
+// (no bodies) runs as `forces` (the gyroscopic setting has nothing to act on).
+// The part of `scene` its host filled in (struct_size); an ABI-1.2 host's
+// scene has no bodies or joints, so they read as none.
+sb_scene known_part(const sb_scene *scene)
+{
+    sb_scene known{};
+    std::memcpy(&known, scene, scene->struct_size < sizeof known ? scene->struct_size : sizeof known);
+    return known;
+}
+
+sb_status create_with_bodies(const sb_scene *full, const char *method, const sb_option *options,
+                             size_t option_count, sb_instance **out, char *err, size_t err_size)
+{
+    const sb_scene known = known_part(full), *scene = &known;
+    const uint64_t lacking = sb_scene_needs(scene) & ~sb_bullet::kBodyCaps;
+    if (lacking) {
+        char names[256] = "";
+        for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit)
+            if (lacking & (1ull << bit)) {
+                const size_t used = std::strlen(names);
+                std::snprintf(names + used, sizeof names - used, "%s%s", used ? ", " : "", sb_capability_name(bit));
+            }
+        std::snprintf(err, err_size, "engine bullet, method %s cannot express: %s", method, names);
+        return SB_ERR_UNSUPPORTED;
+    }
+    // springs, drag, colliders and contacts are refused above by their capabilities
+    if (scene->body_count > 0 && scene->particle_count > 0) {
+        std::snprintf(err, err_size, "engine bullet, method %s: no particles beside rigid bodies yet", method);
+        return SB_ERR_UNSUPPORTED;
+    }
+    if (const sb_status st = sb_bullet::check_body_options(method, options, option_count, err, err_size); st != SB_OK)
+        return st;
+    if (scene->body_count == 0)
+        return create(full, "forces", nullptr, 0, out, err, err_size);
+    auto inst = std::make_unique<sb_instance>();
+    inst->scene = full;  // the host keeps it alive; known is a copy on this stack
+    if (const sb_status st = sb_bullet::create_body_world(full, method, options, option_count, &inst->body_world,
+                                                          err, err_size);
+        st != SB_OK)
+        return st;
+    *out = inst.release();
+    return SB_OK;
+}
+
+sb_status create(const sb_scene *scene, const char *method, const sb_option *options, size_t option_count,
                  sb_instance **out, char *err, size_t err_size)
 {
     *out = nullptr;
+    if (sb_bullet::is_body_method(method))
+        return create_with_bodies(scene, method, options, option_count, out, err, err_size);
     const bool constraints = std::strcmp(method, "spring6dof") == 0;
     if (!constraints && std::strcmp(method, "forces") != 0) {
         std::snprintf(err, err_size, "engine bullet has no method \"%s\"", method);
         return SB_ERR_INVALID;
+    }
+    if (known_part(scene).body_count > 0) {
+        std::snprintf(err, err_size,
+                      "engine bullet, method %s steps particles: rigid bodies take gyro_implicit_body, "
+                      "gyro_implicit_world, gyro_explicit, gyro_off or multibody",
+                      method);
+        return SB_ERR_UNSUPPORTED;
     }
     int iterations = 10;
     bool mlcp = false, ccd = false;
@@ -304,6 +370,8 @@ sb_status read_state(sb_instance *inst, double *positions, double *velocities)
 
 sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
 {
+    if (inst->body_world)
+        return inst->body_world->step(h, err, err_size);
     const sb_scene *s = inst->scene;
     const size_t dim = (size_t)s->dim;
     if (s->drag > 0.0 || (!inst->use_constraints && s->spring_count > 0)) {
@@ -566,6 +634,17 @@ static sb_status bullet_read_state(sb_instance *inst, double *positions, double 
     }
 }
 
+static sb_status bullet_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    try {
+        if (inst->body_world)
+            inst->body_world->read(out);
+        return SB_OK;  // otherwise a particle scene: no bodies to copy
+    } catch (...) {
+        return SB_ERR_INTERNAL;
+    }
+}
+
 static void bullet_destroy(sb_instance *inst)
 {
     try {
@@ -576,15 +655,25 @@ static void bullet_destroy(sb_instance *inst)
 
 static char bullet_version[32];
 
+// The particle methods, then the body methods (filled in at entry).
+constexpr size_t kParticleMethodCount = sizeof kMethods / sizeof kMethods[0];
+static sb_method bullet_methods[kParticleMethodCount + sb_bullet::kBodyMethodCount];
+
 static sb_engine bullet_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "bullet", bullet_version,
-    SB_PRECISION_DOUBLE, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
+    SB_PRECISION_DOUBLE, kCaps | sb_bullet::kBodyCaps, 0, bullet_methods,
     bullet_create, bullet_step, bullet_read_state, bullet_destroy, nullptr,
     (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, bullet_pairs,
-    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, bullet_mesh_pairs, nullptr};
+    (uint32_t)(sizeof kMeshMethods / sizeof kMeshMethods[0]), kMeshMethods, bullet_mesh_pairs, bullet_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {
+    size_t count = 0;
+    for (size_t i = 0; i < kParticleMethodCount; ++i)
+        bullet_methods[count++] = kMethods[i];
+    for (size_t i = 0; i < sb_bullet::kBodyMethodCount; ++i)
+        bullet_methods[count++] = sb_bullet::kBodyMethods[i];
+    bullet_engine.method_count = (uint32_t)count;
     const int v = btGetVersion();  // e.g. 324
     std::snprintf(bullet_version, sizeof bullet_version, "%d.%02d", v / 100, v % 100);
     // btScalar is double here (BT_USE_DOUBLE_PRECISION from bullet-float64).

@@ -1,0 +1,339 @@
+// Bullet's rigid bodies in maximal coordinates: btDiscreteDynamicsWorld
+// with one btRigidBody per scene body, joints btHingeConstraint and
+// btPoint2PointConstraint solved by btSequentialImpulseConstraintSolver.
+//
+// The step (btDiscreteDynamicsWorld::internalSingleStepSimulation, Bullet
+// 3.24): the solver integrates the velocities,
+//   v1 = v0 + h g,   w1 = w0 + h I_w^-1 tau + (the gyroscopic impulse of the flags),
+// applies the joint impulses (Baumgarte: each row's error times erp / h in
+// its right-hand side, cfm on its diagonal, `iterations` Gauss-Seidel
+// sweeps, no warm starting of joint rows), then integrateTransforms moves
+//   x1 = x0 + h v1,   q1 = exp(h w1 / 2) q0   (btTransformUtil::integrateTransform, the exponential map)
+// so with the gyroscopic term explicit (flag 2) the rotation is the core's
+// symplectic_euler exactly, and with flag 8 its implicit_gyroscopic (one
+// Newton step on I w1 + h w1 x I w1 = I w0 in the body frame).
+// The gyroscopic flags (btRigidBody.h):
+//   0  off: w is only turned by torques, so the body never flips, E and
+//      |L| are kept exactly while the world L turns;
+//   2  EXPLICIT: -h I^-1 (w x I w), its magnitude capped by the solver's
+//      m_maxGyroscopicForce (100 by default; lifted here unless the option says);
+//   4  IMPLICIT_WORLD: one Newton step of the implicit equation in the world frame;
+//   8  IMPLICIT_BODY (the default since 2.83): the same in the body frame.
+// Caps Bullet hard-codes (not liftable from outside): beyond |w| h = pi/4
+// (ANGULAR_MOTION_THRESHOLD in btTransformUtil::integrateTransform) the
+// angle is scaled to pi/4 / h but the axis term w sin(pi/8) / |w|_capped is
+// not, so the renormalised quaternion turns by
+// 2 atan(tan(pi/8) |w| h / (pi/4)) instead of |w| h (0.971 rad at |w| h = 1;
+// w itself is kept): fast_spin's 500 rad/s turns right only for h <= 1.57 ms.
+// btRigidBody::integrateVelocities' pi/2 clamp of |w| h is not on this path
+// (the solver integrates the velocities): w is never clamped.
+#include "bullet_bodies.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+extern "C" {
+#include "adapter_common.h"
+}
+
+namespace sb_bullet {
+
+namespace {
+
+// One line each: the integrator and the setting, Bullet's defaults stated.
+#define SB_BULLET_JOINTS                                                                                           \
+    "; hinge btHingeConstraint, ball btPoint2PointConstraint, sequential impulse (options erp 0.2, cfm 0, "        \
+    "iterations 10: Bullet's defaults); no damping, no sleeping; a step's turn |w| h saturates beyond pi/4 rad (hard-coded)"
+
+struct GyroMethod {
+    const char *name;
+    int flags;  // btRigidBodyFlags' gyroscopic bits
+};
+
+const GyroMethod kGyroMethods[] = {
+    {"gyro_implicit_body", BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY},
+    {"gyro_implicit_world", BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_WORLD},
+    {"gyro_explicit", BT_ENABLE_GYROSCOPIC_FORCE_EXPLICIT},
+    {"gyro_off", 0},
+};
+
+const GyroMethod *find_gyro(const char *method)
+{
+    for (const GyroMethod &g : kGyroMethods)
+        if (std::strcmp(g.name, method) == 0)
+            return &g;
+    return nullptr;
+}
+
+}  // namespace
+
+const sb_method kBodyMethods[kBodyMethodCount] = {
+    {"gyro_implicit_body",
+     "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term implicit in the body frame, one Newton "
+     "step (flag 8, Bullet's default)" SB_BULLET_JOINTS,
+     1, kBodyCaps},
+    {"gyro_implicit_world",
+     "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term implicit in the world frame, one Newton "
+     "step (flag 4)" SB_BULLET_JOINTS,
+     1, kBodyCaps},
+    {"gyro_explicit",
+     "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term explicit (flag 2), its cap "
+     "m_maxGyroscopicForce (100) lifted (option max_gyroscopic_force)" SB_BULLET_JOINTS,
+     1, kBodyCaps},
+    {"gyro_off",
+     "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term off (flags 0): w changes only by torques, "
+     "never flips" SB_BULLET_JOINTS,
+     1, kBodyCaps},
+    {"multibody",
+     "btMultiBody (Featherstone, reduced coordinates: exact joints), symplectic Euler, exp-map base and ball "
+     "rotations; gyroscopic term explicit; damping 0 (its default 0.04), coordinate-speed cap 100 lifted, no "
+     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded)",
+     1, kBodyCaps},
+};
+
+#undef SB_BULLET_JOINTS
+
+bool is_body_method(const char *method)
+{
+    for (size_t i = 0; i < kBodyMethodCount; ++i)
+        if (std::strcmp(kBodyMethods[i].name, method) == 0)
+            return true;
+    return false;
+}
+
+// ---- frames ------------------------------------------------------------------
+
+btQuaternion to_bt(const double q[4]) { return btQuaternion(q[1], q[2], q[3], q[0]); }
+
+btVector3 to_bt3(const double v[3]) { return btVector3(v[0], v[1], v[2]); }
+
+btQuaternion principal_rotation(const sb_body &body) { return to_bt(body.q) * to_bt(body.inertia_frame); }
+
+sb_body_state to_body_state(const sb_body &body, const btVector3 &x, const btQuaternion &q_principal,
+                            const btVector3 &v, const btVector3 &omega)
+{
+    sb_body_state st;
+    const btQuaternion q = q_principal * to_bt(body.inertia_frame).inverse();
+    for (int d = 0; d < 3; ++d) {
+        st.x[d] = x[d];
+        st.v[d] = v[d];
+        st.omega[d] = omega[d];
+    }
+    st.q[0] = q.w();
+    st.q[1] = q.x();
+    st.q[2] = q.y();
+    st.q[3] = q.z();
+    return st;
+}
+
+// ---- options -------------------------------------------------------------------
+
+namespace {
+
+struct RigidOptions {
+    btScalar erp = 0.2;         // btContactSolverInfo::m_erp, Bullet's default
+    btScalar cfm = 0.0;         // m_globalCfm, Bullet's default
+    int iterations = 10;        // m_numIterations, Bullet's default
+    btScalar max_gyroscopic_force = std::numeric_limits<btScalar>::infinity();  // lifted; Bullet's is 100
+};
+
+// A finite number in [lo, hi]; 0 on success.
+int option_number(const sb_option &o, double lo, double hi, const char *range, double *out, char *err,
+                  size_t err_size)
+{
+    char *end = nullptr;
+    const double value = std::strtod(o.value, &end);
+    if (end == o.value || *end != '\0' || !std::isfinite(value) || value < lo || value > hi) {
+        std::snprintf(err, err_size, "option %s: expected a number in %s, got \"%s\"", o.name, range, o.value);
+        return -1;
+    }
+    *out = value;
+    return 0;
+}
+
+sb_status parse_options(const char *method, const sb_option *options, size_t option_count, RigidOptions *out,
+                        char *err, size_t err_size)
+{
+    const bool multibody = std::strcmp(method, "multibody") == 0;
+    const bool explicit_gyro = std::strcmp(method, "gyro_explicit") == 0;
+    for (size_t i = 0; i < option_count; ++i) {
+        const sb_option &o = options[i];
+        double value = 0;
+        if (multibody) {
+            std::snprintf(err, err_size, "method multibody has no option \"%s\" (it takes none: its joints are exact)",
+                          o.name);
+            return SB_ERR_INVALID;
+        }
+        if (std::strcmp(o.name, "erp") == 0) {
+            if (option_number(o, 0.0, 1.0, "[0, 1]", &value, err, err_size) != 0)
+                return SB_ERR_INVALID;
+            out->erp = value;
+        } else if (std::strcmp(o.name, "cfm") == 0) {
+            if (option_number(o, 0.0, 1e6, "[0, 1e6]", &value, err, err_size) != 0)
+                return SB_ERR_INVALID;
+            out->cfm = value;
+        } else if (std::strcmp(o.name, "iterations") == 0) {
+            if (sb_adapter_option_count(&o, &out->iterations, err, err_size) != 0)
+                return SB_ERR_INVALID;
+        } else if (explicit_gyro && std::strcmp(o.name, "max_gyroscopic_force") == 0) {
+            if (option_number(o, 0.0, 1e300, "[0, 1e300]", &value, err, err_size) != 0)
+                return SB_ERR_INVALID;
+            out->max_gyroscopic_force = value;
+        } else {
+            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: erp, cfm, iterations%s)", method,
+                          o.name, explicit_gyro ? ", max_gyroscopic_force" : "");
+            return SB_ERR_INVALID;
+        }
+    }
+    return SB_OK;
+}
+
+// ---- the maximal-coordinate world ------------------------------------------------
+
+class RigidWorld final : public BodyWorld {
+public:
+    explicit RigidWorld(const sb_scene *scene) : scene_(scene), dispatcher_(&configuration_) {}
+
+    ~RigidWorld() override
+    {
+        if (!world_)
+            return;
+        for (auto &c : joints_)
+            world_->removeConstraint(c.get());
+        for (auto &b : bodies_)
+            world_->removeRigidBody(b.get());
+    }
+
+    void build(int gyro_flags, const RigidOptions &o)
+    {
+        world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, &solver_, &configuration_);
+        world_->setGravity(to_bt3(scene_->gravity));
+        btContactSolverInfo &info = world_->getSolverInfo();
+        info.m_erp = o.erp;
+        info.m_globalCfm = o.cfm;
+        info.m_numIterations = o.iterations;
+        info.m_maxGyroscopicForce = o.max_gyroscopic_force;
+        for (size_t i = 0; i < scene_->body_count; ++i) {
+            const sb_body &b = scene_->bodies[i];
+            btRigidBody::btRigidBodyConstructionInfo ci(b.mass, nullptr, &shape_, to_bt3(b.inertia));
+            ci.m_startWorldTransform = btTransform(principal_rotation(b), to_bt3(b.x));
+            ci.m_linearDamping = 0.0;
+            ci.m_angularDamping = 0.0;
+            ci.m_additionalDamping = false;
+            auto body = std::make_unique<btRigidBody>(ci);
+            body->setFlags(gyro_flags);  // also clears BT_DISABLE_WORLD_GRAVITY: the world's gravity acts
+            body->setLinearVelocity(to_bt3(b.v));
+            body->setAngularVelocity(to_bt3(b.omega));  // world frame, as Bullet keeps it
+            body->setActivationState(DISABLE_DEACTIVATION);
+            body->setSleepingThresholds(0.0, 0.0);
+            // No contacts yet: group and mask 0, so the broad phase never pairs it.
+            world_->addRigidBody(body.get(), 0, 0);
+            bodies_.push_back(std::move(body));
+        }
+        for (size_t j = 0; j < scene_->joint_count; ++j)
+            add_joint(scene_->joints[j]);
+    }
+
+    sb_status step(double h, char *err, size_t err_size) override
+    {
+        const int steps = world_->stepSimulation(h, 1, h);
+        if (steps != 1) {
+            std::snprintf(err, err_size, "stepSimulation(%g, 1, %g) took %d internal steps, not 1", h, h, steps);
+            return SB_ERR_INTERNAL;
+        }
+        return SB_OK;
+    }
+
+    void read(sb_body_state *out) const override
+    {
+        for (size_t i = 0; i < bodies_.size(); ++i) {
+            const btRigidBody &b = *bodies_[i];
+            const btTransform &t = b.getCenterOfMassTransform();
+            out[i] = to_body_state(scene_->bodies[i], t.getOrigin(), t.getRotation(), b.getLinearVelocity(),
+                                   b.getAngularVelocity());
+        }
+    }
+
+private:
+    // A world point and direction in body i's (principal) frame at t = 0.
+    btVector3 local_point(size_t i, const btVector3 &p) const
+    {
+        const sb_body &b = scene_->bodies[i];
+        return quatRotate(principal_rotation(b).inverse(), p - to_bt3(b.x));
+    }
+    btVector3 local_axis(size_t i, const btVector3 &a) const
+    {
+        return quatRotate(principal_rotation(scene_->bodies[i]).inverse(), a);
+    }
+
+    // Hinge: the pivot coincides and the axes align (5 rows); ball: the
+    // pivot coincides (3 rows). b = SB_WORLD: Bullet's fixed body.
+    void add_joint(const sb_joint &jt)
+    {
+        const btVector3 anchor = to_bt3(jt.anchor), axis = to_bt3(jt.axis);
+        btRigidBody &a = *bodies_[jt.a];
+        const bool world = jt.b == SB_WORLD;
+        std::unique_ptr<btTypedConstraint> c;
+        if (jt.type == SB_JOINT_HINGE) {
+            if (world)
+                c = std::make_unique<btHingeConstraint>(a, local_point(jt.a, anchor), local_axis(jt.a, axis));
+            else
+                c = std::make_unique<btHingeConstraint>(a, *bodies_[jt.b], local_point(jt.a, anchor),
+                                                        local_point(jt.b, anchor), local_axis(jt.a, axis),
+                                                        local_axis(jt.b, axis));
+        } else {
+            if (world)
+                c = std::make_unique<btPoint2PointConstraint>(a, local_point(jt.a, anchor));
+            else
+                c = std::make_unique<btPoint2PointConstraint>(a, *bodies_[jt.b], local_point(jt.a, anchor),
+                                                              local_point(jt.b, anchor));
+        }
+        world_->addConstraint(c.get(), true);
+        joints_.push_back(std::move(c));
+    }
+
+    const sb_scene *scene_;
+    btDefaultCollisionConfiguration configuration_;
+    btCollisionDispatcher dispatcher_;
+    btSimpleBroadphase broadphase_;
+    btSequentialImpulseConstraintSolver solver_;
+    btEmptyShape shape_;
+    std::unique_ptr<btDiscreteDynamicsWorld> world_;
+    std::vector<std::unique_ptr<btRigidBody>> bodies_;
+    std::vector<std::unique_ptr<btTypedConstraint>> joints_;
+};
+
+}  // namespace
+
+sb_status check_body_options(const char *method, const sb_option *options, size_t option_count, char *err,
+                             size_t err_size)
+{
+    RigidOptions o;
+    return parse_options(method, options, option_count, &o, err, err_size);
+}
+
+sb_status create_body_world(const sb_scene *scene, const char *method, const sb_option *options,
+                            size_t option_count, std::unique_ptr<BodyWorld> *out, char *err, size_t err_size)
+{
+    RigidOptions o;
+    const sb_status st = parse_options(method, options, option_count, &o, err, err_size);
+    if (st != SB_OK)
+        return st;
+    if (std::strcmp(method, "multibody") == 0)
+        return create_multibody_world(scene, out, err, err_size);
+    const GyroMethod *g = find_gyro(method);
+    if (!g) {
+        std::snprintf(err, err_size, "engine bullet has no body method \"%s\"", method);
+        return SB_ERR_INVALID;
+    }
+    auto w = std::make_unique<RigidWorld>(scene);
+    w->build(g->flags, o);
+    *out = std::move(w);
+    return SB_OK;
+}
+
+}  // namespace sb_bullet

@@ -1,0 +1,75 @@
+// Bullet's rigid bodies and joints for stepbench (issue 23): the adapter's
+// internal interface between bullet_adapter.cpp (the descriptor, the
+// particle methods) and the body methods of bullet_bodies.cpp
+// (btDiscreteDynamicsWorld, btRigidBody, maximal coordinates) and
+// bullet_multibody.cpp (btMultiBodyDynamicsWorld, reduced coordinates).
+//
+// Frames, as plugin.h's sb_body_state has them: a Bullet body's frame is the
+// scene body's PRINCIPAL frame (Bullet takes a diagonal local inertia), so
+//   q_bullet = q_body f,   q_body = q_bullet f^-1,   f = sb_body.inertia_frame,
+// with the centre of mass at the origin of both; omega and v are world-frame
+// on both sides.
+#pragma once
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cstddef>
+#include <memory>
+
+extern "C" {
+#include "stepbench/plugin.h"
+}
+
+namespace sb_bullet {
+
+/// What every body method can express: 3-D rigid bodies with hinge and
+/// ball joints (the 2-D scenes are skipped by these caps).
+constexpr uint64_t kBodyCaps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+
+/// The body methods, in descriptor order (appended after the particle methods).
+constexpr size_t kBodyMethodCount = 5;
+extern const sb_method kBodyMethods[kBodyMethodCount];
+
+/// True when `method` is one of kBodyMethods.
+bool is_body_method(const char *method);
+
+/// A scene of rigid bodies (and joints) stepped by Bullet.
+class BodyWorld {
+public:
+    virtual ~BodyWorld() = default;
+    /// One stepSimulation(h, 1, h).
+    virtual sb_status step(double h, char *err, size_t err_size) = 0;
+    /// Every body in scene order, in plugin.h's frames.
+    virtual void read(sb_body_state *out) const = 0;
+};
+
+/// Checks `options` against body method `method` (unknown option or bad
+/// value: SB_ERR_INVALID with a one-line message). Used alone when a body
+/// method runs a particle scene.
+sb_status check_body_options(const char *method, const sb_option *options, size_t option_count, char *err,
+                             size_t err_size);
+
+/// Builds the world of body method `method` for a scene that has bodies
+/// and nothing else beside them (the caller checked the capabilities and
+/// the mix). SB_OK and *out, or a status and a one-line message.
+sb_status create_body_world(const sb_scene *scene, const char *method, const sb_option *options,
+                            size_t option_count, std::unique_ptr<BodyWorld> *out, char *err, size_t err_size);
+
+// ---- shared by the two worlds ---------------------------------------------
+
+/// sb_body's (w, x, y, z) as a btQuaternion (x, y, z, w).
+btQuaternion to_bt(const double q[4]);
+btVector3 to_bt3(const double v[3]);
+
+/// The body's principal frame at t = 0 turned into the world, q_body f.
+btQuaternion principal_rotation(const sb_body &body);
+
+/// plugin.h's state of `body` from its principal frame's pose and world velocities.
+sb_body_state to_body_state(const sb_body &body, const btVector3 &x, const btQuaternion &q_principal,
+                            const btVector3 &v, const btVector3 &omega);
+
+/// The reduced-coordinate world (bullet_multibody.cpp); options were checked.
+sb_status create_multibody_world(const sb_scene *scene, std::unique_ptr<BodyWorld> *out, char *err,
+                                 size_t err_size);
+
+}  // namespace sb_bullet
