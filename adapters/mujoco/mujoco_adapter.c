@@ -25,7 +25,11 @@
  *     instance by its model, so any number of instances may live at once;
  *   - contacts: MuJoCo's contacts are soft (solref, solimp) and have no
  *     coefficient of restitution; scenes with colliders or sphere contacts
- *     are skipped with that reason.
+ *     are skipped with that reason;
+ *   - rigid bodies and hinge/ball joints (methods `euler`, `rk4`,
+ *     `implicit`): an MJCF kinematic tree in reduced coordinates, written and
+ *     read back by mujoco_bodies.c (its opening comment has the mapping);
+ *     bodies take nothing beside them (no particles, springs, colliders).
  * MuJoCo's errors call mju_user_error, whose default exits the process: the
  * adapter's handler jumps back to the entry point, which returns the
  * message. Warnings (its default prints them on stdout, where the
@@ -44,15 +48,25 @@
 #include <string.h>
 
 #include "adapter_common.h"
+#include "mujoco_bodies.h"
 
 #define MUJOCO_CAPS \
     (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED)
+#define MUJOCO_RIGID_CAPS (SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS)
 
 static const sb_method mujoco_methods[] = {
-    {"euler", "mjINT_EULER (semi-implicit Euler); springs as spatial tendons, drag as joint damping", 1, MUJOCO_CAPS},
-    {"rk4", "mjINT_RK4 (classical Runge-Kutta); springs as spatial tendons, drag as joint damping", 4, MUJOCO_CAPS},
-    {"implicit", "mjINT_IMPLICIT (damping implicit in 2.2); springs as spatial tendons, drag as joint damping", 1,
-     MUJOCO_CAPS},
+    {"euler",
+     "mjINT_EULER (semi-implicit Euler); springs as spatial tendons, drag as joint damping; bodies in reduced "
+     "coordinates, gyroscopic term explicit (bias force), exp-map quaternion; no speed cap or sleeping in 2.2",
+     1, MUJOCO_CAPS | MUJOCO_RIGID_CAPS},
+    {"rk4",
+     "mjINT_RK4 (classical Runge-Kutta); springs as spatial tendons, drag as joint damping; bodies in reduced "
+     "coordinates, gyroscopic term in every stage; no speed cap or sleeping in 2.2",
+     4, MUJOCO_CAPS | MUJOCO_RIGID_CAPS},
+    {"implicit",
+     "mjINT_IMPLICIT (damping and the bias force's velocity derivative implicit in 2.2); springs as spatial tendons, "
+     "drag as joint damping; bodies in reduced coordinates, gyroscopic term linearised; no speed cap or sleeping in 2.2",
+     1, MUJOCO_CAPS | MUJOCO_RIGID_CAPS},
     {"euler_forces", "mjINT_EULER; springs and drag as forces in mjcb_passive", 1, MUJOCO_CAPS},
     {"rk4_forces", "mjINT_RK4; springs and drag as forces in mjcb_passive (every stage)", 4, MUJOCO_CAPS},
     {"implicit_forces", "mjINT_IMPLICIT; springs and drag as forces in mjcb_passive (explicit in it)", 1,
@@ -68,6 +82,7 @@ struct sb_instance {
     int *qadr;             /* per particle: its first qpos (= qvel) index, -1 when pinned */
     int diverged;
     double *x, *v, *f;     /* dof-long scratch for the forces */
+    mujoco_tree tree;      /* a scene of rigid bodies: its tree (tree.count bodies) */
 };
 
 /* ---- MuJoCo's errors and warnings ----------------------------------------- */
@@ -142,75 +157,43 @@ static void unregister_live(const sb_instance *inst)
 
 /* ---- the scene as MJCF ----------------------------------------------------- */
 
-typedef struct text {
-    char *s;
-    size_t length, capacity;
-    int failed;
-} text;
-
-static void put(text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void put(text *t, const char *fmt, ...)
-{
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        const int n = t->failed ? 0 : vsnprintf(t->s + t->length, t->capacity - t->length, fmt, ap);
-        va_end(ap);
-        if (t->failed || n < 0) {
-            t->failed = 1;
-            return;
-        }
-        if ((size_t)n < t->capacity - t->length) {
-            t->length += (size_t)n;
-            return;
-        }
-        char *bigger = realloc(t->s, 2 * t->capacity + (size_t)n + 1);
-        if (!bigger) {
-            t->failed = 1;
-            return;
-        }
-        t->s = bigger;
-        t->capacity = 2 * t->capacity + (size_t)n + 1;
-    }
-}
-
 /* The scene as MJCF; %.17g keeps every double exact. */
 static char *scene_mjcf(const sb_scene *s, int tendons)
 {
-    text t = {malloc(4096), 0, 4096, 0};
+    mujoco_text t = {malloc(4096), 0, 4096, 0};
     if (!t.s)
         return NULL;
     static const char axes[3][8] = {"1 0 0", "0 1 0", "0 0 1"};
-    put(&t, "<mujoco model=\"stepbench\">\n  <option gravity=\"%.17g %.17g %.17g\"/>\n  <worldbody>\n",
+    mujoco_put(&t, "<mujoco model=\"stepbench\">\n  <option gravity=\"%.17g %.17g %.17g\"/>\n  <worldbody>\n",
         s->gravity[0], s->gravity[1], s->dim == 3 ? s->gravity[2] : 0.0);
     for (size_t i = 0; i < s->particle_count; ++i) {
         const sb_particle *p = &s->particles[i];
         const double z = s->dim == 3 ? p->x[2] : 0.0;
         if (p->fixed) {
-            put(&t, "    <site name=\"p%zu\" pos=\"%.17g %.17g %.17g\"/>\n", i, p->x[0], p->x[1], z);
+            mujoco_put(&t, "    <site name=\"p%zu\" pos=\"%.17g %.17g %.17g\"/>\n", i, p->x[0], p->x[1], z);
             continue;
         }
-        put(&t, "    <body name=\"b%zu\" pos=\"%.17g %.17g %.17g\">\n", i, p->x[0], p->x[1], z);
+        mujoco_put(&t, "    <body name=\"b%zu\" pos=\"%.17g %.17g %.17g\">\n", i, p->x[0], p->x[1], z);
         for (int c = 0; c < s->dim; ++c)
-            put(&t, "      <joint name=\"j%zu_%d\" type=\"slide\" axis=\"%s\" damping=\"%.17g\"/>\n", i, c, axes[c],
+            mujoco_put(&t, "      <joint name=\"j%zu_%d\" type=\"slide\" axis=\"%s\" damping=\"%.17g\"/>\n", i, c, axes[c],
                 tendons ? s->drag : 0.0);
         /* the rotational inertia never matters: slide joints only */
-        put(&t, "      <inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"1 1 1\"/>\n", p->mass);
-        put(&t, "      <site name=\"p%zu\" pos=\"0 0 0\"/>\n    </body>\n", i);
+        mujoco_put(&t, "      <inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"1 1 1\"/>\n", p->mass);
+        mujoco_put(&t, "      <site name=\"p%zu\" pos=\"0 0 0\"/>\n    </body>\n", i);
     }
-    put(&t, "  </worldbody>\n");
+    mujoco_put(&t, "  </worldbody>\n");
     if (tendons && s->spring_count > 0) {
-        put(&t, "  <tendon>\n");
+        mujoco_put(&t, "  <tendon>\n");
         for (size_t k = 0; k < s->spring_count; ++k) {
             const sb_spring *sp = &s->springs[k];
-            put(&t,
+            mujoco_put(&t,
                 "    <spatial name=\"s%zu\" stiffness=\"%.17g\" springlength=\"%.17g\" damping=\"%.17g\">\n"
                 "      <site site=\"p%u\"/>\n      <site site=\"p%u\"/>\n    </spatial>\n",
                 k, sp->k, sp->rest, sp->damping, sp->a, sp->b);
         }
-        put(&t, "  </tendon>\n");
+        mujoco_put(&t, "  </tendon>\n");
     }
-    put(&t, "</mujoco>\n");
+    mujoco_put(&t, "</mujoco>\n");
     if (t.failed) {
         free(t.s);
         return NULL;
@@ -220,7 +203,7 @@ static char *scene_mjcf(const sb_scene *s, int tendons)
 
 /* Loads MJCF text through the virtual file system (mjVFS is about 2 MB:
  * on the heap). NULL with MuJoCo's message in err. */
-static mjModel *load_mjcf(const char *xml, char *err, size_t err_size)
+static mjModel *load_mjcf_parts(const char *const *parts, size_t count, char *err, size_t err_size)
 {
     mjVFS *vfs = malloc(sizeof *vfs);
     if (!vfs) {
@@ -228,12 +211,19 @@ static mjModel *load_mjcf(const char *xml, char *err, size_t err_size)
         return NULL;
     }
     mj_defaultVFS(vfs);
-    const int length = (int)strlen(xml);
     mjModel *m = NULL;
-    if (mj_makeEmptyFileVFS(vfs, "scene.xml", length) != 0) {
-        snprintf(err, err_size, "MuJoCo's virtual file system refused the model");
-    } else {
-        memcpy(vfs->filedata[mj_findFileVFS(vfs, "scene.xml")], xml, (size_t)length);
+    size_t k = 0;
+    for (; k < count; ++k) { /* part 0 "scene.xml", part k "part<k>.xml" (mujoco_bodies.h) */
+        char name[32];
+        snprintf(name, sizeof name, k ? "part%zu.xml" : "scene.xml", k);
+        const int length = (int)strlen(parts[k]);
+        if (mj_makeEmptyFileVFS(vfs, name, length) != 0) {
+            snprintf(err, err_size, "MuJoCo's virtual file system refused part %zu of the model (%zu parts)", k, count);
+            break;
+        }
+        memcpy(vfs->filedata[mj_findFileVFS(vfs, name)], parts[k], (size_t)length);
+    }
+    if (k == count) {
         char message[1000] = "";
         m = mj_loadXML("scene.xml", vfs, message, sizeof message);
         if (!m)
@@ -243,6 +233,8 @@ static mjModel *load_mjcf(const char *xml, char *err, size_t err_size)
     free(vfs);
     return m;
 }
+
+static mjModel *load_mjcf(const char *xml, char *err, size_t err_size) { return load_mjcf_parts(&xml, 1, err, err_size); }
 
 /* ---- the engine ------------------------------------------------------------ */
 
@@ -261,6 +253,7 @@ static void mujoco_destroy(sb_instance *inst)
     }
     error_jump = NULL;
     free(inst->qadr), free(inst->x), free(inst->v), free(inst->f);
+    mujoco_tree_free(&inst->tree);
     free(inst);
 }
 
@@ -270,6 +263,73 @@ static int method_index(const char *method)
         if (strcmp(method, mujoco_methods[k].name) == 0)
             return (int)k;
     return -1;
+}
+
+/* A scene of rigid bodies and joints (mujoco_bodies.c has the mapping). */
+static sb_status create_bodies(const sb_scene *scene, int which, sb_instance **out, char *err, size_t err_size)
+{
+    const char *method = mujoco_methods[which].name;
+    if (which >= 3) {
+        snprintf(err, err_size, "method %s has no rigid bodies: use euler, rk4 or implicit", method);
+        return SB_ERR_UNSUPPORTED;
+    }
+    const char *beside = scene->particle_count ? "particles" : scene->spring_count ? "springs"
+                         : scene->collider_count ? "colliders" : scene->drag > 0.0 ? "drag"
+                         : scene->contact.pairs ? "sphere contacts" : NULL;
+    if (beside) {
+        snprintf(err, err_size, "engine mujoco's rigid bodies take no %s beside them (bodies and joints only)", beside);
+        return SB_ERR_UNSUPPORTED;
+    }
+    install_handlers();
+    sb_instance *inst = calloc(1, sizeof *inst);
+    if (!inst) {
+        snprintf(err, err_size, "out of memory");
+        return SB_ERR_NOMEM;
+    }
+    inst->scene = scene;
+    static const char *const integrators[3] = {"Euler", "RK4", "implicit"};
+    sb_status status;
+    mujoco_files files;
+    if (mujoco_bodies_mjcf(scene, integrators[which], &inst->tree, &files, &status, err, err_size) != 0) {
+        mujoco_destroy(inst);
+        return status;
+    }
+    const char **parts = malloc(files.count * sizeof *parts);
+    if (!parts) {
+        mujoco_files_free(&files);
+        mujoco_destroy(inst);
+        snprintf(err, err_size, "out of memory");
+        return SB_ERR_NOMEM;
+    }
+    for (size_t k = 0; k < files.count; ++k)
+        parts[k] = files.part[k].s;
+    jmp_buf jump;
+    error_jump = &jump;
+    if (setjmp(jump) != 0) {
+        error_jump = NULL;
+        free(parts);
+        mujoco_files_free(&files);
+        mujoco_destroy(inst);
+        snprintf(err, err_size, "%s", error_text);
+        return SB_ERR_INTERNAL;
+    }
+    inst->model = load_mjcf_parts(parts, files.count, err, err_size);
+    free(parts);
+    mujoco_files_free(&files);
+    if (inst->model)
+        inst->data = mj_makeData(inst->model);
+    if (inst->model && !inst->data)
+        snprintf(err, err_size, "out of memory for MuJoCo's data");
+    status = inst->data ? SB_OK : SB_ERR_INTERNAL;
+    if (status == SB_OK && mujoco_tree_attach(&inst->tree, scene, inst->model, inst->data, err, err_size) != 0)
+        status = SB_ERR_INTERNAL;
+    error_jump = NULL;
+    if (status != SB_OK) {
+        mujoco_destroy(inst);
+        return status;
+    }
+    *out = inst;
+    return SB_OK;
 }
 
 static sb_status mujoco_create(const sb_scene *scene, const char *method, const sb_option *options,
@@ -285,6 +345,8 @@ static sb_status mujoco_create(const sb_scene *scene, const char *method, const 
         snprintf(err, err_size, "method %s has no option \"%s\" (it takes none)", method, options[0].name);
         return SB_ERR_INVALID;
     }
+    if (mujoco_scene_body_count(scene) > 0)
+        return create_bodies(scene, which, out, err, err_size);
     if (scene->collider_count > 0 || scene->contact.pairs) {
         snprintf(err, err_size,
                  "engine mujoco cannot express the scene's contacts: MuJoCo's contacts are soft (solref, solimp) "
@@ -387,13 +449,36 @@ static sb_status mujoco_step(sb_instance *inst, double h, char *err, size_t err_
     return SB_OK;
 }
 
+static sb_status mujoco_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    const size_t n = inst->tree.count;
+    if (n == 0)
+        return SB_OK;
+    jmp_buf jump;
+    error_jump = &jump;
+    if (setjmp(jump) != 0) {
+        error_jump = NULL;
+        return SB_ERR_INTERNAL;
+    }
+    mujoco_bodies_read(&inst->tree, inst->model, inst->data, out);
+    error_jump = NULL;
+    if (inst->diverged) /* MuJoCo reset the state: the run diverged */
+        for (size_t i = 0; i < n; ++i)
+            for (int k = 0; k < 4; ++k) {
+                out[i].q[k] = NAN;
+                if (k < 3)
+                    out[i].x[k] = out[i].v[k] = out[i].omega[k] = NAN;
+            }
+    return SB_OK;
+}
+
 static char mujoco_version[32];
 
 static sb_engine mujoco_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "mujoco", mujoco_version,
-    SB_PRECISION_DOUBLE, MUJOCO_CAPS, (uint32_t)METHOD_COUNT, mujoco_methods,
+    SB_PRECISION_DOUBLE, MUJOCO_CAPS | MUJOCO_RIGID_CAPS, (uint32_t)METHOD_COUNT, mujoco_methods,
     mujoco_create, mujoco_step, mujoco_read_state, mujoco_destroy, NULL,
-    0, NULL, NULL, 0, NULL, NULL, NULL};
+    0, NULL, NULL, 0, NULL, NULL, mujoco_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

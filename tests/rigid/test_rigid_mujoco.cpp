@@ -1,2 +1,395 @@
-// mujoco's rigid bodies and joints through its adapter (issue 23).
+// MuJoCo's rigid bodies and joints through its adapter (issue 23): the
+// probe's rows of its three integrators (Euler to round-off the core's
+// symplectic Euler), the gyroscopic term tested by the flip, the read-back
+// in the scene's frames, the large pendulum against its closed form, and
+// the reduced coordinates' joints that cannot drift.
 #include "rigid_checks.h"
+
+extern "C" {
+#include "stepbench/elliptic.h"
+}
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char *const kRigidMethods[] = {"euler", "rk4", "implicit"};
+
+double norm(const double a[3]) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+// Largest difference between the read-back's start and the scene's bodies,
+// each vector's relative to its size (at least 1 m, m/s, rad/s).
+double start_gap(const sb_scene &s, const std::vector<sb_body_state> &start)
+{
+    double worst = 0;
+    for (size_t i = 0; i < s.body_count; ++i) {
+        const sb_body &b = s.bodies[i];
+        const sb_body_state &st = start[i];
+        for (int k = 0; k < 3; ++k) {
+            worst = std::fmax(worst, std::fabs(st.x[k] - b.x[k]) / std::fmax(1.0, norm(b.x)));
+            worst = std::fmax(worst, std::fabs(st.v[k] - b.v[k]) / std::fmax(1.0, norm(b.v)));
+            worst = std::fmax(worst, std::fabs(st.omega[k] - b.omega[k]) / std::fmax(1.0, norm(b.omega)));
+        }
+        // q and -q are the same turn
+        double plus = 0, minus = 0;
+        for (int k = 0; k < 4; ++k) {
+            plus = std::fmax(plus, std::fabs(st.q[k] - b.q[k]));
+            minus = std::fmax(minus, std::fabs(st.q[k] + b.q[k]));
+        }
+        worst = std::fmax(worst, std::fmin(plus, minus));
+    }
+    return worst;
+}
+
+// The energy a run gained, over the potential energy the bodies would give
+// up hanging straight below the world's first joint: the jointed scenes
+// start at rest level with that anchor, E0 = 0, so E's ratio is no measure.
+double energy_change(const sb_scene &s, const sbtest::BodyRun &r)
+{
+    double drop = 0;
+    const double *anchor = s.joints[0].anchor;
+    for (size_t i = 0; i < s.body_count; ++i) {
+        double arm[3] = {s.bodies[i].x[0] - anchor[0], s.bodies[i].x[1] - anchor[1], s.bodies[i].x[2] - anchor[2]};
+        drop += s.bodies[i].mass * norm(s.gravity) * norm(arm);
+    }
+    return (sb_bodies_energy(&s, r.end.data()) - sb_bodies_energy(&s, r.start.data())) / drop;
+}
+
+// A run stepping the mujoco instance by hand: create, step, read back.
+struct Instance {
+    const sb_engine &e = sbtest::engine("mujoco");
+    sb_instance *inst = nullptr;
+    sb_status status;
+    char err[512] = "";
+    Instance(const sb_scene &s, const char *method) { status = e.create(&s, method, nullptr, 0, &inst, err, sizeof err); }
+    ~Instance()
+    {
+        if (inst)
+            e.destroy(inst);
+    }
+    Instance(const Instance &) = delete;
+    Instance &operator=(const Instance &) = delete;
+};
+
+}  // namespace
+
+TEST(RigidMujoco, EveryRigidMethodClaimsBodiesAndBothJoints)
+{
+    const sb_engine &e = sbtest::engine("mujoco");
+    const uint64_t rigid = SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+    for (uint32_t k = 0; k < e.method_count; ++k) {
+        const sb_method &m = e.methods[k];
+        const bool forces = std::string(m.name).find("_forces") != std::string::npos;
+        EXPECT_EQ((m.capabilities & rigid) == rigid, !forces) << m.name;  // the *_forces methods are particles only
+    }
+    ASSERT_NE(e.read_bodies, nullptr);
+}
+
+TEST(RigidMujoco, EulerIsTheCoresSymplecticEulerOnTheProbe)
+{
+    // mjINT_EULER on a free body: omega += h I^-1 (-w x I w) in the body
+    // frame (the gyroscopic term in the bias force, explicit), then
+    // q <- q exp(h w / 2) with the new w: the core's symplectic_euler.
+    // The probe's row to the issue's digits (half a unit of the last one),
+    // and the core's run to round-off: 1e-12, the same arithmetic in
+    // another order over 1e4 steps (measured: E and |L| ratios 4.4e-16
+    // apart, q 1.5e-14, omega 4.2e-14 rad/s; the same flip step).
+    const sbtest::BodyRun r = sbtest::probe_row("mujoco", "euler");
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_NEAR(r.energy_ratio, 1.002313284, 5e-10);
+    EXPECT_NEAR(r.momentum_ratio, 1.001156015, 5e-10);
+    EXPECT_NEAR(r.momentum_angle, 4.1e-4, 0.05e-4);
+    EXPECT_NEAR(r.first_flip, 5.792, 5e-4);
+    const sbtest::BodyRun core = sbtest::probe_row("core", "symplectic_euler");
+    ASSERT_EQ(core.status, SB_OK) << core.error;
+    EXPECT_NEAR(r.energy_ratio, core.energy_ratio, 1e-12);
+    EXPECT_NEAR(r.momentum_ratio, core.momentum_ratio, 1e-12);
+    EXPECT_EQ(r.first_flip, core.first_flip);
+    for (int k = 0; k < 4; ++k)
+        EXPECT_NEAR(r.end[0].q[k], core.end[0].q[k], 1e-12) << k;
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(r.end[0].omega[k], core.end[0].omega[k], 1e-12) << k;
+}
+
+TEST(RigidMujoco, ImplicitIsTheProbesImplicitGyroscopicRow)
+{
+    // mjINT_IMPLICIT in 2.2 takes the bias force's velocity derivative
+    // (the gyroscopic term's included) implicitly: one linearised backward
+    // Euler step on w, Bullet's IMPLICIT_BODY. The issue's row to its digits
+    // (half a unit of the last one).
+    const sbtest::BodyRun r = sbtest::probe_row("mujoco", "implicit");
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_NEAR(r.energy_ratio, 0.997694718, 5e-10);
+    EXPECT_NEAR(r.momentum_ratio, 0.998846652, 5e-10);
+    EXPECT_NEAR(r.momentum_angle, 4.2e-4, 0.05e-4);
+    EXPECT_NEAR(r.first_flip, 5.787, 5e-4);
+}
+
+TEST(RigidMujoco, Rk4IsTheProbesRk4Row)
+{
+    // mjINT_RK4 (the gyroscopic term in every stage, the quaternion
+    // integrated per stage): E and |L| to the issue's 12 digits, the world
+    // L's angle 2.4e-9 (half a unit of the last digit), the flip 5.790.
+    const sbtest::BodyRun r = sbtest::probe_row("mujoco", "rk4");
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_NEAR(r.energy_ratio, 1.0, 5e-13);
+    EXPECT_NEAR(r.momentum_ratio, 1.0, 5e-13);
+    EXPECT_NEAR(r.momentum_angle, 2.4e-9, 0.05e-9);
+    EXPECT_NEAR(r.first_flip, 5.790, 5e-4);
+}
+
+TEST(RigidMujoco, TheGyroscopicTermIsOnInEveryMethodSoTheBoxFlips)
+{
+    // MuJoCo has no gyroscopic switch: every method flips the box near the
+    // closed form's 5.789013 s. Each within its measured error and a step:
+    // Euler +2.99e-3, implicit -2.01e-3, RK4 +0.99e-3 (the first step
+    // ending past the flip), so 4e-3.
+    for (const char *m : kRigidMethods) {
+        const sbtest::BodyRun r = sbtest::probe_row("mujoco", m);
+        ASSERT_EQ(r.status, SB_OK) << m << ": " << r.error;
+        EXPECT_NEAR(r.first_flip, sbtest::kProbeFirstFlip, 4e-3) << m;
+    }
+}
+
+TEST(RigidMujoco, TheReadBackStartsAtTheScenesState)
+{
+    // x, q of the scene's body frame, world v and world omega, for free
+    // bodies, ball and hinge children, nested chains and the 2-D scenes:
+    // 1e-14 of each vector's size (at least 1), a few dozen roundings of
+    // turning omega into the joint's frame and back and of composing the
+    // nested poses (measured 0 everywhere but heavy_top's omega, 7.2e-16).
+    for (const char *name : {"tumbling_box", "symmetric_top_free", "fast_spin", "heavy_top", "pendulum_large",
+                             "double_pendulum", "hinge_chain", "pendulum_large_2d", "double_pendulum_2d",
+                             "hinge_chain_2d"}) {
+        sbtest::Scene scene(name);
+        for (const char *m : kRigidMethods) {
+            const sbtest::BodyRun r = sbtest::run_bodies(scene.s, "mujoco", m, 1e-3, 0);
+            ASSERT_EQ(r.status, SB_OK) << name << " " << m << ": " << r.error;
+            EXPECT_LE(start_gap(scene.s, r.start), 1e-14) << name << " " << m;
+        }
+    }
+}
+
+TEST(RigidMujoco, LargePendulumFollowsItsClosedForm)
+{
+    // theta(t) = 2 arcsin(k sn(K - w0 t | k^2)), k = sin(theta0 / 2),
+    // w0^2 = m g d / I_pivot, theta the COM's angle from straight down.
+    // 10 s (2.5 periods of 3.99 s) at dt 1e-4, the worst |theta error| of
+    // every 100th step. Euler and implicit are the same step on one hinge
+    // (no velocity-dependent force to linearise): first order, measured
+    // 3.82e-4 rad, bound 4.5e-4; RK4 measured 3.7e-12 rad (the closed form's
+    // own round-off is ~1e-13), bound 2e-11. 2-D and 3-D alike (measured
+    // equal): the planar scene maps as it is.
+    for (const char *name : {"pendulum_large", "pendulum_large_2d"}) {
+        sbtest::Scene scene(name);
+        const sb_body &b = scene.s.bodies[0];
+        const double d = std::hypot(b.x[0], b.x[1]);
+        const double I_pivot = b.inertia[2] + b.mass * d * d;
+        const double w0 = std::sqrt(b.mass * 9.81 * d / I_pivot);
+        const double theta0 = std::atan2(b.x[0], -b.x[1]);
+        const double k = std::sin(theta0 / 2), K = sb_elliptic_k(k * k);
+        EXPECT_NEAR(w0 * w0, 14.715, 1e-9);  // the scene's README figure
+        for (const char *m : kRigidMethods) {
+            Instance run(scene.s, m);
+            ASSERT_EQ(run.status, SB_OK) << name << " " << m << ": " << run.err;
+            const double dt = 1e-4;
+            double worst = 0;
+            sb_body_state st{};
+            for (long step = 1; step <= 100000; ++step) {
+                ASSERT_EQ(run.e.step(run.inst, dt, run.err, sizeof run.err), SB_OK) << run.err;
+                if (step % 100)
+                    continue;
+                run.e.read_bodies(run.inst, &st);
+                double sn, cn, dn;
+                sb_jacobi(K - w0 * dt * double(step), k * k, &sn, &cn, &dn);
+                const double theta = std::atan2(st.x[0], -st.x[1]);
+                worst = std::fmax(worst, std::fabs(std::remainder(theta - 2 * std::asin(k * sn), 2 * M_PI)));
+            }
+            EXPECT_LE(worst, std::string(m) == "rk4" ? 2e-11 : 4.5e-4) << name << " " << m;
+        }
+    }
+}
+
+TEST(RigidMujoco, HingeChainKeepsItsJointsAndItsEnergy)
+{
+    // Reduced coordinates: the joints are the degrees of freedom, so the
+    // anchors and axes stay together to round-off whatever the method
+    // (measured anchor gap <= 9e-16 m, axis angle 0: 1e-13 bounds either).
+    // Energy at dt 1e-3, over the drop of the bodies to hanging straight
+    // down (the scenes start at rest level with the pivot: E0 = 0, no
+    // ratio), measured; each bound 1.3 times the measured change:
+    //   hinge_chain (2 s):      euler +0.0545, implicit -0.0446, rk4 +2.5e-7
+    //   double_pendulum (10 s): euler -0.0107, implicit +0.0411, rk4 -1.1e-9
+    // (implicit linearises the Coriolis forces: no sign of drift promised).
+    struct Expect { const char *scene, *method; double change; };
+    for (const Expect &x : {Expect{"hinge_chain", "euler", 0.0545}, Expect{"hinge_chain", "implicit", -0.0446},
+                            Expect{"hinge_chain", "rk4", 2.5e-7}, Expect{"hinge_chain_2d", "euler", 0.0545},
+                            Expect{"hinge_chain_2d", "implicit", -0.0446}, Expect{"hinge_chain_2d", "rk4", 2.5e-7},
+                            Expect{"double_pendulum", "euler", -0.0107}, Expect{"double_pendulum", "implicit", 0.0411},
+                            Expect{"double_pendulum", "rk4", -1.12e-9}}) {
+        sbtest::Scene scene(x.scene);
+        const sbtest::BodyRun r = sbtest::run_bodies(scene.s, "mujoco", x.method, 1e-3);
+        ASSERT_EQ(r.status, SB_OK) << x.scene << " " << x.method << ": " << r.error;
+        EXPECT_LE(r.worst_drift.anchor_gap, 1e-13) << x.scene << " " << x.method;
+        EXPECT_LE(r.worst_drift.axis_angle, 1e-13) << x.scene << " " << x.method;
+        const double change = energy_change(scene.s, r);
+        EXPECT_LE(std::fabs(change), 1.3 * std::fabs(x.change)) << x.scene << " " << x.method;
+        EXPECT_GT(change * x.change, 0) << x.scene << " " << x.method << " " << change;  // the measured sign
+    }
+}
+
+TEST(RigidMujoco, FastSpinIsNotCapped)
+{
+    // MuJoCo 2.2 has no angular-speed cap: 500 rad/s about the major axis
+    // (plus 0.5 about the minor) is kept by RK4 and the implicit step.
+    // Euler's explicit gyroscopic term makes the nutation grow by
+    // sqrt(1 + (h W)^2) a step, W = w3 sqrt((I3 - I1)(I3 - I2) / (I1 I2))
+    // = 500 rad/s: 1.118 at 1 ms, so it leaves the spin within ~0.1 s.
+    sbtest::Scene scene("fast_spin");
+    const double w0 = norm(scene.s.bodies[0].omega);
+    for (const char *m : kRigidMethods) {
+        Instance run(scene.s, m);
+        ASSERT_EQ(run.status, SB_OK) << m << ": " << run.err;
+        sb_body_state st{};
+        long left = -1;
+        for (long step = 1; step <= 2000; ++step) {
+            ASSERT_EQ(run.e.step(run.inst, 1e-3, run.err, sizeof run.err), SB_OK) << run.err;
+            run.e.read_bodies(run.inst, &st);
+            if (left < 0 && !(std::fabs(st.omega[2] - w0) < 1.0))
+                left = step;
+        }
+        if (std::string(m) == "euler") {
+            // measured: w_z off by 1 rad/s at step 39, NaN (MuJoCo's reset, reported as diverged) at the end
+            EXPECT_GE(left, 30);
+            EXPECT_LE(left, 50);
+            EXPECT_TRUE(std::isnan(st.omega[2]));
+        } else {
+            // measured |w| 500.000137 (rk4), 499.999951 (implicit) of 500.00025: no cap acts
+            EXPECT_EQ(left, -1) << m;
+            EXPECT_NEAR(norm(st.omega), w0, 1e-3) << m;
+        }
+    }
+}
+
+TEST(RigidMujoco, HeavyTopPrecessesSteadily)
+{
+    // The scene starts in steady precession: E, L_z (about the pivot at the
+    // origin, gravity along -z) and the COM's height stay. 5 s at dt 1e-4.
+    // Measured: rk4 E 1 + 7.5e-11, L_z 1 + 1.6e-9, height 5.5e-9 m (bounds
+    // 1e-9, 1e-8, 5e-8); euler E 1.00195, L_z 1.0421, height 4.6e-3 m;
+    // implicit E 0.99722, L_z 0.9391, height 6.5e-3 m (the explicit and
+    // linearised gyroscopic terms at |w| h = 0.01; bounds 1.3 times those).
+    struct Expect { const char *method; double energy, lz, height; };
+    const Expect expect[] = {{"euler", 0.00195, 0.0421, 4.6e-3}, {"rk4", 7.7e-10, 7.7e-9, 3.8e-8},
+                             {"implicit", 0.00278, 0.0609, 6.5e-3}};
+    sbtest::Scene scene("heavy_top");
+    for (const Expect &x : expect) {
+        const char *m = x.method;
+        const double dt = 1e-4;
+        Instance run(scene.s, m);
+        ASSERT_EQ(run.status, SB_OK) << m << ": " << run.err;
+        sb_body_state st{}, start{};
+        run.e.read_bodies(run.inst, &start);
+        double height = 0;
+        for (long step = 1; step <= 50000; ++step) {
+            ASSERT_EQ(run.e.step(run.inst, dt, run.err, sizeof run.err), SB_OK) << run.err;
+            run.e.read_bodies(run.inst, &st);
+            height = std::fmax(height, std::fabs(st.x[2] - start.x[2]));
+        }
+        double L0[3], L1[3];
+        sb_bodies_angular_momentum(&scene.s, &start, L0);
+        sb_bodies_angular_momentum(&scene.s, &st, L1);
+        const double energy = sb_bodies_energy(&scene.s, &st) / sb_bodies_energy(&scene.s, &start);
+        EXPECT_LE(std::fabs(energy - 1), 1.3 * x.energy) << m;
+        EXPECT_LE(std::fabs(L1[2] / L0[2] - 1), 1.3 * x.lz) << m;
+        EXPECT_LE(height, 1.3 * x.height) << m;
+    }
+}
+
+TEST(RigidMujoco, RefusesWhatReducedCoordinatesCannotHold)
+{
+    // a loop: the double pendulum's second link also hinged to the world
+    sbtest::Scene scene("double_pendulum");
+    std::vector<sb_joint> joints(scene.s.joints, scene.s.joints + scene.s.joint_count);
+    sb_joint closing = joints[0];
+    closing.a = 1;
+    closing.anchor[0] = 2.0;
+    joints.push_back(closing);
+    sb_joint *own = scene.s.joints;
+    const size_t own_count = scene.s.joint_count;
+    scene.s.joints = joints.data();
+    scene.s.joint_count = joints.size();
+    {
+        Instance run(scene.s, "euler");
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_NE(std::string(run.err).find("closes a loop"), std::string::npos) << run.err;
+    }
+    scene.s.joints = own;
+    scene.s.joint_count = own_count;
+    // a velocity the hinge does not allow
+    scene.s.bodies[1].v[2] = 1.0;
+    {
+        Instance run(scene.s, "rk4");
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_NE(std::string(run.err).find("breaks joint 1"), std::string::npos) << run.err;
+    }
+    scene.s.bodies[1].v[2] = 0.0;
+    // the forces methods have no rigid bodies
+    {
+        Instance run(scene.s, "euler_forces");
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_NE(std::string(run.err).find("no rigid bodies"), std::string::npos) << run.err;
+    }
+    // particles beside the bodies (only the count is read before refusing)
+    scene.s.particle_count = 1;
+    {
+        Instance run(scene.s, "implicit");
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_NE(std::string(run.err).find("no particles beside them"), std::string::npos) << run.err;
+    }
+    scene.s.particle_count = 0;
+    // a hand-built joint naming a body the scene lacks (the loader refuses it first)
+    scene.s.joints[1].a = 7;
+    {
+        Instance run(scene.s, "euler");
+        EXPECT_EQ(run.status, SB_ERR_INVALID);
+        EXPECT_NE(std::string(run.err).find("joint 1 is not a hinge or ball between two of the scene's 2 bodies"),
+                  std::string::npos)
+            << run.err;
+    }
+    scene.s.joints[1].a = 1;
+}
+
+
+TEST(RigidMujoco, AChainDeeperThanMujocosXmlParserNestsStillLoads)
+{
+    // MuJoCo 2.2's XML parser nests elements at most 100 deep; the adapter
+    // goes on in included parts every 64 links. 200 links of hinge_chain's
+    // kind, 0.25 m each, hanging straight down, swung by 1 rad/s at the top:
+    // the start read back exactly (measured 0) and the joints together
+    // after 100 steps (measured anchor gap 7.2e-15 m, axis angle 0, along
+    // 50 m of chain: the round-off of composing 200 poses; bound 1e-12).
+    std::string json = R"({"name": "deep_chain", "dim": 3, "gravity": [0, -9.81, 0], "duration": 0.1, "bodies": [)";
+    const int n = 200;
+    for (int i = 0; i < n; ++i) {
+        const double y = -0.25 * (i + 0.5), w = 1.0;
+        json += std::string(i ? ", " : "") + R"({"mass": 0.1, "inertia": [0.0005208333333333333, 2e-05, 0.0005208333333333333],)" +
+                R"( "shape": {"type": "capsule", "radius": 0.02, "half_length": 0.105}, "x": [0, )" +
+                std::to_string(y) + R"(, 0], "v": [)" + std::to_string(-w * y) + R"(, 0, 0], "omega": [0, 0, 1]})";
+    }
+    json += R"(], "joints": [)";
+    for (int i = 0; i < n; ++i)
+        json += std::string(i ? ", " : "") + R"({"type": "hinge", "a": )" + std::to_string(i) + R"(, "b": )" +
+                (i ? std::to_string(i - 1) : std::string("\"world\"")) + R"(, "anchor": [0, )" +
+                std::to_string(-0.25 * i) + R"(, 0], "axis": [0, 0, 1]})";
+    json += "]}";
+    sbtest::Parsed scene(json);
+    ASSERT_EQ(scene.error, "");
+    const sbtest::BodyRun r = sbtest::run_bodies(scene.s, "mujoco", "euler", 1e-3, 100);
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_LE(start_gap(scene.s, r.start), 1e-14);
+    EXPECT_LE(r.worst_drift.anchor_gap, 1e-12);
+    EXPECT_LE(r.worst_drift.axis_angle, 1e-12);
+}
