@@ -1,2 +1,333 @@
-// jolt's rigid bodies and joints through its adapter (issue 23).
+// jolt's rigid bodies and joints through its adapter (issue 23): methods
+// gyro_off (Jolt's default: no gyroscopic term) and gyro_on
+// (mApplyGyroscopicForce: an explicit step rescaled to keep |L|), hinges as
+// HingeConstraints, balls as PointConstraints (maximal coordinates).
+// Jolt's orientations and velocities are float: every figure below was
+// measured on this machine (x86-64, AVX2 build) and its tolerance is set
+// from the measured value and float's round-off, stated beside it.
 #include "rigid_checks.h"
+
+#include "stepbench/elliptic.h"
+
+namespace {
+
+using sbtest::BodyRun;
+using sbtest::Scene;
+
+// pendulum_large's angle from hanging straight down (-y), from the centre
+// of mass about the pivot at the origin.
+double pendulum_angle(const sb_body_state &b) { return std::atan2(b.x[0], -b.x[1]); }
+
+struct PendulumRun {
+    double first_pass = NAN;       // s, the first pass through the bottom (exact K / w0)
+    double period = NAN;           // s, between the first and third passes through the bottom
+    double early_theta_error = 0;  // rad, the worst against the closed form before `early` s
+    double energy_ratio = NAN;     // E(end) / E(0)
+    std::string error;
+};
+
+// pendulum_large on jolt/method at dt for `duration` s (its 10 s when < 0):
+// theta(t) against 2 arcsin(k sn(K - w0 t, k)) before `early` s, and the
+// passes through the bottom (theta = 0, linearly interpolated).
+PendulumRun pendulum(const char *method, double dt, double early, double duration = -1,
+                     std::vector<sb_option> options = {})
+{
+    Scene scene("pendulum_large");
+    PendulumRun run;
+    const sb_engine &e = sbtest::engine("jolt");
+    char err[512] = "";
+    sb_instance *inst = nullptr;
+    if (e.create(&scene.s, method, options.data(), options.size(), &inst, err, sizeof err) != SB_OK) {
+        run.error = err;
+        return run;
+    }
+    sb_body_state b{};
+    e.read_bodies(inst, &b);
+    const double E0 = sb_bodies_energy(&scene.s, &b);
+    const double theta0 = pendulum_angle(b), k = std::sin(theta0 / 2), m = k * k;
+    const double K = sb_elliptic_k(m), w0 = std::sqrt(14.715);
+    std::vector<double> passes;
+    double before = theta0;
+    const long steps = std::lround((duration < 0 ? scene.s.duration : duration) / dt);
+    for (long i = 1; i <= steps; ++i) {
+        if (e.step(inst, dt, err, sizeof err) != SB_OK) {
+            run.error = err;
+            break;
+        }
+        e.read_bodies(inst, &b);
+        const double t = i * dt, theta = pendulum_angle(b);
+        if (t <= early) {
+            double sn, cn, dn;
+            sb_jacobi(K - w0 * t, m, &sn, &cn, &dn);
+            run.early_theta_error = std::fmax(run.early_theta_error, std::fabs(theta - 2 * std::asin(k * sn)));
+        }
+        if ((before > 0) != (theta > 0) && std::fabs(theta) < 1)  // through the bottom, not over the top
+            passes.push_back(t - dt * theta / (theta - before));
+        before = theta;
+    }
+    run.energy_ratio = sb_bodies_energy(&scene.s, &b) / E0;
+    e.destroy(inst);
+    if (!passes.empty())
+        run.first_pass = passes[0];
+    if (passes.size() >= 3)
+        run.period = passes[2] - passes[0];
+    return run;
+}
+
+struct ChainRun {
+    double energy_change = NAN;  // (E(end) - E(0)) / (M g l): M the chain's mass, l its length
+    sb_joint_drift worst{0, 0};
+    std::string error;
+};
+
+// hinge_chain (8 links of 0.25 m, from horizontal at rest, so E(0) = 0 and
+// no ratio exists: the change is scaled by M g l, M the chain's mass and l
+// its length, twice the potential the chain has to lose) on jolt/method at
+// dt for its 2 s.
+ChainRun chain(const char *method, double dt, std::vector<sb_option> options = {})
+{
+    Scene scene("hinge_chain");
+    ChainRun run;
+    BodyRun r = sbtest::run_bodies(scene.s, "jolt", method, dt, -1, std::move(options));
+    if (r.status != SB_OK) {
+        run.error = r.error;
+        return run;
+    }
+    double M = 0;
+    for (size_t i = 0; i < scene.s.body_count; ++i)
+        M += scene.s.bodies[i].mass;
+    const double l = 0.25 * scene.s.body_count;
+    run.energy_change = (sb_bodies_energy(&scene.s, r.end.data()) - sb_bodies_energy(&scene.s, r.start.data())) /
+                        (M * 9.81 * l);
+    run.worst = r.worst_drift;
+    return run;
+}
+
+// The exact period 4 K(k) / w0 of pendulum_large (170 degrees).
+double exact_period()
+{
+    const double k = std::sin(170.0 / 2 * M_PI / 180);
+    return 4 * sb_elliptic_k(k * k) / std::sqrt(14.715);
+}
+
+double norm3(const double *a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+}  // namespace
+
+
+// The probe's start (tumbling_box) and every jointed scene's read back as
+// the scene gives it: q of the body frame (w, x, y, z), world omega, the
+// centre of mass. Jolt stores rotations and velocities in float: 1e-7 is
+// float's rounding of numbers of size <= 2 (6e-8 each).
+TEST(RigidJolt, TheReadBackStartsAtTheScenesState)
+{
+    for (const char *name : {"tumbling_box", "heavy_top", "pendulum_large", "hinge_chain", "fast_spin"}) {
+        Scene scene(name);
+        BodyRun r = sbtest::run_bodies(scene.s, "jolt", "gyro_off", 1e-3, 0);
+        ASSERT_EQ(r.status, SB_OK) << name << ": " << r.error;
+        for (size_t i = 0; i < scene.s.body_count; ++i) {
+            const sb_body &b = scene.s.bodies[i];
+            const sb_body_state &st = r.start[i];
+            const double sign = st.q[0] * b.q[0] + st.q[1] * b.q[1] + st.q[2] * b.q[2] + st.q[3] * b.q[3] < 0 ? -1 : 1;
+            for (int d = 0; d < 3; ++d) {
+                EXPECT_NEAR(st.x[d], b.x[d], 1e-12) << name << " body " << i;  // positions are double in Jolt
+                EXPECT_NEAR(st.v[d], b.v[d], 1e-7) << name << " body " << i;
+                // omega of up to 500 rad/s (fast_spin): float's relative 6e-8
+                EXPECT_NEAR(st.omega[d], b.omega[d], 1e-7 * std::fmax(1.0, std::fabs(b.omega[d]))) << name << " body " << i;
+            }
+            for (int d = 0; d < 4; ++d)
+                EXPECT_NEAR(sign * st.q[d], b.q[d], 1e-7) << name << " body " << i;
+        }
+    }
+}
+
+// gyro_off, Jolt's default: the world omega never changes, so E and |L|
+// are kept to float's round-off (measured 1.000000000 both) while world L
+// turns 2.720e-3 rad (ODE gyroscopic off and Bullet flags 0 read 2.7e-3: the
+// same free-axis motion) and the body never flips.
+TEST(RigidJolt, GyroOffKeepsTheInvariantsAndNeverFlips)
+{
+    BodyRun r = sbtest::probe_row("jolt", "gyro_off");
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_NEAR(r.energy_ratio, 1.0, 1e-9);    // measured 1.000000000
+    EXPECT_NEAR(r.momentum_ratio, 1.0, 1e-9);  // measured 1.000000000
+    EXPECT_NEAR(r.momentum_angle, 2.720e-3, 0.005e-3);  // measured 2.720e-3, the table's 2.7e-3
+    EXPECT_LT(r.first_flip, 0);  // never within 10 s
+}
+
+// gyro_on: measured E 1.001811575, |L| 1.000921441, world L 4.003e-4 rad,
+// first flip 5.791 s (closed form 5.789013). The scheme keeps |L| exactly
+// in exact arithmetic (the same step in double reads |L| 1.000000000,
+// E 0.999999917, flip 5.793): the 9.2e-4 is float round-off, a bias of
+// ~1e-7 a step (at dt 1e-4 it is 9.6e-3: ten times the steps, ten times
+// the drift). Tolerances: 2e-8 on the ratios allows a few float ulps of
+// difference in the last step's rounding; 5e-3 s on the flip is two ulps
+// of it against the closed form's 5.789 (measured 1.99e-3 late).
+TEST(RigidJolt, GyroOnFlipsNearTheClosedFormsTime)
+{
+    BodyRun r = sbtest::probe_row("jolt", "gyro_on");
+    ASSERT_EQ(r.status, SB_OK) << r.error;
+    EXPECT_NEAR(r.energy_ratio, 1.001811575, 2e-8);
+    EXPECT_NEAR(r.momentum_ratio, 1.000921441, 2e-8);
+    EXPECT_NEAR(r.momentum_angle, 4.003e-4, 0.005e-4);  // the table's 4.0e-4 of every explicit gyroscopic term
+    EXPECT_NEAR(r.first_flip, 5.791, 0.5e-3);             // measured 5.7910 (the step ends at whole ms)
+    EXPECT_NEAR(r.first_flip, sbtest::kProbeFirstFlip, 5e-3);
+}
+
+// fast_spin (500 rad/s about the major axis, 0.5 about the minor): Jolt's
+// mMaxAngularVelocity (47.1 rad/s by default) is lifted, so gyro_off keeps
+// |omega| (measured 500.000250: float's 6e-8 relative of the start). gyro_on
+// at 0.5 rad a step leaves the major axis: |L| kept to 2.05e-4 but E grows
+// 1.500613-fold, the body ending about its intermediate axis (I = 2: E
+// 3/2 of the major axis's at the same |L|, |omega| 750.15 rad/s).
+TEST(RigidJolt, FastSpinIsNotCappedAndGyroOnLeavesTheMajorAxisAtLargeSteps)
+{
+    Scene scene("fast_spin");
+    BodyRun off = sbtest::run_bodies(scene.s, "jolt", "gyro_off", 1e-3);
+    ASSERT_EQ(off.status, SB_OK) << off.error;
+    EXPECT_NEAR(norm3(off.end[0].omega), 500.00025, 1e-3);  // measured 500.000250; Jolt's cap would read 47.1
+    BodyRun on = sbtest::run_bodies(scene.s, "jolt", "gyro_on", 1e-3);
+    ASSERT_EQ(on.status, SB_OK) << on.error;
+    EXPECT_NEAR(on.momentum_ratio, 1.0, 1e-3);    // measured 1.000205
+    EXPECT_NEAR(on.energy_ratio, 1.5006, 2e-3);   // measured 1.500613: I3 / I2 = 1.5
+    EXPECT_NEAR(norm3(on.end[0].omega), 750.15, 0.5);  // measured 750.153643
+}
+
+// pendulum_large (170 degrees, closed form 2 arcsin(k sn(K - w0 t, k))):
+// over the first swing (to 1 s, the first pass through the bottom at
+// K / w0 = 0.998886 s) theta's worst error is first order, measured
+// 2.098e-3 rad at dt 1e-3 and 1.919e-4 (gyro_on 2.370e-4) at 1e-4; the
+// first pass is 8.1e-5 s late at 1e-3, 2.5e-5 (gyro_on -1.2e-5) at 1e-4.
+// Bounds: 1.5 times the measured error (the float round-off that makes
+// gyro_off and gyro_on differ at 1e-4 is a quarter of it).
+TEST(RigidJolt, PendulumFollowsTheClosedFormOverItsFirstSwing)
+{
+    const double quarter = exact_period() / 4;
+    for (const char *m : {"gyro_off", "gyro_on"}) {
+        PendulumRun coarse = pendulum(m, 1e-3, 1.0, 1.2);
+        PendulumRun fine = pendulum(m, 1e-4, 1.0, 1.2);
+        ASSERT_TRUE(coarse.error.empty() && fine.error.empty()) << coarse.error << fine.error;
+        EXPECT_LT(coarse.early_theta_error, 3.2e-3) << m;  // measured 2.10e-3 / 2.11e-3
+        EXPECT_LT(fine.early_theta_error, 3.6e-4) << m;    // measured 1.92e-4 / 2.37e-4
+        EXPECT_GT(coarse.early_theta_error, 5 * fine.early_theta_error) << m;  // first order: ratio 10.9 / 8.9
+        EXPECT_NEAR(coarse.first_pass, quarter, 1.2e-4) << m;  // measured 8.06e-5 / 7.73e-5 late
+        EXPECT_NEAR(fine.first_pass, quarter, 4e-5) << m;      // measured 2.47e-5 / -1.22e-5
+    }
+}
+
+// Over the whole 10 s the maximal-coordinate hinge loses energy at first
+// order (the velocity solve projects out the radial velocity each step
+// brings, ~(w h)^2 of the kinetic energy a step): E(10)/E(0) measured
+// 0.822964 at dt 1e-3 and 0.984462 at 1e-4 (gyro_on 0.823435, 0.987796).
+// Near the separatrix the period is sensitive to it: measured 3.313133 s at
+// 1e-3 and 3.861258 s at 1e-4 against 4K/w0 = 3.995546 s. The bounds are
+// the measured figures to 0.5 % (E) and 0.05 s (the period), the gap
+// between gyro_off and gyro_on.
+TEST(RigidJolt, PendulumLosesEnergyAtFirstOrderAndItsPeriodWithIt)
+{
+    for (const char *m : {"gyro_off", "gyro_on"}) {
+        PendulumRun coarse = pendulum(m, 1e-3, 0.0);
+        PendulumRun fine = pendulum(m, 1e-4, 0.0);
+        ASSERT_TRUE(coarse.error.empty() && fine.error.empty()) << coarse.error << fine.error;
+        EXPECT_NEAR(coarse.energy_ratio, 0.8232, 0.005) << m;
+        EXPECT_NEAR(fine.energy_ratio, 0.9861, 0.005) << m;
+        // first order: the loss ~ 11 times smaller at a tenth of the step (measured 11.4 / 14.5)
+        EXPECT_GT(1 - coarse.energy_ratio, 8 * (1 - fine.energy_ratio)) << m;
+        EXPECT_NEAR(coarse.period, 3.3135, 0.05) << m;
+        EXPECT_NEAR(fine.period, 3.874, 0.05) << m;
+        EXPECT_LT(fine.period, exact_period()) << m;  // energy lost: a smaller swing, a shorter period
+    }
+}
+
+// hinge_chain (8 links) at dt 1e-3 over its 2 s with Jolt's solver
+// defaults (10 velocity, 2 position steps, Baumgarte 0.2): the worst
+// anchor gap measured 5.910e-4 m, the hinge axes stay parallel (planar
+// motion about z: 0 rad), and the chain loses 3.320e-2 of M g l; at 1e-4
+// the gap is 1.134e-5 m and the loss 4.970e-3 (4.941e-3 gyro_on). With 20
+// position steps the gap falls to 1.375e-4 m, with none it is 9.404e-3 m.
+// Bounds: the measured figures to 20 % (the two methods agree to 1 %).
+TEST(RigidJolt, HingeChainDriftsAndLosesEnergyAsMeasured)
+{
+    for (const char *m : {"gyro_off", "gyro_on"}) {
+        ChainRun c = chain(m, 1e-3);
+        ASSERT_TRUE(c.error.empty()) << c.error;
+        EXPECT_NEAR(c.worst.anchor_gap, 5.91e-4, 1.2e-4) << m;
+        EXPECT_LT(c.worst.axis_angle, 1e-6) << m;  // float's round-off of a unit axis
+        EXPECT_NEAR(c.energy_change, -3.32e-2, 0.66e-2) << m;
+        ChainRun fine = chain(m, 1e-4);
+        ASSERT_TRUE(fine.error.empty()) << fine.error;
+        EXPECT_NEAR(fine.worst.anchor_gap, 1.134e-5, 0.23e-5) << m;
+        EXPECT_NEAR(fine.energy_change, -4.96e-3, 1e-3) << m;
+    }
+    ChainRun stiff = chain("gyro_off", 1e-3, {{"position_steps", "20"}});
+    ChainRun loose = chain("gyro_off", 1e-3, {{"position_steps", "0"}});
+    ASSERT_TRUE(stiff.error.empty() && loose.error.empty()) << stiff.error << loose.error;
+    EXPECT_NEAR(stiff.worst.anchor_gap, 1.375e-4, 0.28e-4);
+    EXPECT_NEAR(loose.worst.anchor_gap, 9.404e-3, 1.9e-3);
+}
+
+// heavy_top (a ball joint at the origin, spin 100 rad/s: over Jolt's
+// default cap of 47.1 rad/s) and double_pendulum run; the ball's anchor
+// gap measured 1.19e-5 m (gyro_off) and 1.59e-5 m (gyro_on), the double
+// pendulum's 2.57e-4 m. Without the gyroscopic term the top does not
+// precess as a top: E(5)/E(0) 0.996366 and its |L| falls 0.997235 against
+// 0.999040 and 0.998971 with it. Bounds: twice the measured gaps; E to
+// 1e-3 of the measured.
+TEST(RigidJolt, HeavyTopAndDoublePendulumRunWithSmallJointGaps)
+{
+    Scene top("heavy_top"), dp("double_pendulum");
+    BodyRun off = sbtest::run_bodies(top.s, "jolt", "gyro_off", 1e-3);
+    BodyRun on = sbtest::run_bodies(top.s, "jolt", "gyro_on", 1e-3);
+    ASSERT_EQ(off.status, SB_OK) << off.error;
+    ASSERT_EQ(on.status, SB_OK) << on.error;
+    EXPECT_LT(off.worst_drift.anchor_gap, 2.4e-5);
+    EXPECT_LT(on.worst_drift.anchor_gap, 3.2e-5);
+    EXPECT_NEAR(off.energy_ratio, 0.996366, 1e-3);
+    EXPECT_NEAR(on.energy_ratio, 0.999040, 1e-3);
+    EXPECT_NEAR(norm3(on.end[0].omega), 99.81, 0.1);  // never capped at 47.1 (measured 99.814)
+    for (const char *m : {"gyro_off", "gyro_on"}) {
+        BodyRun r = sbtest::run_bodies(dp.s, "jolt", m, 1e-3);
+        ASSERT_EQ(r.status, SB_OK) << m << ": " << r.error;
+        EXPECT_LT(r.worst_drift.anchor_gap, 5.2e-4) << m;  // measured 2.566e-4 / 2.552e-4
+        EXPECT_LT(r.worst_drift.axis_angle, 1e-6) << m;
+    }
+}
+
+// What the rigid-body methods cannot take is refused with
+// SB_ERR_UNSUPPORTED and the reason; bad options with SB_ERR_INVALID.
+TEST(RigidJolt, RefusesWhatItCannotExpressWithTheReason)
+{
+    const sb_engine &e = sbtest::engine("jolt");
+    auto refusal = [&](const sb_scene &s, const char *method, std::vector<sb_option> options, std::string &why) {
+        char err[512] = "";
+        sb_instance *inst = nullptr;
+        const sb_status st = e.create(&s, method, options.data(), options.size(), &inst, err, sizeof err);
+        if (inst)
+            e.destroy(inst);
+        why = err;
+        return st;
+    };
+    std::string why;
+    for (const char *name : {"pendulum_large_2d", "hinge_chain_2d"}) {
+        Scene s(name);
+        EXPECT_EQ(refusal(s.s, "gyro_off", {}, why), SB_ERR_UNSUPPORTED) << name;
+        EXPECT_EQ(why, "jolt: cannot express: dim2") << name;
+    }
+    Scene box("tumbling_box");
+    EXPECT_EQ(refusal(box.s, "forces", {}, why), SB_ERR_UNSUPPORTED);
+    EXPECT_NE(why.find("rigid_bodies"), std::string::npos) << why;
+    EXPECT_EQ(refusal(box.s, "gyro_on", {{"velocity_steps", "0"}}, why), SB_ERR_INVALID);
+    EXPECT_NE(why.find("velocity_steps"), std::string::npos) << why;
+    EXPECT_EQ(refusal(box.s, "gyro_on", {{"erp", "0.2"}}, why), SB_ERR_INVALID);
+    EXPECT_NE(why.find("unknown option \"erp\""), std::string::npos) << why;
+    EXPECT_EQ(refusal(box.s, "gyro_sideways", {}, why), SB_ERR_INVALID);
+    EXPECT_NE(why.find("gyro_off, gyro_on"), std::string::npos) << why;
+    // bodies beside a particle
+    sb_scene mixed = box.s;
+    sb_particle p{};
+    p.mass = 1;
+    mixed.particle_count = 1;
+    mixed.particles = &p;
+    EXPECT_EQ(refusal(mixed, "gyro_off", {}, why), SB_ERR_UNSUPPORTED);
+    EXPECT_NE(why.find("bodies and joints only"), std::string::npos) << why;
+}

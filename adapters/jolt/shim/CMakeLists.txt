@@ -12,7 +12,7 @@ if(NOT JOLTC_DIR)
 endif()
 add_subdirectory(${JOLTC_DIR}/JoltPhysics/Build jolt EXCLUDE_FROM_ALL)
 
-add_library(sb_jolt_shim STATIC jolt_world.cpp jolt_pairs.cpp)
+add_library(sb_jolt_shim STATIC jolt_world.cpp jolt_pairs.cpp jolt_bodies.cpp)
 target_compile_features(sb_jolt_shim PRIVATE cxx_std_17)
 set_target_properties(sb_jolt_shim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(sb_jolt_shim PRIVATE $<TARGET_PROPERTY:Jolt,INTERFACE_INCLUDE_DIRECTORIES>)

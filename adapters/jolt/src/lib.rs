@@ -11,7 +11,17 @@
 //! minimum = maximum = rest length whose limits' spring is in
 //! stiffness-and-damping mode (k and c as the scene gives them). Option
 //! `substeps=N`: Jolt's collision steps per Update (default 1).
+//!
+//! Rigid bodies and joints: methods `gyro_off` (Jolt's default, no
+//! gyroscopic term) and `gyro_on` (mApplyGyroscopicForce), src/bodies.rs
+//! and shim/jolt_bodies.cpp (its own PhysicsSystem: bodies with mass and
+//! inertia provided, HingeConstraint, PointConstraint); a 3-D particle
+//! scene given to them runs as `forces` (a particle has no rotation to
+//! turn); bodies beside particles, springs or colliders are refused.
 use std::ffi::{c_char, c_int, c_uint, c_void};
+
+mod bodies;
+use bodies::{gyro_method, Rigid, RigidOptions, RIGID_CAPS};
 
 use stepbench_abi::*;
 
@@ -114,7 +124,7 @@ unsafe extern "C" fn pairs(
     })
 }
 
-static METHODS: StaticMethods<2> = StaticMethods([
+static METHODS: StaticMethods<4> = StaticMethods([
     sb_method {
         name: c"forces".as_ptr(),
         description: c"springs and drag as forces the adapter applies each step; Jolt integrates (symplectic Euler, positions double, velocities float; substeps=N collision steps)".as_ptr(),
@@ -126,6 +136,18 @@ static METHODS: StaticMethods<2> = StaticMethods([
         description: c"springs as DistanceConstraints (min = max = rest) with stiffness-and-damping springs k, c; drag as a force".as_ptr(),
         order: 1,
         capabilities: CAPS,
+    },
+    sb_method {
+        name: c"gyro_off".as_ptr(),
+        description: c"rigid bodies: semi-implicit Euler, exp-map rotation (float), gyroscopic term off (Jolt's default); hinge/point constraints, velocity_steps=10 position_steps=2 baumgarte=0.2 substeps=1 (Jolt's defaults); damping 0, no speed caps, no sleeping".as_ptr(),
+        order: 1,
+        capabilities: RIGID_CAPS,
+    },
+    sb_method {
+        name: c"gyro_on".as_ptr(),
+        description: c"rigid bodies: as gyro_off with mApplyGyroscopicForce: an explicit gyroscopic step in the principal frame rescaled to keep |L|".as_ptr(),
+        order: 1,
+        capabilities: RIGID_CAPS,
     },
 ]);
 
@@ -152,7 +174,8 @@ fn require_cpu() -> Result<(), (sb_status, String)> {
 /// velocities are float, 3.4e38 at most).
 const FLOAT_STATE_LIMIT: f64 = 1e30;
 
-struct World {
+/// A particle scene in Jolt (methods forces and distance_constraint).
+struct Particles {
     world: *mut sbj_world,
     scene: *const sb_scene,
     native_springs: bool,
@@ -166,8 +189,8 @@ fn point3(a: &[f64], dim: usize) -> [f64; 3] {
     [a[0], a[1], if dim == 3 { a[2] } else { 0.0 }]
 }
 
-impl World {
-    unsafe fn new(scene: *const sb_scene, native_springs: bool, substeps: usize) -> Result<World, String> {
+impl Particles {
+    unsafe fn new(scene: *const sb_scene, native_springs: bool, substeps: usize) -> Result<Particles, String> {
         let s = &*scene;
         let dim = s.dim as usize;
         let contacts = s.collider_count > 0 || s.contact.pairs != 0;
@@ -180,7 +203,7 @@ impl World {
             max_bodies: (s.particle_count + s.collider_count + 16) as c_uint,
             collision_steps: substeps as c_uint,
         };
-        let world = World {
+        let world = Particles {
             world: sbj_world_new(&settings),
             scene,
             native_springs,
@@ -222,7 +245,7 @@ impl World {
     }
 }
 
-impl Instance for World {
+impl Particles {
     fn dof(&self) -> usize {
         self.x.len()
     }
@@ -271,9 +294,54 @@ impl Instance for World {
     }
 }
 
-impl Drop for World {
+impl Drop for Particles {
     fn drop(&mut self) {
         unsafe { sbj_world_free(self.world) };
+    }
+}
+
+/// An instance: a particle scene or a scene of rigid bodies and joints.
+enum World {
+    Particles(Particles),
+    Rigid(Rigid),
+}
+
+impl Instance for World {
+    fn dof(&self) -> usize {
+        match self {
+            World::Particles(p) => p.dof(),
+            World::Rigid(_) => 0,
+        }
+    }
+
+    unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
+        if let World::Particles(p) = self {
+            p.read(x, v);
+        }
+    }
+
+    unsafe fn step(&mut self, h: f64) -> Result<(), String> {
+        match self {
+            World::Particles(p) => p.step(h),
+            World::Rigid(r) => r.step(h),
+        }
+    }
+
+    unsafe fn read_bodies(&self, out: &mut [sb_body_state]) -> Result<(), String> {
+        match self {
+            World::Rigid(r) => {
+                r.read_bodies(out);
+                Ok(())
+            }
+            World::Particles(_) => Ok(()), // no bodies: body_count is 0
+        }
+    }
+
+    fn body_count(&self) -> usize {
+        match self {
+            World::Rigid(r) => r.body_count(),
+            World::Particles(_) => 0,
+        }
     }
 }
 
@@ -287,14 +355,35 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = native_springs_method("jolt", method, "distance_constraint")?;
-        let substeps = substeps_option("jolt", options, option_count)?;
+        let gyroscopic = gyro_method(method);
+        let (native, rigid) = match gyroscopic {
+            Some(g) => (false, Some(RigidOptions::parse(g, options, option_count)?)),
+            None => {
+                let native = native_springs_method("jolt", method, "distance_constraint").map_err(|(status, _)| {
+                    (status, format!("jolt: no method \"{}\" (forces, distance_constraint, gyro_off, gyro_on)", text(method)))
+                })?;
+                (native, None)
+            }
+        };
+        let substeps = match rigid {
+            Some(o) => o.substeps,
+            None => substeps_option("jolt", options, option_count)?,
+        };
         require_cpu()?;
         if sbj_verify_build() != 0 {
             return Err((SB_ERR_INTERNAL, "jolt: the shim and the Jolt library disagree on Jolt's version or feature flags".into()));
         }
-        refuse_inexpressible("jolt", &*scene, CAPS, "sphere shape")?;
-        World::new(scene, native, substeps).map_err(|e| (SB_ERR_UNSUPPORTED, e))
+        let s = &*scene;
+        if let Some(o) = rigid {
+            if !bodies(s).is_empty() {
+                return Ok(World::Rigid(Rigid::new(s, &o)?));
+            }
+            // a particle scene: the particles as in `forces` (no rotation to turn)
+            refuse_inexpressible("jolt", s, RIGID_CAPS, "sphere shape")?;
+        } else {
+            refuse_inexpressible("jolt", s, CAPS, "sphere shape")?;
+        }
+        Particles::new(scene, native, substeps).map(World::Particles).map_err(|e| (SB_ERR_UNSUPPORTED, e))
     })
 }
 
@@ -304,7 +393,7 @@ plugin_entry!(EngineParts {
     name: c"jolt".as_ptr(),
     version: c"5.0.0".as_ptr(), // JPH_VERSION_MAJOR.MINOR.PATCH of joltc-sys 0.3.1+Jolt-5.0.0, checked by sbj_verify_build
     precision: SB_PRECISION_FLOAT,
-    capabilities: CAPS,
+    capabilities: CAPS | RIGID_CAPS,
     methods: &METHODS.0,
     create,
     step: step_instance::<World>,
@@ -312,5 +401,5 @@ plugin_entry!(EngineParts {
     destroy: destroy_instance::<World>,
     pair_methods: &PAIR_METHODS.0,
     pairs: Some(pairs),
-    read_bodies: None,
+    read_bodies: Some(read_bodies_instance::<World>),
 });
