@@ -7,6 +7,8 @@ use std::ffi::c_char;
 
 use stepbench_abi::*;
 
+mod bodies;
+
 mod d2 {
     use rapier2d_f64 as rapier;
     const DIM: usize = 2;
@@ -39,10 +41,13 @@ mod d3 {
     }
 }
 
-/// A Rapier world of the scene's dimension.
+/// A Rapier world of the scene's dimension: particles (`forces`,
+/// `spring_joint`) or rigid bodies and joints (bodies.rs).
 enum World {
     D2(d2::World),
     D3(d3::World),
+    Bodies2(bodies::d2::Bodies),
+    Bodies3(bodies::d3::Bodies),
 }
 
 impl Instance for World {
@@ -50,23 +55,46 @@ impl Instance for World {
         match self {
             World::D2(w) => 2 * w.particle_count(),
             World::D3(w) => 3 * w.particle_count(),
+            World::Bodies2(_) | World::Bodies3(_) => 0,
         }
     }
     unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
         match self {
             World::D2(w) => w.read(x, v),
             World::D3(w) => w.read(x, v),
+            World::Bodies2(_) | World::Bodies3(_) => {}
         }
     }
     unsafe fn step(&mut self, h: f64) -> Result<(), String> {
         match self {
             World::D2(w) => w.step(h),
             World::D3(w) => w.step(h),
+            World::Bodies2(w) => w.step(h),
+            World::Bodies3(w) => w.step(h),
+        }
+    }
+    unsafe fn read_bodies(&self, out: &mut [sb_body_state]) -> Result<(), String> {
+        match self {
+            World::Bodies2(w) => w.read(out),
+            World::Bodies3(w) => w.read(out),
+            World::D2(_) | World::D3(_) => {}
+        }
+        Ok(())
+    }
+    fn body_count(&self) -> usize {
+        match self {
+            World::Bodies2(w) => w.body_count(),
+            World::Bodies3(w) => w.body_count(),
+            World::D2(_) | World::D3(_) => 0,
         }
     }
 }
 
+/// The particle methods' capabilities.
 const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAPS_RIGID_BODY_ENGINE;
+
+/// The rigid-body methods' capabilities (without the dimensions).
+const RIGID_CAPS: u64 = SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
 
 const PAIR_CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY;
 
@@ -114,7 +142,7 @@ unsafe extern "C" fn pairs(
     })
 }
 
-static METHODS: StaticMethods<2> = StaticMethods([
+static METHODS: StaticMethods<5> = StaticMethods([
     sb_method {
         name: c"forces".as_ptr(),
         description: c"springs and drag as forces the adapter applies each step; Rapier integrates (symplectic Euler, 1 substep; substeps=N)".as_ptr(),
@@ -126,6 +154,24 @@ static METHODS: StaticMethods<2> = StaticMethods([
         description: c"springs as Rapier SpringJoints (implicit, force-based), drag as a force (1 substep; substeps=N)".as_ptr(),
         order: 1,
         capabilities: CAPS,
+    },
+    sb_method {
+        name: c"impulse_joints_gyro_explicit".as_ptr(),
+        description: c"rigid bodies, joints as ImpulseJoints (maximal coordinates, soft: joint_frequency=1e6 Hz, joint_damping_ratio=1); TGS-soft symplectic Euler, linearised quaternion step, substeps=4 (pgs_iterations=1, stabilization_iterations=1); gyroscopic term explicit per substep with |L| rescaled (Rapier's default); no damping, no sleep, pi/4 a step cap lifted; free particles as in forces".as_ptr(),
+        order: 1,
+        capabilities: SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS,
+    },
+    sb_method {
+        name: c"impulse_joints_gyro_off".as_ptr(),
+        description: c"impulse_joints_gyro_explicit with the gyroscopic term off per body (w held between joint impulses; 3-D only)".as_ptr(),
+        order: 1,
+        capabilities: SB_CAP_DIM3 | RIGID_CAPS,
+    },
+    sb_method {
+        name: c"multibody".as_ptr(),
+        description: c"rigid bodies, joints as a MultibodyJointSet (reduced coordinates, tree walked from the world, joint damping 0.1 set to 0); links' gyroscopic term always on (bias force, linearised in the augmented mass); free bodies as impulse_joints_gyro_explicit; substeps=4; free particles as in forces".as_ptr(),
+        order: 1,
+        capabilities: SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS,
     },
 ]);
 
@@ -139,9 +185,34 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = native_springs_method("rapier", method, "spring_joint")?;
-        let substeps = substeps_option("rapier", options, option_count)?;
         let s = &*scene;
+        let rigid = match text(method) {
+            "impulse_joints_gyro_explicit" => Some(bodies::Settings::new(false, true)),
+            "impulse_joints_gyro_off" if s.dim == 2 => {
+                return Err((SB_ERR_UNSUPPORTED, "rapier: impulse_joints_gyro_off is 3-D only (no gyroscopic term in 2-D: use impulse_joints_gyro_explicit)".into()));
+            }
+            "impulse_joints_gyro_off" => Some(bodies::Settings::new(false, false)),
+            "multibody" => Some(bodies::Settings::new(true, true)),
+            _ => None,
+        };
+        if let Some(set) = rigid {
+            let set = set.parse(options, option_count)?;
+            if bodies(s).is_empty() {
+                // Free particles only (the method claims nothing else of a
+                // particle scene): as in `forces`, with the method's substeps.
+                refuse_inexpressible("rapier", s, SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS, "ball collider")?;
+                return Ok(match s.dim {
+                    2 => World::D2(d2::World::new(scene, false, set.substeps)),
+                    _ => World::D3(d3::World::new(scene, false, set.substeps)),
+                });
+            }
+            return Ok(match s.dim {
+                2 => World::Bodies2(bodies::d2::Bodies::new(scene, set)?),
+                _ => World::Bodies3(bodies::d3::Bodies::new(scene, set)?),
+            });
+        }
+        let native = native_springs_method_of("rapier", method)?;
+        let substeps = substeps_option("rapier", options, option_count)?;
         refuse_inexpressible("rapier", s, CAPS, "ball collider")?;
         Ok(match s.dim {
             2 => World::D2(d2::World::new(scene, native, substeps)),
@@ -150,12 +221,24 @@ unsafe extern "C" fn create(
     })
 }
 
+/// `forces` (false) or `spring_joint` (true); SB_ERR_INVALID naming every
+/// method otherwise.
+///
+/// # Safety
+/// `method` is a C string.
+unsafe fn native_springs_method_of(engine: &str, method: *const c_char) -> Result<bool, (sb_status, String)> {
+    native_springs_method(engine, method, "spring_joint").map_err(|(status, _)| {
+        let names: Vec<&str> = METHODS.0.iter().map(|m| text(m.name)).collect();
+        (status, format!("{engine}: no method \"{}\" ({})", text(method), names.join(", ")))
+    })
+}
+
 // The one exported symbol.
 plugin_entry!(EngineParts {
     name: c"rapier".as_ptr(),
     version: static_c_str!(rapier3d_f64::VERSION),
     precision: SB_PRECISION_DOUBLE,
-    capabilities: CAPS,
+    capabilities: CAPS | RIGID_CAPS,
     methods: &METHODS.0,
     create,
     step: step_instance::<World>,
@@ -163,5 +246,5 @@ plugin_entry!(EngineParts {
     destroy: destroy_instance::<World>,
     pair_methods: &PAIR_METHODS.0,
     pairs: Some(pairs),
-    read_bodies: None,
+    read_bodies: Some(read_bodies_instance::<World>),
 });
