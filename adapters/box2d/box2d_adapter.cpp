@@ -29,6 +29,9 @@
 //     frictions, so particles carry the scene's restitution and friction,
 //     colliders restitution 0 and the scene's friction; the restitution
 //     threshold (1 m/s by default) is 0 on every fixture.
+// Rigid bodies (method revolute_joint): box2d_bodies.cpp maps the scene's
+// bodies and hinges (its header comment has the mapping); on a scene of
+// particles alone revolute_joint is the `forces` mapping (no springs).
 // Limits that remain: float state (about 7 digits), and Box2D caps a body's
 // translation at b2_maxTranslation = 2 m per step (it scales the velocity
 // down beyond that).
@@ -42,6 +45,8 @@
 #include <memory>
 #include <new>
 #include <vector>
+
+#include "box2d_bodies.h"
 
 extern "C" {
 #include "adapter_common.h"
@@ -63,6 +68,10 @@ const sb_method kMethods[] = {
     {"distance_joint",
      "springs as b2DistanceJoint (stiffness N/m, damping N s/m, length limits widened; rest >= 5 mm); drag as forces",
      1, kCaps},
+    {"revolute_joint",
+     "bodies as b2Body (mass data at the centre), hinges as b2RevoluteJoint; symplectic Euler + position iterations "
+     "(velocity_iterations=8, position_iterations=3), float, sleep off, damping 0, <= pi/2 rad and 2 m a step (hard-coded)",
+     1, SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS},
 };
 
 }  // namespace
@@ -76,6 +85,8 @@ struct sb_instance {
     std::vector<b2Body *> bodies;  // owned by the world
     std::vector<double> x, v, f;
     double capped_steps = 0;  // steps in which a body moved more than b2_maxTranslation
+    Box2dBodies *rigid = nullptr;  // method revolute_joint on a scene of bodies
+    ~sb_instance() { box2d_bodies_destroy(rigid); }
 };
 
 namespace {
@@ -85,9 +96,33 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
 {
     *out = nullptr;
     const bool joints = std::strcmp(method, "distance_joint") == 0;
-    if (!joints && std::strcmp(method, "forces") != 0) {
+    const bool revolute = std::strcmp(method, "revolute_joint") == 0;
+    if (!joints && !revolute && std::strcmp(method, "forces") != 0) {
         std::snprintf(err, err_size, "engine box2d has no method \"%s\"", method);
         return SB_ERR_INVALID;
+    }
+    if (box2d_scene_body_count(scene) > 0) {
+        if (!revolute) {
+            std::snprintf(err, err_size, "method %s has no rigid bodies (method revolute_joint has)", method);
+            return SB_ERR_UNSUPPORTED;
+        }
+        auto inst = std::make_unique<sb_instance>();
+        inst->scene = scene;
+        const sb_status st = box2d_bodies_create(scene, options, option_count, &inst->rigid, err, err_size);
+        if (st != SB_OK)
+            return st;
+        *out = inst.release();
+        return SB_OK;
+    }
+    // revolute_joint on particles alone: the `forces` mapping, refusing
+    // whatever its capabilities lack (springs, pins, contacts)
+    const uint64_t lacking = revolute ? sb_scene_needs(scene) & ~kMethods[2].capabilities : 0;
+    for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit) {
+        if (lacking & (uint64_t(1) << bit)) {
+            std::snprintf(err, err_size, "method revolute_joint cannot express %s (methods forces and distance_joint can)",
+                          sb_capability_name(bit));
+            return SB_ERR_UNSUPPORTED;
+        }
     }
     if (scene->dim != 2) {
         std::snprintf(err, err_size, "engine box2d is a 2-D engine; the scene is %d-D", scene->dim);
@@ -258,8 +293,10 @@ sb_status read_state(sb_instance *inst, double *positions, double *velocities)
     return SB_OK;
 }
 
-sb_status step(sb_instance *inst, double h, char *, size_t)
+sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
 {
+    if (inst->rigid)
+        return box2d_bodies_step(inst->rigid, h, err, err_size);
     const sb_scene *s = inst->scene;
     if (s->drag > 0.0 || (!inst->use_joints && s->spring_count > 0)) {
         read_state(inst, inst->x.data(), inst->v.data());
@@ -408,6 +445,15 @@ static void box2d_destroy(sb_instance *inst)
     }
 }
 
+static sb_status box2d_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    try {
+        return inst->rigid ? box2d_bodies_read(inst->rigid, out) : SB_OK;
+    } catch (...) {
+        return SB_ERR_INTERNAL;
+    }
+}
+
 static size_t box2d_counters(sb_instance *inst, sb_counter *out, size_t capacity)
 {
     if (capacity > 0) {
@@ -421,10 +467,10 @@ static char box2d_version[32];
 
 static sb_engine box2d_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "box2d", box2d_version,
-    SB_PRECISION_FLOAT, kCaps, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
+    SB_PRECISION_FLOAT, kCaps | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS, (uint32_t)(sizeof kMethods / sizeof kMethods[0]), kMethods,
     box2d_create, box2d_step, box2d_read_state, box2d_destroy, box2d_counters,
     (uint32_t)(sizeof kPairMethods / sizeof kPairMethods[0]), kPairMethods, box2d_pairs,
-    0, nullptr, nullptr /* no mesh queries yet */, nullptr /* no rigid bodies yet */};
+    0, nullptr, nullptr /* no mesh queries yet */, box2d_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {

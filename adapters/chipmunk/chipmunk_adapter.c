@@ -30,6 +30,9 @@
  *     and particle against particle both get the scene's e and mu. The
  *     collision slop (0.1 m by default: a whole particle radius in these
  *     metre scenes) is set to 1e-6 m.
+ * Rigid bodies (method pivot_joint): chipmunk_bodies.c maps the scene's bodies
+ * and hinges (its header comment has the mapping); on a scene of particles
+ * alone pivot_joint is the `forces` mapping (no springs, pins or contacts).
  * Debian's libchipmunk is a debug build: its first cpSpaceNew prints a
  * banner on stdout (the adapter sends it to /dev/null, since stdout carries
  * the harness's JSON), and its run-time checks abort the process on a
@@ -47,6 +50,7 @@
 #include <unistd.h>
 
 #include "adapter_common.h"
+#include "chipmunk_bodies.h"
 
 #define CHIPMUNK_CAPS                                                                                          \
     (SB_CAP_DIM2 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED | SB_CAP_PLANE |          \
@@ -68,6 +72,10 @@ static const sb_method chipmunk_methods[] = {
     {"damped_spring",
      "springs as cpDampedSpring (spring impulse at the moved positions, damping decayed exactly); drag as forces", 1,
      CHIPMUNK_CAPS},
+    {"pivot_joint",
+     "bodies as cpBody (mass, moment), hinges as cpPivotJoint; positions-first symplectic Euler + sequential impulses "
+     "(iterations=10, error_bias=(1-0.1)^60), double, sleep off, damping 0, no speed cap",
+     1, SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS},
 };
 
 struct sb_instance {
@@ -82,6 +90,7 @@ struct sb_instance {
     int forces_fresh;      /* the forces of this step are computed */
     int diverged;          /* stopped: the state left the representable range */
     double *x, *v, *f;     /* dof-long scratch */
+    chipmunk_bodies *rigid; /* method pivot_joint on a scene of bodies (owns its space) */
 };
 
 /* The velocity update of every body: v += h (g + F/m), F the scene's
@@ -116,6 +125,7 @@ static void chipmunk_destroy(sb_instance *inst)
 {
     if (!inst)
         return;
+    chipmunk_bodies_destroy(inst->rigid);
     if (inst->space) {
         for (size_t k = 0; k < inst->spring_count; ++k) {
             cpSpaceRemoveConstraint(inst->space, inst->springs[k]);
@@ -183,9 +193,41 @@ static sb_status chipmunk_create(const sb_scene *scene, const char *method, cons
 {
     *out = NULL;
     const int native = strcmp(method, "damped_spring") == 0;
-    if (!native && strcmp(method, "forces") != 0) {
+    const int pivot = strcmp(method, "pivot_joint") == 0;
+    if (!native && !pivot && strcmp(method, "forces") != 0) {
         snprintf(err, err_size, "engine chipmunk has no method \"%s\"", method);
         return SB_ERR_INVALID;
+    }
+    if (chipmunk_scene_body_count(scene) > 0) {
+        if (!pivot) {
+            snprintf(err, err_size, "method %s has no rigid bodies (method pivot_joint has)", method);
+            return SB_ERR_UNSUPPORTED;
+        }
+        sb_instance *inst = calloc(1, sizeof *inst);
+        cpSpace *space = inst ? new_space_quietly() : NULL;
+        if (!space) {
+            free(inst);
+            snprintf(err, err_size, "out of memory");
+            return SB_ERR_NOMEM;
+        }
+        inst->scene = scene;
+        const sb_status st = chipmunk_bodies_create(scene, space, options, option_count, &inst->rigid, err, err_size);
+        if (st != SB_OK) {
+            free(inst);
+            return st;
+        }
+        *out = inst;
+        return SB_OK;
+    }
+    /* pivot_joint on particles alone: the `forces` mapping, refusing
+     * whatever its capabilities lack (springs, pins, contacts) */
+    const uint64_t lacking = pivot ? sb_scene_needs(scene) & ~chipmunk_methods[2].capabilities : 0;
+    for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit) {
+        if (lacking & ((uint64_t)1 << bit)) {
+            snprintf(err, err_size, "method pivot_joint cannot express %s (methods forces and damped_spring can)",
+                     sb_capability_name(bit));
+            return SB_ERR_UNSUPPORTED;
+        }
     }
     int iterations = 10;
     for (size_t i = 0; i < option_count; ++i) {
@@ -307,7 +349,8 @@ static sb_status chipmunk_read_state(sb_instance *inst, double *positions, doubl
 
 static sb_status chipmunk_step(sb_instance *inst, double h, char *err, size_t err_size)
 {
-    (void)err, (void)err_size;
+    if (inst->rigid)
+        return chipmunk_bodies_step(inst->rigid, h, err, err_size);
     if (inst->diverged)
         return SB_OK;
     for (size_t i = 0; i < inst->scene->particle_count; ++i) {
@@ -325,13 +368,18 @@ static sb_status chipmunk_step(sb_instance *inst, double h, char *err, size_t er
     return SB_OK;
 }
 
+static sb_status chipmunk_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    return inst->rigid ? chipmunk_bodies_read(inst->rigid, out) : SB_OK;
+}
+
 static char chipmunk_version[64];
 
 static sb_engine chipmunk_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "chipmunk", chipmunk_version,
-    SB_PRECISION_DOUBLE, CHIPMUNK_CAPS, (uint32_t)(sizeof chipmunk_methods / sizeof chipmunk_methods[0]),
+    SB_PRECISION_DOUBLE, CHIPMUNK_CAPS | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS, (uint32_t)(sizeof chipmunk_methods / sizeof chipmunk_methods[0]),
     chipmunk_methods, chipmunk_create, chipmunk_step, chipmunk_read_state, chipmunk_destroy, NULL,
-    0, NULL, NULL, 0, NULL, NULL, NULL};
+    0, NULL, NULL, 0, NULL, NULL, chipmunk_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint32_t host_abi_minor)
 {

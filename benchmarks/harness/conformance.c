@@ -532,6 +532,11 @@ static const char kBodyProbe[] =
     "{\"mass\": 2, \"inertia\": [1, 2, 3], \"x\": [0.1, 1, 0.2], \"v\": [0.3, 0, 0.1], \"omega\": [0.2, 1.5, 0.3]},"
     "{\"mass\": 1, \"inertia\": {\"principal\": [0.5, 0.7, 1.1], \"frame\": [0.9238795325112867, 0, 0.3826834323650898, 0]},"
     " \"x\": [-0.4, 1.5, 0.6], \"q\": [0.8660254037844387, 0.5, 0, 0], \"omega\": [-1, 0.4, 0.8]}]}";
+/* The same for a method without dim3 (the 2-D engines): two bodies turning about z. */
+static const char kBodyProbe2d[] =
+    "{\"name\": \"probe_rigid_bodies_2d\", \"dim\": 2, \"duration\": 1, \"samples\": 0, \"bodies\": ["
+    "{\"mass\": 2, \"inertia\": 3, \"x\": [0.1, 1], \"v\": [0.3, 0.1], \"angle\": 0.4, \"omega\": 1.5},"
+    "{\"mass\": 1, \"inertia\": 1.1, \"x\": [-0.4, 1.5], \"angle\": -2.5, \"omega\": -1}]}";
 
 /* A reported state's rotational energy and world angular momentum. */
 static double rotational_energy(const sb_body *b, const sb_body_state *st, double L[3])
@@ -551,7 +556,9 @@ static void check_read_bodies(const sb_engine *e, const sb_method *m, sb_conform
     }
     sb_scene s;
     char err[512] = "";
-    if (sb_scene_parse(kBodyProbe, sizeof kBodyProbe - 1, "probe", &s, err, sizeof err) != 0) {
+    const int planar = !has_dim(m->capabilities, 3);
+    if (sb_scene_parse(planar ? kBodyProbe2d : kBodyProbe, planar ? sizeof kBodyProbe2d - 1 : sizeof kBodyProbe - 1,
+                       "probe", &s, err, sizeof err) != 0) {
         sb_conformance_add(c, "read_bodies", m->name, SB_CHECK_FAIL, "probe scene: %s", err);
         return;
     }

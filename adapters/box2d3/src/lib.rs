@@ -17,6 +17,10 @@
 //! m_eff = m1 m2 / (m1 + m2) (m against a pinned end), and
 //!   hertz = sqrt(k / m_eff) / (2 pi),  dampingRatio = c / (2 sqrt(k m_eff)),
 //! so m_eff (2 pi hertz)^2 = k and 2 m_eff zeta omega = c: the same spring.
+//!
+//! Rigid bodies: `revolute_joint` maps the scene's bodies and hinges
+//! (bodies.rs has the mapping); on a scene of particles alone it is the
+//! `forces` mapping (no springs, pins or contacts), with its 4 substeps.
 use std::ffi::{c_char, c_int};
 use std::sync::atomic::{AtomicPtr, Ordering};
 use std::sync::OnceLock;
@@ -24,6 +28,7 @@ use std::sync::OnceLock;
 use boxdd_sys::ffi::*;
 use stepbench_abi::*;
 
+mod bodies;
 mod pairs;
 
 const CAPS: u64 = SB_CAP_DIM2 | SB_CAPS_RIGID_BODY_ENGINE;
@@ -86,7 +91,10 @@ unsafe fn add_contacts(world: b2WorldId, bodies: &[b2BodyId], s: &sb_scene) {
     }
 }
 
-static METHODS: StaticMethods<2> = StaticMethods([
+/// What `revolute_joint` claims: planar bodies and hinges.
+const RIGID_CAPS: u64 = SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS;
+
+static METHODS: StaticMethods<3> = StaticMethods([
     sb_method {
         name: c"forces".as_ptr(),
         description: c"springs and drag as forces the adapter applies each step; Box2D v3 integrates (symplectic Euler, float, 1 substep; substeps=N)".as_ptr(),
@@ -98,6 +106,12 @@ static METHODS: StaticMethods<2> = StaticMethods([
         description: c"springs as b2DistanceJoint springs (hertz and damping ratio from k, c and the pair's effective mass), drag as a force".as_ptr(),
         order: 1,
         capabilities: CAPS,
+    },
+    sb_method {
+        name: c"revolute_joint".as_ptr(),
+        description: c"bodies as b2Body (mass data at the centre), hinges as soft b2RevoluteJoint (joint_hertz=60, joint_damping_ratio=2, substeps=4); float, sleep off, damping 0, speed caps lifted".as_ptr(),
+        order: 1,
+        capabilities: RIGID_CAPS,
     },
 ]);
 
@@ -121,6 +135,8 @@ struct World {
     x: Vec<f64>,
     v: Vec<f64>,
     f: Vec<f64>,
+    /// `bodies` are the scene's rigid bodies (method revolute_joint), not particles
+    rigid: bool,
 }
 
 /// The first of Box2D's own checks (B2_ASSERT) that failed since the step
@@ -202,14 +218,46 @@ impl World {
             }
         }
         let n = 2 * s.particle_count;
-        Ok(World { world, bodies, scene, native_springs, substeps, x: vec![0.0; n], v: vec![0.0; n], f: vec![0.0; n] })
+        Ok(World { world, bodies, scene, native_springs, substeps, x: vec![0.0; n], v: vec![0.0; n], f: vec![0.0; n], rigid: false })
+    }
+
+    /// The world of a scene of bodies and joints (method revolute_joint).
+    unsafe fn new_rigid(scene: *const sb_scene, o: &bodies::JointOptions) -> World {
+        let (world, ids) = bodies::build(&*scene, o);
+        World { world, bodies: ids, scene, native_springs: false, substeps: o.substeps, x: vec![], v: vec![], f: vec![], rigid: true }
+    }
+
+    /// One step of the bodies: b2World_Step, Box2D's checks and float's range watched.
+    unsafe fn step_rigid(&mut self, h: f64) -> Result<(), String> {
+        FAILED_CHECK.store(std::ptr::null_mut(), Ordering::SeqCst);
+        b2World_Step(self.world, h as f32, self.substeps);
+        let check = FAILED_CHECK.load(Ordering::SeqCst);
+        if !check.is_null() {
+            return Err(format!("box2d3: Box2D's check {} failed in a step of {h} s", text(check)));
+        }
+        for (i, id) in self.bodies.iter().enumerate() {
+            let (p, v, w) = (b2Body_GetPosition(*id), b2Body_GetLinearVelocity(*id), b2Body_GetAngularVelocity(*id));
+            if ![p.x, p.y, v.x * h as f32, v.y * h as f32, w * h as f32].iter().all(|c| (*c as f64).abs() <= FLOAT_STATE_LIMIT) {
+                return Err(format!("box2d3: bodies[{i}]'s state left float's range after a step of {h} s"));
+            }
+        }
+        Ok(())
     }
 
 }
 
 impl Instance for World {
     fn dof(&self) -> usize {
-        2 * self.bodies.len()
+        if self.rigid { 0 } else { 2 * self.bodies.len() }
+    }
+
+    unsafe fn read_bodies(&self, out: &mut [sb_body_state]) -> Result<(), String> {
+        bodies::read(&self.bodies, out);
+        Ok(())
+    }
+
+    fn body_count(&self) -> usize {
+        if self.rigid { self.bodies.len() } else { 0 }
     }
 
     unsafe fn read(&self, x: &mut [f64], v: &mut [f64]) {
@@ -223,6 +271,9 @@ impl Instance for World {
     }
 
     unsafe fn step(&mut self, h: f64) -> Result<(), String> {
+        if self.rigid {
+            return self.step_rigid(h);
+        }
         let s = &*self.scene;
         if needs_adapter_forces(s, self.native_springs) {
             let (mut x, mut v) = (std::mem::take(&mut self.x), std::mem::take(&mut self.v));
@@ -278,7 +329,24 @@ unsafe extern "C" fn create(
     err_size: usize,
 ) -> sb_status {
     create_instance(out, err, err_size, || {
-        let native = native_springs_method("box2d3", method, "distance_joint")?;
+        let s = &*scene;
+        if text(method) == "revolute_joint" {
+            let o = bodies::joint_options(options, option_count)?;
+            if !bodies(s).is_empty() {
+                bodies::check_scene(s)?;
+                return Ok(World::new_rigid(scene, &o));
+            }
+            // particles alone: the `forces` mapping, refusing what revolute_joint lacks
+            refuse_inexpressible("box2d3", s, RIGID_CAPS, "circle shape")?;
+            return World::new(scene, false, o.substeps).map_err(|e| (SB_ERR_UNSUPPORTED, e));
+        }
+        let native = match native_springs_method("box2d3", method, "distance_joint") {
+            Ok(native) => native,
+            Err((_, e)) => return Err((SB_ERR_INVALID, format!("{e}; revolute_joint for rigid bodies"))),
+        };
+        if !bodies(s).is_empty() {
+            return Err((SB_ERR_UNSUPPORTED, format!("box2d3: method {} has no rigid bodies (method revolute_joint has)", text(method))));
+        }
         let substeps = substeps_option("box2d3", options, option_count)?;
         refuse_inexpressible("box2d3", &*scene, CAPS, "circle shape")?;
         World::new(scene, native, substeps as i32).map_err(|e| (SB_ERR_UNSUPPORTED, e))
@@ -300,7 +368,7 @@ plugin_entry!({
         name: c"box2d3".as_ptr(),
         version: version.as_ptr() as *const c_char,
         precision: if unsafe { b2IsDoublePrecision() } { SB_PRECISION_DOUBLE } else { SB_PRECISION_FLOAT },
-        capabilities: CAPS,
+        capabilities: CAPS | RIGID_CAPS,
         methods: &METHODS.0,
         create,
         step: step_instance::<World>,
@@ -308,6 +376,6 @@ plugin_entry!({
         destroy: destroy_instance::<World>,
         pair_methods: &pairs::PAIR_METHODS.0,
         pairs: Some(pairs::pairs),
-        read_bodies: None,
+        read_bodies: Some(read_bodies_instance::<World>),
     }
 });
