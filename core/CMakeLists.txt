@@ -25,6 +25,7 @@ add_library(stepbench_core STATIC
   src/rigid/torque_free.c
   src/rigid/rigid_steppers.c
   src/rigid/body_state.c
+  src/rigid/body_reference.c
   src/rigid/symmetric_eigen.c
   src/rigid/body_load.c
   src/rigid/rigid_world.c)

@@ -38,6 +38,7 @@ set(STEPBENCH_TEST_DEFS
 add_executable(stepbench_tests
   test_forces.cpp
   test_rigid.cpp
+  test_body_reference.cpp
   test_reference.cpp
   test_converged_reference.cpp
   test_scene_load.cpp

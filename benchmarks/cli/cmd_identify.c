@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "convergence.h"
+#include "body_measures.h"
 #include "json_writer.h"
 #include "simulate.h"
 #include "stepbench/scene_load.h"
@@ -16,19 +17,37 @@
 static const char *const explicit_steppers[] = {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler",
                                                 "symplectic_euler_x_first",
                                                 "verlet"};
-#define STEPPER_COUNT (sizeof explicit_steppers / sizeof explicit_steppers[0])
+#define EXPLICIT_COUNT (sizeof explicit_steppers / sizeof explicit_steppers[0])
+#define STEPPER_MAX 16
+
+/* The core methods an engine is compared with: on rigid bodies every core
+ * method that steps them (the implicit gyroscopic step and implicit
+ * midpoint among them), else the explicit particle steppers. */
+static size_t candidates(const sb_engine *core, const sb_scene *s, const char *out[STEPPER_MAX])
+{
+    size_t n = 0;
+    if (s->body_count == 0) {
+        for (size_t k = 0; k < EXPLICIT_COUNT; ++k)
+            out[n++] = explicit_steppers[k];
+        return n;
+    }
+    for (uint32_t m = 0; m < core->method_count && n < STEPPER_MAX; ++m)
+        if (core->methods[m].capabilities & SB_CAP_RIGID_BODIES)
+            out[n++] = core->methods[m].name;
+    return n;
+}
 
 /* Two steppers this scene cannot tell apart: their differences from the
  * engine agree to 1e-12 of the scene size (forward Euler and the
  * positions-first symplectic Euler under constant gravity, for one). */
 static int equally_close(double a, double b) { return fabs(a - b) <= 1e-12; }
 
-static double trajectory_difference(const sb_run_result *a, const sb_run_result *b, size_t particles, int dim)
+static double trajectory_difference(const sb_run_result *a, const sb_run_result *b, size_t points, int dim)
 {
     const size_t n = a->sample_count < b->sample_count ? a->sample_count : b->sample_count;
     double worst = 0.0;
     for (size_t s = 0; s < n; ++s) {
-        const double e = sb_max_particle_error(a->x + s * a->dof, b->x + s * b->dof, particles, dim);
+        const double e = sb_max_particle_error(a->x + s * a->dof, b->x + s * b->dof, points, dim);
         worst = e > worst || isnan(e) ? e : worst;
     }
     return worst;
@@ -54,7 +73,8 @@ int sb_cmd_identify(int argc, char **argv)
     const sb_cli_command command = {
         "identify",
         "Runs engine E (method M, default its first) and each of the core's\n"
-        "explicit steppers on SCENE at the same dt (default 1e-3 s) and reports\n"
+        "explicit steppers (on rigid bodies: every core method that steps\n"
+        "them) on SCENE at the same dt (default 1e-3 s) and reports\n"
         "which core stepper reproduces the engine's trajectory best: the largest\n"
         "particle position difference over the scene's samples, relative to the\n"
         "scene size. When the scene has a closed form it also measures the\n"
@@ -69,9 +89,11 @@ int sb_cmd_identify(int argc, char **argv)
     int rc = core ? SB_EXIT_OK : SB_EXIT_FAIL;
     if (rc == SB_EXIT_OK && !method)
         method = session.engine->engine.method_count ? session.engine->engine.methods[0].name : "";
-    sb_run_result target = {0}, runs[STEPPER_COUNT];
+    sb_run_result target = {0}, runs[STEPPER_MAX];
     memset(runs, 0, sizeof runs);
-    double diff[STEPPER_COUNT];
+    double diff[STEPPER_MAX];
+    const char *steppers[STEPPER_MAX];
+    const size_t stepper_count = core ? candidates(&core->engine, &session.scene, steppers) : 0;
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
     if (rc == SB_EXIT_OK) {
@@ -82,13 +104,13 @@ int sb_cmd_identify(int argc, char **argv)
                              target.detail);
         }
     }
-    for (size_t k = 0; rc == SB_EXIT_OK && k < STEPPER_COUNT; ++k) {
-        if (sb_simulate(&core->engine, explicit_steppers[k], &session.scene, &cfg, &runs[k], err, sizeof err) != 0) {
+    for (size_t k = 0; rc == SB_EXIT_OK && k < stepper_count; ++k) {
+        if (sb_simulate(&core->engine, steppers[k], &session.scene, &cfg, &runs[k], err, sizeof err) != 0) {
             rc = sb_cli_fail("%s", err);
             break;
         }
         diff[k] = runs[k].status == SB_RUN_OK
-                      ? trajectory_difference(&target, &runs[k], session.scene.particle_count, session.scene.dim) / target.scene_size
+                      ? trajectory_difference(&target, &runs[k], sb_scene_point_count(&session.scene), session.scene.dim) / target.scene_size
                       : INFINITY;
     }
     sb_sweep sweep;
@@ -97,7 +119,7 @@ int sb_cmd_identify(int argc, char **argv)
         have_order = sb_convergence_sweep(&session.engine->engine, method, &session.scene, 100, 12, &sweep, err, sizeof err) == 0;
     if (rc == SB_EXIT_OK) {
         size_t best = 0;
-        for (size_t k = 1; k < STEPPER_COUNT; ++k)
+        for (size_t k = 1; k < stepper_count; ++k)
             if (diff[k] < diff[best])
                 best = k;
         if (json) {
@@ -113,17 +135,17 @@ int sb_cmd_identify(int argc, char **argv)
             sb_json_key(&j, "dt");
             sb_json_number(&j, dt);
             sb_json_key(&j, "best");
-            sb_json_string(&j, explicit_steppers[best]);
+            sb_json_string(&j, steppers[best]);
             sb_json_key(&j, "equally_close");
             sb_json_array(&j);
-            for (size_t k = 0; k < STEPPER_COUNT; ++k)
+            for (size_t k = 0; k < stepper_count; ++k)
                 if (k != best && equally_close(diff[k], diff[best]))
-                    sb_json_string(&j, explicit_steppers[k]);
+                    sb_json_string(&j, steppers[k]);
             sb_json_end_array(&j);
             sb_json_key(&j, "relative_difference");
             sb_json_object(&j);
-            for (size_t k = 0; k < STEPPER_COUNT; ++k) {
-                sb_json_key(&j, explicit_steppers[k]);
+            for (size_t k = 0; k < stepper_count; ++k) {
+                sb_json_key(&j, steppers[k]);
                 sb_json_number(&j, diff[k]);
             }
             sb_json_end_object(&j);
@@ -137,15 +159,15 @@ int sb_cmd_identify(int argc, char **argv)
         } else {
             printf("Engine %s, method %s, on %s at dt = %g s:\n\n", engine_name, method, session.scene.name, dt);
             printf("| core stepper | max position difference / scene size |\n|---|---|\n");
-            for (size_t k = 0; k < STEPPER_COUNT; ++k)
-                printf("| %s%s | %.3e |\n", explicit_steppers[k], k == best ? " (best)" : "", diff[k]);
-            printf("\nBest match: %s", explicit_steppers[best]);
+            for (size_t k = 0; k < stepper_count; ++k)
+                printf("| %s%s | %.3e |\n", steppers[k], k == best ? " (best)" : "", diff[k]);
+            printf("\nBest match: %s", steppers[best]);
             if (diff[best] <= 1e-9)
                 printf(" (identical to round-off)");
             int ties = 0;
-            for (size_t k = 0; k < STEPPER_COUNT; ++k)
+            for (size_t k = 0; k < stepper_count; ++k)
                 if (k != best && equally_close(diff[k], diff[best]))
-                    printf("%s%s", ties++ ? ", " : "; equally close: ", explicit_steppers[k]);
+                    printf("%s%s", ties++ ? ", " : "; equally close: ", steppers[k]);
             printf(ties ? " (this scene does not tell them apart).\n" : ".\n");
             if (have_order && sweep.fit.ok)
                 printf("Measured convergence order of %s/%s: %.3f (%zu dt values).\n", engine_name, method,
@@ -159,7 +181,7 @@ int sb_cmd_identify(int argc, char **argv)
         }
     }
     sb_run_result_free(&target);
-    for (size_t k = 0; k < STEPPER_COUNT; ++k)
+    for (size_t k = 0; k < stepper_count; ++k)
         sb_run_result_free(&runs[k]);
     sb_cli_close(&session);
     return rc;

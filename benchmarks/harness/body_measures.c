@@ -85,3 +85,41 @@ sb_joint_drift sb_bodies_joint_drift(const sb_scene *s, const sb_body_state *sta
     }
     return drift;
 }
+
+size_t sb_scene_point_count(const sb_scene *s)
+{
+    return s->particle_count + s->body_count * (size_t)(1 + s->dim);
+}
+
+void sb_body_points(const sb_scene *s, const sb_body_state *states, double *x, double *v)
+{
+    const size_t dim = (size_t)s->dim;
+    for (size_t i = 0; i < s->body_count; ++i) {
+        const sb_body_state *st = &states[i];
+        double *xi = x + i * (1 + dim) * dim, *vi = v + i * (1 + dim) * dim;
+        for (size_t d = 0; d < dim; ++d)
+            xi[d] = st->x[d], vi[d] = st->v[d];
+        for (size_t a = 0; a < dim; ++a) {
+            double e[3] = {0, 0, 0}, arm[3], turn[3];
+            e[a] = SB_BODY_ARM;
+            sb_quat_rotate(st->q, e, arm);
+            cross3(st->omega, arm, turn);
+            for (size_t d = 0; d < dim; ++d) {
+                xi[(1 + a) * dim + d] = st->x[d] + arm[d];
+                vi[(1 + a) * dim + d] = st->v[d] + turn[d];
+            }
+        }
+    }
+}
+
+void sb_bodies_spin(const sb_scene *s, const sb_body_state *states, double L[3])
+{
+    L[0] = L[1] = L[2] = 0.0;
+    for (size_t i = 0; i < s->body_count; ++i) {
+        const sb_rigid_body r = sb_rigid_from_body_state(&s->bodies[i], &states[i]);
+        double spin[3];
+        sb_rigid_angular_momentum_world(&r, spin);
+        for (int d = 0; d < 3; ++d)
+            L[d] += spin[d];
+    }
+}

@@ -29,3 +29,18 @@ sb_joint_drift sb_bodies_joint_drift(const sb_scene *scene, const sb_body_state 
 double sb_vector_angle(const double a[3], const double b[3]);
 
 #endif
+
+/* The points the harness follows, so that every kind measures bodies as it
+ * measures particles: each particle, then for each body its centre of mass
+ * and the tips of its body axes at SB_BODY_ARM (dim of them; 2-D: x and y).
+ * An axis tip's error is the orientation error in rad times the arm, so a
+ * position error of a body scene reads as metres and radians at 1 m. */
+#define SB_BODY_ARM 1.0
+size_t sb_scene_point_count(const sb_scene *scene);
+/* Writes the bodies' points (positions and velocities, dim numbers each)
+ * at x and v: body_count * (1 + dim) points. */
+void sb_body_points(const sb_scene *scene, const sb_body_state *states, double *x, double *v);
+
+/* The bodies' spin angular momentum, sum of q (I w) q^-1 (world, about each
+ * centre of mass): conserved by free bodies under uniform gravity. */
+void sb_bodies_spin(const sb_scene *scene, const sb_body_state *states, double L[3]);

@@ -3,6 +3,7 @@
  * the converged rk4 reference, and the energy against time of a
  * conservative scene. */
 #include "case_common.h"
+#include "run_json.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -28,7 +29,7 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
     char err[256];
     if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0)
         return;
-    const double e0 = r.sample_count ? sb_scene_energy(s, r.x, r.v) : 0.0;
+    const double e0 = r.sample_count ? sb_run_sample_energy(s, &r, 0) : 0.0;
     if (r.status == SB_RUN_OK && e0 != 0.0) {
         sb_json_key(j, "energy_t");
         sb_json_array(j);
@@ -38,7 +39,7 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
         sb_json_key(j, "energy_rel");
         sb_json_array(j);
         for (size_t k = 0; k < r.sample_count; ++k)
-            sb_json_number(j, (sb_scene_energy(s, r.x + k * r.dof, r.v + k * r.dof) - e0) / fabs(e0));
+            sb_json_number(j, (sb_run_sample_energy(s, &r, k) - e0) / fabs(e0));
         sb_json_end_array(j);
     }
     sb_run_result_free(&r);
@@ -179,6 +180,8 @@ static void accuracy_end(void *state, const sb_case_context *cx)
                     sb_json_null(j);
             }
         }
+        if (s->body_count > 0 && (r->status == SB_RUN_OK || r->status == SB_RUN_UNSTABLE))
+            sb_write_rigid_measures(j, s, r);
         if (r->status == SB_RUN_OK && sb_scene_conserves_energy(s))
             write_energy_series(j, e, c->method, a->options, a->option_count, s, dt);
     }

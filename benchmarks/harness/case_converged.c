@@ -19,6 +19,12 @@ sb_case_converged sb_case_converged_errors(const sb_host *host, const sb_engine 
         snprintf(out.reference, sizeof out.reference, "none: the scene turns references off");
         return out;
     }
+    if (s->body_count > 0) {
+        /* the core has no joints: a jointed scene's reference will be Simbody at accuracy 1e-12 */
+        snprintf(out.reference, sizeof out.reference, "none: no closed form, and no converged reference of "
+                 "jointed bodies yet");
+        return out;
+    }
     if (sb_converged_reference_get(core ? &core->engine : NULL, s, sb_case_reference_cache(), &ref, err, sizeof err) !=
         0) {
         snprintf(out.reference, sizeof out.reference, "none: %s", err);

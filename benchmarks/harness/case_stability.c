@@ -155,7 +155,8 @@ static int pick_samples(const sb_run_result *r, const int64_t *all, const int64_
     view->t = malloc(sizeof(double) * (n_want ? n_want : 1));
     view->x = malloc(sizeof(double) * (r->dof ? r->dof : 1) * (n_want ? n_want : 1));
     view->v = malloc(sizeof(double) * (r->dof ? r->dof : 1) * (n_want ? n_want : 1));
-    if (!view->t || !view->x || !view->v) {
+    view->bodies = malloc(sizeof(sb_body_state) * (r->body_count ? r->body_count : 1) * (n_want ? n_want : 1));
+    if (!view->t || !view->x || !view->v || !view->bodies) {
         sb_run_result_free(view);
         return -1;
     }
@@ -165,6 +166,7 @@ static int pick_samples(const sb_run_result *r, const int64_t *all, const int64_
         view->t[w] = r->t[k];
         memcpy(view->x + w * r->dof, r->x + k * r->dof, sizeof(double) * r->dof);
         memcpy(view->v + w * r->dof, r->v + k * r->dof, sizeof(double) * r->dof);
+        memcpy(view->bodies + w * r->body_count, r->bodies + k * r->body_count, sizeof(sb_body_state) * r->body_count);
         view->sample_count = ++w;
     }
     return 0;

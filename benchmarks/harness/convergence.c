@@ -1,6 +1,9 @@
 /* A dt sweep on a scene with a reference, and its fitted order. */
 #include "convergence.h"
 
+#include "body_measures.h"
+#include "stepbench/body_reference.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -52,6 +55,25 @@ static double reference_motion(const sb_scene *s, const sb_reference *ref)
     return worst;
 }
 
+/* The same for a body scene: the largest displacement of a point it
+ * follows (centres and axis tips, body_measures.h) from its start. */
+static double body_reference_motion(const sb_scene *s, const sb_body_reference *ref)
+{
+    const size_t dim = (size_t)s->dim, points = sb_scene_point_count(s), n = s->body_count;
+    double *x0 = malloc(sizeof(double) * dim * points), *x = malloc(sizeof(double) * dim * points);
+    double *v = malloc(sizeof(double) * dim * points);
+    sb_body_state *st = malloc(sizeof *st * n);
+    double worst = 0.0;
+    for (int k = 0; x0 && x && v && st && k <= 1000; ++k) {
+        sb_body_reference_eval(ref, s->duration * k / 1000.0, st);
+        sb_body_points(s, st, k == 0 ? x0 : x, v);
+        if (k > 0)
+            worst = fmax(worst, sb_max_particle_error(x, x0, points, s->dim));
+    }
+    free(x0), free(x), free(v), free(st);
+    return worst;
+}
+
 /* Errors this small, relative to the scene, that no longer fit an order:
  * a method at its round-off or under its own error control. */
 #define SETTLED_ERROR 1e-6
@@ -70,11 +92,21 @@ static int sweep(const sb_engine *e, const char *method, const sb_scene *scene, 
     }
     sb_reference ref;
     char why[256];
-    if (sb_reference_detect(scene, &ref, why, sizeof why) == SB_FORM_NONE) {
+    double motion = 0.0;
+    if (scene->body_count > 0) {
+        sb_body_reference body_ref;
+        if (sb_body_reference_detect(scene, scene->duration, &body_ref, why, sizeof why) == SB_BODY_FORM_NONE) {
+            snprintf(err, err_size, "scene %s has no closed-form reference (%s)", scene->name, why);
+            return -1;
+        }
+        motion = body_reference_motion(scene, &body_ref);
+        sb_body_reference_free(&body_ref);
+    } else if (sb_reference_detect(scene, &ref, why, sizeof why) == SB_FORM_NONE) {
         snprintf(err, err_size, "scene %s has no closed-form reference (%s)", scene->name, why);
         return -1;
+    } else {
+        motion = reference_motion(scene, &ref);
     }
-    const double motion = reference_motion(scene, &ref);
     for (size_t k = 0; k < levels; ++k) {
         const double steps = (double)base_steps * ldexp(1.0, (int)k);
         sb_run_config cfg = sb_run_config_default();

@@ -4,6 +4,51 @@
 #include "json_writer.h"
 #include "state_hash.h"
 
+void sb_write_body_states(sb_json *j, const sb_body_state *states, size_t count)
+{
+    sb_json_key(j, "bodies");
+    sb_json_array(j);
+    for (size_t b = 0; b < count; ++b) {
+        const sb_body_state *st = &states[b];
+        const struct { const char *key; const double *a; int n; } parts[] = {
+            {"x", st->x, 3}, {"q", st->q, 4}, {"v", st->v, 3}, {"omega", st->omega, 3}};
+        sb_json_object(j);
+        for (size_t p = 0; p < sizeof parts / sizeof parts[0]; ++p) {
+            sb_json_key(j, parts[p].key);
+            sb_json_array(j);
+            for (int d = 0; d < parts[p].n; ++d)
+                sb_json_number(j, parts[p].a[d]);
+            sb_json_end_array(j);
+        }
+        sb_json_end_object(j);
+    }
+    sb_json_end_array(j);
+}
+
+static void number_or_null(sb_json *j, const char *key, int known, double value)
+{
+    sb_json_key(j, key);
+    if (known)
+        sb_json_number(j, value);
+    else
+        sb_json_null(j);
+}
+
+void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_result *r)
+{
+    sb_json_key(j, "rigid");
+    sb_json_object(j);
+    number_or_null(j, "orientation_error", r->has_reference, r->max_angle);
+    number_or_null(j, "energy_drift", r->has_energy, r->energy_drift);
+    number_or_null(j, "momentum_drift", r->has_momentum, r->momentum_drift);
+    number_or_null(j, "momentum_angle", r->has_momentum, r->momentum_angle);
+    number_or_null(j, "joint_gap", scene->joint_count > 0, r->joint_gap);
+    number_or_null(j, "joint_axis_angle", scene->joint_count > 0, r->joint_axis_angle);
+    number_or_null(j, "first_flip", r->reference_flip >= 0.0 && r->first_flip >= 0.0, r->first_flip);
+    number_or_null(j, "reference_flip", r->reference_flip >= 0.0, r->reference_flip);
+    sb_json_end_object(j);
+}
+
 void sb_write_run_json(FILE *out, const sb_scene *scene, const sb_engine *e, const char *method,
                        const sb_run_result *r)
 {
@@ -77,9 +122,13 @@ void sb_write_run_json(FILE *out, const sb_scene *scene, const sb_engine *e, con
             }
             sb_json_end_array(&j);
         }
+        if (r->body_count > 0)
+            sb_write_body_states(&j, r->bodies + s * r->body_count, r->body_count);
         sb_json_end_object(&j);
     }
     sb_json_end_array(&j);
+    if (r->body_count > 0 && r->status != SB_RUN_SKIPPED && r->status != SB_RUN_FAILED)
+        sb_write_rigid_measures(&j, scene, r);
     if (r->has_reference && r->status != SB_RUN_SKIPPED && r->status != SB_RUN_FAILED) {
         sb_json_key(&j, "error");
         sb_json_object(&j);

@@ -2,7 +2,11 @@
 #define _POSIX_C_SOURCE 200809L
 #include "simulate.h"
 
+#include "body_measures.h"
 #include "plugin_host.h"
+#include "stepbench/body_reference.h"
+#include "stepbench/quaternion.h"
+#include "stepbench/rigid_body.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -118,31 +122,66 @@ double sb_scene_size(const sb_scene *s, const sb_reference *ref, double duration
     return sb_extent_scene_size(&e, s);
 }
 
+/* The extent of x0 + v0 t + g t^2 / 2 over [0, duration]: a parabola per
+ * coordinate, so its ends and its vertex, if inside. */
+static void add_free_flight(sb_extent *e, const double x0[3], const double v0[3], const sb_scene *s, double duration)
+{
+    sb_extent_add(e, x0, 1, s->dim);
+    double at_end[3] = {0, 0, 0};
+    for (int d = 0; d < s->dim; ++d) {
+        const double g = s->gravity[d], v = v0[d];
+        at_end[d] = x0[d] + v * duration + 0.5 * g * duration * duration;
+        const double vertex_t = g != 0.0 ? -v / g : -1.0;
+        if (vertex_t > 0.0 && vertex_t < duration) {
+            double at_vertex[3] = {x0[0], x0[1], x0[2]};
+            at_vertex[d] = x0[d] + v * vertex_t + 0.5 * g * vertex_t * vertex_t;
+            sb_extent_add(e, at_vertex, 1, s->dim);
+        }
+    }
+    sb_extent_add(e, at_end, 1, s->dim);
+}
+
+/* Each body's start as plugin.h's state. */
+static void body_starts(const sb_scene *s, sb_body_state *out)
+{
+    for (size_t i = 0; i < s->body_count; ++i) {
+        const sb_body *b = &s->bodies[i];
+        for (int d = 0; d < 3; ++d) {
+            out[i].x[d] = b->x[d];
+            out[i].v[d] = b->v[d];
+            out[i].omega[d] = b->omega[d];
+        }
+        for (int d = 0; d < 4; ++d)
+            out[i].q[d] = b->q[d];
+    }
+}
+
 double sb_free_flight_size(const sb_scene *s, double duration)
 {
-    /* x0 + v0 t + g t^2 / 2 is a parabola per coordinate: its extent over
-     * [0, duration] is that of its ends and its vertex, if inside. */
     sb_extent e;
     sb_extent_init(&e);
     for (size_t i = 0; i < s->particle_count; ++i) {
         const sb_particle *p = &s->particles[i];
-        sb_extent_add(&e, p->x, 1, s->dim);
         if (p->fixed)
-            continue;
-        double at_end[3] = {0, 0, 0};
-        for (int d = 0; d < s->dim; ++d) {
-            const double g = s->gravity[d], v = p->v[d];
-            at_end[d] = p->x[d] + v * duration + 0.5 * g * duration * duration;
-            const double vertex_t = g != 0.0 ? -v / g : -1.0;
-            if (vertex_t > 0.0 && vertex_t < duration) {
-                double at_vertex[3];
-                memcpy(at_vertex, p->x, sizeof at_vertex);
-                at_vertex[d] = p->x[d] + v * vertex_t + 0.5 * g * vertex_t * vertex_t;
-                sb_extent_add(&e, at_vertex, 1, s->dim);
-            }
-        }
-        sb_extent_add(&e, at_end, 1, s->dim);
+            sb_extent_add(&e, p->x, 1, s->dim);
+        else
+            add_free_flight(&e, p->x, p->v, s, duration);
     }
+    /* a body's points (its centre and axis tips) thrown with their start velocities */
+    const size_t dim = (size_t)s->dim, points = s->body_count * (1 + dim);
+    sb_body_state *st = malloc(sizeof *st * (s->body_count ? s->body_count : 1));
+    double *x = malloc(sizeof(double) * dim * (points ? points : 1)), *v = malloc(sizeof(double) * dim * (points ? points : 1));
+    if (st && x && v) {
+        body_starts(s, st);
+        sb_body_points(s, st, x, v);
+        for (size_t k = 0; k < points; ++k) {
+            double xk[3] = {0, 0, 0}, vk[3] = {0, 0, 0};
+            memcpy(xk, x + k * dim, sizeof(double) * dim);
+            memcpy(vk, v + k * dim, sizeof(double) * dim);
+            add_free_flight(&e, xk, vk, s, duration);
+        }
+    }
+    free(st), free(x), free(v);
     return sb_extent_scene_size(&e, s);
 }
 
@@ -166,40 +205,74 @@ static void missing_capabilities(uint64_t missing, char *out, size_t size)
     }
 }
 
+/* What a run reads: the particles (read_state) and the bodies (read_bodies,
+ * ABI 1.3) turned into the points body_measures.h follows. */
+typedef struct observer {
+    const sb_engine *engine;
+    const sb_scene *scene;
+    sb_body_state *bodies;  /* body_count: the last read-back */
+} observer;
+
+static void read_points(const observer *o, sb_instance *inst, double *x, double *v)
+{
+    const sb_scene *s = o->scene;
+    const size_t particles = s->particle_count * (size_t)s->dim;
+    if (s->particle_count)
+        o->engine->read_state(inst, x, v);
+    if (s->body_count) {
+        o->engine->read_bodies(inst, o->bodies);
+        sb_body_points(s, o->bodies, x + particles, v + particles);
+    }
+}
+
 /* The bound of DESIGN.md §6, one for every run: against the closed form
- * when the scene has one, else against where each particle started. */
+ * when the scene has one, else against where each point started. */
 typedef struct checker {
     const sb_scene *scene;
-    const sb_reference *ref; /* NULL: no closed form, distance from the start */
-    double bound;            /* m */
-    double *xref, *vref;     /* the closed form at t, or the start (x(0)) */
+    const sb_reference *ref;            /* particles' closed form, or NULL */
+    const sb_body_reference *body_ref;  /* bodies' closed form, or NULL */
+    sb_body_state *ref_bodies;          /* body_count: the bodies' closed form at t */
+    double bound;                       /* m */
+    double *xref, *vref;                /* the closed form's points at t, or the start (x(0)) */
 } checker;
 
+/* The closed form's points at t into c->xref, c->vref. */
+static void reference_points(const checker *c, double t)
+{
+    if (c->ref)
+        sb_reference_eval(c->ref, t, c->xref, c->vref);
+    if (c->body_ref) {
+        const size_t particles = c->scene->particle_count * (size_t)c->scene->dim;
+        sb_body_reference_eval(c->body_ref, t, c->ref_bodies);
+        sb_body_points(c->scene, c->ref_bodies, c->xref + particles, c->vref + particles);
+    }
+}
+
 /* 0: fine; 1: non-finite; 2: beyond the bound. *error gets the distance
- * and *particle the particle it is the largest for. */
+ * and *point the point it is the largest for. */
 static int check_state(const checker *c, const double *x, const double *v, size_t dof, double t,
-                       double *error, size_t *particle)
+                       double *error, size_t *point)
 {
     if (!all_finite(x, dof) || !all_finite(v, dof))
         return 1;
-    if (c->ref)
-        sb_reference_eval(c->ref, t, c->xref, c->vref);
-    *error = sb_worst_particle_error(x, c->xref, c->scene->particle_count, c->scene->dim, particle);
+    if (c->ref || c->body_ref)
+        reference_points(c, t);
+    *error = sb_worst_particle_error(x, c->xref, sb_scene_point_count(c->scene), c->scene->dim, point);
     return *error > c->bound ? 2 : 0;
 }
 
 /* Re-runs from the start, checking every step, to find the first step in
  * (0, limit] at which the check fails. Engines are deterministic, so this
  * reproduces the timed run without slowing it. Returns the step, or 0. */
-static int64_t replay_first_failure(const sb_engine *e, const char *method, const sb_scene *scene,
-                                    const sb_run_config *cfg, const checker *c, int64_t limit,
-                                    size_t dof, double *error, size_t *particle)
+static int64_t replay_first_failure(const observer *o, const char *method, const sb_run_config *cfg,
+                                    const checker *c, int64_t limit, size_t dof, double *error, size_t *point)
 {
+    const sb_engine *e = o->engine;
     sb_instance *inst = NULL;
     char err[256];
     double *x = malloc(sizeof(double) * (dof ? dof : 1)), *v = malloc(sizeof(double) * (dof ? dof : 1));
     if (!x || !v ||
-        e->create(scene, method, cfg->options, cfg->option_count, &inst, err, sizeof err) != SB_OK) {
+        e->create(o->scene, method, cfg->options, cfg->option_count, &inst, err, sizeof err) != SB_OK) {
         free(x), free(v);
         return 0;
     }
@@ -207,8 +280,8 @@ static int64_t replay_first_failure(const sb_engine *e, const char *method, cons
     for (int64_t k = 1; k <= limit; ++k) {
         if (e->step(inst, cfg->dt, err, sizeof err) != SB_OK)
             break;
-        e->read_state(inst, x, v);
-        if (check_state(c, x, v, dof, (double)k * cfg->dt, error, particle) != 0) {
+        read_points(o, inst, x, v);
+        if (check_state(c, x, v, dof, (double)k * cfg->dt, error, point) != 0) {
             found = k;
             break;
         }
@@ -216,6 +289,19 @@ static int64_t replay_first_failure(const sb_engine *e, const char *method, cons
     e->destroy(inst);
     free(x), free(v);
     return found;
+}
+
+/* Where a point of a run is: "particle 3", or "body 2's centre" /
+ * "body 2's y axis tip". */
+static void describe_point(const sb_scene *s, size_t point, char *out, size_t size)
+{
+    if (point < s->particle_count) {
+        snprintf(out, size, "particle %zu", point);
+        return;
+    }
+    const size_t per_body = 1 + (size_t)s->dim, k = point - s->particle_count;
+    static const char *const tips[] = {"centre", "x axis tip", "y axis tip", "z axis tip"};
+    snprintf(out, size, "body %zu's %s", k / per_body, tips[k % per_body]);
 }
 
 /* The step of sample i: the configured list, or spread evenly over the run. */
@@ -226,12 +312,20 @@ static int64_t sample_step_of(const sb_run_config *cfg, int64_t i, int64_t sampl
     return (int64_t)llround((double)i * (double)steps / (double)(samples - 1));
 }
 
+double sb_run_sample_energy(const sb_scene *s, const sb_run_result *r, size_t k)
+{
+    const double particles = sb_scene_energy(s, r->x + k * r->dof, r->v + k * r->dof);
+    return s->body_count ? particles + sb_bodies_energy(s, r->bodies + k * s->body_count) : particles;
+}
+
 void sb_run_result_free(sb_run_result *r)
 {
     free(r->t);
     free(r->x);
     free(r->v);
+    free(r->bodies);
     r->t = r->x = r->v = NULL;
+    r->bodies = NULL;
     r->sample_count = 0;
 }
 
@@ -275,7 +369,7 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     r->dt = dt;
     r->duration = duration;
 
-    const size_t dim = (size_t)scene->dim, dof = scene->particle_count * dim;
+    const size_t dim = (size_t)scene->dim, dof = sb_scene_point_count(scene) * dim;
     r->dof = dof;
 
     /* Can this engine and method express the scene? */
@@ -306,12 +400,10 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         return 0;
     }
 
-    if (scene->body_count > 0) {
-        /* Engines step bodies and report them (ABI 1.3 read_bodies); the
-         * samples, references and bounds of rigid bodies come next (issue 23). */
+    if (scene->body_count > 0 && !e->read_bodies) {
         r->status = SB_RUN_SKIPPED;
-        snprintf(r->detail, sizeof r->detail, "the harness does not measure rigid bodies yet: engine %s steps them "
-                 "through the plugin ABI, but no kind samples or judges them", e->name);
+        snprintf(r->detail, sizeof r->detail, "engine %s claims rigid bodies but cannot read them back (no read_bodies)",
+                 e->name);
         return 0;
     }
     const double sample_bytes = (double)samples * (2.0 * (double)dof + 1.0) * 8.0;
@@ -321,30 +413,63 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
                  (long long)samples, scene->particle_count, sample_bytes / 1073741824.0);
         return -1;
     }
-    const size_t nvec = dof ? dof : 1;
+    const size_t nvec = dof ? dof : 1, nbody = scene->body_count ? scene->body_count : 1;
     double *x = malloc(sizeof(double) * nvec), *v = malloc(sizeof(double) * nvec);
     double *xref = malloc(sizeof(double) * nvec), *vref = malloc(sizeof(double) * nvec);
+    sb_body_state *bodies = malloc(sizeof *bodies * nbody), *ref_bodies = malloc(sizeof *ref_bodies * nbody);
     r->t = malloc(sizeof(double) * (size_t)(samples ? samples : 1));
     r->x = malloc(sizeof(double) * nvec * (size_t)(samples ? samples : 1));
     r->v = malloc(sizeof(double) * nvec * (size_t)(samples ? samples : 1));
-    if (!x || !v || !xref || !vref || !r->t || !r->x || !r->v) {
-        free(x), free(v), free(xref), free(vref);
+    r->body_count = scene->body_count;
+    r->bodies = malloc(sizeof(sb_body_state) * nbody * (size_t)(samples ? samples : 1));
+    if (!x || !v || !xref || !vref || !bodies || !ref_bodies || !r->t || !r->x || !r->v || !r->bodies) {
+        free(x), free(v), free(xref), free(vref), free(bodies), free(ref_bodies);
         sb_run_result_free(r);
         snprintf(err, err_size, "out of memory for %zu coordinates", dof);
         return -1;
     }
+    const observer obs = {e, scene, bodies};
 
+    /* The closed form: the bodies' (body_reference.h) in a scene with
+     * bodies, else the particles' (reference.h). */
     sb_reference ref;
-    const int has_ref = sb_reference_detect(scene, &ref, NULL, 0) != SB_FORM_NONE;
+    sb_body_reference body_ref;
+    const int has_body_ref = scene->body_count > 0 &&
+                             sb_body_reference_detect(scene, duration, &body_ref, NULL, 0) != SB_BODY_FORM_NONE;
+    const int has_particle_ref = scene->body_count == 0 && sb_reference_detect(scene, &ref, NULL, 0) != SB_FORM_NONE;
+    const int has_ref = has_body_ref || has_particle_ref;
     r->has_reference = has_ref;
-    snprintf(r->reference, sizeof r->reference, "%s", has_ref ? sb_reference_describe(&ref) : "none");
-    r->scene_size = sb_scene_size(scene, has_ref ? &ref : NULL, duration);
+    snprintf(r->reference, sizeof r->reference, "%s",
+             has_body_ref ? sb_body_reference_describe(&body_ref) : has_particle_ref ? sb_reference_describe(&ref)
+                                                                                      : "none");
+    checker chk = {scene, has_particle_ref ? &ref : NULL, has_body_ref ? &body_ref : NULL, ref_bodies, 0.0, xref, vref};
+    if (has_body_ref) {
+        /* the extent of the closed form's points over the run */
+        sb_extent ext;
+        sb_extent_init(&ext);
+        for (int k = 0; k < 1001; ++k) {
+            reference_points(&chk, duration * (double)k / 1000.0);
+            sb_extent_add(&ext, xref, sb_scene_point_count(scene), scene->dim);
+        }
+        r->scene_size = sb_extent_scene_size(&ext, scene);
+    } else {
+        r->scene_size = sb_scene_size(scene, has_particle_ref ? &ref : NULL, duration);
+    }
     /* Without a closed form the bound is 10 x the free-flight size from the
      * start (xref holds x(0), read below): a particle thrown off to 1e25 m
      * while the rest settle is unstable, not ok. */
     r->bound_size = has_ref ? r->scene_size : sb_free_flight_size(scene, duration);
-    checker chk = {scene, has_ref ? &ref : NULL, SB_UNBOUNDED_FACTOR * r->bound_size, xref, vref};
+    chk.bound = SB_UNBOUNDED_FACTOR * r->bound_size;
     const int track_energy = sb_scene_conserves_energy(scene);
+    /* the flip of body 0 about its intermediate axis, where the closed form has one */
+    int flip_axis = -1;
+    r->first_flip = r->reference_flip = -1.0;
+    if (has_body_ref && body_ref.form == SB_BODY_FORM_TORQUE_FREE && body_ref.rotors[0].kind == 2) {
+        flip_axis = sb_torque_free_flip_axis(&body_ref.rotors[0].tf);
+        r->reference_flip = sb_torque_free_first_flip(&body_ref.rotors[0].tf);
+    }
+    double spin0[3] = {0, 0, 0}, last_flip_w = 0.0, last_flip_t = 0.0;
+    r->has_momentum = scene->body_count > 0 && scene->joint_count == 0;
 
     sb_instance *inst = NULL;
     char eerr[512] = "";
@@ -357,7 +482,9 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         r->status = st == SB_ERR_UNSUPPORTED ? SB_RUN_SKIPPED : SB_RUN_FAILED;
         snprintf(r->detail, sizeof r->detail, "%s%s", st == SB_ERR_UNSUPPORTED ? "" : "create failed: ",
                  eerr[0] ? eerr : "no reason given");
-        free(x), free(v), free(xref), free(vref);
+        free(x), free(v), free(xref), free(vref), free(bodies), free(ref_bodies);
+        if (has_body_ref)
+            sb_body_reference_free(&body_ref);
         return 0;
     }
 
@@ -365,23 +492,36 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     size_t err_count = 0;
     double e0 = 0.0;
     int64_t next_sample = 0; /* index of the next sample */
-    const int64_t interval = cfg->check_interval > 0 ? cfg->check_interval : 256;
+    int64_t interval = cfg->check_interval > 0 ? cfg->check_interval : 256;
+    if (flip_axis >= 0 && interval > 16)
+        interval = 16; /* the flip is read at checkpoints: every 16 steps keeps its interpolation to ~1e-5 s */
     int64_t k = 0;
     for (;;) {
         /* Checkpoint at step k: read, check, sample. */
-        e->read_state(inst, x, v);
+        read_points(&obs, inst, x, v);
         if (k == 0 && !has_ref)
-            memcpy(xref, x, sizeof(double) * dof); /* the start each particle is measured from */
+            memcpy(xref, x, sizeof(double) * dof); /* the start each point is measured from */
         double error = 0.0;
         size_t particle = 0;
         const double t = (double)k * dt;
         const int bad = check_state(&chk, x, v, dof, t, &error, &particle);
-        if (k == 0)
-            e0 = sb_scene_energy(scene, x, v);
+        if (k == 0) {
+            e0 = sb_scene_energy(scene, x, v) + (scene->body_count ? sb_bodies_energy(scene, bodies) : 0.0);
+            if (scene->body_count)
+                sb_bodies_spin(scene, bodies, spin0);
+        }
+        if (flip_axis >= 0 && !bad) {
+            /* the first sign change of w on the flip axis, interpolated between checkpoints */
+            const double w = sb_rigid_from_body_state(&scene->bodies[0], &bodies[0]).state.omega[flip_axis];
+            if (k > 0 && r->first_flip < 0.0 && last_flip_w > 0.0 && w <= 0.0)
+                r->first_flip = last_flip_t + (t - last_flip_t) * last_flip_w / (last_flip_w - w);
+            last_flip_w = w;
+            last_flip_t = t;
+        }
         if (bad) {
             double xe = 0.0;
             size_t xp = 0;
-            const int64_t first = replay_first_failure(e, method, scene, cfg, &chk, k, dof, &xe, &xp);
+            const int64_t first = replay_first_failure(&obs, method, cfg, &chk, k, dof, &xe, &xp);
             const int64_t at = first ? first : k;
             if (first)
                 error = xe, particle = xp;
@@ -390,17 +530,21 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
                 snprintf(r->detail, sizeof r->detail, "state became non-finite at step %lld (t = %.9g s)",
                          (long long)at, (double)at * dt);
             } else if (has_ref) {
+                char where[64];
+                describe_point(scene, particle, where, sizeof where);
                 r->status = SB_RUN_UNSTABLE;
                 snprintf(r->detail, sizeof r->detail,
-                         "position error %.3g m of particle %zu exceeds %g x the scene size (%.3g m) at step %lld "
+                         "position error %.3g m of %s exceeds %g x the scene size (%.3g m) at step %lld "
                          "(t = %.9g s)",
-                         error, particle, SB_UNBOUNDED_FACTOR, r->bound_size, (long long)at, (double)at * dt);
+                         error, where, SB_UNBOUNDED_FACTOR, r->bound_size, (long long)at, (double)at * dt);
             } else {
+                char where[64];
+                describe_point(scene, particle, where, sizeof where);
                 r->status = SB_RUN_UNSTABLE;
                 snprintf(r->detail, sizeof r->detail,
-                         "particle %zu is %.3g m from its start, beyond %g x the scene's free-flight size "
+                         "%s is %.3g m from its start, beyond %g x the scene's free-flight size "
                          "(%.3g m), at step %lld (t = %.9g s)",
-                         particle, error, SB_UNBOUNDED_FACTOR, r->bound_size, (long long)at, (double)at * dt);
+                         where, error, SB_UNBOUNDED_FACTOR, r->bound_size, (long long)at, (double)at * dt);
             }
             r->steps_taken = at;
             break;
@@ -412,19 +556,39 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
             r->t[s] = t;
             memcpy(r->x + s * dof, x, sizeof(double) * dof);
             memcpy(r->v + s * dof, v, sizeof(double) * dof);
+            memcpy(r->bodies + s * scene->body_count, bodies, sizeof(sb_body_state) * scene->body_count);
             next_sample++;
         }
         if (has_ref && (is_sample || k == steps)) {
             r->max_pos = error > r->max_pos ? error : r->max_pos;
-            sb_reference_eval(&ref, t, xref, vref);
+            reference_points(&chk, t);
             for (size_t i = 0; i < dof; ++i)
                 err_sum2 += (x[i] - xref[i]) * (x[i] - xref[i]);
-            err_count += scene->particle_count;
+            err_count += sb_scene_point_count(scene);
+            for (size_t b = 0; b < (has_body_ref ? scene->body_count : 0); ++b) {
+                const double angle = sb_quat_angle_between(bodies[b].q, ref_bodies[b].q);
+                r->max_angle = angle > r->max_angle ? angle : r->max_angle;
+            }
         }
         if (track_energy && (is_sample || k == steps) && e0 != 0.0) {
-            const double drift = fabs(sb_scene_energy(scene, x, v) - e0) / fabs(e0);
+            const double energy = sb_scene_energy(scene, x, v) + (scene->body_count ? sb_bodies_energy(scene, bodies) : 0.0);
+            const double drift = fabs(energy - e0) / fabs(e0);
             r->energy_drift = drift > r->energy_drift ? drift : r->energy_drift;
             r->has_energy = 1;
+        }
+        if (scene->body_count && (is_sample || k == steps)) {
+            const sb_joint_drift jd = sb_bodies_joint_drift(scene, bodies);
+            r->joint_gap = jd.anchor_gap > r->joint_gap ? jd.anchor_gap : r->joint_gap;
+            r->joint_axis_angle = jd.axis_angle > r->joint_axis_angle ? jd.axis_angle : r->joint_axis_angle;
+            if (r->has_momentum) {
+                double spin[3];
+                sb_bodies_spin(scene, bodies, spin);
+                const double n0 = sqrt(spin0[0] * spin0[0] + spin0[1] * spin0[1] + spin0[2] * spin0[2]);
+                const double n = sqrt(spin[0] * spin[0] + spin[1] * spin[1] + spin[2] * spin[2]);
+                const double drift = n0 > 0.0 ? fabs(n / n0 - 1.0) : n, turn = n0 > 0.0 ? sb_vector_angle(spin0, spin) : 0.0;
+                r->momentum_drift = drift > r->momentum_drift ? drift : r->momentum_drift;
+                r->momentum_angle = turn > r->momentum_angle ? turn : r->momentum_angle;
+            }
         }
         if (k == steps) {
             r->steps_taken = steps;
@@ -458,6 +622,8 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
             r->counter_count = 16;
     }
     e->destroy(inst);
-    free(x), free(v), free(xref), free(vref);
+    free(x), free(v), free(xref), free(vref), free(bodies), free(ref_bodies);
+    if (has_body_ref)
+        sb_body_reference_free(&body_ref);
     return 0;
 }

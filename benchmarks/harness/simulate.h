@@ -67,6 +67,18 @@ typedef struct sb_run_result {
     double max_pos, rms_pos;   ///< m, over samples (and the final state)
     int has_energy;
     double energy_drift;       ///< max |E - E0| / |E0| over samples
+    /* rigid bodies (a scene with bodies; the points above are their
+     * centres and axis tips, body_measures.h) */
+    size_t body_count;
+    sb_body_state *bodies;     ///< sample_count * body_count, as read back
+    double max_angle;          ///< rad: the largest orientation error against the closed form (has_reference)
+    double joint_gap;          ///< m: the largest anchor separation of a joint over the samples
+    double joint_axis_angle;   ///< rad: the largest hinge-axis misalignment over the samples
+    int has_momentum;          ///< free bodies: their spin angular momentum is conserved
+    double momentum_drift;     ///< max ||L|/|L0| - 1| over samples
+    double momentum_angle;     ///< rad: the largest turn of L from L0
+    double first_flip;         ///< s: body 0's first flip about its intermediate axis (interpolated); < 0 none
+    double reference_flip;     ///< s: the closed form's; < 0 when it has none
     /* counters the engine reports */
     size_t counter_count;
     sb_counter counters[16];
@@ -79,6 +91,9 @@ int sb_simulate(const sb_engine *engine, const char *method, const sb_scene *sce
                 const sb_run_config *config, sb_run_result *result, char *err, size_t err_size);
 
 void sb_run_result_free(sb_run_result *result);
+
+/// The total energy of sample k: the particles' (reference.h) and the bodies' (body_measures.h).
+double sb_run_sample_energy(const sb_scene *scene, const sb_run_result *result, size_t k);
 
 /// The larger of the reference trajectory's extent over [0, duration] and
 /// the longest spring rest length (at least 1e-3 m, so a resting scene

@@ -32,6 +32,21 @@ static void kinds_taking(int options, char *out, size_t size)
     }
 }
 
+/* Whether `m` steps what a scene holds (content 1: rigid bodies, 0:
+ * particles, -1: unknown, anything goes). A method claiming rigid bodies
+ * and none of the particle features (springs, pinned particles, drag,
+ * colliders, sphere contacts) steps bodies only; a method without
+ * rigid_bodies steps particles only. */
+static int method_steps_content(const sb_method *m, int content)
+{
+    const uint64_t particle_features = SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED |
+                                       SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER |
+                                       SB_CAP_SPHERE_CONTACTS;
+    const int bodies = (m->capabilities & SB_CAP_RIGID_BODIES) != 0;
+    const int particles = !bodies || (m->capabilities & particle_features) != 0;
+    return content < 0 || (content ? bodies : particles);
+}
+
 static int push_case(sb_suite *s, size_t *cap, const sb_case *k)
 {
     for (size_t i = 0; i < s->count; ++i)
@@ -315,6 +330,17 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                 return sb_json_fail(c, pi, "no scene \"%s\" (looked for %s)", name, k.scene);
             fclose(f);
         }
+        /* ["*"] takes the methods that step what the scene holds: rigid
+         * bodies, or particles (method_steps_content) */
+        int scene_content = -1; /* -1 unknown (the worker reports a scene that does not load), 0 particles, 1 bodies */
+        if (!kind->sphere_sets) {
+            sb_scene sc;
+            char ignored[256];
+            if (sb_scene_load(k.scene, &sc, ignored, sizeof ignored) == 0) {
+                scene_content = sc.body_count > 0;
+                sb_scene_free(&sc);
+            }
+        }
         const char *engine;
         json_t *methods;
         json_object_foreach(engines, engine, methods) {
@@ -351,13 +377,27 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
                 if (!json_is_string(jm))
                     return sb_json_fail(c, pmi, "expected a method name, got %s", sb_json_type_name(jm));
                 const char *want = json_string_value(jm);
+                const int every = strcmp(want, "*") == 0;
                 int found = 0;
+                uint32_t left_out = 0;
                 for (uint32_t m = 0; m < count; ++m) {
-                    if (strcmp(want, "*") != 0 && strcmp(want, list[m].name) != 0)
+                    if (!every && strcmp(want, list[m].name) != 0)
                         continue;
+                    if (every && !method_steps_content(&list[m], scene_content)) {
+                        ++left_out;
+                        continue;
+                    }
                     found = 1;
                     snprintf(k.engine, sizeof k.engine, "%s", engine);
                     snprintf(k.method, sizeof k.method, "%s", list[m].name);
+                    if (push_sweep(c, pmi, host, s, cap, &k, dts, dt_count))
+                        return -1;
+                }
+                if (!found && left_out > 0) {
+                    /* no method steps this content: one case, skipped with the reason */
+                    found = 1;
+                    snprintf(k.engine, sizeof k.engine, "%s", engine);
+                    snprintf(k.method, sizeof k.method, "%s", list[0].name);
                     if (push_sweep(c, pmi, host, s, cap, &k, dts, dt_count))
                         return -1;
                 }

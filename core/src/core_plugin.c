@@ -191,6 +191,10 @@ static sb_status core_create(const sb_scene *scene, const char *method, const sb
     if (scene->struct_size >= sizeof(sb_scene) && scene->body_count > 0)
         return create_rigid(scene, method, option_count, out, err, err_size);
     const sb_stepper_info *stepper = sb_stepper_find(method);
+    if (!stepper && sb_rigid_stepper_find(method)) {
+        snprintf(err, err_size, "method %s steps rigid bodies only: the scene has none", method);
+        return SB_ERR_UNSUPPORTED;
+    }
     if (!stepper) {
         snprintf(err, err_size, "engine core has no method \"%s\"", method);
         return SB_ERR_INVALID;
@@ -472,6 +476,15 @@ SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint3
         const uint64_t rigid = sb_rigid_stepper_find(s->name) ? SB_CAP_RIGID_BODIES : 0;
         core_methods[i] = (sb_method){s->name, s->description, s->order, CORE_CAPS | rigid};
     }
-    core_engine.method_count = (uint32_t)count;
+    /* the rigid-body steppers with no particle version (the implicit
+     * gyroscopic step) step bodies only */
+    size_t total = count;
+    for (size_t i = 0; i < sb_rigid_stepper_count() && total < MAX_METHODS; ++i) {
+        const sb_rigid_stepper_info *r = sb_rigid_stepper_at(i);
+        if (!sb_stepper_find(r->name))
+            core_methods[total++] = (sb_method){r->name, r->description, r->order,
+                                                SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_RIGID_BODIES};
+    }
+    core_engine.method_count = (uint32_t)total;
     return &core_engine;
 }

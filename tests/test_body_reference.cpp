@@ -1,0 +1,151 @@
+// The rigid-body scenes' closed forms (body_reference.h) checked against
+// what defines them: the symmetric top's orientation written out, Euler's
+// and Newton's laws by finite differences, the invariants, the joints.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+extern "C" {
+#include "body_measures.h"
+#include "stepbench/body_reference.h"
+#include "stepbench/quaternion.h"
+#include "stepbench/rigid_body.h"
+}
+
+#include "support.h"
+
+namespace {
+
+struct Reference {
+    sb_body_reference r{};
+    char why[160] = "";
+    Reference(const sb_scene &s) { sb_body_reference_detect(&s, s.duration, &r, why, sizeof why); }
+    ~Reference() { sb_body_reference_free(&r); }
+    sb_body_state at(double t, size_t i = 0) const
+    {
+        std::vector<sb_body_state> out(r.scene->body_count);
+        sb_body_reference_eval(&r, t, out.data());
+        return out[i];
+    }
+};
+
+double norm(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+}  // namespace
+
+TEST(BodyReference, TheSymmetricTopsOrientationIsItsClosedForm)
+{
+    // symmetric_top_free: I = (2, 2, 3), w0 = (1, 0, 5) in the body. Written
+    // out: q(t) = R_L(|L| t / I1) q0 R_e3(-Omega t), Omega = (I3 - I1) w3 / I1
+    // (the body turns about the fixed L at |L|/I1 while the body-frame w
+    // precesses at Omega about e3). The Magnus table must agree to 1e-11 rad
+    // over 10 s (its 1e4 steps of 1e-3 s are exact turns here, w's length
+    // being constant: the error is their rounding, measured 1.0e-12 at 10 s).
+    sbtest::Scene s("symmetric_top_free");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_TORQUE_FREE) << ref.why;
+    const double I1 = 2, I3 = 3, w1 = 1, w3 = 5, Omega = (I3 - I1) * w3 / I1;
+    const double L_body[3] = {I1 * w1, 0, I3 * w3}, L = norm(L_body);
+    const double l[3] = {L_body[0] / L, L_body[1] / L, L_body[2] / L};  // q0 = identity: world = body at t = 0
+    for (double t : {0.0, 0.37, 2.5, 9.999}) {
+        const double a = L * t / I1, b = -Omega * t;
+        const double about_L[4] = {std::cos(a / 2), std::sin(a / 2) * l[0], std::sin(a / 2) * l[1], std::sin(a / 2) * l[2]};
+        const double about_e3[4] = {std::cos(b / 2), 0, 0, std::sin(b / 2)};
+        double q[4];
+        sb_quat_mul(about_L, about_e3, q);
+        const sb_body_state st = ref.at(t);
+        EXPECT_LT(sb_quat_angle_between(q, st.q), 1e-11) << "t = " << t;
+    }
+}
+
+TEST(BodyReference, TheTumblingBoxKeepsItsInvariantsAndSolvesEulersEquations)
+{
+    // tumbling_box: E and world L constant to rounding (the Magnus steps are
+    // exact rotations; measured 1e-15); and dq/dt by central differences of
+    // the table equals q (0, w) / 2 with the closed form's w (to the
+    // difference's h^2 error, ~1e-9 at h = 1e-4).
+    sbtest::Scene s("tumbling_box");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_TORQUE_FREE) << ref.why;
+    const sb_body_state st0 = ref.at(0);
+    double L0[3];
+    sb_bodies_angular_momentum(&s.s, &st0, L0);
+    const double E0 = sb_bodies_energy(&s.s, &st0);
+    for (double t : {1.0, 5.789, 9.5}) {
+        const sb_body_state st = ref.at(t);
+        double L[3];
+        sb_bodies_angular_momentum(&s.s, &st, L);
+        EXPECT_NEAR(sb_bodies_energy(&s.s, &st) / E0, 1.0, 1e-13);
+        EXPECT_LT(sb_vector_angle(L, L0), 1e-12) << "t = " << t;
+        const double h = 1e-4;
+        const sb_body_state a = ref.at(t - h), b = ref.at(t + h);
+        const sb_rigid_body rb = sb_rigid_from_body_state(&s.s.bodies[0], &st);
+        const double w[4] = {0, rb.state.omega[0], rb.state.omega[1], rb.state.omega[2]};
+        double dq[4];
+        sb_quat_mul(rb.state.q, w, dq);
+        for (int d = 0; d < 4; ++d)
+            EXPECT_NEAR((b.q[d] - a.q[d]) / (2 * h), 0.5 * dq[d], 1e-8) << "t = " << t << ", q[" << d << "]";
+    }
+}
+
+TEST(BodyReference, TheLargePendulumSwingsToItsMirrorAndKeepsItsEnergyAndJoint)
+{
+    // pendulum_large: released at 170 degrees, it is at -170 degrees half a
+    // period later (period 4K(k)/w0), at rest there; E constant; the hinge
+    // holds exactly (the closed form turns about the anchor).
+    sbtest::Scene s("pendulum_large");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_PENDULUM) << ref.why;
+    // m g d / I_pivot = 9.81 * 0.5 / (1/12 + 1/4), to the 16 digits the scene's positions are written with
+    EXPECT_NEAR(ref.r.w0 * ref.r.w0, 14.715, 1e-11);
+    const double half = 2 * ref.r.quarter / ref.r.w0;
+    const sb_body_state mirror = ref.at(half), st0 = ref.at(0);
+    EXPECT_NEAR(mirror.x[0], -s.s.bodies[0].x[0], 1e-12);
+    EXPECT_NEAR(mirror.x[1], s.s.bodies[0].x[1], 1e-12);
+    EXPECT_LT(norm(mirror.omega), 1e-10);
+    const double E0 = sb_bodies_energy(&s.s, &st0);
+    for (double t : {0.3, 1.7, half, 7.0}) {
+        const sb_body_state st = ref.at(t);
+        EXPECT_NEAR(sb_bodies_energy(&s.s, &st) - E0, 0.0, 1e-12) << "t = " << t;
+        sb_joint_drift d = sb_bodies_joint_drift(&s.s, &st);
+        EXPECT_LT(d.anchor_gap, 1e-14);
+        EXPECT_LT(d.axis_angle, 1e-14);
+    }
+}
+
+TEST(BodyReference, TheSteadyTopObeysTheTorqueOfGravity)
+{
+    // heavy_top: dL/dt about the pivot (central differences, h = 1e-5:
+    // error ~h^2 |L'''| ~ 1e-9) equals r x m g; E constant; the ball joint holds.
+    sbtest::Scene s("heavy_top");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_STEADY_TOP) << ref.why;
+    const sb_body_state st0 = ref.at(0);
+    const double E0 = sb_bodies_energy(&s.s, &st0);
+    for (double t : {0.0, 0.4, 3.3}) {
+        const double h = 1e-5;
+        const sb_body_state st = ref.at(t), a = ref.at(t - h > 0 ? t - h : 0), b = ref.at(t + h);
+        const double span = (t - h > 0 ? 2 * h : h);
+        double La[3], Lb[3];
+        sb_bodies_angular_momentum(&s.s, &a, La);
+        sb_bodies_angular_momentum(&s.s, &b, Lb);
+        const double m = s.s.bodies[0].mass, *g = s.s.gravity, *x = st.x;
+        const double torque[3] = {m * (x[1] * g[2] - x[2] * g[1]), m * (x[2] * g[0] - x[0] * g[2]),
+                                  m * (x[0] * g[1] - x[1] * g[0])};
+        for (int d = 0; d < 3; ++d)
+            EXPECT_NEAR((Lb[d] - La[d]) / span, torque[d], t > 0 ? 1e-6 : 1e-3) << "t = " << t << ", axis " << d;
+        EXPECT_NEAR(sb_bodies_energy(&s.s, &st) / E0, 1.0, 1e-12);
+        EXPECT_LT(sb_bodies_joint_drift(&s.s, &st).anchor_gap, 1e-14);
+    }
+}
+
+TEST(BodyReference, ScenesWithoutAClosedFormSayWhy)
+{
+    for (const char *name : {"double_pendulum", "hinge_chain"}) {
+        sbtest::Scene s(name);
+        Reference ref(s.s);
+        EXPECT_EQ(ref.r.form, SB_BODY_FORM_NONE) << name;
+        EXPECT_STREQ(ref.why, "jointed bodies other than one body on one hinge to the world") << name;
+    }
+}
