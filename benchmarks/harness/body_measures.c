@@ -34,6 +34,26 @@ double sb_bodies_energy(const sb_scene *s, const sb_body_state *states)
     return e;
 }
 
+double sb_bodies_energy_scale(const sb_scene *s, const sb_body_state *states)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    double kinetic = 0.0, mass = 0.0;
+    for (size_t i = 0; i < s->body_count; ++i) {
+        const sb_rigid_body r = sb_rigid_from_body_state(&s->bodies[i], &states[i]);
+        kinetic += sb_rigid_kinetic_energy(&r);
+        mass += r.mass;
+        for (int d = 0; d < 3; ++d)
+            lo[d] = fmin(lo[d], r.state.x[d]), hi[d] = fmax(hi[d], r.state.x[d]);
+    }
+    for (size_t j = 0; j < s->joint_count; ++j)
+        for (int d = 0; d < 3; ++d)
+            lo[d] = fmin(lo[d], s->joints[j].anchor[d]), hi[d] = fmax(hi[d], s->joints[j].anchor[d]);
+    double diagonal = 0.0;
+    for (int d = 0; d < 3; ++d)
+        diagonal += hi[d] > lo[d] ? (hi[d] - lo[d]) * (hi[d] - lo[d]) : 0.0;
+    return kinetic + mass * sqrt(dot3(s->gravity, s->gravity)) * sqrt(diagonal);
+}
+
 void sb_bodies_angular_momentum(const sb_scene *s, const sb_body_state *states, double L[3])
 {
     L[0] = L[1] = L[2] = 0.0;

@@ -10,6 +10,14 @@
  * the scene's uniform gravity, -m g . x (J). Conserved without damping. */
 double sb_bodies_energy(const sb_scene *scene, const sb_body_state *states);
 
+/* The energy a body scene's drift is measured against: the start's kinetic
+ * energy and gravity's work over the scene's reach, sum m |g| D with D the
+ * diagonal of the box of the start's centres of mass and joint anchors
+ * (J, > 0 unless nothing moves). For a free body without gravity it is E0,
+ * so the drift is the energy's relative change; for a chain released at
+ * rest (E0 = 0) it is about the energy the fall can exchange. */
+double sb_bodies_energy_scale(const sb_scene *scene, const sb_body_state *states);
+
 /* Angular momentum about the world origin, sum of x x m v + q (I w) q^-1
  * (kg m^2/s). Conserved when no torque about the origin acts: free bodies;
  * a top on a ball joint at the origin keeps its component along gravity. */

@@ -57,6 +57,7 @@ typedef struct accuracy_state {
     int failed;          /* a run could not be made: err says why */
     char err[1024];
     sb_run_result r;     /* the warm-up's: status and errors of the record */
+    sb_body_truth truth; /* a body scene's closed form, made once for every repeat */
     int inner;           /* runs per repeat */
     sb_case_times walls; /* the stepping loop's time of one run, per repeat */
 } accuracy_state;
@@ -68,6 +69,7 @@ static int simulate_once(accuracy_state *a, sb_run_result *r)
     cfg.samples = 0;
     cfg.options = a->options;
     cfg.option_count = a->option_count;
+    cfg.body_truth = a->s->body_count ? &a->truth : NULL;
     return sb_simulate(a->e, a->c->method, a->s, &cfg, r, a->err, sizeof a->err);
 }
 
@@ -81,6 +83,8 @@ static void *accuracy_begin(const sb_case_context *cx)
     a->s = cx->scene;
     a->option_count = sb_case_options(cx->c, a->options);
     a->dt = sb_case_whole_step(cx->scene->duration, cx->c->dt);
+    if (cx->scene->body_count)
+        sb_body_truth_prepare(cx->scene, cx->scene->duration, &a->truth);
     if (sb_case_times_init(&a->walls, cx->c->repeats) != 0) {
         a->failed = 1;
         snprintf(a->err, sizeof a->err, "out of memory for %d repeats", cx->c->repeats);
@@ -186,6 +190,7 @@ static void accuracy_end(void *state, const sb_case_context *cx)
             write_energy_series(j, e, c->method, a->options, a->option_count, s, dt);
     }
     if (a) {
+        sb_body_truth_free(&a->truth);
         sb_run_result_free(&a->r);
         sb_case_times_free(&a->walls);
         free(a);

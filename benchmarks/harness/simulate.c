@@ -185,6 +185,39 @@ double sb_free_flight_size(const sb_scene *s, double duration)
     return sb_extent_scene_size(&e, s);
 }
 
+void sb_body_truth_prepare(const sb_scene *s, double duration, sb_body_truth *truth)
+{
+    memset(truth, 0, sizeof *truth);
+    if (sb_body_reference_detect(s, duration, &truth->ref, NULL, 0) == SB_BODY_FORM_NONE)
+        return;
+    /* the extent of the closed form's points over the run, 1001 times */
+    const size_t dim = (size_t)s->dim, points = sb_scene_point_count(s);
+    double *x = malloc(sizeof(double) * dim * points), *v = malloc(sizeof(double) * dim * points);
+    sb_body_state *st = malloc(sizeof *st * s->body_count);
+    if (!x || !v || !st) {
+        free(x), free(v), free(st);
+        sb_body_reference_free(&truth->ref);
+        return;
+    }
+    sb_extent e;
+    sb_extent_init(&e);
+    for (int k = 0; k < 1001; ++k) {
+        sb_body_reference_eval(&truth->ref, duration * (double)k / 1000.0, st);
+        sb_body_points(s, st, x + s->particle_count * dim, v + s->particle_count * dim);
+        sb_extent_add(&e, x, points, s->dim);
+    }
+    free(x), free(v), free(st);
+    truth->scene_size = sb_extent_scene_size(&e, s);
+    truth->has = 1;
+}
+
+void sb_body_truth_free(sb_body_truth *truth)
+{
+    if (truth->has)
+        sb_body_reference_free(&truth->ref);
+    truth->has = 0;
+}
+
 static int all_finite(const double *a, size_t n)
 {
     for (size_t i = 0; i < n; ++i)
@@ -234,6 +267,10 @@ typedef struct checker {
     sb_body_state *ref_bodies;          /* body_count: the bodies' closed form at t */
     double bound;                       /* m */
     double *xref, *vref;                /* the closed form's points at t, or the start (x(0)) */
+    /* bodies: a rotation that runs away keeps its axis tips within 2 m
+     * (q stays unit), so the bound on them is the energy's growth */
+    const sb_body_state *bodies;        /* the observer's last read-back */
+    double energy0, energy_bound;       /* J; energy_bound 0: not checked */
 } checker;
 
 /* The closed form's points at t into c->xref, c->vref. */
@@ -248,8 +285,9 @@ static void reference_points(const checker *c, double t)
     }
 }
 
-/* 0: fine; 1: non-finite; 2: beyond the bound. *error gets the distance
- * and *point the point it is the largest for. */
+/* 0: fine; 1: non-finite; 2: beyond the bound; 3: the bodies' energy grew
+ * beyond its bound. *error gets the distance (3: the energy) and *point
+ * the point it is the largest for. */
 static int check_state(const checker *c, const double *x, const double *v, size_t dof, double t,
                        double *error, size_t *point)
 {
@@ -258,7 +296,16 @@ static int check_state(const checker *c, const double *x, const double *v, size_
     if (c->ref || c->body_ref)
         reference_points(c, t);
     *error = sb_worst_particle_error(x, c->xref, sb_scene_point_count(c->scene), c->scene->dim, point);
-    return *error > c->bound ? 2 : 0;
+    if (*error > c->bound)
+        return 2;
+    if (c->energy_bound > 0.0) {
+        const double energy = sb_bodies_energy(c->scene, c->bodies);
+        if (!(energy - c->energy0 <= c->energy_bound)) {
+            *error = energy;
+            return 3;
+        }
+    }
+    return 0;
 }
 
 /* Re-runs from the start, checking every step, to find the first step in
@@ -433,25 +480,23 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     /* The closed form: the bodies' (body_reference.h) in a scene with
      * bodies, else the particles' (reference.h). */
     sb_reference ref;
-    sb_body_reference body_ref;
-    const int has_body_ref = scene->body_count > 0 &&
-                             sb_body_reference_detect(scene, duration, &body_ref, NULL, 0) != SB_BODY_FORM_NONE;
+    sb_body_truth own_truth = {0};
+    const sb_body_truth *truth = cfg->body_truth;
+    if (scene->body_count > 0 && !truth) {
+        sb_body_truth_prepare(scene, duration, &own_truth);
+        truth = &own_truth;
+    }
+    const int has_body_ref = truth && truth->has;
+    const sb_body_reference *body_ref = has_body_ref ? &truth->ref : NULL;
     const int has_particle_ref = scene->body_count == 0 && sb_reference_detect(scene, &ref, NULL, 0) != SB_FORM_NONE;
     const int has_ref = has_body_ref || has_particle_ref;
     r->has_reference = has_ref;
     snprintf(r->reference, sizeof r->reference, "%s",
-             has_body_ref ? sb_body_reference_describe(&body_ref) : has_particle_ref ? sb_reference_describe(&ref)
+             has_body_ref ? sb_body_reference_describe(body_ref) : has_particle_ref ? sb_reference_describe(&ref)
                                                                                       : "none");
-    checker chk = {scene, has_particle_ref ? &ref : NULL, has_body_ref ? &body_ref : NULL, ref_bodies, 0.0, xref, vref};
+    checker chk = {scene, has_particle_ref ? &ref : NULL, body_ref, ref_bodies, 0.0, xref, vref, NULL, 0.0, 0.0};
     if (has_body_ref) {
-        /* the extent of the closed form's points over the run */
-        sb_extent ext;
-        sb_extent_init(&ext);
-        for (int k = 0; k < 1001; ++k) {
-            reference_points(&chk, duration * (double)k / 1000.0);
-            sb_extent_add(&ext, xref, sb_scene_point_count(scene), scene->dim);
-        }
-        r->scene_size = sb_extent_scene_size(&ext, scene);
+        r->scene_size = truth->scene_size;
     } else {
         r->scene_size = sb_scene_size(scene, has_particle_ref ? &ref : NULL, duration);
     }
@@ -460,13 +505,20 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
      * while the rest settle is unstable, not ok. */
     r->bound_size = has_ref ? r->scene_size : sb_free_flight_size(scene, duration);
     chk.bound = SB_UNBOUNDED_FACTOR * r->bound_size;
+    if (scene->body_count > 0) {
+        body_starts(scene, ref_bodies);
+        chk.bodies = bodies;
+        chk.energy0 = sb_bodies_energy(scene, ref_bodies);
+        r->energy_scale = sb_bodies_energy_scale(scene, ref_bodies);
+        chk.energy_bound = SB_UNBOUNDED_FACTOR * r->energy_scale;
+    }
     const int track_energy = sb_scene_conserves_energy(scene);
     /* the flip of body 0 about its intermediate axis, where the closed form has one */
     int flip_axis = -1;
     r->first_flip = r->reference_flip = -1.0;
-    if (has_body_ref && body_ref.form == SB_BODY_FORM_TORQUE_FREE && body_ref.rotors[0].kind == 2) {
-        flip_axis = sb_torque_free_flip_axis(&body_ref.rotors[0].tf);
-        r->reference_flip = sb_torque_free_first_flip(&body_ref.rotors[0].tf);
+    if (has_body_ref && body_ref->form == SB_BODY_FORM_TORQUE_FREE && body_ref->rotors[0].kind == 2) {
+        flip_axis = sb_torque_free_flip_axis(&body_ref->rotors[0].tf);
+        r->reference_flip = sb_torque_free_first_flip(&body_ref->rotors[0].tf);
     }
     double spin0[3] = {0, 0, 0}, last_flip_w = 0.0, last_flip_t = 0.0;
     r->has_momentum = scene->body_count > 0 && scene->joint_count == 0;
@@ -483,8 +535,7 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         snprintf(r->detail, sizeof r->detail, "%s%s", st == SB_ERR_UNSUPPORTED ? "" : "create failed: ",
                  eerr[0] ? eerr : "no reason given");
         free(x), free(v), free(xref), free(vref), free(bodies), free(ref_bodies);
-        if (has_body_ref)
-            sb_body_reference_free(&body_ref);
+        sb_body_truth_free(&own_truth);
         return 0;
     }
 
@@ -525,7 +576,13 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
             const int64_t at = first ? first : k;
             if (first)
                 error = xe, particle = xp;
-            if (bad == 1) {
+            if (bad == 3) {
+                r->status = SB_RUN_UNSTABLE;
+                snprintf(r->detail, sizeof r->detail,
+                         "the bodies' energy grew from %.6g J to %.3g J, beyond %g x the scene's energy scale "
+                         "(%.3g J), at step %lld (t = %.9g s)",
+                         chk.energy0, error, SB_UNBOUNDED_FACTOR, r->energy_scale, (long long)at, (double)at * dt);
+            } else if (bad == 1) {
                 r->status = SB_RUN_DIVERGED;
                 snprintf(r->detail, sizeof r->detail, "state became non-finite at step %lld (t = %.9g s)",
                          (long long)at, (double)at * dt);
@@ -570,9 +627,9 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
                 r->max_angle = angle > r->max_angle ? angle : r->max_angle;
             }
         }
-        if (track_energy && (is_sample || k == steps) && e0 != 0.0) {
+        if (track_energy && (is_sample || k == steps) && (scene->body_count ? r->energy_scale > 0.0 : e0 != 0.0)) {
             const double energy = sb_scene_energy(scene, x, v) + (scene->body_count ? sb_bodies_energy(scene, bodies) : 0.0);
-            const double drift = fabs(energy - e0) / fabs(e0);
+            const double drift = fabs(energy - e0) / (scene->body_count ? r->energy_scale : fabs(e0));
             r->energy_drift = drift > r->energy_drift ? drift : r->energy_drift;
             r->has_energy = 1;
         }
@@ -623,7 +680,6 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
     }
     e->destroy(inst);
     free(x), free(v), free(xref), free(vref), free(bodies), free(ref_bodies);
-    if (has_body_ref)
-        sb_body_reference_free(&body_ref);
+    sb_body_truth_free(&own_truth);
     return 0;
 }

@@ -7,7 +7,8 @@
  * when the position error breaks the stability criterion of DESIGN.md §6
  * ("unstable": error above 10 x the scene size; for a scene without a
  * closed form, a particle farther than 10 x the scene's free-flight size
- * from where it started); a deterministic replay then finds the exact first
+ * from where it started; for rigid bodies also an energy grown by more than
+ * 10 x the scene's energy scale); a deterministic replay then finds the exact first
  * step and the particle, so the timed loop never pays for per-step checks.
  */
 #ifndef STEPBENCH_SIMULATE_H
@@ -16,12 +17,27 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "stepbench/body_reference.h"
 #include "stepbench/plugin.h"
 #include "stepbench/reference.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/// A body scene's closed form and its size, made once for many runs of
+/// one duration (a timed case repeats its run thousands of times; building
+/// the orientation table each time would cost more than the run).
+typedef struct sb_body_truth {
+    int has;                  ///< the scene has a closed form
+    sb_body_reference ref;
+    double scene_size;        ///< m: the extent of the closed form's points over the run
+} sb_body_truth;
+
+/// Prepares `truth` for runs of `duration` s (0 when it has no closed form:
+/// has = 0). Free it with sb_body_truth_free.
+void sb_body_truth_prepare(const sb_scene *scene, double duration, sb_body_truth *truth);
+void sb_body_truth_free(sb_body_truth *truth);
 
 typedef struct sb_run_config {
     double dt;                 ///< step, s, > 0
@@ -34,6 +50,9 @@ typedef struct sb_run_config {
      * when set they replace the uniform `samples`. */
     const int64_t *sample_steps;
     size_t sample_step_count;
+    /* A body scene's closed form prepared for this duration (NULL: made
+     * by the run). */
+    const sb_body_truth *body_truth;
 } sb_run_config;
 
 sb_run_config sb_run_config_default(void);
@@ -79,6 +98,7 @@ typedef struct sb_run_result {
     double momentum_angle;     ///< rad: the largest turn of L from L0
     double first_flip;         ///< s: body 0's first flip about its intermediate axis (interpolated); < 0 none
     double reference_flip;     ///< s: the closed form's; < 0 when it has none
+    double energy_scale;       ///< J: the start's kinetic energy and gravity's work over bound_size; the energy may grow 10 x it
     /* counters the engine reports */
     size_t counter_count;
     sb_counter counters[16];
