@@ -517,6 +517,62 @@ def extreme_summary(members):
     return "Outcome: " + "; ".join(parts) + "."
 
 
+def sci(x, digits=3):
+    """A measure's cell: the number, or a dash where it does not apply."""
+    return "—" if x is None else f"{x:.{digits}e}"
+
+
+def render_rigid(r, cases):
+    """The rigid-body section: per scene the invariants, the joints and the
+    orientation against the closed form; the flip of the tumbling box."""
+    rigid = [c for c in cases if c.get("kind") == "accuracy" and c.get("status") in ("ok", "unstable")
+             and isinstance(c.get("rigid"), dict)]
+    if not rigid:
+        return
+    r.heading("Rigid bodies")
+    r.para("Each body is followed by its centre of mass and the tips of its three axes at 1 m, so the position "
+           "error above is metres and, at the tips, radians of orientation; here the measures of rotation and "
+           "joints, over the run's samples: the largest orientation error against the closed form (the angle of "
+           "q_ref⁻¹ q), the energy drift |E − E₀| over the scene's energy scale (E₀ for a free body; for a chain "
+           "released at rest the energy gravity's fall over the scene can exchange), the drift of the spin "
+           "angular momentum |L| and the turn of its direction (free bodies: both conserved), and the largest "
+           "gap of a joint's anchor between its two bodies and angle between a hinge's two axes. Reduced "
+           "coordinates (MuJoCo, Simbody, btMultiBody, PhysX articulations, Rapier multibody joints) keep the "
+           "joints by construction; maximal ones (ODE, Bullet, Jolt, PhysX and Rapier joints, the 2-D engines) "
+           "drift by their solvers. An invariant alone does not judge a rotation: without the gyroscopic term "
+           "E and |L| stay exact while L turns and the box never flips.")
+    for scene in sorted({c["scene"] for c in rigid}):
+        members = sorted((c for c in rigid if c["scene"] == scene), key=lambda c: (label(c), -c["dt"]))
+        joints = any(c["rigid"].get("joint_gap") is not None for c in members)
+        free = any(c["rigid"].get("momentum_drift") is not None for c in members)
+        header = ["engine/method", "dt (s)", "status", "orientation error (rad)", "energy drift"]
+        header += ["|L| drift", "L turned (rad)"] if free else []
+        header += ["joint gap (m)", "hinge axis (rad)"] if joints else []
+        rows = []
+        for c in members:
+            m = c["rigid"]
+            row = [label(c), f"{c['dt']:.3g}", c["status"], sci(m.get("orientation_error")), sci(m.get("energy_drift"))]
+            row += [sci(m.get("momentum_drift")), sci(m.get("momentum_angle"))] if free else []
+            row += [sci(m.get("joint_gap")), sci(m.get("joint_axis_angle"))] if joints else []
+            rows.append(row)
+        r.para(f"**{scene}** — reference: {members[0].get('reference', 'none')}")
+        r.table(header, rows)
+    flips = [c for c in rigid if c["rigid"].get("reference_flip") is not None]
+    if flips:
+        r.heading("The intermediate-axis flip", 3)
+        r.para("A box spun near its middle axis turns over (the tennis-racket theorem); the closed form says when "
+               "its angular velocity about that axis first changes sign. A method without the gyroscopic term "
+               "never flips; an engine that caps angular speed or damps it flips late or not at all. The time is "
+               "read every 16 steps and interpolated between them.")
+        r.table(["scene", "engine/method", "dt (s)", "first flip (s)", "closed form (s)", "error (s)"],
+                [[c["scene"], label(c), f"{c['dt']:.3g}",
+                  "never" if c["rigid"].get("first_flip") is None else f"{c['rigid']['first_flip']:.4f}",
+                  f"{c['rigid']['reference_flip']:.4f}",
+                  "—" if c["rigid"].get("first_flip") is None
+                  else f"{c['rigid']['first_flip'] - c['rigid']['reference_flip']:+.2e}"]
+                 for c in sorted(flips, key=lambda c: (c["scene"], label(c), -c["dt"]))])
+
+
 def main():
     parser = argparse.ArgumentParser(prog="stepbench report", description=__doc__.split("\n\n")[0])
     parser.add_argument("results", nargs="+", help="results files from stepbench run")
@@ -629,6 +685,8 @@ def render(r, machines, cases, out):
                           "grey: the curves of the other panels")
             r.figure(fig, f"energy_{scene}", f"{scene}: energy against time at dt = {middle:.3g} s")
         r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"], rows)
+
+    render_rigid(r, cases)
 
     # convergence
     conv = [c for c in cases if c.get("kind") == "convergence" and c.get("status") == "ok"]

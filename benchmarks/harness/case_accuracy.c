@@ -30,7 +30,9 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
     if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0)
         return;
     const double e0 = r.sample_count ? sb_run_sample_energy(s, &r, 0) : 0.0;
-    if (r.status == SB_RUN_OK && e0 != 0.0) {
+    /* relative to |E0|, or for bodies to their energy scale (a chain released at rest has E0 = 0) */
+    const double scale = s->body_count ? r.energy_scale : fabs(e0);
+    if (r.status == SB_RUN_OK && scale > 0.0) {
         sb_json_key(j, "energy_t");
         sb_json_array(j);
         for (size_t k = 0; k < r.sample_count; ++k)
@@ -39,7 +41,7 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
         sb_json_key(j, "energy_rel");
         sb_json_array(j);
         for (size_t k = 0; k < r.sample_count; ++k)
-            sb_json_number(j, (sb_run_sample_energy(s, &r, k) - e0) / fabs(e0));
+            sb_json_number(j, (sb_run_sample_energy(s, &r, k) - e0) / scale);
         sb_json_end_array(j);
     }
     sb_run_result_free(&r);

@@ -40,6 +40,7 @@ void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_res
     sb_json_object(j);
     number_or_null(j, "orientation_error", r->has_reference, r->max_angle);
     number_or_null(j, "energy_drift", r->has_energy, r->energy_drift);
+    number_or_null(j, "energy_scale", r->energy_scale > 0.0, r->energy_scale);
     number_or_null(j, "momentum_drift", r->has_momentum, r->momentum_drift);
     number_or_null(j, "momentum_angle", r->has_momentum, r->momentum_angle);
     number_or_null(j, "joint_gap", scene->joint_count > 0, r->joint_gap);
