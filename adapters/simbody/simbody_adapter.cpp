@@ -17,7 +17,14 @@
 //     accuracy=TOL the same integrator controls its own error instead, to
 //     that relative accuracy, and the counter integrator_steps says how many
 //     steps it took; `cpodes` (variable-order BDF/Adams) has no fixed step
-//     and runs error-controlled to 1e-8 unless given another accuracy;
+//     and runs error-controlled to 1e-8 unless given another accuracy.
+//     Error-controlled, the last step before a call's time is shortened to
+//     land on it (every state read is a step's); interpolate=on is
+//     Simbody's own default instead: it keeps its steps and reports its
+//     interpolant at the call's time (the probe ran that way);
+//   - rigid bodies and joints (simbody_bodies.cpp): a tree of Free (Planar
+//     in 2-D), Pin and Ball mobilizers on Ground, under UniformGravity; the
+//     same methods step them, with the same options;
 //   - contacts: Simbody's compliant contact has a speed-dependent
 //     restitution (Hunt-Crossley), not the scene's constant coefficient:
 //     scenes with colliders or sphere contacts are skipped with that reason.
@@ -40,22 +47,31 @@ extern "C" {
 #include "adapter_common.h"
 }
 
+#include "simbody_bodies.h"
+
 namespace {
 
-constexpr uint64_t kCaps =
-    SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
+constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG |
+                           SB_CAP_PINNED | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+
+// What every method does with rigid bodies (simbody_bodies.cpp): the same
+// integrator on Free/Pin/Ball mobilizers, equations exact.
+#define SB_SIMBODY_BODIES "; bodies: Free/Pin/Ball mobilizers (reduced), exact gyroscopic term, no damping or caps"
+#define SB_SIMBODY_FIXED "fixed step (accuracy=TOL: error-controlled, interpolate=on: Simbody's interpolant)"
 
 const sb_method kMethods[] = {
-    {"explicit_euler", "ExplicitEulerIntegrator, fixed step (accuracy=TOL: error-controlled)", 1, kCaps},
-    {"semi_explicit_euler", "SemiExplicitEulerIntegrator: u first, then q with the new u, fixed step", 1, kCaps},
-    {"semi_explicit_euler2", "SemiExplicitEuler2Integrator, fixed step (accuracy=TOL: error-controlled)", 1, kCaps},
-    {"rk2", "RungeKutta2Integrator (Heun's trapezoid), fixed step (accuracy=TOL: error-controlled)", 2, kCaps},
-    {"rk3", "RungeKutta3Integrator, fixed step (accuracy=TOL: error-controlled)", 3, kCaps},
-    {"rk_merson", "RungeKuttaMersonIntegrator, fixed step (accuracy=TOL: error-controlled)", 4, kCaps},
-    {"rk_feldberg", "RungeKuttaFeldbergIntegrator, fixed step (accuracy=TOL: error-controlled)", 4, kCaps},
-    {"verlet", "VerletIntegrator, fixed step (accuracy=TOL: error-controlled)", 2, kCaps},
-    {"cpodes", "CPodesIntegrator (variable-order BDF/Adams), error-controlled only: accuracy=TOL, default 1e-8", 0,
-     kCaps},
+    {"explicit_euler", "ExplicitEulerIntegrator, " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 1, kCaps},
+    {"semi_explicit_euler",
+     "SemiExplicitEulerIntegrator: u first, then q with the new u, fixed step" SB_SIMBODY_BODIES, 1, kCaps},
+    {"semi_explicit_euler2", "SemiExplicitEuler2Integrator, " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 1, kCaps},
+    {"rk2", "RungeKutta2Integrator (Heun's trapezoid), " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 2, kCaps},
+    {"rk3", "RungeKutta3Integrator, " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 3, kCaps},
+    {"rk_merson", "RungeKuttaMersonIntegrator, " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 4, kCaps},
+    {"rk_feldberg", "RungeKuttaFeldbergIntegrator, " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 4, kCaps},
+    {"verlet", "VerletIntegrator, " SB_SIMBODY_FIXED SB_SIMBODY_BODIES, 2, kCaps},
+    {"cpodes",
+     "CPodesIntegrator (variable-order BDF/Adams), error-controlled only: accuracy=TOL, default 1e-8" SB_SIMBODY_BODIES,
+     0, kCaps},
 };
 constexpr size_t kMethodCount = sizeof kMethods / sizeof kMethods[0];
 
@@ -72,8 +88,10 @@ struct sb_instance {
     std::unique_ptr<SimTK::Integrator> integrator;  // made at the first step, for its h
     size_t which = 0;               // the method's integrator (kMethods)
     double accuracy = 0.0;          // > 0: error-controlled to it (accuracy=TOL)
+    bool interpolate = false;       // interpolate=on: report interpolants (Simbody's own default)
     double built_for = 0.0;         // the h the integrator was made for
     SimTK::State initial;           // the state a run starts from
+    sb_simbody::BodyTree tree;      // a scene of rigid bodies: where each body is
 };
 
 namespace {
@@ -97,6 +115,33 @@ std::unique_ptr<SimTK::Integrator> make_integrator(size_t which, SimTK::Multibod
 
 SimTK::Vec3 vec3(const double *x, int dim) { return SimTK::Vec3(x[0], x[1], dim == 3 ? x[2] : 0.0); }
 
+// A scene of rigid bodies and joints (simbody_bodies.cpp): its tree of
+// mobilizers under uniform gravity.
+sb_status create_bodies(const sb_scene *scene, size_t which, double accuracy, bool interpolate, sb_instance **out,
+                        char *err, size_t err_size)
+{
+    sb_status status = sb_simbody::check_body_scene(*scene, err, err_size);
+    if (status != SB_OK)
+        return status;
+    auto inst = std::make_unique<sb_instance>();
+    inst->scene = scene;
+    SimTK::Force::UniformGravity(inst->forces, inst->matter, vec3(scene->gravity, scene->dim));
+    status = sb_simbody::build_bodies(*scene, inst->matter, inst->tree, err, err_size);
+    if (status != SB_OK)
+        return status;
+    inst->system.realizeTopology();
+    SimTK::State state = inst->system.getDefaultState();
+    status = sb_simbody::fit_initial_state(*scene, inst->system, inst->matter, inst->tree, state, err, err_size);
+    if (status != SB_OK)
+        return status;
+    inst->which = which;
+    inst->accuracy = accuracy;
+    inst->interpolate = interpolate;
+    inst->initial = state;
+    *out = inst.release();
+    return SB_OK;
+}
+
 sb_status create(const sb_scene *scene, const char *method, const sb_option *options, size_t option_count,
                  sb_instance **out, char *err, size_t err_size)
 {
@@ -109,17 +154,31 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         return SB_ERR_INVALID;
     }
     double accuracy = 0.0;
+    int interpolate = 0;
     for (size_t i = 0; i < option_count; ++i) {
         if (std::strcmp(options[i].name, "accuracy") == 0) {
             if (sb_adapter_option_positive(&options[i], &accuracy, err, err_size) != 0)
                 return SB_ERR_INVALID;
+        } else if (std::strcmp(options[i].name, "interpolate") == 0) {
+            if (sb_adapter_option_on_off(&options[i], &interpolate, err, err_size) != 0)
+                return SB_ERR_INVALID;
         } else {
-            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: accuracy)", method, options[i].name);
+            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: accuracy, interpolate)", method,
+                          options[i].name);
             return SB_ERR_INVALID;
         }
     }
     if (which == 8 && accuracy == 0.0)
         accuracy = 1e-8;  // CPodes has no fixed step: error-controlled, 1e-8 unless told
+    if (interpolate && accuracy == 0.0) {
+        std::snprintf(err, err_size,
+                      "option interpolate: method %s steps fixed, landing on every call's time; interpolation needs "
+                      "accuracy=TOL",
+                      method);
+        return SB_ERR_INVALID;
+    }
+    if (sb_simbody::scene_has_bodies(*scene))
+        return create_bodies(scene, which, accuracy, interpolate != 0, out, err, err_size);
     if (scene->collider_count > 0 || scene->contact.pairs) {
         std::snprintf(err, err_size,
                       "engine simbody cannot express the scene's contacts: its compliant contact's restitution "
@@ -170,6 +229,7 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
     }
     inst->which = which;
     inst->accuracy = accuracy;
+    inst->interpolate = interpolate != 0;
     inst->initial = state;
     *out = inst.release();
     return SB_OK;
@@ -180,7 +240,10 @@ void build_integrator(sb_instance *inst, double h)
 {
     const SimTK::State from = inst->integrator ? inst->integrator->getState() : inst->initial;
     inst->integrator = make_integrator(inst->which, inst->system, h);
-    inst->integrator->setAllowInterpolation(false);  // every state returned is a step's, not an interpolant
+    // Off unless interpolate=on: every state returned is a step's, the last
+    // step shortened to land on the call's time. On (Simbody's default) the
+    // integrator keeps its own steps and returns an interpolant between them.
+    inst->integrator->setAllowInterpolation(inst->interpolate);
     if (inst->accuracy > 0.0)
         inst->integrator->setAccuracy(inst->accuracy);
     inst->integrator->setInternalStepLimit(100000000);
@@ -211,6 +274,15 @@ sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
         std::snprintf(err, err_size, "Simbody did not reach t = %.17g s (stopped at %.17g s)", target, integ.getTime());
         return SB_ERR_NUMERIC;
     }
+    return SB_OK;
+}
+
+sb_status read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    if (inst->tree.mobilized.empty())
+        return SB_OK;  // a particle scene has no bodies
+    const SimTK::State &state = inst->integrator ? inst->integrator->getState() : inst->initial;
+    sb_simbody::read_bodies(*inst->scene, inst->system, inst->matter, inst->tree, state, out);
     return SB_OK;
 }
 
@@ -281,6 +353,15 @@ static sb_status simbody_read_state(sb_instance *inst, double *positions, double
     }
 }
 
+static sb_status simbody_read_bodies(sb_instance *inst, sb_body_state *out)
+{
+    try {
+        return read_bodies(inst, out);
+    } catch (...) {
+        return SB_ERR_INTERNAL;
+    }
+}
+
 static void simbody_destroy(sb_instance *inst)
 {
     try {
@@ -308,7 +389,7 @@ static sb_engine simbody_engine = {
     SB_ABI_MAJOR, SB_ABI_MINOR, (uint32_t)sizeof(sb_engine), "simbody", simbody_version,
     SB_PRECISION_DOUBLE, kCaps, (uint32_t)kMethodCount, kMethods,
     simbody_create, simbody_step, simbody_read_state, simbody_destroy, simbody_counters,
-    0, nullptr, nullptr, 0, nullptr, nullptr, nullptr};
+    0, nullptr, nullptr, 0, nullptr, nullptr, simbody_read_bodies};
 
 SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t, uint32_t)
 {
