@@ -393,3 +393,34 @@ TEST(RigidMujoco, AChainDeeperThanMujocosXmlParserNestsStillLoads)
     EXPECT_LE(r.worst_drift.anchor_gap, 1e-12);
     EXPECT_LE(r.worst_drift.axis_angle, 1e-12);
 }
+
+#include "cli_support.h"
+
+namespace {
+using clitest::Cli;
+using clitest::Result;
+}  // namespace
+
+TEST_F(Cli, IdentifyNamesTheCoreMethodOfEachRotationUpdate)
+{
+    // stepbench identify on the tumbling box: MuJoCo implicit is the core's
+    // implicit gyroscopic step and MuJoCo Euler its symplectic Euler, to
+    // round-off (measured 4.4e-15 and 9.2e-15 of the scene size); so are
+    // Bullet's default (4.2e-13) and btMultiBody (1.0e-13)
+    struct Expect { const char *engine, *method, *core; };
+    for (const Expect &x : {Expect{"mujoco", "implicit", "implicit_gyroscopic"}, Expect{"mujoco", "euler", "symplectic_euler"},
+                            Expect{"bullet", "gyro_implicit_body", "implicit_gyroscopic"},
+                            Expect{"bullet", "multibody", "symplectic_euler"}}) {
+        if (!sb_host_find(&sbtest::host(), x.engine))
+            continue;  // bullet is tested where it is built
+        const Result r = run({"identify", "--engine", x.engine, "--method", x.method, "--scene",
+                              sbtest::scene_path("tumbling_box"), "--json"});
+        ASSERT_EQ(r.status, 0) << r.err;
+        json_t *j = clitest::parse(r.out);
+        ASSERT_NE(j, nullptr) << r.out;
+        EXPECT_STREQ(json_string_value(json_object_get(j, "best")), x.core) << x.engine << "/" << x.method;
+        const double difference = json_number_value(json_object_get(json_object_get(j, "relative_difference"), x.core));
+        EXPECT_LT(difference, 1e-12) << x.engine << "/" << x.method;
+        json_decref(j);
+    }
+}
