@@ -525,7 +525,7 @@ def sci(x, digits=3):
 def render_rigid(r, cases):
     """The rigid-body section: per scene the invariants, the joints and the
     orientation against the closed form; the flip of the tumbling box."""
-    rigid = [c for c in cases if c.get("kind") == "accuracy" and c.get("status") in ("ok", "unstable")
+    rigid = [c for c in cases if c.get("kind") == "accuracy" and c.get("status") == "ok"
              and isinstance(c.get("rigid"), dict)]
     if not rigid:
         return

@@ -186,7 +186,7 @@ static void accuracy_end(void *state, const sb_case_context *cx)
                     sb_json_null(j);
             }
         }
-        if (s->body_count > 0 && (r->status == SB_RUN_OK || r->status == SB_RUN_UNSTABLE))
+        if (s->body_count > 0 && r->status == SB_RUN_OK)
             sb_write_rigid_measures(j, s, r);
         if (r->status == SB_RUN_OK && sb_scene_conserves_energy(s))
             write_energy_series(j, e, c->method, a->options, a->option_count, s, dt);

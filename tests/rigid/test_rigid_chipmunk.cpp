@@ -2,131 +2,14 @@
 // pivot_joint (cpPivotJoint, double). The planar scenes only: in 2-D rotation is a scalar
 // and the gyroscopic term vanishes, so the spinning (3-D) scenes are
 // refused by dimension.
-#include "rigid_checks.h"
-
-#include <cstdio>
-
-extern "C" {
-#include "stepbench/elliptic.h"
-}
+#include "planar_checks.h"
 
 namespace {
 
 constexpr const char *kEngine = "chipmunk";
 constexpr const char *kMethod = "pivot_joint";
 
-// The pendulum's angle from the downward vertical, from its centre of mass
-// (the pivot is the origin): x = d (sin theta, -cos theta).
-double pendulum_angle(const sb_body_state &st)
-{
-    return std::atan2(st.x[0], -st.x[1]);
-}
-
-struct PendulumRun {
-    sb_status status = SB_ERR_INTERNAL;
-    std::string error;
-    double max_theta_error = 0;  // over the first closed-form period, rad
-    double period = NAN;         // mean of the full swings seen (s)
-    double closed_period = NAN;  // 4 K(k) / w0 (s)
-    double max_abs_theta = 0;    // over the run: beyond pi it went over the top
-};
-
-// pendulum_large_2d at dt for its 10 s: theta(t) against the closed form
-// theta(t) = 2 arcsin(k sn(K - w0 t, k)), k = sin(theta0 / 2), over the first
-// period, and the period from the times theta crosses 0 downwards (linear
-// interpolation; theta unwrapped, so a turn over the top is seen).
-PendulumRun run_pendulum(double dt, std::vector<sb_option> options = {})
-{
-    PendulumRun r;
-    sbtest::Scene scene("pendulum_large_2d");
-    const sb_engine &e = sbtest::engine(kEngine);
-    char err[512] = "";
-    sb_instance *inst = nullptr;
-    r.status = e.create(&scene.s, kMethod, options.data(), options.size(), &inst, err, sizeof err);
-    if (r.status != SB_OK) {
-        r.error = err;
-        return r;
-    }
-    sb_body_state st;
-    e.read_bodies(inst, &st);
-    const double theta0 = pendulum_angle(st), k = std::sin(theta0 / 2), m = k * k, K = sb_elliptic_k(m);
-    const double w0 = std::sqrt(14.715);  // m g d / I_pivot = 1 * 9.81 * 0.5 / (1/3)
-    r.closed_period = 4 * K / w0;
-    const long steps = std::lround(scene.s.duration / dt);
-    double before = theta0;
-    std::vector<double> crossings;  // theta going from > 0 to <= 0
-    for (long i = 1; i <= steps; ++i) {
-        r.status = e.step(inst, dt, err, sizeof err);
-        if (r.status != SB_OK) {
-            r.error = err;
-            break;
-        }
-        e.read_bodies(inst, &st);
-        const double t = dt * double(i);
-        double theta = pendulum_angle(st);
-        theta += 2 * M_PI * std::round((before - theta) / (2 * M_PI));  // unwrapped
-        r.max_abs_theta = std::fmax(r.max_abs_theta, std::fabs(theta));
-        if (t <= r.closed_period) {
-            double sn, cn, dn;
-            sb_jacobi(K - w0 * t, m, &sn, &cn, &dn);
-            r.max_theta_error = std::fmax(r.max_theta_error, std::fabs(theta - 2 * std::asin(k * sn)));
-        }
-        if (before > 0 && theta <= 0)
-            crossings.push_back(t - dt * theta / (theta - before));
-        before = theta;
-    }
-    e.destroy(inst);
-    if (crossings.size() >= 2)
-        r.period = (crossings.back() - crossings.front()) / double(crossings.size() - 1);
-    return r;
-}
-
-// The largest |E(t) - E(0)| over a run of `scene` at dt (J), gravity's
-// potential in: the chains start at rest on y = 0, so E(0) = 0 and a ratio
-// E/E0 has no meaning; the drift is given against the potential energy the
-// chain releases hanging straight down instead.
-double max_energy_change(const sb_scene &scene, double dt)
-{
-    const sb_engine &e = sbtest::engine(kEngine);
-    char err[512] = "";
-    sb_instance *inst = nullptr;
-    if (e.create(&scene, kMethod, nullptr, 0, &inst, err, sizeof err) != SB_OK)
-        return NAN;
-    std::vector<sb_body_state> now(scene.body_count);
-    e.read_bodies(inst, now.data());
-    const double e0 = sb_bodies_energy(&scene, now.data());
-    double worst = 0;
-    for (long i = 0, steps = std::lround(scene.duration / dt); i < steps; ++i) {
-        if (e.step(inst, dt, err, sizeof err) != SB_OK) {
-            worst = NAN;
-            break;
-        }
-        e.read_bodies(inst, now.data());
-        worst = std::fmax(worst, std::fabs(sb_bodies_energy(&scene, now.data()) - e0));
-    }
-    e.destroy(inst);
-    return worst;
-}
-
-// What the chain's bodies release falling from y = 0 to hanging straight
-// down from the world anchor at the origin, sum m_i g |x_i| (J).
-double hanging_energy(const sb_scene &scene)
-{
-    double sum = 0;
-    for (size_t i = 0; i < scene.body_count; ++i)
-        sum += scene.bodies[i].mass * 9.81 * std::hypot(scene.bodies[i].x[0], scene.bodies[i].x[1]);
-    return sum;
-}
-
-double quaternion_gap(const double a[4], const double b[4])  // up to the sign of q
-{
-    double plus = 0, minus = 0;
-    for (int d = 0; d < 4; ++d) {
-        plus = std::fmax(plus, std::fabs(a[d] - b[d]));
-        minus = std::fmax(minus, std::fabs(a[d] + b[d]));
-    }
-    return std::fmin(plus, minus);
-}
+using namespace sbtest::planar;
 
 TEST(RigidChipmunk, ReadBackStartIsTheScenes)
 {
@@ -149,7 +32,7 @@ TEST(RigidChipmunk, ReadBackStartIsTheScenes)
 
 TEST(RigidChipmunk, PendulumLarge2dFollowsTheClosedForm)
 {
-    const PendulumRun fine = run_pendulum(1e-4), coarse = run_pendulum(1e-3);
+    const PendulumRun fine = run_pendulum(kEngine, kMethod, 1e-4), coarse = run_pendulum(kEngine, kMethod, 1e-3);
     ASSERT_EQ(fine.status, SB_OK) << fine.error;
     ASSERT_EQ(coarse.status, SB_OK) << coarse.error;
     // the closed form's period at 170 degrees, 4 K(k) / w0 = 3.9955458 s
@@ -180,7 +63,7 @@ TEST(RigidChipmunk, HingeChain2dDriftAndEnergyAreBounded)
     EXPECT_LE(run.worst_drift.axis_angle, 1e-12);
     // E(0) = 0 (at rest on y = 0), so the drift is against the 7.848 J the chain releases hanging down.
     // measured 0.4829 J lost = 6.15 % of it over the 2 s
-    const double de = max_energy_change(scene.s, 1e-3) / hanging_energy(scene.s);
+    const double de = max_energy_change(kEngine, kMethod, scene.s, 1e-3) / hanging_energy(scene.s);
     EXPECT_LE(de, 0.075);
     EXPECT_LT(sb_bodies_energy(&scene.s, run.end.data()), 0.0);  // lost, not gained
 }
@@ -192,7 +75,7 @@ TEST(RigidChipmunk, DoublePendulum2dKeepsItsJoints)
     ASSERT_EQ(run.status, SB_OK) << run.error;
     // measured 3.60e-3 m and 1.885 J = 9.61 % of 19.62 J at most over 10 s at dt 1e-3
     EXPECT_LE(run.worst_drift.anchor_gap, 4.5e-3);
-    const double de = max_energy_change(scene.s, 1e-3) / hanging_energy(scene.s);
+    const double de = max_energy_change(kEngine, kMethod, scene.s, 1e-3) / hanging_energy(scene.s);
     EXPECT_LE(de, 0.12);
 }
 
