@@ -7,6 +7,7 @@
 #include "cli.h"
 #include "dir_list.h"
 #include "json_writer.h"
+#include "stepbench/body_reference.h"
 #include "stepbench/reference.h"
 #include "stepbench/scene_load.h"
 
@@ -176,7 +177,7 @@ static int list_scenes(const char *dir, int json)
         sb_json_begin(&j, stdout);
         sb_json_array(&j);
     } else {
-        printf("%-20s %-4s %-9s %-8s %s\n", "scene", "dim", "particles", "springs", "reference");
+        printf("%-20s %-4s %-16s %-14s %s\n", "scene", "dim", "particles/bodies", "springs/joints", "reference");
     }
     int status = SB_EXIT_OK;
     for (size_t i = 0; i < files.count; ++i) {
@@ -190,6 +191,9 @@ static int list_scenes(const char *dir, int json)
         }
         sb_reference ref;
         sb_reference_detect(&s, &ref, NULL, 0);
+        sb_body_reference body_ref;
+        sb_body_reference_detect(&s, s.duration, &body_ref, NULL, 0);
+        const char *reference = s.body_count ? sb_body_reference_describe(&body_ref) : sb_reference_describe(&ref);
         if (json) {
             sb_json_object(&j);
             sb_json_key(&j, "name");
@@ -202,13 +206,18 @@ static int list_scenes(const char *dir, int json)
             sb_json_integer(&j, (long long)s.particle_count);
             sb_json_key(&j, "springs");
             sb_json_integer(&j, (long long)s.spring_count);
+            sb_json_key(&j, "bodies");
+            sb_json_integer(&j, (long long)s.body_count);
+            sb_json_key(&j, "joints");
+            sb_json_integer(&j, (long long)s.joint_count);
             sb_json_key(&j, "reference");
-            sb_json_string(&j, sb_reference_describe(&ref));
+            sb_json_string(&j, reference);
             sb_json_end_object(&j);
         } else {
-            printf("%-20s %-4d %-9zu %-8zu %s\n", s.name, s.dim, s.particle_count, s.spring_count,
-                   sb_reference_describe(&ref));
+            printf("%-20s %-4d %-16zu %-14zu %s\n", s.name, s.dim, s.particle_count + s.body_count,
+                   s.spring_count + s.joint_count, reference);
         }
+        sb_body_reference_free(&body_ref);
         sb_scene_free(&s);
     }
     sb_names_free(&files);

@@ -92,8 +92,9 @@ static int growth_verdict(const sb_engine *e, const char *method, const sb_scene
     const double grown = (in_float ? SB_PERTURBATION_GROWN_FLOAT : SB_PERTURBATION_GROWN) * size;
     sb_scene near = *s;
     near.particles = sb_perturbed_particles(s, delta0);
+    near.bodies = s->body_count ? sb_perturbed_bodies(s, delta0) : s->bodies;
     int verdict = 1;
-    if (!near.particles) {
+    if (!near.particles || (s->body_count && !near.bodies)) {
         snprintf(why, why_size, "out of memory for the perturbed scene");
         verdict = -1;
     } else if (sb_simulate(e, method, &near, cfg, &q, err, sizeof err) != 0) {
@@ -126,6 +127,8 @@ static int growth_verdict(const sb_engine *e, const char *method, const sb_scene
         sb_run_result_free(&q);
     }
     free(near.particles);
+    if (s->body_count)
+        free(near.bodies);
     if (main == &mine)
         sb_run_result_free(&mine);
     return verdict;
@@ -323,7 +326,10 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
     sb_reference closed;
     sb_converged_reference table;
     converged_bound cb = {NULL, NULL, 0.0};
-    const int closed_form = sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE;
+    sb_body_truth body_closed;
+    sb_body_truth_prepare(s, s->duration, &body_closed);
+    const int closed_form = body_closed.has || sb_reference_detect(s, &closed, NULL, 0) != SB_FORM_NONE;
+    sb_body_truth_free(&body_closed);
     if (closed_form) {
         snprintf(criterion, sizeof criterion, "finite and within 10 x the scene size of the closed form");
     } else if (s->reference == SB_REFERENCE_NONE) {
@@ -369,7 +375,12 @@ static void search_limit(sb_json *j, const sb_host *host, const sb_engine *e, co
         }
     }
     char tests[400];
-    if (!sr.growth_test)
+    if (s->joint_count > 0)
+        sr.growth_test = 0;
+    if (s->joint_count > 0)
+        snprintf(tests, sizeof tests, "; no perturbation test (a jointed scene's start cannot be moved without "
+                                      "breaking its joints)");
+    else if (!sr.growth_test)
         snprintf(tests, sizeof tests, "; no perturbation test (the scene's own motion amplifies perturbations)");
     else if (closed_form)
         snprintf(tests, sizeof tests, "; and a perturbation of the start (1e-9 of the scene size, 1e-4 in float) "

@@ -814,11 +814,16 @@ void sb_conformance_run(const sb_engine *e, const sb_conformance_options *o, sb_
         const sb_method *m = &e->methods[i];
         if (o->method && strcmp(o->method, m->name) != 0)
             continue;
-        check_capabilities(e, m, c);
-        check_order(e, m, o, c, &smallest);
-        check_read_state(e, m, c);
+        if (sb_method_steps_particles(m)) {
+            check_capabilities(e, m, c);
+            check_order(e, m, o, c, &smallest);
+            check_read_state(e, m, c);
+            check_repeat(e, m, c);
+        } else {
+            sb_conformance_add(c, "particles", m->name, SB_CHECK_SKIP,
+                               "steps rigid bodies only: the particle checks do not apply");
+        }
         check_read_bodies(e, m, c);
-        check_repeat(e, m, c);
     }
     check_precision(e, smallest, c);
     check_pairs(e, c);
@@ -829,7 +834,8 @@ void sb_conformance_lifecycle(const sb_engine *e)
     for (uint32_t i = 0; i < e->method_count; ++i) {
         sb_scene s;
         const sb_method *m = &e->methods[i];
-        if (probe_scene(first_dim(m->capabilities), m->capabilities & SB_CAP_SPRINGS ? 2 : PROBE_BASE, &s) != 0)
+        if (!sb_method_steps_particles(m) ||
+            probe_scene(first_dim(m->capabilities), m->capabilities & SB_CAP_SPRINGS ? 2 : PROBE_BASE, &s) != 0)
             continue;
         double state[16];
         char err[512];

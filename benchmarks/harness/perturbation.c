@@ -5,7 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "body_measures.h"
+#include "simulate.h"
 #include "stability_theory.h"
+#include "stepbench/quaternion.h"
 #include "state_hash.h"
 #include "stepbench/reference.h"
 
@@ -23,6 +26,28 @@ sb_particle *sb_perturbed_particles(const sb_scene *s, double delta)
                 p[i].x[d] += delta * (0.5 + 0.5 * sin(1.0 + 3.0 * (double)i + (double)d));
     }
     return p;
+}
+
+sb_body *sb_perturbed_bodies(const sb_scene *s, double delta)
+{
+    sb_body *b = malloc(sizeof(sb_body) * (s->body_count + 1));
+    if (!b)
+        return NULL;
+    memcpy(b, s->bodies, sizeof(sb_body) * s->body_count);
+    for (size_t i = 0; i < s->body_count; ++i) {
+        /* a turn of delta / arm: the axis tips the harness follows move by delta */
+        double axis[3] = {0.0, 0.0, 1.0};
+        if (s->dim == 3)
+            for (int d = 0; d < 3; ++d)
+                axis[d] = 0.5 + 0.5 * sin(1.0 + 3.0 * (double)i + (double)d);
+        const double n = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+        const double half = 0.5 * delta / SB_BODY_ARM;
+        const double turn[4] = {cos(half), sin(half) * axis[0] / n, sin(half) * axis[1] / n, sin(half) * axis[2] / n};
+        double q[4];
+        sb_quat_mul(turn, s->bodies[i].q, q);
+        memcpy(b[i].q, q, sizeof q);
+    }
+    return b;
 }
 
 size_t sb_growth_sample_steps(int64_t steps, int64_t *out)
@@ -88,15 +113,46 @@ sb_growth sb_growth_of(const double *xa, const double *xb, size_t samples, size_
     if (!delta)
         return g;
     for (size_t k = 0; k < samples; ++k)
-        delta[k] = sb_max_particle_error(xa + k * dof, xb + k * dof, s->particle_count, s->dim);
+        delta[k] = sb_max_particle_error(xa + k * dof, xb + k * dof, sb_scene_point_count(s), s->dim);
     g = growth_of_distances(delta, samples, steps);
     free(delta);
     return g;
 }
 
+/* The same for rigid bodies: their closed forms' points (body_measures.h). */
+static int body_growth_of_closed_form(const sb_scene *s, const sb_scene *near, double dt, const int64_t *steps,
+                                      size_t samples, sb_growth *own)
+{
+    const double duration = samples ? (double)steps[samples - 1] * dt : 0.0;
+    sb_body_truth a, b;
+    sb_body_truth_prepare(s, duration, &a);
+    sb_body_truth_prepare(near, duration, &b);
+    const size_t points = sb_scene_point_count(s), dof = points * (size_t)s->dim;
+    double *xa = malloc(sizeof(double) * dof), *xb = malloc(sizeof(double) * dof), *v = malloc(sizeof(double) * dof);
+    sb_body_state *st = malloc(sizeof *st * s->body_count);
+    double *delta = malloc(sizeof(double) * (samples ? samples : 1));
+    int rc = a.has && b.has && xa && xb && v && st && delta ? 0 : -1;
+    for (size_t k = 0; rc == 0 && k < samples; ++k) {
+        const double t = (double)steps[k] * dt;
+        sb_body_reference_eval(&a.ref, t, st);
+        sb_body_points(s, st, xa, v);
+        sb_body_reference_eval(&b.ref, t, st);
+        sb_body_points(near, st, xb, v);
+        delta[k] = sb_max_particle_error(xa, xb, points, s->dim);
+    }
+    if (rc == 0)
+        *own = growth_of_distances(delta, samples, steps);
+    sb_body_truth_free(&a);
+    sb_body_truth_free(&b);
+    free(xa), free(xb), free(v), free(st), free(delta);
+    return rc;
+}
+
 int sb_growth_of_closed_form(const sb_scene *s, const sb_scene *near, double dt, const int64_t *steps,
                              size_t samples, sb_growth *own)
 {
+    if (s->body_count > 0)
+        return body_growth_of_closed_form(s, near, dt, steps, samples, own);
     sb_reference a, b;
     if (sb_reference_detect(s, &a, NULL, 0) == SB_FORM_NONE || sb_reference_detect(near, &b, NULL, 0) == SB_FORM_NONE)
         return -1;

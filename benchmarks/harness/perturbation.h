@@ -59,6 +59,13 @@ extern "C" {
 /// missed); the caller frees it. NULL when out of memory.
 sb_particle *sb_perturbed_particles(const sb_scene *scene, double delta);
 
+/// A copy of the scene's rigid bodies, each turned by delta / SB_BODY_ARM
+/// rad about an axis of its own (about z in 2-D), so the axis tips the
+/// harness follows move by `delta` (m); only for bodies without joints (a
+/// turned body would break them). The caller frees it; NULL when out of
+/// memory.
+sb_body *sb_perturbed_bodies(const sb_scene *scene, double delta);
+
 /// The sample steps of a growth run of `steps` steps: SB_GROWTH_SAMPLES
 /// strictly increasing steps in [0, steps], the first 0 and the last
 /// `steps`, the others at a pseudo-random step of their stretch. Fewer when

@@ -147,6 +147,14 @@ const sb_loaded_engine *sb_host_find(const sb_host *host, const char *name)
     return NULL;
 }
 
+int sb_method_steps_particles(const sb_method *m)
+{
+    const uint64_t particle_features = SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED |
+                                       SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER |
+                                       SB_CAP_SPHERE_CONTACTS;
+    return !(m->capabilities & SB_CAP_RIGID_BODIES) || (m->capabilities & particle_features) != 0;
+}
+
 const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name)
 {
     for (uint32_t i = 0; i < engine->method_count; ++i)

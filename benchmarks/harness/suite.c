@@ -33,18 +33,10 @@ static void kinds_taking(int options, char *out, size_t size)
 }
 
 /* Whether `m` steps what a scene holds (content 1: rigid bodies, 0:
- * particles, -1: unknown, anything goes). A method claiming rigid bodies
- * and none of the particle features (springs, pinned particles, drag,
- * colliders, sphere contacts) steps bodies only; a method without
- * rigid_bodies steps particles only. */
+ * particles, -1: unknown, anything goes; plugin_host.h). */
 static int method_steps_content(const sb_method *m, int content)
 {
-    const uint64_t particle_features = SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED |
-                                       SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER |
-                                       SB_CAP_SPHERE_CONTACTS;
-    const int bodies = (m->capabilities & SB_CAP_RIGID_BODIES) != 0;
-    const int particles = !bodies || (m->capabilities & particle_features) != 0;
-    return content < 0 || (content ? bodies : particles);
+    return content < 0 || (content ? (m->capabilities & SB_CAP_RIGID_BODIES) != 0 : sb_method_steps_particles(m));
 }
 
 static int push_case(sb_suite *s, size_t *cap, const sb_case *k)

@@ -109,6 +109,8 @@ sb_reference_form sb_reference_detect(const sb_scene *s, sb_reference *ref, char
     ref->scene = s;
     if (s->reference == SB_REFERENCE_NONE)
         return none(why, why_size, "turned off by the scene (reference.kind = none)");
+    if (s->body_count > 0)
+        return none(why, why_size, "rigid bodies: their closed forms are body_reference.h's");
     if (s->collider_count == 1 && s->colliders[0].type == SB_COLLIDER_PLANE && !s->contact.pairs &&
         s->spring_count == 0) {
         const sb_collider *plane = &s->colliders[0];

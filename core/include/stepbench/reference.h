@@ -45,7 +45,8 @@ typedef struct sb_reference {
 } sb_reference;
 
 /// Recognises a closed form; returns its form (SB_FORM_NONE when the scene
-/// has none or turns it off). `why` (may be NULL) gets a short reason.
+/// has none or turns it off, or has rigid bodies: body_reference.h
+/// recognises theirs). `why` (may be NULL) gets a short reason.
 sb_reference_form sb_reference_detect(const sb_scene *scene, sb_reference *ref, char *why,
                                       size_t why_size);
 
