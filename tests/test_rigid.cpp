@@ -424,11 +424,7 @@ TEST(BodyMeasures, JointDriftIsZeroForARigidMotionAndTheGapOtherwise)
     // body 0 at (1, 0, 0); both hinges about z
     sbtest::Scene p("double_pendulum");
     ASSERT_EQ(p.s.joint_count, 2u);
-    auto state_of = [&](size_t i) {
-        const sb_body &b = p.s.bodies[i];
-        return sb_body_state{{b.x[0], b.x[1], b.x[2]}, {b.q[0], b.q[1], b.q[2], b.q[3]}, {0, 0, 0}, {0, 0, 0}};
-    };
-    std::vector<sb_body_state> st = {state_of(0), state_of(1)};
+    std::vector<sb_body_state> st = {sb_body_start(&p.s.bodies[0]), sb_body_start(&p.s.bodies[1])};
     EXPECT_EQ(sb_bodies_joint_drift(&p.s, st.data()).anchor_gap, 0.0);
     // the whole pendulum turned by 0.7 rad about the z axis through the
     // origin: every joint still holds
@@ -462,8 +458,7 @@ TEST(BodyMeasures, EnergyAndMomentumOfTheHeavyTopAreItsOwn)
     // steady precession's vertical part I1' phidot sin^2 theta + I3 w3 cos theta
     sbtest::Scene top("heavy_top");
     const sb_body &b = top.s.bodies[0];
-    sb_body_state st{{b.x[0], b.x[1], b.x[2]}, {b.q[0], b.q[1], b.q[2], b.q[3]}, {b.v[0], b.v[1], b.v[2]},
-                     {b.omega[0], b.omega[1], b.omega[2]}};
+    sb_body_state st = sb_body_start(&b);
     const double m = 1, l = 0.1, I1 = 0.005, I3 = 0.004, w3 = 100, th = std::acos(-1.0) / 6, g = 9.81;
     const double I1p = I1 + m * l * l;
     const double a = I1p * std::cos(th), bq = -I3 * w3, c = m * g * l;

@@ -144,16 +144,8 @@ static void add_free_flight(sb_extent *e, const double x0[3], const double v0[3]
 /* Each body's start as plugin.h's state. */
 static void body_starts(const sb_scene *s, sb_body_state *out)
 {
-    for (size_t i = 0; i < s->body_count; ++i) {
-        const sb_body *b = &s->bodies[i];
-        for (int d = 0; d < 3; ++d) {
-            out[i].x[d] = b->x[d];
-            out[i].v[d] = b->v[d];
-            out[i].omega[d] = b->omega[d];
-        }
-        for (int d = 0; d < 4; ++d)
-            out[i].q[d] = b->q[d];
-    }
+    for (size_t i = 0; i < s->body_count; ++i)
+        out[i] = sb_body_start(&s->bodies[i]);
 }
 
 double sb_free_flight_size(const sb_scene *s, double duration)

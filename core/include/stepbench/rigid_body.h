@@ -40,6 +40,9 @@ typedef struct sb_rigid_body {
 /// computed on.
 sb_rigid_body sb_rigid_from_body_state(const sb_body *body, const sb_body_state *state);
 
+/// The scene's body at t = 0 as plugin.h's state (its x, q, v, world omega).
+sb_body_state sb_body_start(const sb_body *body);
+
 /// The reverse: a principal-frame body as plugin.h's sb_body_state of the
 /// scene's `body`.
 sb_body_state sb_rigid_to_body_state(const sb_body *body, const sb_rigid_body *rigid);

@@ -137,8 +137,7 @@ static void rotor_eval(const sb_free_rotor *r, double t, double q[4], double w[3
 
 static sb_rigid_body start_of(const sb_body *b)
 {
-    const sb_body_state st = {{b->x[0], b->x[1], b->x[2]}, {b->q[0], b->q[1], b->q[2], b->q[3]},
-                              {b->v[0], b->v[1], b->v[2]}, {b->omega[0], b->omega[1], b->omega[2]}};
+    const sb_body_state st = sb_body_start(b);
     return sb_rigid_from_body_state(b, &st);
 }
 

@@ -10,6 +10,19 @@
 #include "stepbench/quaternion.h"
 #include "stepbench/rigid_body.h"
 
+sb_body_state sb_body_start(const sb_body *b)
+{
+    sb_body_state st;
+    for (int d = 0; d < 3; ++d) {
+        st.x[d] = b->x[d];
+        st.v[d] = b->v[d];
+        st.omega[d] = b->omega[d];
+    }
+    for (int d = 0; d < 4; ++d)
+        st.q[d] = b->q[d];
+    return st;
+}
+
 sb_rigid_body sb_rigid_from_body_state(const sb_body *b, const sb_body_state *st)
 {
     sb_rigid_body r;

@@ -38,8 +38,7 @@ sb_rigid_world *sb_rigid_world_create(const sb_scene *s, const sb_rigid_stepper_
     w->count = s->body_count;
     for (size_t i = 0; i < w->count; ++i) {
         const sb_body *b = &s->bodies[i];
-        const sb_body_state start = {{b->x[0], b->x[1], b->x[2]}, {b->q[0], b->q[1], b->q[2], b->q[3]},
-                                     {b->v[0], b->v[1], b->v[2]}, {b->omega[0], b->omega[1], b->omega[2]}};
+        const sb_body_state start = sb_body_start(b);
         w->bodies[i] = sb_rigid_from_body_state(b, &start);
     }
     return w;
