@@ -7,6 +7,7 @@ add_library(stepbench_harness STATIC
   harness/convergence.c
   harness/converged_reference.c
   harness/reference_check.c
+  harness/joint_reference.c
   harness/json_writer.c
   harness/run_json.c
   harness/atomic_file.c

@@ -522,6 +522,52 @@ def sci(x, digits=3):
     return "—" if x is None else f"{x:.{digits}e}"
 
 
+def middle_dt(cs):
+    """The cases of `cs` at the middle dt of their sweep, by engine/method, and that dt."""
+    dts = sorted({c["dt"] for c in cs})
+    middle = dts[len(dts) // 2]
+    return sorted((c for c in cs if c["dt"] == middle), key=label), middle
+
+
+def time_series_figure(r, scene, chosen, dt, t_key, y_key, ylabel, name, caption, linthresh=1e-8):
+    """One quantity against time, a curve per case of `chosen` (one dt), in
+    the panels of panel_figure, on a symmetric log scale linear within
+    linthresh of 0."""
+    series = {label(c): (c[t_key], c[y_key]) for c in chosen}
+    fig, grid = panel_figure(list(series))
+    for group, ax in grid:
+        grey_others(ax, series, group, "plot")
+        for i, engine in enumerate(group):
+            ax.plot(*series[engine], style(engine), markersize=3, color=f"C{i}", label=engine)
+        ax.set_yscale("symlog", linthresh=linthresh)
+    finish_panels(fig, grid, f"{scene}, dt = {dt:.3g} s", "t (s)", ylabel, "grey: the curves of the other panels")
+    r.figure(fig, f"{name}_{scene}", f"{scene}: {caption} at dt = {dt:.3g} s")
+
+
+def render_rigid_series(r, rigid):
+    """The angular momentum a scene conserves and its joints' gap, against
+    time, per engine/method at the middle dt (the energy has its own section)."""
+    momentum = [c for c in rigid if c.get("momentum_rel")]
+    gaps = [c for c in rigid if c.get("joint_gap_series")]
+    if not momentum and not gaps:
+        return
+    r.heading("Invariants and joints against time", 3)
+    r.para("From the same extra run as the energy (41 samples), at the middle dt of each scene's sweep: the "
+           "conserved angular momentum — free bodies the magnitude of their spin, |L|/|L₀| − 1; a top on a ball "
+           "joint its component along gravity about the pivot, (L_g − L_g0)/|L₀| — and the largest gap of a "
+           "joint's anchor between its two bodies (m). A solver that keeps a maximal-coordinate chain together "
+           "by Baumgarte or a soft step shows a gap that grows and settles; reduced coordinates stay at "
+           "round-off.")
+    for scene in sorted({c["scene"] for c in momentum}):
+        chosen, dt = middle_dt([c for c in momentum if c["scene"] == scene])
+        time_series_figure(r, scene, chosen, dt, "body_t", "momentum_rel", "conserved L: relative change",
+                           "momentum", "angular momentum against time", linthresh=1e-12)
+    for scene in sorted({c["scene"] for c in gaps}):
+        chosen, dt = middle_dt([c for c in gaps if c["scene"] == scene])
+        time_series_figure(r, scene, chosen, dt, "body_t", "joint_gap_series", "largest anchor gap (m)",
+                           "joints", "joint gap against time", linthresh=1e-12)
+
+
 def render_rigid(r, cases):
     """The rigid-body section: per scene the invariants, the joints and the
     orientation against the closed form; the flip of the tumbling box."""
@@ -531,11 +577,13 @@ def render_rigid(r, cases):
         return
     r.heading("Rigid bodies")
     r.para("Each body is followed by its centre of mass and the tips of its three axes at 1 m, so the position "
-           "error above is metres and, at the tips, radians of orientation; here the measures of rotation and "
+           "error (against the closed form or the jointed reference, as above) is metres and, at the tips, "
+           "radians of orientation; beside it the measures of rotation and "
            "joints, over the run's samples: the largest orientation error against the closed form (the angle of "
            "q_ref⁻¹ q), the energy drift |E − E₀| over the scene's energy scale (E₀ for a free body; for a chain "
            "released at rest the energy gravity's fall over the scene can exchange), the drift of the spin "
-           "angular momentum |L| and the turn of its direction (free bodies: both conserved), and the largest "
+           "angular momentum |L| and the turn of its direction (free bodies: both conserved), the drift of a "
+           "top's angular momentum about its pivot along gravity (L_g, over |L₀|), and the largest "
            "gap of a joint's anchor between its two bodies and angle between a hinge's two axes. Reduced "
            "coordinates (MuJoCo, Simbody, btMultiBody, PhysX articulations, Rapier multibody joints) keep the "
            "joints by construction; maximal ones (ODE, Bullet, Jolt, PhysX and Rapier joints, the 2-D engines) "
@@ -545,18 +593,23 @@ def render_rigid(r, cases):
         members = sorted((c for c in rigid if c["scene"] == scene), key=lambda c: (label(c), -c["dt"]))
         joints = any(c["rigid"].get("joint_gap") is not None for c in members)
         free = any(c["rigid"].get("momentum_drift") is not None for c in members)
-        header = ["engine/method", "dt (s)", "status", "orientation error (rad)", "energy drift"]
+        axial = any(c["rigid"].get("axial_momentum_drift") is not None for c in members)
+        header = ["engine/method", "dt (s)", "status", "error (m)", "orientation error (rad)", "energy drift"]
         header += ["|L| drift", "L turned (rad)"] if free else []
+        header += ["L_g drift"] if axial else []
         header += ["joint gap (m)", "hinge axis (rad)"] if joints else []
         rows = []
         for c in members:
             m = c["rigid"]
-            row = [label(c), f"{c['dt']:.3g}", c["status"], sci(m.get("orientation_error")), sci(m.get("energy_drift"))]
+            row = [label(c), f"{c['dt']:.3g}", c["status"], sci(c.get("max_pos")), sci(m.get("orientation_error")),
+                   sci(m.get("energy_drift"))]
             row += [sci(m.get("momentum_drift")), sci(m.get("momentum_angle"))] if free else []
+            row += [sci(m.get("axial_momentum_drift"))] if axial else []
             row += [sci(m.get("joint_gap")), sci(m.get("joint_axis_angle"))] if joints else []
             rows.append(row)
         r.para(f"**{scene}** — reference: {members[0].get('reference', 'none')}")
         r.table(header, rows)
+    render_rigid_series(r, rigid)
     flips = [c for c in rigid if c["rigid"].get("reference_flip") is not None]
     if flips:
         r.heading("The intermediate-axis flip", 3)
@@ -640,9 +693,13 @@ def render(r, machines, cases, out):
                     checks[c["scene"]] = c["reference_check"]
         r.para("A converged reference is the core's own rk4; Simbody, whose force elements and integrators "
                "nobody here wrote, computes the same scene with its RungeKuttaMerson integrator under error "
-               "control, and the last column says how far it lies from the reference.")
+               "control, and the last column says how far it lies from the reference. The core has no joints, so "
+               "a jointed scene without a closed form takes Simbody itself as its reference (reduced coordinates, "
+               "accuracy 1e-12), checked by MuJoCo's rk4 at a step of 1e-4 s or less; a chaotic scene is compared "
+               "only up to its horizon, the last table time before which the two agree within 1e-9 of the scene "
+               "size.")
         r.table(["scene", "reference", "independent check"],
-                [[scene, ref, checks.get(scene, "—" if not ref.startswith("converged") else "not checked")]
+                [[scene, ref, checks.get(scene, "—" if ref.startswith("none") or ref.startswith("closed") else "not checked")]
                  for scene, ref in sorted(references.items())])
         for scene, curves in sorted(acc.items()):
             r.figure(accuracy_figure(scene, curves), f"accuracy_{scene}", f"{scene}: error against run time")
@@ -669,21 +726,11 @@ def render(r, machines, cases, out):
                "gains it.")
         rows = []
         for scene, cs in sorted(energy.items()):
-            dts = sorted({c["dt"] for c in cs})
-            middle = dts[len(dts) // 2]
-            chosen = sorted((c for c in cs if c["dt"] == middle), key=label)
+            chosen, middle = middle_dt(cs)
             rows += [[scene, label(c), f"{c['dt']:.3g}", f"{max(abs(x) for x in c['energy_rel']):.3e}",
                       f"{c['energy_rel'][-1]:.3e}"] for c in chosen]
-            series = {label(c): (c["energy_t"], c["energy_rel"]) for c in chosen}
-            fig, grid = panel_figure(list(series))
-            for group, ax in grid:
-                grey_others(ax, series, group, "plot")
-                for i, name in enumerate(group):
-                    ax.plot(*series[name], style(name), markersize=3, color=f"C{i}", label=name)
-                ax.set_yscale("symlog", linthresh=1e-8)
-            finish_panels(fig, grid, f"{scene}, dt = {middle:.3g} s", "t (s)", "(E − E₀)/|E₀|",
-                          "grey: the curves of the other panels")
-            r.figure(fig, f"energy_{scene}", f"{scene}: energy against time at dt = {middle:.3g} s")
+            time_series_figure(r, scene, chosen, middle, "energy_t", "energy_rel", "(E − E₀)/|E₀|", "energy",
+                               "energy against time")
         r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"], rows)
 
     render_rigid(r, cases)

@@ -73,6 +73,10 @@ foreach(engine IN ITEMS chipmunk fcl mujoco simbody)
     add_dependencies(stepbench_tests sb_engine_${engine})
   endif()
 endforeach()
+# The reference of jointed bodies is Simbody checked by MuJoCo: both, or no test.
+if(TARGET sb_engine_simbody AND TARGET sb_engine_mujoco)
+  target_sources(stepbench_tests PRIVATE test_joint_reference.cpp)
+endif()
 # Each engine's rigid bodies and joints (rigid_checks.h), beside its other tests.
 foreach(engine IN ITEMS ode bullet box2d chipmunk mujoco simbody)
   if(TARGET sb_engine_${engine})

@@ -257,3 +257,29 @@ TEST_F(Report, UsageErrors)
     EXPECT_TRUE(has(r.err, (dir / "absent.jsonl").string() + ": cannot read the results file")) << r.err;
     EXPECT_FALSE(fs::exists(dir / "report"));
 }
+
+TEST_F(Report, RigidBodiesGetTheirMeasuresReferencesAndInvariantsOverTime)
+{
+    // A fixture of a top on a ball joint (closed form) and a hinge chain
+    // (the jointed reference, Simbody checked by MuJoCo): the rigid tables
+    // hold each record's measures, the reference table names the check, and
+    // the top's conserved momentum and both scenes' joint gaps are plotted.
+    const fs::path out = dir / "report";
+    const Result r = run({"report", STEPBENCH_SOURCE_DIR "/tests/data/report_rigid_fixture.jsonl", "-o", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::set<std::string> files = files_in(out);
+    for (const char *plot : {"momentum_heavy_top", "joints_heavy_top", "joints_hinge_chain"})
+        EXPECT_EQ(files.count(std::string(plot) + ".png") + files.count(std::string(plot) + ".svg"), 2u) << plot;
+    EXPECT_EQ(files.count("momentum_hinge_chain.png"), 0u);  // a hinge to the world conserves no momentum
+    const std::string md = slurp(out / "README.md");
+    EXPECT_TRUE(has(md, "| hinge_chain | jointed reference: simbody rk_merson at accuracy 1e-12 (reduced coordinates), "
+                        "to 2 s of 2 s | mujoco rk4 at dt = 0.0001 s: within 8e-11 m (1.5e-11 of the scene size) to "
+                        "2 s |")) << md;
+    EXPECT_TRUE(has(md, "| engine/method | dt (s) | status | error (m) | orientation error (rad) | energy drift | "
+                        "L_g drift | joint gap (m) | hinge axis (rad) |")) << md;
+    EXPECT_TRUE(has(md, "| ode/gyro_implicit | 0.001 | ok | 1.400e+00 | 1.397e+00 | 2.120e-03 | 8.430e-02 | "
+                        "2.000e-05 | — |")) << md;
+    EXPECT_TRUE(has(md, "| ode/gyro_implicit | 0.001 | ok | 2.100e-03 | — | 3.100e-03 | 1.600e-04 | 2.000e-04 |"))
+        << md;
+    EXPECT_TRUE(has(md, "### Invariants and joints against time")) << md;
+}

@@ -75,3 +75,18 @@ int sb_atomic_write_json(const char *path, const void *json)
     }
     return sb_atomic_commit(&af, err, sizeof err);
 }
+
+int sb_make_directories(const char *dir)
+{
+    char path[1024];
+    if (snprintf(path, sizeof path, "%s", dir) >= (int)sizeof path)
+        return -1;
+    for (char *p = path + 1; *p; ++p) {
+        if (*p == '/') {
+            *p = '\0';
+            mkdir(path, 0777); /* an existing parent is fine; a failure shows at the last one */
+            *p = '/';
+        }
+    }
+    return mkdir(path, 0777) == 0 || errno == EEXIST ? 0 : -1;
+}

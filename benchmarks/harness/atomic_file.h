@@ -26,6 +26,9 @@ void sb_atomic_abort(sb_atomic_file *af);
 /// exact (17 digits), whole or not at all. 0 on success.
 int sb_atomic_write_json(const char *path, const void *json);
 
+/// mkdir -p: `dir` and every missing parent. 0 when it exists afterwards.
+int sb_make_directories(const char *dir);
+
 #ifdef __cplusplus
 }
 #endif

@@ -68,6 +68,37 @@ void sb_bodies_angular_momentum(const sb_scene *s, const sb_body_state *states, 
     }
 }
 
+int sb_bodies_axial_momentum(const sb_scene *s, const sb_body_state *states, double *along, double *size)
+{
+    const sb_joint *ball = NULL;
+    size_t to_world = 0;
+    for (size_t j = 0; j < s->joint_count; ++j) {
+        if (s->joints[j].b == SB_WORLD) {
+            ++to_world;
+            ball = s->joints[j].type == SB_JOINT_BALL ? &s->joints[j] : NULL;
+        }
+    }
+    const double g = sqrt(s->gravity[0] * s->gravity[0] + s->gravity[1] * s->gravity[1] + s->gravity[2] * s->gravity[2]);
+    if (to_world != 1 || !ball || !(g > 0.0) || s->particle_count > 0)
+        return 0;
+    /* L about the anchor a: L about the origin less a x P */
+    double L[3], P[3] = {0, 0, 0}, aP[3];
+    sb_bodies_angular_momentum(s, states, L);
+    for (size_t i = 0; i < s->body_count; ++i)
+        for (int d = 0; d < 3; ++d)
+            P[d] += s->bodies[i].mass * states[i].v[d];
+    cross3(ball->anchor, P, aP);
+    double dot = 0.0, n2 = 0.0;
+    for (int d = 0; d < 3; ++d) {
+        const double la = L[d] - aP[d];
+        dot += la * s->gravity[d] / g;
+        n2 += la * la;
+    }
+    *along = dot;
+    *size = sqrt(n2);
+    return 1;
+}
+
 /* Where body `index` carries a point and a direction it held at t = 0: the
  * world's (SB_WORLD) stay where they were. */
 static void carried(const sb_scene *s, const sb_body_state *states, uint32_t index, const double point0[3],

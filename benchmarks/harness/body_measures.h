@@ -23,6 +23,15 @@ double sb_bodies_energy_scale(const sb_scene *scene, const sb_body_state *states
  * a top on a ball joint at the origin keeps its component along gravity. */
 void sb_bodies_angular_momentum(const sb_scene *scene, const sb_body_state *states, double L[3]);
 
+/* The angular momentum a jointed scene keeps along gravity: with one joint
+ * to the world, a ball, and gravity the only other force, the world's
+ * force acts at the anchor and gravity's torque about it, (x - a) x m g,
+ * is perpendicular to g, so L about the anchor has a conserved component
+ * along g (a heavy top's L_z). 1 with that component in *along (kg m^2/s)
+ * and |L| about the anchor in *size (its scale); 0 when the scene has no
+ * such joint or no gravity. */
+int sb_bodies_axial_momentum(const sb_scene *scene, const sb_body_state *states, double *along, double *size);
+
 /* How far the joints have come apart: the largest distance between the
  * anchor as each of its two bodies carries it (the world's anchor stays
  * put), m; and the largest angle between a hinge's axis as each carries it,

@@ -1,6 +1,6 @@
 /* The accuracy kind: one run at one dt, timed over the repeats (every
  * repeat's time of the stepping loop, with median, min and max), its error against the closed form or
- * the converged rk4 reference, and the energy against time of a
+ * the converged rk4 reference, and the invariants against time of a
  * conservative scene. */
 #include "case_common.h"
 #include "run_json.h"
@@ -10,15 +10,32 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "body_measures.h"
 #include "case_converged.h"
 #include "simulate.h"
 #include "stepbench/scene.h"
 
-/* Energy against time for a conservative scene: one more run, untimed,
- * sampled at 41 points, (E(t) - E0) / |E0| at each — the report's energy
- * plot. Omitted when E0 = 0 (no scale) or the run does not complete. */
-static void write_energy_series(sb_json *j, const sb_engine *e, const char *method, const sb_option *options,
-                                size_t option_count, const sb_scene *s, double dt)
+/* One series of an accuracy record: key and a value per sample. */
+static void write_series(sb_json *j, const char *key, const double *values, size_t count)
+{
+    sb_json_key(j, key);
+    sb_json_array(j);
+    for (size_t k = 0; k < count; ++k)
+        sb_json_number(j, values[k]);
+    sb_json_end_array(j);
+}
+
+/* The invariants against time for a conservative scene: one more run,
+ * untimed, sampled at 41 points (the report's plots). energy_rel is
+ * (E(t) - E0) / |E0|, for bodies over their energy scale (a chain released
+ * at rest has E0 = 0), omitted when that is 0. A body scene adds what it
+ * conserves of its angular momentum at times body_t, momentum_rel: free bodies |L|/|L0| - 1
+ * of their spin, a ball joint to the world (L_g - L_g0)/|L0| along gravity
+ * about its anchor (body_measures.h); and a jointed one the largest
+ * anchor gap of its joints, joint_gap (m). Nothing when the run does not
+ * complete. */
+static void write_invariant_series(sb_json *j, const sb_engine *e, const char *method, const sb_option *options,
+                                   size_t option_count, const sb_scene *s, double dt)
 {
     sb_run_config cfg = sb_run_config_default();
     cfg.dt = dt;
@@ -29,21 +46,47 @@ static void write_energy_series(sb_json *j, const sb_engine *e, const char *meth
     char err[256];
     if (sb_simulate(e, method, s, &cfg, &r, err, sizeof err) != 0)
         return;
-    const double e0 = r.sample_count ? sb_run_sample_energy(s, &r, 0) : 0.0;
-    /* relative to |E0|, or for bodies to their energy scale (a chain released at rest has E0 = 0) */
-    const double scale = s->body_count ? r.energy_scale : fabs(e0);
-    if (r.status == SB_RUN_OK && scale > 0.0) {
-        sb_json_key(j, "energy_t");
-        sb_json_array(j);
-        for (size_t k = 0; k < r.sample_count; ++k)
-            sb_json_number(j, r.t[k]);
-        sb_json_end_array(j);
-        sb_json_key(j, "energy_rel");
-        sb_json_array(j);
-        for (size_t k = 0; k < r.sample_count; ++k)
-            sb_json_number(j, (sb_run_sample_energy(s, &r, k) - e0) / scale);
-        sb_json_end_array(j);
+    double *values = malloc(sizeof(double) * (r.sample_count ? r.sample_count : 1));
+    if (r.status != SB_RUN_OK || !values || r.sample_count == 0) {
+        free(values);
+        sb_run_result_free(&r);
+        return;
     }
+    const size_t n = r.sample_count, nb = s->body_count;
+    const double e0 = sb_run_sample_energy(s, &r, 0);
+    const double scale = nb ? r.energy_scale : fabs(e0);
+    if (scale > 0.0) {
+        write_series(j, "energy_t", r.t, n);
+        for (size_t k = 0; k < n; ++k)
+            values[k] = (sb_run_sample_energy(s, &r, k) - e0) / scale;
+        write_series(j, "energy_rel", values, n);
+    }
+    if (nb > 0) {
+        write_series(j, "body_t", r.t, n);
+        double spin0[3], along0, size0, along, size;
+        sb_bodies_spin(s, r.bodies, spin0);
+        const double n0 = sqrt(spin0[0] * spin0[0] + spin0[1] * spin0[1] + spin0[2] * spin0[2]);
+        const int axial = sb_bodies_axial_momentum(s, r.bodies, &along0, &size0) && size0 > 0.0;
+        if ((r.has_momentum && n0 > 0.0) || axial) {
+            for (size_t k = 0; k < n; ++k) {
+                if (axial) {
+                    sb_bodies_axial_momentum(s, r.bodies + k * nb, &along, &size);
+                    values[k] = (along - along0) / size0;
+                } else {
+                    double spin[3];
+                    sb_bodies_spin(s, r.bodies + k * nb, spin);
+                    values[k] = sqrt(spin[0] * spin[0] + spin[1] * spin[1] + spin[2] * spin[2]) / n0 - 1.0;
+                }
+            }
+            write_series(j, "momentum_rel", values, n);
+        }
+        if (s->joint_count > 0) {
+            for (size_t k = 0; k < n; ++k)
+                values[k] = sb_bodies_joint_drift(s, r.bodies + k * nb).anchor_gap;
+            write_series(j, "joint_gap_series", values, n);
+        }
+    }
+    free(values);
     sb_run_result_free(&r);
 }
 
@@ -189,7 +232,7 @@ static void accuracy_end(void *state, const sb_case_context *cx)
         if (s->body_count > 0 && r->status == SB_RUN_OK)
             sb_write_rigid_measures(j, s, r);
         if (r->status == SB_RUN_OK && sb_scene_conserves_energy(s))
-            write_energy_series(j, e, c->method, a->options, a->option_count, s, dt);
+            write_invariant_series(j, e, c->method, a->options, a->option_count, s, dt);
     }
     if (a) {
         sb_body_truth_free(&a->truth);

@@ -1,6 +1,7 @@
 /* stepbench harness — a case's error on a scene without a closed form,
  * against the converged rk4 reference (converged_reference.h) checked by
- * Simbody (reference_check.h): what the accuracy and extreme kinds record,
+ * Simbody (reference_check.h), or for jointed bodies against Simbody
+ * checked by MuJoCo (joint_reference.h): what the accuracy and extreme kinds record,
  * and the bound of DESIGN.md §6 judged against it. */
 #ifndef STEPBENCH_CASE_CONVERGED_H
 #define STEPBENCH_CASE_CONVERGED_H

@@ -3,14 +3,12 @@
 #include "converged_reference.h"
 #include "state_hash.h"
 
-#include <errno.h>
 #include <inttypes.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "atomic_file.h"
 #include "simulate.h"
@@ -92,6 +90,34 @@ uint64_t sb_scene_content_hash(const sb_scene *s)
     fnv_double(&f, s->contact.friction);
     fnv_int(&f, s->contact.mode);
     fnv_int(&f, s->contact.pairs != 0);
+    /* Bodies and joints only when there are any: the hash of a particle
+     * scene, and so its cached table, stays what it was before bodies. */
+    if (s->body_count > 0) {
+        fnv_int(&f, (int64_t)s->body_count);
+        for (size_t i = 0; i < s->body_count; ++i) {
+            const sb_body *b = &s->bodies[i];
+            fnv_double(&f, b->mass);
+            fnv_doubles(&f, b->inertia, 3);
+            fnv_doubles(&f, b->inertia_frame, 4);
+            fnv_doubles(&f, b->x, 3);
+            fnv_doubles(&f, b->q, 4);
+            fnv_doubles(&f, b->v, 3);
+            fnv_doubles(&f, b->omega, 3);
+            fnv_int(&f, b->shape.type); /* no contacts yet, but the next scenes collide it */
+            fnv_double(&f, b->shape.radius);
+            fnv_doubles(&f, b->shape.half_extents, 3);
+            fnv_double(&f, b->shape.half_length);
+        }
+        fnv_int(&f, (int64_t)s->joint_count);
+        for (size_t i = 0; i < s->joint_count; ++i) {
+            const sb_joint *jt = &s->joints[i];
+            fnv_int(&f, jt->type);
+            fnv_int(&f, jt->a);
+            fnv_int(&f, jt->b);
+            fnv_doubles(&f, jt->anchor, 3);
+            fnv_doubles(&f, jt->axis, 3);
+        }
+    }
     return f.h;
 }
 
@@ -168,16 +194,7 @@ static json_t *doubles_array(const double *d, size_t n)
 static void cache_write(const char *dir, const char *path, const sb_engine *core, const sb_scene *s,
                         const sb_converged_reference *ref, const char *failure)
 {
-    char parent[1024];
-    snprintf(parent, sizeof parent, "%s", dir);
-    for (char *p = parent + 1; *p; ++p) {
-        if (*p == '/') {
-            *p = '\0';
-            mkdir(parent, 0777);
-            *p = '/';
-        }
-    }
-    if (mkdir(parent, 0777) != 0 && errno != EEXIST)
+    if (sb_make_directories(dir) != 0)
         return;
     char hash[32];
     snprintf(hash, sizeof hash, "%016" PRIx64, ref->hash);

@@ -43,6 +43,7 @@ void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_res
     number_or_null(j, "energy_scale", r->energy_scale > 0.0, r->energy_scale);
     number_or_null(j, "momentum_drift", r->has_momentum, r->momentum_drift);
     number_or_null(j, "momentum_angle", r->has_momentum, r->momentum_angle);
+    number_or_null(j, "axial_momentum_drift", r->has_axial_momentum, r->axial_momentum_drift);
     number_or_null(j, "joint_gap", scene->joint_count > 0, r->joint_gap);
     number_or_null(j, "joint_axis_angle", scene->joint_count > 0, r->joint_axis_angle);
     number_or_null(j, "first_flip", r->reference_flip >= 0.0 && r->first_flip >= 0.0, r->first_flip);

@@ -512,7 +512,7 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         flip_axis = sb_torque_free_flip_axis(&body_ref->rotors[0].tf);
         r->reference_flip = sb_torque_free_first_flip(&body_ref->rotors[0].tf);
     }
-    double spin0[3] = {0, 0, 0}, last_flip_w = 0.0, last_flip_t = 0.0;
+    double spin0[3] = {0, 0, 0}, last_flip_w = 0.0, last_flip_t = 0.0, along0 = 0.0, along_scale = 0.0;
     r->has_momentum = scene->body_count > 0 && scene->joint_count == 0;
 
     sb_instance *inst = NULL;
@@ -550,8 +550,11 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         const int bad = check_state(&chk, x, v, dof, t, &error, &particle);
         if (k == 0) {
             e0 = sb_scene_energy(scene, x, v) + (scene->body_count ? sb_bodies_energy(scene, bodies) : 0.0);
-            if (scene->body_count)
+            if (scene->body_count) {
                 sb_bodies_spin(scene, bodies, spin0);
+                r->has_axial_momentum = sb_bodies_axial_momentum(scene, bodies, &along0, &along_scale) &&
+                                        along_scale > 0.0;
+            }
         }
         if (flip_axis >= 0 && !bad) {
             /* the first sign change of w on the flip axis, interpolated between checkpoints */
@@ -637,6 +640,11 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
                 const double drift = n0 > 0.0 ? fabs(n / n0 - 1.0) : n, turn = n0 > 0.0 ? sb_vector_angle(spin0, spin) : 0.0;
                 r->momentum_drift = drift > r->momentum_drift ? drift : r->momentum_drift;
                 r->momentum_angle = turn > r->momentum_angle ? turn : r->momentum_angle;
+            }
+            double along, size;
+            if (r->has_axial_momentum && sb_bodies_axial_momentum(scene, bodies, &along, &size)) {
+                const double drift = fabs(along - along0) / along_scale;
+                r->axial_momentum_drift = drift > r->axial_momentum_drift ? drift : r->axial_momentum_drift;
             }
         }
         if (k == steps) {

@@ -96,6 +96,8 @@ typedef struct sb_run_result {
     int has_momentum;          ///< free bodies: their spin angular momentum is conserved
     double momentum_drift;     ///< max ||L|/|L0| - 1| over samples
     double momentum_angle;     ///< rad: the largest turn of L from L0
+    int has_axial_momentum;    ///< one ball joint to the world: L about it along gravity is conserved (body_measures.h)
+    double axial_momentum_drift; ///< max |L_g - L_g0| / |L0| over samples (L about the anchor)
     double first_flip;         ///< s: body 0's first flip about its intermediate axis (interpolated); < 0 none
     double reference_flip;     ///< s: the closed form's; < 0 when it has none
     double energy_scale;       ///< J: the start's kinetic energy and gravity's work over bound_size; the energy may grow 10 x it

@@ -308,6 +308,25 @@ TEST(RigidMujoco, HeavyTopPrecessesSteadily)
     }
 }
 
+TEST(RigidMujoco, TheHarnessMeasuresTheTopsMomentumAlongGravity)
+{
+    // sb_simulate's L_g drift (body_measures.h) over heavy_top's 5 s at
+    // 1e-3: rk4 keeps it to 1.1e-6 of |L0|; the linearised implicit
+    // gyroscopic term loses the steady precession (measured 1.25, the top
+    // turned over: orientation error 3.14 rad). A hinge to the world, or
+    // free bodies, have no such invariant.
+    sbtest::Scene top("heavy_top"), pendulum("pendulum_large");
+    sbtest::Run rk4(top.s, "rk4", 1e-3, 0, 51, "mujoco"), implicit(top.s, "implicit", 1e-3, 0, 51, "mujoco");
+    ASSERT_EQ(rk4.r.status, SB_RUN_OK) << rk4.r.detail;
+    ASSERT_EQ(implicit.r.status, SB_RUN_OK) << implicit.r.detail;
+    ASSERT_TRUE(rk4.r.has_axial_momentum);
+    EXPECT_LT(rk4.r.axial_momentum_drift, 2e-6);
+    EXPECT_GT(rk4.r.axial_momentum_drift, 0.0);
+    EXPECT_GT(implicit.r.axial_momentum_drift, 1.0);
+    sbtest::Run hinge(pendulum.s, "rk4", 1e-3, 0, 3, "mujoco");
+    EXPECT_FALSE(hinge.r.has_axial_momentum);
+}
+
 TEST(RigidMujoco, RefusesWhatReducedCoordinatesCannotHold)
 {
     // a loop: the double pendulum's second link also hinged to the world
