@@ -73,8 +73,9 @@ foreach(engine IN ITEMS chipmunk fcl mujoco simbody)
     add_dependencies(stepbench_tests sb_engine_${engine})
   endif()
 endforeach()
-# The reference of jointed bodies is Simbody checked by MuJoCo: both, or no test.
-if(TARGET sb_engine_simbody AND TARGET sb_engine_mujoco)
+# The reference of jointed bodies is Simbody checked by MuJoCo, compared with
+# ODE's maximal coordinates: all three, or no test.
+if(TARGET sb_engine_simbody AND TARGET sb_engine_mujoco AND TARGET sb_engine_ode)
   target_sources(stepbench_tests PRIVATE test_joint_reference.cpp)
 endif()
 # Each engine's rigid bodies and joints (rigid_checks.h), beside its other tests.

@@ -1,14 +1,18 @@
 // The reference of jointed bodies (joint_reference.h): Simbody at accuracy
 // 1e-12 meets the pendulum's closed form, MuJoCo's rk4 confirms it on the
 // hinge chain over the whole run and converges to it at fourth order, a
-// chaotic double pendulum is compared only up to where the two agree, and
-// an accuracy case records all of it.
+// chaotic double pendulum is compared only up to where the two agree, an
+// accuracy case records all of it, and so do the other kinds on rigid
+// scenes (stability, determinism, extreme).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <string>
 
+#include "cli_support.h"
 #include "support.h"
 
 extern "C" {
@@ -16,6 +20,8 @@ extern "C" {
 #include "converged_reference.h"
 #include "joint_reference.h"
 }
+
+using namespace clitest;
 
 namespace {
 
@@ -133,4 +139,58 @@ TEST(JointReference, AnAccuracyCaseOfAJointedSceneIsMeasuredAgainstIt)
     EXPECT_EQ(std::string(ce.check).rfind("mujoco rk4 at dt = 0.0001 s: within ", 0), 0u) << ce.check;
     EXPECT_GT(ce.max_pos, 0.0);
     EXPECT_EQ(ce.times, (size_t)SB_REFERENCE_INTERVALS + 1);
+}
+
+TEST_F(Cli, RigidScenesRunInTheStabilityDeterminismAndExtremeKinds)
+{
+    // One suite of the kinds beside accuracy on rigid scenes. Measured:
+    // the core's symplectic Euler on the tumbling box is stable to 0.0596 s
+    // (bisected to 1 %), MuJoCo's Euler on the 170 deg pendulum to 0.309 s,
+    // neither beside a linear theory (rotation is nonlinear); two fresh ODE
+    // processes on the hinge chain end bit for bit alike; on the 1000:1
+    // chain MuJoCo's rk4 (reduced coordinates) is 8.1e-6 m from the jointed
+    // reference and ODE's maximal coordinates 2.1e-3 m, with its joints apart.
+    const fs::path suite = dir / "rigid_kinds.json", out = dir / "rigid_kinds.jsonl";
+    std::ofstream(suite) << R"({"name": "rigid_kinds", "groups": [
+      {"kind": "stability", "scenes": ["tumbling_box"], "engines": {"core": ["symplectic_euler"]}, "dt_max": 1},
+      {"kind": "stability", "scenes": ["pendulum_large"], "engines": {"mujoco": ["euler"]}, "dt_max": 1},
+      {"kind": "determinism", "scenes": ["hinge_chain"], "engines": {"ode": ["gyro_implicit"]}, "dt": [0.001]},
+      {"kind": "extreme", "scenes": ["extreme_heavy_tip_chain"], "engines": {"mujoco": ["rk4"], "ode": ["gyro_implicit"]},
+       "dt": [0.001], "shows": "the 1000:1 chain"}]})";
+    const Result r = run({"run", suite.string(), "--out", out.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::map<std::string, json_t *> by_id = records_by_id(out);
+    auto number = [&](const char *id, const char *key) {
+        json_t *c = by_id[id];
+        return c ? json_number_value(json_object_get(c, key)) : NAN;
+    };
+    auto text = [&](const char *id, const char *key) {
+        json_t *c = by_id[id];
+        const char *t = c ? json_string_value(json_object_get(c, key)) : nullptr;
+        return std::string(t ? t : "");
+    };
+    const char *box = "stability|tumbling_box|core|symplectic_euler|max=1";
+    const char *pendulum = "stability|pendulum_large|mujoco|euler|max=1";
+    EXPECT_EQ(text(box, "status"), "ok");
+    EXPECT_NEAR(number(box, "limit_dt"), 0.0596, 0.002);
+    EXPECT_NEAR(number(pendulum, "limit_dt"), 0.309, 0.005);
+    EXPECT_EQ(text(box, "theory_basis"), "none: rigid-body rotation is nonlinear (a linearisation at the start holds "
+                                         "for small motions only); the limit is measured");
+    EXPECT_NE(text(pendulum, "criterion").find("no perturbation test (a jointed scene's start cannot be moved without "
+                                               "breaking its joints)"), std::string::npos);
+    json_t *det = by_id["determinism|hinge_chain|ode|gyro_implicit|dt=0.001"];
+    ASSERT_NE(det, nullptr);
+    EXPECT_TRUE(json_is_true(json_object_get(det, "deterministic")));
+    const char *reduced = "extreme|extreme_heavy_tip_chain|mujoco|rk4|dt=0.001";
+    const char *maximal = "extreme|extreme_heavy_tip_chain|ode|gyro_implicit|dt=0.001";
+    EXPECT_EQ(text(reduced, "reference").rfind("jointed reference: simbody rk_merson", 0), 0u) << text(reduced, "reference");
+    EXPECT_LT(number(reduced, "max_pos"), 2e-5);
+    EXPECT_GT(number(maximal, "max_pos"), 1e-3);
+    const auto gap = [&](const char *id) {
+        return json_number_value(json_object_get(json_object_get(by_id[id], "rigid"), "joint_gap"));
+    };
+    EXPECT_LT(gap(reduced), 1e-12);
+    EXPECT_GT(gap(maximal), 1e-6);
+    for (auto &kv : by_id)
+        json_decref(kv.second);
 }

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "case_converged.h"
+#include "run_json.h"
 #include "simulate.h"
 #include "stepbench/scene_load.h"
 
@@ -86,6 +87,8 @@ static void run_extreme(const sb_case_context *cx)
     sb_json_number(j, 10.0 * r.bound_size);
     sb_json_key(j, "max_displacement");
     sb_json_number(j, max_displacement(&r, s));
+    if (s->body_count > 0 && r.status == SB_RUN_OK)
+        sb_write_rigid_measures(j, s, &r); /* a chain's joint gap under its mass ratio, a spin's energy */
     if (r.sample_count > 0) {
         size_t first = 0; /* the first particle that moves */
         while (first + 1 < s->particle_count && s->particles[first].fixed)

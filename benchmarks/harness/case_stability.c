@@ -21,6 +21,17 @@ static void write_theory(sb_json *j, const sb_case *c, const sb_scene *s)
     sb_linear_rates rates;
     char err[256];
     sb_json_key(j, "theory");
+    if (s->body_count > 0) {
+        /* A rotation's equations are nonlinear in the state (Euler's
+         * gyroscopic term, a pendulum's sin θ): a linearisation at the start
+         * holds for small motions only (the 170° pendulum's small-angle
+         * 2/ω0 is not its limit), so none is claimed. */
+        sb_json_null(j);
+        sb_json_key(j, "theory_basis");
+        sb_json_string(j, "none: rigid-body rotation is nonlinear (a linearisation at the start holds for small "
+                          "motions only); the limit is measured");
+        return;
+    }
     if (sb_linear_rates_of(s, &rates, err, sizeof err) != 0) {
         sb_json_null(j);
         sb_json_key(j, "theory_basis");
