@@ -699,7 +699,7 @@ def render(r, machines, cases, out):
                "only up to its horizon, the last table time before which the two agree within 1e-9 of the scene "
                "size.")
         r.table(["scene", "reference", "independent check"],
-                [[scene, ref, checks.get(scene, "—" if ref.startswith("none") or ref.startswith("closed") else "not checked")]
+                [[scene, ref, checks.get(scene, "—" if ref.startswith(("none", "closed")) else "not checked")]
                  for scene, ref in sorted(references.items())])
         for scene, curves in sorted(acc.items()):
             r.figure(accuracy_figure(scene, curves), f"accuracy_{scene}", f"{scene}: error against run time")

@@ -155,7 +155,8 @@ TEST_F(Cli, RigidScenesRunInTheStabilityDeterminismAndExtremeKinds)
       {"kind": "stability", "scenes": ["tumbling_box"], "engines": {"core": ["symplectic_euler"]}, "dt_max": 1},
       {"kind": "stability", "scenes": ["pendulum_large"], "engines": {"mujoco": ["euler"]}, "dt_max": 1},
       {"kind": "determinism", "scenes": ["hinge_chain"], "engines": {"ode": ["gyro_implicit"]}, "dt": [0.001]},
-      {"kind": "extreme", "scenes": ["extreme_heavy_tip_chain"], "engines": {"mujoco": ["rk4"], "ode": ["gyro_implicit"]},
+      {"kind": "extreme", "scenes": ["extreme_heavy_tip_chain"],
+       "engines": {"mujoco": ["rk4"], "ode": ["gyro_implicit"]},
        "dt": [0.001], "shows": "the 1000:1 chain"}]})";
     const Result r = run({"run", suite.string(), "--out", out.string()});
     ASSERT_EQ(r.status, 0) << r.err;
@@ -183,7 +184,8 @@ TEST_F(Cli, RigidScenesRunInTheStabilityDeterminismAndExtremeKinds)
     EXPECT_TRUE(json_is_true(json_object_get(det, "deterministic")));
     const char *reduced = "extreme|extreme_heavy_tip_chain|mujoco|rk4|dt=0.001";
     const char *maximal = "extreme|extreme_heavy_tip_chain|ode|gyro_implicit|dt=0.001";
-    EXPECT_EQ(text(reduced, "reference").rfind("jointed reference: simbody rk_merson", 0), 0u) << text(reduced, "reference");
+    EXPECT_EQ(text(reduced, "reference").rfind("jointed reference: simbody rk_merson", 0), 0u)
+        << text(reduced, "reference");
     EXPECT_LT(number(reduced, "max_pos"), 2e-5);
     EXPECT_GT(number(maximal, "max_pos"), 1e-3);
     const auto gap = [&](const char *id) {

@@ -78,7 +78,8 @@ int sb_bodies_axial_momentum(const sb_scene *s, const sb_body_state *states, dou
             ball = s->joints[j].type == SB_JOINT_BALL ? &s->joints[j] : NULL;
         }
     }
-    const double g = sqrt(s->gravity[0] * s->gravity[0] + s->gravity[1] * s->gravity[1] + s->gravity[2] * s->gravity[2]);
+    const double *gv = s->gravity;
+    const double g = sqrt(gv[0] * gv[0] + gv[1] * gv[1] + gv[2] * gv[2]);
     if (to_world != 1 || !ball || !(g > 0.0) || s->particle_count > 0)
         return 0;
     /* L about the anchor a: L about the origin less a x P */

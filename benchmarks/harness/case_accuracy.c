@@ -26,14 +26,14 @@ static void write_series(sb_json *j, const char *key, const double *values, size
 }
 
 /* The invariants against time for a conservative scene: one more run,
- * untimed, sampled at 41 points (the report's plots). energy_rel is
- * (E(t) - E0) / |E0|, for bodies over their energy scale (a chain released
- * at rest has E0 = 0), omitted when that is 0. A body scene adds what it
- * conserves of its angular momentum at times body_t, momentum_rel: free bodies |L|/|L0| - 1
- * of their spin, a ball joint to the world (L_g - L_g0)/|L0| along gravity
- * about its anchor (body_measures.h); and a jointed one the largest
- * anchor gap of its joints, joint_gap (m). Nothing when the run does not
- * complete. */
+ * untimed, sampled at 41 points (the report's plots). energy_t and
+ * energy_rel, (E(t) - E0) / |E0| — for bodies over their energy scale (a
+ * chain released at rest has E0 = 0) — omitted when that is 0. A body
+ * scene adds body_t with momentum_rel, what it conserves of its angular
+ * momentum (free bodies |L|/|L0| - 1 of their spin; a ball joint to the
+ * world (L_g - L_g0)/|L0|, along gravity about its anchor: body_measures.h),
+ * and joint_gap_series, its joints' largest anchor gap (m). Nothing when
+ * the run does not complete. */
 static void write_invariant_series(sb_json *j, const sb_engine *e, const char *method, const sb_option *options,
                                    size_t option_count, const sb_scene *s, double dt)
 {

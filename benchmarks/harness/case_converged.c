@@ -30,9 +30,9 @@ static sb_case_converged jointed_errors(const sb_host *host, const sb_engine *e,
     }
     if (ref.horizon < 2) {
         snprintf(out.reference, sizeof out.reference,
-                 "none: %s %s and %s %s part by more than %.0e of the scene size before %.4g s", SB_JOINT_REFERENCE_ENGINE,
-                 SB_JOINT_REFERENCE_METHOD, SB_JOINT_CHECK_ENGINE, SB_JOINT_CHECK_METHOD, SB_JOINT_HORIZON_TOLERANCE,
-                 s->duration / SB_REFERENCE_INTERVALS);
+                 "none: %s %s and %s %s part by more than %.0e of the scene size before %.4g s",
+                 SB_JOINT_REFERENCE_ENGINE, SB_JOINT_REFERENCE_METHOD, SB_JOINT_CHECK_ENGINE, SB_JOINT_CHECK_METHOD,
+                 SB_JOINT_HORIZON_TOLERANCE, s->duration / SB_REFERENCE_INTERVALS);
         return out;
     }
     if (sb_joint_reference_compare(&ref, &reference->engine, e, method, options, option_count, s, dt,

@@ -46,11 +46,7 @@ static int run_sampled(const sb_engine *e, const char *method, const sb_option *
     cfg.options = options;
     cfg.option_count = option_count;
     cfg.sample_steps = out->times.steps;
-    cfg.sample_step_count = out->times.count;
-    if (cfg.duration <= 0.0) { /* the horizon is t = 0 alone: the start */
-        cfg.duration = dt;
-        cfg.sample_step_count = 1;
-    }
+    cfg.sample_step_count = out->times.count; /* a horizon of two table times or more: the run has steps */
     sb_run_result r;
     if (sb_simulate(e, method, s, &cfg, &r, err, err_size) != 0)
         return -1;
@@ -190,7 +186,8 @@ static int check_read(const char *path, const sb_engine *reference, const sb_eng
     ref->check_max = json_number_value(json_object_get(root, "check_max"));
     ref->check_end = json_number_value(json_object_get(root, "check_end"));
     const int ok = versions_match(root, reference, checker) && json_is_integer(h) && ref->horizon >= 1 &&
-                   ref->horizon <= TABLE_TIMES && json_number_value(json_object_get(root, "duration")) == ref->duration &&
+                   ref->horizon <= TABLE_TIMES &&
+                   json_number_value(json_object_get(root, "duration")) == ref->duration &&
                    ref->scene_size > 0.0 && ref->check_dt > 0.0 && isfinite(ref->check_max) &&
                    isfinite(ref->check_end);
     json_decref(root);
