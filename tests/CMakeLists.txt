@@ -40,6 +40,7 @@ add_executable(stepbench_tests
   test_rigid.cpp
   test_body_reference.cpp
   test_rigid_harness.cpp
+  test_rigid_contacts.cpp
   test_reference.cpp
   test_converged_reference.cpp
   test_scene_load.cpp

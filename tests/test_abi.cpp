@@ -15,13 +15,18 @@ TEST(Abi, CoreDescriptorCarriesVersionAndSize)
     EXPECT_EQ(e.struct_size, (uint32_t)sizeof(sb_engine));
     EXPECT_STREQ(e.name, "core");
     EXPECT_EQ(e.precision, SB_PRECISION_DOUBLE);
-    EXPECT_EQ(e.method_count, 12u);
+    EXPECT_EQ(e.method_count, 13u);
     for (const char *m : {"euler", "midpoint", "trapezoid", "rk4", "symplectic_euler", "symplectic_euler_x_first", "verlet",
-                          "implicit_euler", "implicit_euler_1step", "implicit_midpoint", "bdf2", "implicit_gyroscopic"})
+                          "implicit_euler", "implicit_euler_1step", "implicit_midpoint", "bdf2", "implicit_gyroscopic",
+                          "sequential_impulses"})
         EXPECT_NE(sb_engine_find_method(&e, m), nullptr) << m;
     // the implicit gyroscopic step has no particle version: it claims rigid bodies and the dimensions only
     EXPECT_EQ(sb_engine_find_method(&e, "implicit_gyroscopic")->capabilities,
               (uint64_t)(SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_RIGID_BODIES));
+    // spheres in contact: 3-D rigid spheres on planes and each other
+    EXPECT_EQ(sb_engine_find_method(&e, "sequential_impulses")->capabilities,
+              (uint64_t)(SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS |
+                         SB_CAP_RESTITUTION | SB_CAP_FRICTION));
 }
 
 namespace {

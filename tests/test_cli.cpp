@@ -335,7 +335,7 @@ TEST_F(Cli, ListEnginesMethodsAndScenes)
     ASSERT_NE(core, nullptr);
     EXPECT_STREQ(json_string_value(json_object_get(core, "precision")), "double");
     EXPECT_EQ(json_array_size(json_object_get(core, "dimensions")), 2u);
-    EXPECT_EQ(json_array_size(json_object_get(core, "methods")), 12u);  // 11 particle steppers and implicit_gyroscopic
+    EXPECT_EQ(json_array_size(json_object_get(core, "methods")), 13u);  // 11 particle steppers, implicit_gyroscopic, sequential_impulses
     json_decref(j);
 
     r = run({"list", "methods", "--engine", "core"});

@@ -77,7 +77,8 @@ TEST(RigidHarness, TheImplicitGyroscopicStepIsARigidBodyMethodOfTheCore)
 
 TEST_F(Cli, EveryMethodOfASuiteTakesWhatStepsTheScene)
 {
-    // "*" on a body scene: the core's six methods that step bodies; on a
+    // "*" on a body scene: the core's seven methods that step bodies (with
+    // sequential_impulses, a shape-less body's symplectic Euler); on a
     // particle scene: its eleven particle steppers, not implicit_gyroscopic
     const std::string suite = write_scene("every.json", R"({"groups": [
         {"kind": "accuracy", "scenes": ["tumbling_box", "projectile"], "engines": {"core": ["*"]}, "dt": [0.05]}]})");
@@ -99,7 +100,7 @@ TEST_F(Cli, EveryMethodOfASuiteTakesWhatStepsTheScene)
         }
     }
     EXPECT_EQ(body_methods, (std::set<std::string>{"euler", "midpoint", "rk4", "symplectic_euler", "implicit_midpoint",
-                                                   "implicit_gyroscopic"}));
+                                                   "implicit_gyroscopic", "sequential_impulses"}));
     EXPECT_EQ(particle_methods.size(), 11u);
     EXPECT_EQ(particle_methods.count("implicit_gyroscopic"), 0u);
     for (const auto &[id, record] : records)

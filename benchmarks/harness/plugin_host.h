@@ -59,9 +59,10 @@ const sb_loaded_engine *sb_host_find(const sb_host *host, const char *name);
 const sb_method *sb_engine_find_method(const sb_engine *engine, const char *name);
 
 /// Whether a method steps particles: one claiming rigid_bodies and none of
-/// the particle features (springs, spring damping, drag, pinned particles,
-/// colliders, sphere contacts) steps bodies only (every method of an ABI
-/// before 1.3 claims no rigid bodies, so steps particles).
+/// the particle-only features (springs, spring damping, drag, pinned
+/// particles, sphere and box colliders) steps bodies only: planes, sphere
+/// contacts, restitution and friction are bodies' features too (every
+/// method of an ABI before 1.3 claims no rigid bodies, so steps particles).
 int sb_method_steps_particles(const sb_method *method);
 
 void sb_host_close(sb_host *host);

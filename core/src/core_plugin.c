@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "rigid/rigid_world.h"
+#include "rigid/sphere_contacts.h"
 #include "stepbench/contacts.h"
 #include "stepbench/eigen_solvers.h"
 #include "stepbench/implicit.h"
@@ -161,7 +162,8 @@ static sb_status create_rigid(const sb_scene *scene, const char *method, size_t 
                               char *err, size_t err_size)
 {
     const sb_rigid_stepper_info *stepper = sb_rigid_stepper_find(method);
-    if (!stepper) {
+    const int contacts = strcmp(method, SB_SEQUENTIAL_IMPULSES) == 0; /* stepper NULL: rigid_world.h */
+    if (!stepper && !contacts) {
         snprintf(err, err_size, "method %s has no rigid-body version in the core", method);
         return sb_stepper_find(method) ? SB_ERR_UNSUPPORTED : SB_ERR_INVALID;
     }
@@ -191,7 +193,7 @@ static sb_status core_create(const sb_scene *scene, const char *method, const sb
     if (scene->struct_size >= sizeof(sb_scene) && scene->body_count > 0)
         return create_rigid(scene, method, option_count, out, err, err_size);
     const sb_stepper_info *stepper = sb_stepper_find(method);
-    if (!stepper && sb_rigid_stepper_find(method)) {
+    if (!stepper && (sb_rigid_stepper_find(method) || strcmp(method, SB_SEQUENTIAL_IMPULSES) == 0)) {
         snprintf(err, err_size, "method %s steps rigid bodies only: the scene has none", method);
         return SB_ERR_UNSUPPORTED;
     }
@@ -485,6 +487,11 @@ SB_PLUGIN_EXPORT const sb_engine *sb_plugin_entry(uint32_t host_abi_major, uint3
             core_methods[total++] = (sb_method){r->name, r->description, r->order,
                                                 SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_RIGID_BODIES};
     }
+    /* spheres in contact (sphere_contacts.c) */
+    if (total < MAX_METHODS)
+        core_methods[total++] = (sb_method){SB_SEQUENTIAL_IMPULSES, SB_SEQUENTIAL_IMPULSES_DESCRIPTION, 1,
+                                            SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_PLANE |
+                                                SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION | SB_CAP_FRICTION};
     core_engine.method_count = (uint32_t)total;
     return &core_engine;
 }

@@ -16,6 +16,13 @@
 ///     in steady precession (I1' phidot^2 cos theta - I3 w3 phidot + m g l = 0
 ///     to 1e-9 relative, the transverse moment I1' about the pivot): the
 ///     tilt stays, q(t) = R_z(phidot t) q0 R_e3(psidot t).
+///   - sphere on a plane: one sphere (I = k m r^2) resting on one plane,
+///     either rolling from no slip (a = g_t / (1 + k), which needs
+///     k/(1 + k) |g_t| <= mu g_n) or sliding on flat ground until
+///     t* = |u0| / ((1 + 1/k) mu g), then rolling (contact_reference.c).
+///   - Newton's cradle: equal balls touching in a row, the first striking at
+///     s with e = 1, no gravity: binary collisions, the striker stops at
+///     contact and the last ball leaves at s.
 #ifndef STEPBENCH_BODY_REFERENCE_H
 #define STEPBENCH_BODY_REFERENCE_H
 
@@ -32,7 +39,9 @@ typedef enum sb_body_form {
     SB_BODY_FORM_NONE = 0,
     SB_BODY_FORM_TORQUE_FREE = 1,
     SB_BODY_FORM_PENDULUM = 2,
-    SB_BODY_FORM_STEADY_TOP = 3
+    SB_BODY_FORM_STEADY_TOP = 3,
+    SB_BODY_FORM_SPHERE_ON_PLANE = 4,
+    SB_BODY_FORM_CRADLE = 5
 } sb_body_form;
 
 /// One free body's rotation in closed form (torque-free).
@@ -59,6 +68,10 @@ typedef struct sb_body_reference {
     /* steady top: the rates about the world's vertical and the body's symmetry axis */
     double vertical[3], phidot, psidot;
     int spin_axis;
+    /* sphere on a plane: v' = a1, w' = alpha1 (world) until t1, then a2,
+     * alpha2; the turn is about `axis`. Cradle: t1 the striker's contact,
+     * `axis` the row's direction. */
+    double t1, a1[3], alpha1[3], a2[3], alpha2[3];
 } sb_body_reference;
 
 /// Recognises a closed form over [0, duration]; returns its form

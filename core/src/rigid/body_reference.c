@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "contact_reference.h"
 #include "stepbench/elliptic.h"
 #include "stepbench/quaternion.h"
 #include "stepbench/rigid_body.h"
@@ -338,6 +339,12 @@ sb_body_form sb_body_reference_detect(const sb_scene *s, double duration, sb_bod
         snprintf(why, why_size, "the scene turns its reference off");
         return SB_BODY_FORM_NONE;
     }
+    if (s->joint_count == 0 && s->collider_count)
+        return sb_contact_reference_sphere_on_plane(s, ref, why, why_size) ? (ref->form = SB_BODY_FORM_SPHERE_ON_PLANE)
+                                                                           : SB_BODY_FORM_NONE;
+    if (s->joint_count == 0 && s->contact.pairs)
+        return sb_contact_reference_cradle(s, ref, why, why_size) ? (ref->form = SB_BODY_FORM_CRADLE)
+                                                                  : SB_BODY_FORM_NONE;
     if (!only_bodies(s, why, why_size))
         return SB_BODY_FORM_NONE;
     if (s->joint_count == 0) {
@@ -383,6 +390,10 @@ void sb_body_reference_eval(const sb_body_reference *ref, double t, sb_body_stat
     case SB_BODY_FORM_STEADY_TOP:
         steady_top_eval(ref, t, out);
         return;
+    case SB_BODY_FORM_SPHERE_ON_PLANE:
+    case SB_BODY_FORM_CRADLE:
+        sb_contact_reference_eval(ref, t, out);
+        return;
     case SB_BODY_FORM_NONE:
         return;
     }
@@ -398,6 +409,11 @@ const char *sb_body_reference_describe(const sb_body_reference *ref)
         return "closed form: pendulum at any amplitude (theta = 2 arcsin(k sn(K - w0 t)))";
     case SB_BODY_FORM_STEADY_TOP:
         return "closed form: heavy top in steady precession";
+    case SB_BODY_FORM_SPHERE_ON_PLANE:
+        return isinf(ref->t1) ? "closed form: sphere rolling without slipping (a = g_t / (1 + k), k = I/(m r^2))"
+                              : "closed form: sphere sliding to rolling (slip stops at t* = |u0| / ((1 + 1/k) mu g))";
+    case SB_BODY_FORM_CRADLE:
+        return "closed form: Newton's cradle by binary collisions (the striker stops, the last ball leaves)";
     case SB_BODY_FORM_NONE:
         break;
     }

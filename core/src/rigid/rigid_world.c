@@ -3,6 +3,8 @@
  * the scene's frames as rigid_body.h's sb_rigid_from_body_state says. */
 #include "rigid_world.h"
 
+#include "sphere_contacts.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -12,14 +14,20 @@ struct sb_rigid_world {
     const sb_rigid_stepper_info *stepper;
     size_t count;
     sb_rigid_body *bodies;
+    sb_sphere_contacts *contacts; /* stepper NULL: the sequential-impulse step */
 };
 
 sb_rigid_world *sb_rigid_world_create(const sb_scene *s, const sb_rigid_stepper_info *stepper, int *unsupported,
                                       char *err, size_t err_size)
 {
+    sb_sphere_contacts *contacts = NULL;
+    if (!stepper && !(contacts = sb_sphere_contacts_create(s, unsupported, err, err_size)))
+        return NULL;
     *unsupported = 1;
-    const char *beside = s->joint_count ? "joints" : s->particle_count ? "particles" : s->spring_count ? "springs"
-                         : s->collider_count ? "colliders" : s->drag > 0.0 ? "drag" : NULL;
+    const char *beside = contacts ? NULL
+                         : s->joint_count ? "joints" : s->particle_count ? "particles" : s->spring_count ? "springs"
+                         : s->collider_count ? "colliders" : s->contact.pairs ? "sphere contacts"
+                         : s->drag > 0.0 ? "drag" : NULL;
     if (beside) {
         snprintf(err, err_size, "the core's rigid bodies are free bodies under gravity: no %s beside them yet", beside);
         return NULL;
@@ -29,12 +37,14 @@ sb_rigid_world *sb_rigid_world_create(const sb_scene *s, const sb_rigid_stepper_
     if (w)
         w->bodies = calloc(s->body_count ? s->body_count : 1, sizeof(sb_rigid_body));
     if (!w || !w->bodies) {
+        sb_sphere_contacts_destroy(contacts);
         free(w);
         snprintf(err, err_size, "out of memory for %zu bodies", s->body_count);
         return NULL;
     }
     w->scene = s;
     w->stepper = stepper;
+    w->contacts = contacts;
     w->count = s->body_count;
     for (size_t i = 0; i < w->count; ++i) {
         const sb_body *b = &s->bodies[i];
@@ -46,7 +56,10 @@ sb_rigid_world *sb_rigid_world_create(const sb_scene *s, const sb_rigid_stepper_
 
 void sb_rigid_world_step(sb_rigid_world *w, double h)
 {
-    w->stepper->step(w->bodies, w->count, w->scene->gravity, h);
+    if (w->contacts)
+        sb_sphere_contacts_step(w->contacts, w->bodies, h);
+    else
+        w->stepper->step(w->bodies, w->count, w->scene->gravity, h);
 }
 
 void sb_rigid_world_read(const sb_rigid_world *w, sb_body_state *out)
@@ -59,6 +72,7 @@ void sb_rigid_world_destroy(sb_rigid_world *w)
 {
     if (!w)
         return;
+    sb_sphere_contacts_destroy(w->contacts);
     free(w->bodies);
     free(w);
 }

@@ -12,7 +12,9 @@ typedef struct sb_rigid_world sb_rigid_world;
 
 /* NULL with a one-line reason in err when the scene is not one the core's
  * rigid bodies can run (*unsupported = 1: joints, particles, springs,
- * colliders or drag beside the bodies) or memory runs out. */
+ * colliders or drag beside the bodies) or memory runs out. A NULL stepper
+ * is the sequential-impulse step of spheres in contact (sphere_contacts.h),
+ * which takes plane colliders and sphere pairs and refuses the rest. */
 sb_rigid_world *sb_rigid_world_create(const sb_scene *scene, const sb_rigid_stepper_info *stepper, int *unsupported,
                                       char *err, size_t err_size);
 void sb_rigid_world_step(sb_rigid_world *world, double h);
