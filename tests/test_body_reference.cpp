@@ -1,6 +1,7 @@
 // The rigid-body scenes' closed forms (body_reference.h) checked against
 // what defines them: the symmetric top's orientation written out, Euler's
-// and Newton's laws by finite differences, the invariants, the joints.
+// and Newton's laws by finite differences, the invariants, the joints,
+// rolling without slip and the cradle's momentum and energy.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -149,3 +150,87 @@ TEST(BodyReference, ScenesWithoutAClosedFormSayWhy)
         EXPECT_STREQ(ref.why, "jointed bodies other than one body on one hinge to the world") << name;
     }
 }
+
+namespace {
+
+double length(const double a[3])
+{
+    return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+}
+
+// The slip v + w x (-r n) of a sphere on a plane of normal n.
+double slip_of(const sb_body_state &b, const double n[3], double r)
+{
+    const double arm[3] = {-r * n[0], -r * n[1], -r * n[2]};
+    const double u[3] = {b.v[0] + b.omega[1] * arm[2] - b.omega[2] * arm[1],
+                         b.v[1] + b.omega[2] * arm[0] - b.omega[0] * arm[2],
+                         b.v[2] + b.omega[0] * arm[1] - b.omega[1] * arm[0]};
+    return length(u);
+}
+
+TEST(BodyReference, TheRollingSphereRollsAtFiveSeventhsOfGSinThetaKeepingItsEnergy)
+{
+    sbtest::Scene s("rolling_sphere");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_SPHERE_ON_PLANE) << ref.why;
+    const double *n = s.s.colliders[0].normal, a = 5.0 / 7.0 * 9.81 * 0.5, r = 0.1, span = 1e-4;
+    const sb_body_state st0 = ref.at(0.0);
+    const double E0 = sb_bodies_energy(&s.s, &st0);
+    for (double t : {0.5, 1.0, 1.9}) {
+        const sb_body_state b = ref.at(t), before = ref.at(t - span), after = ref.at(t + span);
+        EXPECT_LT(slip_of(b, n, r), 1e-13) << t;
+        // the acceleration by central differences of the centre
+        double acc[3];
+        for (int d = 0; d < 3; ++d)
+            acc[d] = (after.x[d] - 2 * b.x[d] + before.x[d]) / (span * span);
+        EXPECT_NEAR(length(acc), a, 1e-6) << t;
+        // the centre stays r off the plane, and the turn's rate is the read-back w
+        EXPECT_NEAR(b.x[0] * n[0] + b.x[1] * n[1] + b.x[2] * n[2], r, 1e-14) << t;  // 2.3e-15 at 1.9 s, 6 m on
+        EXPECT_NEAR(sb_quat_angle_between(before.q, after.q) / (2 * span), length(b.omega), 1e-6) << t;
+        // rolling without slipping does no work: E kept
+        EXPECT_NEAR(sb_bodies_energy(&s.s, &b), E0, 1e-12) << t;
+    }
+}
+
+TEST(BodyReference, TheSlidingSphereStopsSlippingAtTStarAndRollsAtFiveSeventhsV0)
+{
+    sbtest::Scene s("sliding_to_rolling");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_SPHERE_ON_PLANE) << ref.why;
+    const double *n = s.s.colliders[0].normal, tstar = 2 * 2.0 / (7 * 0.2 * 9.81);
+    EXPECT_NEAR(ref.r.t1, tstar, 1e-15);
+    EXPECT_GT(slip_of(ref.at(tstar - 1e-6), n, 0.1), 0.0);
+    EXPECT_LT(slip_of(ref.at(tstar), n, 0.1), 1e-14);
+    EXPECT_LT(slip_of(ref.at(0.9), n, 0.1), 1e-14);
+    EXPECT_NEAR(length(ref.at(0.9).v), 5.0 / 7.0 * 2.0, 1e-14);
+    // friction's work while sliding: the energy lost is 1/7 m v0^2 (2/7 of it)
+    const sb_body_state a = ref.at(0.0), b = ref.at(1.0);
+    EXPECT_NEAR(sb_bodies_energy(&s.s, &a) - sb_bodies_energy(&s.s, &b), 2.0 / 7.0 * 0.5 * 4.0, 1e-13);
+}
+
+TEST(BodyReference, TheCradleKeepsMomentumAndEnergyAndSendsOnlyTheLastBall)
+{
+    sbtest::Scene s("newtons_cradle");
+    Reference ref(s.s);
+    ASSERT_EQ(ref.r.form, SB_BODY_FORM_CRADLE) << ref.why;
+    EXPECT_NEAR(ref.r.t1, 0.01, 1e-15);
+    for (double t : {0.005, 0.2, 0.5}) {
+        std::vector<sb_body_state> out(5);
+        sb_body_reference_eval(&ref.r, t, out.data());
+        double p = 0, E = 0;
+        for (const sb_body_state &b : out) {
+            p += b.v[0];
+            E += 0.5 * b.v[0] * b.v[0];
+        }
+        EXPECT_EQ(p, 1.0) << t;
+        EXPECT_EQ(E, 0.5) << t;
+        EXPECT_NEAR(out[4].x[0], t < 0.01 ? 0.4 : 0.4 + (t - 0.01), 1e-15) << t;
+    }
+    // with e < 1 the form claims nothing
+    s.s.contact.restitution = 0.9;
+    Reference lossy(s.s);
+    EXPECT_EQ(lossy.r.form, SB_BODY_FORM_NONE);
+    EXPECT_STREQ(lossy.why, "a row of balls under gravity or with e < 1 (the cradle's form takes e = 1)");
+}
+
+}  // namespace
