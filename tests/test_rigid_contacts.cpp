@@ -92,6 +92,30 @@ TEST(RigidContacts, ASlidingSphereStopsSlippingAtTStarAndRollsAtFiveSeventhsV0)
     EXPECT_NEAR(order(s.s, 2e-3), 1.0, 0.05);
 }
 
+TEST(RigidContacts, FrictionIsAConeTheSlideAt45DegreesToTheAxesIsTheSame)
+{
+    // a pyramid (x and z clamped apart) would bend the path and stop the
+    // slip at other times along the axes; the cone keeps the direction of
+    // travel and the error of the axis-aligned slide (measured 7.4237992e-3 m
+    // both ways, 1.2e-14 m apart)
+    const double c = std::sqrt(2.0);
+    const std::string diagonal = R"({"name": "sliding_diagonal", "dim": 3, "gravity": [0, -9.81, 0], "duration": 1,
+        "samples": 201, "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0.1, 0],
+        "v": [1.4142135623730951, 0, 1.4142135623730951]}],
+        "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+        "contact": {"restitution": 0, "friction": 0.2}})";
+    sbtest::Parsed d(diagonal);
+    ASSERT_EQ(d.error, "");
+    sbtest::Scene axis("sliding_to_rolling");
+    sbtest::Run along(axis.s, SI, 1e-3), across(d.s, SI, 1e-3);
+    ASSERT_EQ(across.r.status, SB_RUN_OK) << across.r.detail;
+    ASSERT_TRUE(across.r.has_reference);
+    EXPECT_NEAR(across.r.max_pos, along.r.max_pos, 1e-12);
+    const sb_body_state &end = body(across, across.r.sample_count - 1);
+    EXPECT_NEAR(end.v[0], 5.0 / 7.0 * c, 1e-13);
+    EXPECT_NEAR(end.v[2], 5.0 / 7.0 * c, 1e-13);
+}
+
 TEST(RigidContacts, NewtonsCradleSendsTheLastBallOffAlone)
 {
     sbtest::Scene s("newtons_cradle");
