@@ -58,9 +58,10 @@ TEST(RigidContacts, ASphereRollsDownTheSlopeAtFiveSeventhsOfGSinTheta)
     for (size_t k = 0; k < run.r.sample_count; ++k)
         ASSERT_LT(slip(body(run, k), n, 0.1), 1e-13) << k;
     // the error against the closed form: semi-implicit Euler's a h t / 2 on the
-    // centre (3.5e-3 m at 2 s) and x / r on the turn: the axis tips' error,
-    // measured 3.84e-2 m
-    EXPECT_NEAR(run.r.max_pos, 3.84e-2, 0.01e-2);
+    // centre (3.5e-3 m at 2 s), and the turn x / r off by as much over r, so
+    // an axis tip at 1 m is off by up to a h t / 2 (1 + 1/r) = 3.854e-2 m
+    // (measured 3.84e-2)
+    EXPECT_NEAR(run.r.max_pos, a * 1e-3 * 2.0 / 2 * (1 + 1 / 0.1), 0.02 * 3.854e-2);
     // order 1: measured 1.0003 from 2e-3 to 1e-3 (0.999 by the convergence
     // command over 15 halvings)
     EXPECT_NEAR(order(s.s, 2e-3), 1.0, 0.02);
