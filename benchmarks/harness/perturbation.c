@@ -17,7 +17,8 @@ sb_particle *sb_perturbed_particles(const sb_scene *s, double delta)
     sb_particle *p = malloc(sizeof(sb_particle) * (s->particle_count + 1));
     if (!p)
         return NULL;
-    memcpy(p, s->particles, sizeof(sb_particle) * s->particle_count);
+    if (s->particle_count) /* a body scene has none, and its particles pointer may be NULL */
+        memcpy(p, s->particles, sizeof(sb_particle) * s->particle_count);
     for (size_t i = 0; i < s->particle_count; ++i) {
         if (p[i].fixed)
             continue;
@@ -33,7 +34,8 @@ sb_body *sb_perturbed_bodies(const sb_scene *s, double delta)
     sb_body *b = malloc(sizeof(sb_body) * (s->body_count + 1));
     if (!b)
         return NULL;
-    memcpy(b, s->bodies, sizeof(sb_body) * s->body_count);
+    if (s->body_count)
+        memcpy(b, s->bodies, sizeof(sb_body) * s->body_count);
     for (size_t i = 0; i < s->body_count; ++i) {
         /* a turn of delta / arm: the axis tips the harness follows move by delta */
         double axis[3] = {0.0, 0.0, 1.0};
