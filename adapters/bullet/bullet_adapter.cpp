@@ -389,12 +389,7 @@ sb_status step(sb_instance *inst, double h, char *err, size_t err_size)
             inst->bodies[i]->applyCentralForce(btVector3(f[0], f[1], dim == 3 ? f[2] : 0.0));
         }
     }
-    const int steps = inst->world->stepSimulation(h, 1, h);
-    if (steps != 1) {
-        std::snprintf(err, err_size, "stepSimulation(%g, 1, %g) took %d internal steps, not 1", h, h, steps);
-        return SB_ERR_INTERNAL;
-    }
-    return SB_OK;
+    return sb_bullet::step_once(*inst->world, h, err, err_size);
 }
 
 // ---- pair queries (ABI 1.1) ---------------------------------------------

@@ -238,15 +238,7 @@ public:
             add_joint(scene_->joints[j]);
     }
 
-    sb_status step(double h, char *err, size_t err_size) override
-    {
-        const int steps = world_->stepSimulation(h, 1, h);
-        if (steps != 1) {
-            std::snprintf(err, err_size, "stepSimulation(%g, 1, %g) took %d internal steps, not 1", h, h, steps);
-            return SB_ERR_INTERNAL;
-        }
-        return SB_OK;
-    }
+    sb_status step(double h, char *err, size_t err_size) override { return step_once(*world_, h, err, err_size); }
 
     void read(sb_body_state *out) const override
     {

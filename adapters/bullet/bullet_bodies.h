@@ -14,6 +14,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cstddef>
+#include <cstdio>
 #include <memory>
 
 extern "C" {
@@ -56,6 +57,19 @@ sb_status create_body_world(const sb_scene *scene, const char *method, const sb_
                             size_t option_count, std::unique_ptr<BodyWorld> *out, char *err, size_t err_size);
 
 // ---- shared by the two worlds ---------------------------------------------
+
+/// One stepSimulation(h, 1, h) of any Bullet world (the particle methods'
+/// too): exactly one internal step of the caller's h, or SB_ERR_INTERNAL
+/// saying how many Bullet took.
+inline sb_status step_once(btDynamicsWorld &world, double h, char *err, size_t err_size)
+{
+    const int steps = world.stepSimulation(h, 1, h);
+    if (steps != 1) {
+        std::snprintf(err, err_size, "stepSimulation(%g, 1, %g) took %d internal steps, not 1", h, h, steps);
+        return SB_ERR_INTERNAL;
+    }
+    return SB_OK;
+}
 
 /// sb_body's (w, x, y, z) as a btQuaternion (x, y, z, w).
 btQuaternion to_bt(const double q[4]);
