@@ -5,6 +5,7 @@
 #include <jansson.h>
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -89,4 +90,26 @@ int sb_make_directories(const char *dir)
         }
     }
     return mkdir(path, 0777) == 0 || errno == EEXIST ? 0 : -1;
+}
+
+void *sb_json_doubles(const double *d, size_t n)
+{
+    json_t *a = json_array();
+    for (size_t i = 0; i < n; ++i)
+        json_array_append_new(a, json_real(d[i]));
+    return a;
+}
+
+int sb_json_read_doubles(const void *json, double *out, size_t n)
+{
+    const json_t *array = json;
+    if (!json_is_array(array) || json_array_size(array) != n)
+        return -1;
+    for (size_t i = 0; i < n; ++i) {
+        const json_t *e = json_array_get(array, i);
+        if (!json_is_number(e) || !isfinite(json_number_value(e)))
+            return -1;
+        out[i] = json_number_value(e);
+    }
+    return 0;
 }

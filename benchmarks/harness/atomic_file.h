@@ -26,6 +26,12 @@ void sb_atomic_abort(sb_atomic_file *af);
 /// exact (17 digits), whole or not at all. 0 on success.
 int sb_atomic_write_json(const char *path, const void *json);
 
+/// The cache files' arrays of doubles: a new jansson array (a json_t *) of
+/// d[0 .. n), and its reading back: 0 when `array` holds exactly n finite
+/// numbers (written to out), else -1.
+void *sb_json_doubles(const double *d, size_t n);
+int sb_json_read_doubles(const void *array, double *out, size_t n);
+
 /// mkdir -p: `dir` and every missing parent. 0 when it exists afterwards.
 int sb_make_directories(const char *dir);
 

@@ -128,19 +128,6 @@ static void cache_path(const char *dir, uint64_t hash, char *out, size_t size)
     snprintf(out, size, "%s/%016" PRIx64 ".json", dir, hash);
 }
 
-static int read_doubles(json_t *array, double *out, size_t n)
-{
-    if (!json_is_array(array) || json_array_size(array) != n)
-        return -1;
-    for (size_t i = 0; i < n; ++i) {
-        json_t *e = json_array_get(array, i);
-        if (!json_is_number(e) || !isfinite(json_number_value(e)))
-            return -1;
-        out[i] = json_number_value(e);
-    }
-    return 0;
-}
-
 /* 0 when the file holds this scene's table for this core build; 1 when
  * it records that the table could not be made (the reason in err).
  * Anything else (missing, stale, damaged): -1, compute it again. */
@@ -169,8 +156,8 @@ static int cache_read(const char *path, const sb_engine *core, const sb_scene *s
         return 1;
     }
     const size_t n = TABLE_TIMES * ref->dof;
-    ok = ok && read_doubles(json_object_get(root, "x"), ref->x, n) == 0 &&
-         read_doubles(json_object_get(root, "v"), ref->v, n) == 0;
+    ok = ok && sb_json_read_doubles(json_object_get(root, "x"), ref->x, n) == 0 &&
+         sb_json_read_doubles(json_object_get(root, "v"), ref->v, n) == 0;
     ref->dt = json_number_value(json_object_get(root, "dt"));
     ref->change = json_number_value(json_object_get(root, "change"));
     ref->tolerance = json_number_value(json_object_get(root, "tolerance"));
@@ -178,14 +165,6 @@ static int cache_read(const char *path, const sb_engine *core, const sb_scene *s
     ok = ok && ref->dt > 0.0 && ref->steps > 0 && isfinite(ref->change) && ref->change <= ref->tolerance;
     json_decref(root);
     return ok ? 0 : -1;
-}
-
-static json_t *doubles_array(const double *d, size_t n)
-{
-    json_t *a = json_array();
-    for (size_t i = 0; i < n; ++i)
-        json_array_append_new(a, json_real(d[i]));
-    return a;
 }
 
 /* Best effort: a cache that cannot be written costs time, not results.
@@ -214,8 +193,8 @@ static void cache_write(const char *dir, const char *path, const sb_engine *core
         json_object_set_new(root, "steps", json_integer(ref->steps));
         json_object_set_new(root, "change", json_real(ref->change));
         json_object_set_new(root, "tolerance", json_real(ref->tolerance));
-        json_object_set_new(root, "x", doubles_array(ref->x, TABLE_TIMES * ref->dof));
-        json_object_set_new(root, "v", doubles_array(ref->v, TABLE_TIMES * ref->dof));
+        json_object_set_new(root, "x", sb_json_doubles(ref->x, TABLE_TIMES * ref->dof));
+        json_object_set_new(root, "v", sb_json_doubles(ref->v, TABLE_TIMES * ref->dof));
     }
     sb_atomic_write_json(path, root); /* a cache: a file not written is computed again */
     json_decref(root);

@@ -126,18 +126,12 @@ static int reference_at(const sb_engine *reference, const sb_scene *s, uint64_t 
         if (root) {
             sb_converged_reference_times(s, dt, &out->times);
             cut_times(&out->times, horizon);
-            json_t *x = json_object_get(root, "x");
             const size_t dof = (size_t)json_integer_value(json_object_get(root, "dof"));
             const size_t n = out->times.count * dof;
             int ok = versions_match(root, reference, NULL) && json_number_value(json_object_get(root, "dt")) == dt &&
-                     (size_t)json_integer_value(json_object_get(root, "horizon")) == horizon && dof > 0 &&
-                     json_is_array(x) && json_array_size(x) == n;
+                     (size_t)json_integer_value(json_object_get(root, "horizon")) == horizon && dof > 0;
             if (ok && (out->x = malloc(sizeof(double) * n)) != NULL) {
-                for (size_t i = 0; i < n && ok; ++i) {
-                    json_t *v = json_array_get(x, i);
-                    ok = json_is_number(v) && isfinite(json_number_value(v));
-                    out->x[i] = json_number_value(v);
-                }
+                ok = sb_json_read_doubles(json_object_get(root, "x"), out->x, n) == 0;
                 out->dof = dof;
             }
             json_decref(root);
@@ -155,10 +149,7 @@ static int reference_at(const sb_engine *reference, const sb_scene *s, uint64_t 
         json_object_set_new(root, "dt", json_real(dt));
         json_object_set_new(root, "horizon", json_integer((json_int_t)horizon));
         json_object_set_new(root, "dof", json_integer((json_int_t)out->dof));
-        json_t *x = json_array();
-        for (size_t i = 0; i < out->times.count * out->dof; ++i)
-            json_array_append_new(x, json_real(out->x[i]));
-        json_object_set_new(root, "x", x);
+        json_object_set_new(root, "x", sb_json_doubles(out->x, out->times.count * out->dof));
         sb_atomic_write_json(path, root); /* a cache: a file not written is computed again */
         json_decref(root);
     }
