@@ -3,6 +3,7 @@ add_library(stepbench_harness STATIC
   harness/plugin_host.c
   harness/simulate.c
   harness/body_measures.c
+  harness/contact_measures.c
   harness/fit.c
   harness/convergence.c
   harness/converged_reference.c

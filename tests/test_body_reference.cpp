@@ -234,3 +234,63 @@ TEST(BodyReference, TheCradleKeepsMomentumAndEnergyAndSendsOnlyTheLastBall)
 }
 
 }  // namespace
+
+TEST(BodyReference, TheBoxSlidesDownItsSlopeAtGSinThetaMinusMuCosThetaOrStays)
+{
+    // 30 degrees: tan = 0.577 > mu 0.3 slides, < mu 0.8 holds
+    const double th = M_PI / 6, slide = 9.81 * (std::sin(th) - 0.3 * std::cos(th)), span = 1e-3;
+    for (const char *name : {"incline_slide", "incline_slide_turned", "incline_slide_2d"}) {
+        sbtest::Scene s(name);
+        Reference ref(s.s);
+        ASSERT_EQ(ref.r.form, SB_BODY_FORM_BOX_ON_PLANE) << name << ": " << ref.why;
+        const double *n = s.s.colliders[0].normal;
+        const sb_body_state b0 = ref.at(0.0), b = ref.at(0.8), before = ref.at(0.8 - span), after = ref.at(0.8 + span);
+        double acc[3], down[3], fall = 0;
+        for (int d = 0; d < 3; ++d) {
+            acc[d] = (after.x[d] - 2 * b.x[d] + before.x[d]) / (span * span);
+            down[d] = s.s.gravity[d] + 9.81 * std::cos(th) * n[d];  // g along the slope
+            fall += (b.x[d] - b0.x[d]) * n[d];
+        }
+        EXPECT_NEAR(length(acc), slide, 1e-9) << name;
+        // straight down the slope (the turned slope too), on the plane, not turning
+        double off = 0;
+        for (int d = 0; d < 3; ++d)
+            off = std::fmax(off, std::fabs(acc[d] / slide - down[d] / length(down)));
+        EXPECT_LT(off, 1e-9) << name;
+        EXPECT_NEAR(fall, 0.0, 1e-15) << name;
+        EXPECT_LT(sb_quat_angle_between(b0.q, b.q), 1e-15) << name;  // the identity turn times q0: 6.9e-18
+        EXPECT_EQ(length(b.omega), 0.0) << name;
+    }
+    for (const char *name : {"incline_stick", "incline_stick_turned", "incline_stick_2d"}) {
+        sbtest::Scene s(name);
+        Reference ref(s.s);
+        ASSERT_EQ(ref.r.form, SB_BODY_FORM_BOX_ON_PLANE) << name << ": " << ref.why;
+        EXPECT_STREQ(sb_body_reference_describe(&ref.r),
+                     "closed form: box held by friction on its slope (tan theta <= mu: it stays)");
+        const sb_body_state b0 = ref.at(0.0), b = ref.at(10.0);
+        for (int d = 0; d < 3; ++d)
+            EXPECT_EQ(b.x[d], b0.x[d]) << name;
+        EXPECT_EQ(length(b.v), 0.0) << name;
+    }
+    // a box tipped off its face has no form
+    sbtest::Scene s("incline_slide");
+    s.s.bodies[0].q[0] = 1, s.s.bodies[0].q[1] = s.s.bodies[0].q[2] = s.s.bodies[0].q[3] = 0;
+    Reference tipped(s.s);
+    EXPECT_EQ(tipped.r.form, SB_BODY_FORM_NONE);
+    EXPECT_STREQ(tipped.why, "a box not resting on a face");
+}
+
+TEST(BodyReference, TheDiscRollsAsTheBallWhenItsMomentIsTwoFifthsMRSquared)
+{
+    // 2-D: only I_z turns the disc; the scenes set it to (2/5) m r^2
+    sbtest::Scene rolling("rolling_sphere_2d"), ball("rolling_sphere"), sliding("sliding_to_rolling_2d");
+    Reference r2(rolling.s), r3(ball.s), s2(sliding.s);
+    ASSERT_EQ(r2.r.form, SB_BODY_FORM_SPHERE_ON_PLANE) << r2.why;
+    ASSERT_EQ(s2.r.form, SB_BODY_FORM_SPHERE_ON_PLANE) << s2.why;
+    for (int d = 0; d < 3; ++d) {
+        EXPECT_NEAR(r2.r.a1[d], r3.r.a1[d], 1e-14) << d;
+        EXPECT_NEAR(r2.r.alpha1[d], r3.r.alpha1[d], 1e-13) << d;
+    }
+    EXPECT_NEAR(s2.r.t1, 2 * 2.0 / (7 * 0.2 * 9.81), 1e-15);
+    EXPECT_NEAR(length(s2.at(0.9).v), 5.0 / 7.0 * 2.0, 1e-14);
+}

@@ -1,13 +1,18 @@
 // Rigid spheres in contact in the core (sequential_impulses,
 // sphere_contacts.c) against the closed forms of contact_reference.c:
-// rolling down a slope, sliding to rolling, Newton's cradle; and what the
-// method refuses.
+// rolling down a slope, sliding to rolling, Newton's cradle; what the
+// method refuses; and the harness's stands / falls and creep measures.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
 #include "support.h"
+
+extern "C" {
+#include "contact_measures.h"
+#include "stepbench/rigid_body.h"
+}
 
 namespace {
 
@@ -202,3 +207,34 @@ TEST(RigidContacts, WhatTheMethodCannotExpressIsRefusedWithItsReason)
 }
 
 }  // namespace
+
+TEST(ContactMeasures, AStackStandsWhileEveryBoxIsWithinItsSmallestHalfSideOfItsStart)
+{
+    sbtest::Scene s("box_stack");
+    std::vector<sb_body_state> start(s.s.body_count), now;
+    for (size_t i = 0; i < s.s.body_count; ++i)
+        start[i] = sb_body_start(&s.s.bodies[i]);
+    now = start;
+    // settled by 5 mm a contact (Box2D's slop), ten deep: it stands
+    for (size_t i = 0; i < now.size(); ++i)
+        now[i].x[1] -= 0.005 * double(i + 1);
+    sb_stand_judgement j = sb_bodies_stand(&s.s, start.data(), now.data());
+    EXPECT_EQ(j.stands, 1);
+    EXPECT_NEAR(j.drift, 0.05, 1e-15);
+    EXPECT_EQ(j.which, 9u);
+    // the top box off by its half side (0.1 m): it fell
+    now = start;
+    now[9].x[0] += 0.1;
+    j = sb_bodies_stand(&s.s, start.data(), now.data());
+    EXPECT_EQ(j.stands, 0);
+    EXPECT_EQ(j.which, 9u);
+    now[9].x[0] = NAN;
+    EXPECT_EQ(sb_bodies_stand(&s.s, start.data(), now.data()).stands, 0);
+    // creep: the part along the plane only
+    const double n[3] = {0, 1, 0};
+    sb_body_state moved = start[0];
+    moved.x[0] += 3e-3, moved.x[1] += 4e-3, moved.v[2] = 2e-4;
+    const sb_creep c = sb_body_creep(n, &start[0], &moved);
+    EXPECT_NEAR(c.distance, 3e-3, 1e-15);
+    EXPECT_EQ(c.speed, 2e-4);
+}

@@ -19,7 +19,11 @@
 ///   - sphere on a plane: one sphere (I = k m r^2) resting on one plane,
 ///     either rolling from no slip (a = g_t / (1 + k), which needs
 ///     k/(1 + k) |g_t| <= mu g_n) or sliding on flat ground until
-///     t* = |u0| / ((1 + 1/k) mu g), then rolling (contact_reference.c).
+///     t* = |u0| / ((1 + 1/k) mu g), then rolling (contact_reference.c);
+///     in 2-D a disc with k = I_z/(m r^2).
+///   - box on a slope: one box at rest with a face on one plane: held while
+///     tan theta <= mu, else sliding at g (sin theta - mu cos theta) down
+///     the slope without turning.
 ///   - Newton's cradle: equal balls touching in a row, the first striking at
 ///     s with e = 1, no gravity: binary collisions, the striker stops at
 ///     contact and the last ball leaves at s.
@@ -41,7 +45,8 @@ typedef enum sb_body_form {
     SB_BODY_FORM_PENDULUM = 2,
     SB_BODY_FORM_STEADY_TOP = 3,
     SB_BODY_FORM_SPHERE_ON_PLANE = 4,
-    SB_BODY_FORM_CRADLE = 5
+    SB_BODY_FORM_CRADLE = 5,
+    SB_BODY_FORM_BOX_ON_PLANE = 6
 } sb_body_form;
 
 /// One free body's rotation in closed form (torque-free).

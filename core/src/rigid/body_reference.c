@@ -339,6 +339,9 @@ sb_body_form sb_body_reference_detect(const sb_scene *s, double duration, sb_bod
         snprintf(why, why_size, "the scene turns its reference off");
         return SB_BODY_FORM_NONE;
     }
+    if (s->joint_count == 0 && s->collider_count && s->body_count == 1 && s->bodies[0].shape.type == SB_SHAPE_BOX)
+        return sb_contact_reference_box_on_plane(s, ref, why, why_size) ? (ref->form = SB_BODY_FORM_BOX_ON_PLANE)
+                                                                        : SB_BODY_FORM_NONE;
     if (s->joint_count == 0 && s->collider_count)
         return sb_contact_reference_sphere_on_plane(s, ref, why, why_size) ? (ref->form = SB_BODY_FORM_SPHERE_ON_PLANE)
                                                                            : SB_BODY_FORM_NONE;
@@ -391,6 +394,7 @@ void sb_body_reference_eval(const sb_body_reference *ref, double t, sb_body_stat
         steady_top_eval(ref, t, out);
         return;
     case SB_BODY_FORM_SPHERE_ON_PLANE:
+    case SB_BODY_FORM_BOX_ON_PLANE:
     case SB_BODY_FORM_CRADLE:
         sb_contact_reference_eval(ref, t, out);
         return;
@@ -412,6 +416,9 @@ const char *sb_body_reference_describe(const sb_body_reference *ref)
     case SB_BODY_FORM_SPHERE_ON_PLANE:
         return isinf(ref->t1) ? "closed form: sphere rolling without slipping (a = g_t / (1 + k), k = I/(m r^2))"
                               : "closed form: sphere sliding to rolling (slip stops at t* = |u0| / ((1 + 1/k) mu g))";
+    case SB_BODY_FORM_BOX_ON_PLANE:
+        return dot3(ref->a1, ref->a1) > 0.0 ? "closed form: box sliding down its slope (a = g (sin theta - mu cos theta))"
+                                    : "closed form: box held by friction on its slope (tan theta <= mu: it stays)";
     case SB_BODY_FORM_CRADLE:
         return "closed form: Newton's cradle by binary collisions (the striker stops, the last ball leaves)";
     case SB_BODY_FORM_NONE:

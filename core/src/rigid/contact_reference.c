@@ -14,7 +14,17 @@
  *     (1 + 1/k) mu g_n until t* = |u0| / ((1 + 1/k) mu g_n) (= 2 u0/(7 mu g)
  *     for k = 2/5); from then on it rolls at a constant v (5/7 v0 from w0 = 0).
  * Either is two phases of constant v' and w', split at t1 (infinite for
- * rolling). When w0 lies along w' (or is zero) the turn is about one fixed
+ * rolling). In 2-D the sphere is a disc turning about z: k = I_z/(m r^2)
+ * (a scene sets I = (2/5) m r^2 to meet the 3-D ball's figures).
+ *
+ * A box resting at rest with a face on a plane tilted by theta (|g_t| =
+ * g sin theta, g_n = g cos theta): while |g_t| <= mu g_n friction holds it
+ * (F = -m g_t, the box stays: a = 0); beyond, kinetic friction opposes the
+ * slip, F = -mu m g_n g_t/|g_t|, and it slides straight down the slope at
+ * a = g_t (1 - mu g_n/|g_t|) = g (sin theta - mu cos theta) without
+ * turning: the friction's torque about the centre is balanced by the shift
+ * of the normal force towards the leading edge, which stays inside the face
+ * while mu h < half its length (no tipping; the scenes' boxes are flat). When w0 lies along w' (or is zero) the turn is about one fixed
  * axis a: q(t) = R_a(theta(t)) q0 with theta the integral of w.a.
  *
  * Newton's cradle: N equal balls in a row along d, balls 2..N at rest and
@@ -48,10 +58,12 @@ static double norm(const double a[3])
     return sqrt(dot(a, a));
 }
 
-static int isotropic_sphere(const sb_body *b)
+/* A sphere whose every turn has one moment (in 2-D, a disc: only z turns). */
+static int isotropic_sphere(const sb_body *b, int dim)
 {
     const double *I = b->inertia;
-    return b->shape.type == SB_SHAPE_SPHERE && fabs(I[1] - I[0]) <= 1e-12 * I[0] && fabs(I[2] - I[0]) <= 1e-12 * I[0];
+    return b->shape.type == SB_SHAPE_SPHERE &&
+           (dim == 2 || (fabs(I[1] - I[0]) <= 1e-12 * I[0] && fabs(I[2] - I[0]) <= 1e-12 * I[0]));
 }
 
 static int fail(char *why, size_t why_size, const char *reason)
@@ -67,9 +79,9 @@ int sb_contact_reference_sphere_on_plane(const sb_scene *s, sb_body_reference *r
         return fail(why, why_size, "contacts other than one sphere on one plane");
     const sb_body *b = &s->bodies[0];
     const sb_collider *p = &s->colliders[0];
-    if (!isotropic_sphere(b))
+    if (!isotropic_sphere(b, s->dim))
         return fail(why, why_size, "a body on a plane that is not a sphere of isotropic inertia");
-    const double r = b->shape.radius, k = b->inertia[0] / (b->mass * r * r), mu = s->contact.friction;
+    const double r = b->shape.radius, k = b->inertia[2] / (b->mass * r * r), mu = s->contact.friction;
     const double *n = p->normal;
     const sb_body_state start = sb_body_start(b);
     const double *g = s->gravity, gn = -dot(g, n), vscale = norm(start.v) + norm(start.omega) * r + 1e-300;
@@ -120,6 +132,41 @@ int sb_contact_reference_sphere_on_plane(const sb_scene *s, sb_body_reference *r
     return 1;
 }
 
+int sb_contact_reference_box_on_plane(const sb_scene *s, sb_body_reference *ref, char *why, size_t why_size)
+{
+    if (s->body_count != 1 || s->collider_count != 1 || s->colliders[0].type != SB_COLLIDER_PLANE ||
+        s->particle_count || s->spring_count || s->drag > 0.0 || s->bodies[0].shape.type != SB_SHAPE_BOX)
+        return fail(why, why_size, "contacts other than one box on one plane");
+    const sb_body *b = &s->bodies[0];
+    const double *n = s->colliders[0].normal, *g = s->gravity, gn = -dot(g, n);
+    if (norm(b->v) > 0.0 || norm(b->omega) > 0.0 || gn < 0.0)
+        return fail(why, why_size, "a box not started at rest on its plane");
+    /* a face on the plane: one body axis along n, the centre that half extent above it */
+    double nb[3];
+    sb_quat_rotate_inverse(b->q, n, nb);
+    int face = -1;
+    for (int k = 0; k < s->dim; ++k)
+        if (fabs(fabs(nb[k]) - 1.0) <= 1e-12)
+            face = k;
+    if (face < 0 || fabs(dot(n, b->x) - s->colliders[0].offset - b->shape.half_extents[face]) >
+                        1e-9 * b->shape.half_extents[face])
+        return fail(why, why_size, "a box not resting on a face");
+    double gt[3];
+    for (int d = 0; d < 3; ++d)
+        gt[d] = g[d] + gn * n[d];
+    const double gtn = norm(gt), mu = s->contact.friction;
+    memset(ref->a1, 0, sizeof ref->a1);
+    memset(ref->alpha1, 0, sizeof ref->alpha1);
+    memset(ref->a2, 0, sizeof ref->a2);
+    memset(ref->alpha2, 0, sizeof ref->alpha2);
+    if (gtn > mu * gn)
+        for (int d = 0; d < 3; ++d)
+            ref->a1[d] = gt[d] * (1.0 - mu * gn / gtn);
+    ref->t1 = INFINITY;
+    memcpy(ref->axis, n, sizeof ref->axis);
+    return 1;
+}
+
 int sb_contact_reference_cradle(const sb_scene *s, sb_body_reference *ref, char *why, size_t why_size)
 {
     const size_t N = s->body_count;
@@ -130,7 +177,7 @@ int sb_contact_reference_cradle(const sb_scene *s, sb_body_reference *ref, char 
     const sb_body *b = s->bodies;
     const double r = b[0].shape.radius;
     for (size_t i = 0; i < N; ++i)
-        if (!isotropic_sphere(&b[i]) || fabs(b[i].shape.radius - r) > 1e-12 * r ||
+        if (!isotropic_sphere(&b[i], s->dim) || fabs(b[i].shape.radius - r) > 1e-12 * r ||
             fabs(b[i].mass - b[0].mass) > 1e-12 * b[0].mass || norm(b[i].omega) > 0.0 ||
             (i > 0 && norm(b[i].v) > 0.0))
             return fail(why, why_size, "a row of balls that are not equal, or not at rest beyond the striker");
