@@ -84,3 +84,32 @@ TEST(Convergence, FirstOrderErrorOnFreeFallIsTheClosedForm)
     EXPECT_NEAR(y, 1.688328, 5e-7);  // the figure is given to 7 digits
     EXPECT_NEAR(run.r.max_pos, 9.81 * (1.0 / 240.0) * 0.25 / 2.0, 1e-12);
 }
+
+TEST(SelfConvergence, TheDistanceToTheRunAtHalfTheStepIsHalfTheErrorOfAFirstOrderMethod)
+{
+    // With e(dt) = C dt the run at dt is C dt from the limit and C dt / 2
+    // from the run at dt/2: self-consistency finds the closed-form order and
+    // half its error, without the closed form. The core's sliding ball:
+    // order 0.998, each distance 0.50 of the closed-form error at its dt.
+    sbtest::Scene s("sliding_to_rolling");
+    sb_sweep self, closed;
+    char err[1024];
+    ASSERT_EQ(sb_self_convergence_sweep(&sbtest::engine("core"), "sequential_impulses", &s.s, 100, 6, 0.0, &self, err,
+                                        sizeof err),
+              0)
+        << err;
+    ASSERT_EQ(sb_convergence_sweep(&sbtest::engine("core"), "sequential_impulses", &s.s, 100, 6, &closed, err,
+                                   sizeof err),
+              0)
+        << err;
+    ASSERT_EQ(self.count, 6u);
+    ASSERT_TRUE(self.fit.ok);
+    EXPECT_NEAR(self.fit.order, 1.0, 0.03);
+    for (size_t k = 0; k < self.count; ++k) {
+        EXPECT_EQ(self.dt[k], closed.dt[k]);
+        EXPECT_NEAR(self.max_pos[k] / closed.max_pos[k], 0.5, 0.05) << k;
+    }
+    // a method that refuses the scene is a skip, with its reason
+    EXPECT_EQ(sb_self_convergence_sweep(&sbtest::engine("core"), "rk4", &s.s, 100, 6, 0.0, &self, err, sizeof err), 1);
+    EXPECT_STREQ(err, "the core's rigid bodies are free bodies under gravity: no colliders beside them yet");
+}

@@ -2,6 +2,10 @@
 #include "contact_measures.h"
 
 #include <math.h>
+#include <stdlib.h>
+
+#include "body_measures.h"
+#include "stepbench/rigid_body.h"
 
 static double distance3(const double a[3], const double b[3])
 {
@@ -50,4 +54,35 @@ sb_creep sb_body_creep(const double n[3], const sb_body_state *start, const sb_b
         d[k] -= along * n[k];
     const double *v = now->v;
     return (sb_creep){sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])};
+}
+
+int sb_scene_has_body_contacts(const sb_scene *s)
+{
+    return s->body_count > 0 && (s->collider_count > 0 || s->contact.pairs);
+}
+
+sb_contact_outcome sb_contact_outcome_of(const sb_scene *s, const sb_body_state *now)
+{
+    sb_contact_outcome o = {0};
+    sb_body_state *start = malloc(sizeof *start * s->body_count);
+    if (!start) {
+        o.stand.stands = 0;
+        o.stand.drift = NAN;
+        return o;
+    }
+    double potential = 0.0;
+    for (size_t i = 0; i < s->body_count; ++i) {
+        start[i] = sb_body_start(&s->bodies[i]);
+        const double *v = now[i].v, speed = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        o.end_speed = speed > o.end_speed || isnan(speed) ? speed : o.end_speed;
+        for (int d = 0; d < 3; ++d)
+            potential -= s->bodies[i].mass * s->gravity[d] * now[i].x[d];
+    }
+    o.stand = sb_bodies_stand(s, start, now);
+    o.end_kinetic = sb_bodies_energy(s, now) - potential;
+    o.has_creep = s->body_count == 1 && s->collider_count == 1 && s->colliders[0].type == SB_COLLIDER_PLANE;
+    if (o.has_creep)
+        o.creep = sb_body_creep(s->colliders[0].normal, &start[0], &now[0]);
+    free(start);
+    return o;
 }

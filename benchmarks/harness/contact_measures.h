@@ -31,4 +31,20 @@ typedef struct sb_creep {
 } sb_creep;
 sb_creep sb_body_creep(const double normal[3], const sb_body_state *start, const sb_body_state *now);
 
+/* The harness's contact figures of a run's last read-back, for a body
+ * scene with colliders or body pairs (sb_scene_has_body_contacts): the
+ * stands / falls judgement against the scene's start, the creep of a lone
+ * body on a plane (has_creep), and the fastest body's speed and the
+ * bodies' kinetic energy at the end (a stack at rest should have neither:
+ * what is left is jitter). */
+typedef struct sb_contact_outcome {
+    sb_stand_judgement stand;
+    int has_creep;      /* one body on one plane */
+    sb_creep creep;
+    double end_speed;   /* m/s: the fastest centre */
+    double end_kinetic; /* J: translation and rotation */
+} sb_contact_outcome;
+int sb_scene_has_body_contacts(const sb_scene *scene);
+sb_contact_outcome sb_contact_outcome_of(const sb_scene *scene, const sb_body_state *now);
+
 #endif

@@ -156,6 +156,68 @@ int sb_convergence_sweep_until_fitted(const sb_engine *e, const char *method, co
     return sweep(e, method, scene, base_steps, max_levels, min_fit_points, out, err, err_size);
 }
 
+int sb_self_convergence_sweep(const sb_engine *e, const char *method, const sb_scene *scene, long long base_steps,
+                              size_t levels, double horizon, sb_sweep *out, char *err, size_t err_size)
+{
+    memset(out, 0, sizeof *out);
+    if (levels < 2 || levels + 1 > SB_SWEEP_MAX || base_steps < 1 || !(horizon >= 0.0)) {
+        snprintf(err, err_size, "a self-convergence sweep needs 2 to %d levels, base_steps >= 1 and a horizon >= 0",
+                 SB_SWEEP_MAX - 1);
+        return -1;
+    }
+    const double T = horizon > 0.0 ? horizon : scene->duration;
+    const size_t points = sb_scene_point_count(scene), dof = points * (size_t)scene->dim;
+    double *previous = malloc(sizeof(double) * (dof ? dof : 1)), *start = malloc(sizeof(double) * (dof ? dof : 1));
+    if (!previous || !start) {
+        free(previous), free(start);
+        snprintf(err, err_size, "out of memory");
+        return -1;
+    }
+    double motion = 0.0;
+    int rc = 0;
+    for (size_t k = 0; k <= levels && rc == 0; ++k) {
+        const double steps = (double)base_steps * ldexp(1.0, (int)k);
+        sb_run_config cfg = sb_run_config_default();
+        cfg.dt = T / steps;
+        cfg.duration = T;
+        cfg.samples = 2; /* the start and the end */
+        sb_run_result r;
+        if (sb_simulate(e, method, scene, &cfg, &r, err, err_size) != 0)
+            rc = -1;
+        else if (r.status == SB_RUN_SKIPPED || r.status == SB_RUN_FAILED) {
+            snprintf(err, err_size, "%s", r.detail);
+            rc = r.status == SB_RUN_SKIPPED ? 1 : -1;
+        } else {
+            const int ended = r.status == SB_RUN_OK && r.sample_count == 2;
+            const double *end = r.x + dof;
+            if (k > 0) {
+                out->max_pos[k - 1] = ended && !isnan(out->max_pos[k - 1])
+                                          ? sb_max_particle_error(previous, end, points, scene->dim)
+                                          : NAN;
+                out->count = k;
+            }
+            if (k < levels) {
+                out->dt[k] = cfg.dt;
+                out->floor[k] = roundoff_floor(steps, r.scene_size, e->precision);
+                out->wall_ns[k] = (double)r.wall_ns;
+                out->max_pos[k] = ended ? 0.0 : NAN;
+            }
+            if (ended) {
+                memcpy(previous, end, sizeof(double) * dof);
+                memcpy(start, r.x, sizeof(double) * dof);
+                motion = sb_max_particle_error(end, start, points, scene->dim);
+            }
+            out->scene_size = r.scene_size;
+        }
+        sb_run_result_free(&r);
+    }
+    free(previous), free(start);
+    if (rc == 0)
+        out->fit = sb_fit_order(out->dt, out->max_pos, out->floor, out->count,
+                                ASYMPTOTIC_CEILING * (motion > 0.0 ? motion : out->scene_size), 4);
+    return rc;
+}
+
 void sb_sweep_write_json(sb_json *j, const sb_sweep *sw)
 {
     sb_json_key(j, "measured_order");

@@ -40,6 +40,22 @@ int sb_convergence_sweep_until_fitted(const sb_engine *engine, const char *metho
                                       long long base_steps, size_t max_levels, size_t min_fit_points,
                                       sb_sweep *out, char *err, size_t err_size);
 
+/// Self-consistency, for a scene without a reference (a stack, a pile):
+/// runs `levels` + 1 dt values duration / (base_steps 2^k) over `horizon`
+/// seconds (0: the scene's duration) and takes, for each dt but the
+/// finest, the largest distance between its final state and the final
+/// state at dt/2 over the points the harness follows (centres and axis
+/// tips, body_measures.h; particles for a particle scene) as max_pos[k].
+/// If the runs converge at order p, that distance is C dt^p (1 - 2^-p):
+/// the order fitted to it is p, the engine's convergence to its own
+/// limit, which says nothing about whether the limit is right (the
+/// closed-form scenes say that). Returns 0; 1 with the reason in err when
+/// the engine or the host refuses the scene (skipped); -1 with a message
+/// on any other failure.
+int sb_self_convergence_sweep(const sb_engine *engine, const char *method, const sb_scene *scene,
+                              long long base_steps, size_t levels, double horizon, sb_sweep *out, char *err,
+                              size_t err_size);
+
 /// The sweep's record fields: measured_order (null without a fit), exact,
 /// fit_first, fit_count, and the dt and max_pos arrays.
 void sb_sweep_write_json(sb_json *j, const sb_sweep *sweep);

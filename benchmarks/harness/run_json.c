@@ -48,6 +48,20 @@ void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_res
     number_or_null(j, "joint_axis_angle", scene->joint_count > 0, r->joint_axis_angle);
     number_or_null(j, "first_flip", r->reference_flip >= 0.0 && r->first_flip >= 0.0, r->first_flip);
     number_or_null(j, "reference_flip", r->reference_flip >= 0.0, r->reference_flip);
+    if (r->has_contact) {
+        const sb_contact_outcome *c = &r->contact;
+        sb_json_key(j, "contact");
+        sb_json_object(j);
+        sb_json_key(j, "stands");
+        sb_json_bool(j, c->stand.stands);
+        number_or_null(j, "drift", 1, c->stand.drift);
+        sb_json_key(j, "drift_body");
+        sb_json_integer(j, (long long)c->stand.which);
+        number_or_null(j, "creep", c->has_creep, c->creep.distance);
+        number_or_null(j, "end_speed", 1, c->end_speed);
+        number_or_null(j, "end_kinetic", 1, c->end_kinetic);
+        sb_json_end_object(j);
+    }
     sb_json_end_object(j);
 }
 

@@ -513,7 +513,8 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         r->reference_flip = sb_torque_free_first_flip(&body_ref->rotors[0].tf);
     }
     double spin0[3] = {0, 0, 0}, last_flip_w = 0.0, last_flip_t = 0.0, along0 = 0.0, along_scale = 0.0;
-    r->has_momentum = scene->body_count > 0 && scene->joint_count == 0;
+    /* contacts exert torques: only free bodies without them keep their spin */
+    r->has_momentum = scene->body_count > 0 && scene->joint_count == 0 && !sb_scene_has_body_contacts(scene);
 
     sb_instance *inst = NULL;
     char eerr[512] = "";
@@ -649,6 +650,10 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
         }
         if (k == steps) {
             r->steps_taken = steps;
+            if (sb_scene_has_body_contacts(scene)) {
+                r->has_contact = 1;
+                r->contact = sb_contact_outcome_of(scene, bodies);
+            }
             break;
         }
         /* Step, timed, up to the next checkpoint. */

@@ -21,6 +21,8 @@
 #include "stepbench/plugin.h"
 #include "stepbench/reference.h"
 
+#include "contact_measures.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -101,6 +103,11 @@ typedef struct sb_run_result {
     double first_flip;         ///< s: body 0's first flip about its intermediate axis (interpolated); < 0 none
     double reference_flip;     ///< s: the closed form's; < 0 when it has none
     double energy_scale;       ///< J: the start's kinetic energy and gravity's work over bound_size; the energy may grow 10 x it
+    /* bodies in contact (sb_scene_has_body_contacts): the harness's figures
+     * of the last step's read-back, contact_measures.h (a run that ends
+     * before its last step has none) */
+    int has_contact;
+    sb_contact_outcome contact;
     /* counters the engine reports */
     size_t counter_count;
     sb_counter counters[16];

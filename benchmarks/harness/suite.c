@@ -201,7 +201,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
     if (!json_is_object(g))
         return sb_json_fail(c, path, "expected an object, got %s", sb_json_type_name(g));
     static const char *const keys[] = {"kind", "scenes", "engines", "dt", "repeats", "base_steps", "levels",
-                                       "dt_max", "n", "dim", "k", "shows", "baseline", "options", NULL};
+                                       "dt_max", "n", "dim", "k", "shows", "baseline", "options", "horizon", NULL};
     json_t *jk = json_object_get(g, "kind");
     char p[256], kind_list[256] = "";
     snprintf(p, sizeof p, "%s.kind", path);
@@ -217,13 +217,17 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
     if (sb_json_check_keys(c, g, path, keys))
         return -1;
     long long repeats, base_steps, levels, dim;
-    double dt_max, dts[64];
+    double dt_max, horizon, dts[64];
     size_t dt_count = 0;
     if (integer(c, g, path, "repeats", 1, 1000, kind->default_repeats, &repeats) ||
         integer(c, g, path, "base_steps", 1, 100000000, 100, &base_steps) ||
         integer(c, g, path, "levels", 4, 32, 12, &levels) || positive(c, g, path, "dt_max", 0, 1.0, &dt_max) ||
-        integer(c, g, path, "dim", 2, 3, 3, &dim))
+        integer(c, g, path, "dim", 2, 3, 3, &dim) || positive(c, g, path, "horizon", 0, 0.0, &horizon))
         return -1;
+    if (json_object_get(g, "horizon") && kind != &sb_case_kind_self_convergence) {
+        snprintf(p, sizeof p, "%s.horizon", path);
+        return sb_json_fail(c, p, "only self_convergence groups take it");
+    }
     if (kind->sweep == SB_CASE_SWEEP_DT && sweep_list(c, g, path, "dt", dts, &dt_count))
         return -1;
     /* method options: {"name": "value" or number}, passed to the engine */
@@ -301,6 +305,7 @@ static int expand_group(const sb_json_check *c, json_t *g, size_t index, const s
         k.base_steps = base_steps;
         k.levels = (int)levels;
         k.dt_max = dt_max;
+        k.horizon = horizon;
         k.dim = (int)dim;
         k.option_count = option_count;
         memcpy(k.option_name, option_name, sizeof option_name);

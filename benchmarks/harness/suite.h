@@ -30,6 +30,7 @@ typedef struct sb_case {
     long long base_steps;  ///< convergence: steps at the coarsest dt
     int levels;            ///< convergence: dt values, each half the previous
     double dt_max;         ///< stability, stiffness: the largest dt tried
+    double horizon;        ///< self_convergence: simulated seconds (0: the scene's duration)
     double stiffness;      ///< stiffness: k given to every spring, N/m
     size_t option_count;   ///< accuracy, extreme: method options ("options" of the group)
     char option_name[8][32];
