@@ -30,7 +30,8 @@ add_library(stepbench_core STATIC
   src/rigid/body_load.c
   src/rigid/rigid_world.c
   src/rigid/sphere_contacts.c
-  src/rigid/contact_reference.c)
+  src/rigid/contact_reference.c
+  src/rigid/body_generators.c)
 target_include_directories(stepbench_core PUBLIC include PRIVATE src)
 target_compile_definitions(stepbench_core PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(stepbench_core PUBLIC PkgConfig::JANSSON ${MATH_LIBRARY})

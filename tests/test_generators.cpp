@@ -119,3 +119,64 @@ TEST(Generators, ClusteredCloudDiffersFromUniform)
     for (size_t i = 0; i < 2000; ++i)
         EXPECT_EQ(c.s.particles[i].x[2], 0.0);
 }
+
+TEST(Generators, APyramidStandsEachBoxOnTheRowBelowCentredOnTheAxis)
+{
+    for (int dim : {2, 3}) {
+        sbtest::Parsed p("{\"dim\": " + std::to_string(dim) + R"(, "duration": 1, "generator": "pyramid",
+            "params": {"base": 4, "side": 0.5, "gap": 0.1}})");
+        ASSERT_EQ(p.error, "");
+        ASSERT_EQ(p.s.body_count, 10u);  // 4 + 3 + 2 + 1
+        const double m = 1.0, e = 0.25, I = m * (e * e + e * e) / 3.0;  // a cube's moment, 2-D the square's
+        size_t i = 0;
+        for (int row = 0; row < 4; ++row)
+            for (int k = 0; k < 4 - row; ++k, ++i) {
+                const sb_body &b = p.s.bodies[i];
+                EXPECT_EQ(b.shape.type, SB_SHAPE_BOX);
+                EXPECT_DOUBLE_EQ(b.x[0], (k - 0.5 * (3 - row)) * 0.6) << i;  // pitch side + gap
+                EXPECT_DOUBLE_EQ(b.x[1], 0.25 + 0.5 * row) << i;             // on the row below
+                EXPECT_EQ(b.x[2], 0.0);
+                EXPECT_DOUBLE_EQ(b.inertia[2], I) << dim;
+                EXPECT_EQ(b.q[0], 1.0);
+            }
+    }
+    sbtest::Parsed big(R"({"duration": 1, "generator": "pyramid", "params": {"base": 1001}})");
+    EXPECT_EQ(big.error, "test.json: params.base: expected an integer in [1, 1000], got 1001");
+    sbtest::Parsed with_bodies(R"({"duration": 1, "generator": "pyramid", "bodies": []})");
+    EXPECT_EQ(with_bodies.error, "test.json: bodies: not allowed with a generator (the generator makes them)");
+}
+
+TEST(Generators, ABoxRainIsSeededAndNoTwoBoxesTouch)
+{
+    const std::string base = R"({"duration": 1, "generator": "box_rain", "params": {"n": 300, "side": 0.2, "seed": )";
+    sbtest::Parsed a(base + "5}}"), b(base + "5}}"), c(base + "6}}");
+    ASSERT_EQ(a.error, "");
+    ASSERT_EQ(a.s.body_count, 300u);
+    int same = 1, differs = 0;
+    double closest = 1e300, lowest = 1e300, widest = 0;
+    for (size_t i = 0; i < 300; ++i) {
+        for (int k = 0; k < 4; ++k) {
+            same &= a.s.bodies[i].q[k] == b.s.bodies[i].q[k];
+            differs |= a.s.bodies[i].q[k] != c.s.bodies[i].q[k];
+        }
+        const double *q = a.s.bodies[i].q;
+        EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-15);
+        lowest = std::fmin(lowest, a.s.bodies[i].x[1]);
+        widest = std::fmax(widest, std::fmax(std::fabs(a.s.bodies[i].x[0]), std::fabs(a.s.bodies[i].x[2])));
+        for (size_t j = 0; j < i; ++j) {
+            double d2 = 0;
+            for (int k = 0; k < 3; ++k)
+                d2 += std::pow(a.s.bodies[i].x[k] - a.s.bodies[j].x[k], 2);
+            closest = std::fmin(closest, std::sqrt(d2));
+        }
+    }
+    EXPECT_TRUE(same);
+    EXPECT_TRUE(differs);
+    // 1.8 side apart: more than two half diagonals (sqrt(3) side), however turned
+    EXPECT_NEAR(closest, 0.36, 1e-12);
+    EXPECT_GT(closest, std::sqrt(3.0) * 0.2);
+    EXPECT_EQ(lowest, 1.0);
+    EXPECT_NEAR(widest, 2 * 0.36, 1e-12);  // width 2: five across, centred
+    sbtest::Parsed narrow(R"({"duration": 1, "generator": "box_rain", "params": {"width": 0.3}})");
+    EXPECT_EQ(narrow.error, "test.json: params: width: expected at least 1.8 side = 0.36 m, got 0.3 m");
+}

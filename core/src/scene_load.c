@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "generators.h"
+#include "rigid/body_generators.h"
 #include "rigid/body_load.h"
 #include "scene_fields.h"
 #include "stepbench/json_check.h"
@@ -227,6 +228,22 @@ static const param_spec cloud_specs[] = {
     REAL(sb_cloud_params, mass, POSITIVE),
     {NULL, P_REAL, ANY, 0, 0, NULL, 0}};
 
+static const param_spec pyramid_specs[] = {
+    INT(sb_pyramid_params, base, 1, 1000),
+    REAL(sb_pyramid_params, side, POSITIVE),
+    REAL(sb_pyramid_params, gap, NONNEGATIVE),
+    REAL(sb_pyramid_params, mass, POSITIVE),
+    {NULL, P_REAL, ANY, 0, 0, NULL, 0}};
+
+static const param_spec box_rain_specs[] = {
+    INT(sb_box_rain_params, n, 1, 1000000),
+    INT(sb_box_rain_params, seed, 0, 9223372036854775807LL),
+    REAL(sb_box_rain_params, side, POSITIVE),
+    REAL(sb_box_rain_params, width, POSITIVE),
+    REAL(sb_box_rain_params, height, ANY),
+    REAL(sb_box_rain_params, mass, POSITIVE),
+    {NULL, P_REAL, ANY, 0, 0, NULL, 0}};
+
 static int read_params(loader *L, json_t *params, const param_spec *specs, void *out)
 {
     const char *keys[16];
@@ -260,7 +277,7 @@ static int read_params(loader *L, json_t *params, const param_spec *specs, void 
 
 static int run_generator(loader *L, json_t *root, sb_scene *s)
 {
-    static const char *const generators[] = {"chain", "cloth", "sphere_cloud", NULL};
+    static const char *const generators[] = {"chain", "cloth", "sphere_cloud", "pyramid", "box_rain", NULL};
     int which = 0, rc = 0;
     char msg[384];
     if (field_enum(L, root, "", "generator", generators, 1, &which))
@@ -269,6 +286,10 @@ static int run_generator(loader *L, json_t *root, sb_scene *s)
         return sb_json_fail(&L->check, "particles", "not allowed with a generator (the generator makes them)");
     if (json_object_get(root, "springs"))
         return sb_json_fail(&L->check, "springs", "not allowed with a generator (the generator makes them)");
+    if (json_object_get(root, "bodies"))
+        return sb_json_fail(&L->check, "bodies", "not allowed with a generator (the generator makes them)");
+    if (json_object_get(root, "joints"))
+        return sb_json_fail(&L->check, "joints", "not allowed with a generator");
     json_t *params = field_object(L, root, "", "params", &rc);
     if (rc)
         return -1;
@@ -287,11 +308,21 @@ static int run_generator(loader *L, json_t *root, sb_scene *s)
         if (read_params(L, params, cloth_specs, &p))
             return -1;
         rc = sb_generate_cloth(&p, s, msg, sizeof msg);
-    } else {
+    } else if (which == 2) {
         sb_cloud_params p = sb_cloud_params_default();
         if (read_params(L, params, cloud_specs, &p))
             return -1;
         rc = sb_generate_cloud(&p, s, msg, sizeof msg);
+    } else if (which == 3) {
+        sb_pyramid_params p = sb_pyramid_params_default();
+        if (read_params(L, params, pyramid_specs, &p))
+            return -1;
+        rc = sb_generate_pyramid(&p, s, msg, sizeof msg);
+    } else {
+        sb_box_rain_params p = sb_box_rain_params_default();
+        if (read_params(L, params, box_rain_specs, &p))
+            return -1;
+        rc = sb_generate_box_rain(&p, s, msg, sizeof msg);
     }
     if (rc)
         return sb_json_fail(&L->check, "params", "%s", msg);

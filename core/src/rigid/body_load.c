@@ -64,7 +64,7 @@ static int check_moments(loader *L, const char *path, const double I[3])
 
 /* The inertia of a uniform body filling its shape, principal in the body
  * axes (3-D; in 2-D the moment about z is in [2]). */
-static void shape_inertia(const sb_shape *sh, int dim, double m, double I[3])
+void sb_shape_inertia(const sb_shape *sh, int dim, double m, double I[3])
 {
     const double r = sh->radius, h = sh->half_length;
     const double *e = sh->half_extents;
@@ -111,7 +111,7 @@ static int read_inertia(loader *L, json_t *o, const char *p, sb_body *b)
     if (!j) {
         if (b->shape.type == SB_SHAPE_NONE)
             return sb_json_fail(&L->check, q, "missing; expected the inertia, or a shape to derive it from");
-        shape_inertia(&b->shape, L->dim, b->mass, b->inertia);
+        sb_shape_inertia(&b->shape, L->dim, b->mass, b->inertia);
         return 0;
     }
     if (L->dim == 2) {
