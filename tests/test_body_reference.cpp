@@ -293,4 +293,8 @@ TEST(BodyReference, TheDiscRollsAsTheBallWhenItsMomentIsTwoFifthsMRSquared)
     }
     EXPECT_NEAR(s2.r.t1, 2 * 2.0 / (7 * 0.2 * 9.81), 1e-15);
     EXPECT_NEAR(length(s2.at(0.9).v), 5.0 / 7.0 * 2.0, 1e-14);
+    // the friction turns the disc by its own moment: rolling from t* (w = v / r)
+    const double up[3] = {0, 1, 0};
+    EXPECT_LT(slip_of(s2.at(0.9), up, 0.1), 1e-13);
+    EXPECT_NEAR(length(s2.at(0.9).omega), 5.0 / 7.0 * 2.0 / 0.1, 1e-12);
 }

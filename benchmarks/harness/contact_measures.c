@@ -61,7 +61,7 @@ int sb_scene_has_body_contacts(const sb_scene *s)
     return s->body_count > 0 && (s->collider_count > 0 || s->contact.pairs);
 }
 
-sb_contact_outcome sb_contact_outcome_of(const sb_scene *s, const sb_body_state *now)
+sb_contact_outcome sb_contact_outcome_of(const sb_scene *s, const sb_body_state *now, double t)
 {
     sb_contact_outcome o = {0};
     sb_body_state *start = malloc(sizeof *start * s->body_count);
@@ -81,8 +81,22 @@ sb_contact_outcome sb_contact_outcome_of(const sb_scene *s, const sb_body_state 
     o.stand = sb_bodies_stand(s, start, now);
     o.end_kinetic = sb_bodies_energy(s, now) - potential;
     o.has_creep = s->body_count == 1 && s->collider_count == 1 && s->colliders[0].type == SB_COLLIDER_PLANE;
-    if (o.has_creep)
-        o.creep = sb_body_creep(s->colliders[0].normal, &start[0], &now[0]);
+    if (o.has_creep) {
+        const double *n = s->colliders[0].normal, *g = s->gravity;
+        o.creep = sb_body_creep(n, &start[0], &now[0]);
+        o.slide_acceleration = t > 0.0 ? 2.0 * o.creep.distance / (t * t) : 0.0;
+        const double gn = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
+        const double down[3] = {g[0] - gn * n[0], g[1] - gn * n[1], g[2] - gn * n[2]};
+        const double path[3] = {now[0].x[0] - start[0].x[0], now[0].x[1] - start[0].x[1], now[0].x[2] - start[0].x[2]};
+        o.path_angle = sb_vector_angle(path, down);
+        const double dn = sqrt(down[0] * down[0] + down[1] * down[1] + down[2] * down[2]);
+        if (!(o.creep.distance > 0.0) || !(dn > 1e-12 * sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])))
+            o.path_angle = NAN;
+    }
+    o.end_count = s->body_count < SB_CONTACT_END_BODIES ? s->body_count : SB_CONTACT_END_BODIES;
+    for (size_t i = 0; i < o.end_count; ++i)
+        for (int d = 0; d < 3; ++d)
+            o.end_v[i][d] = now[i].v[d];
     free(start);
     return o;
 }

@@ -31,20 +31,30 @@ typedef struct sb_creep {
 } sb_creep;
 sb_creep sb_body_creep(const double normal[3], const sb_body_state *start, const sb_body_state *now);
 
-/* The harness's contact figures of a run's last read-back, for a body
- * scene with colliders or body pairs (sb_scene_has_body_contacts): the
- * stands / falls judgement against the scene's start, the creep of a lone
- * body on a plane (has_creep), and the fastest body's speed and the
+/* The harness's contact figures of a run's last read-back at time t, for
+ * a body scene with colliders or body pairs (sb_scene_has_body_contacts):
+ * the stands / falls judgement against the scene's start; for a lone body
+ * on a plane (has_creep) its travel along the plane, the constant
+ * acceleration that travel means from rest (2 d / t^2) and the angle
+ * between its path and the fall line (a pyramid friction model bends a
+ * slide that runs across its axes); the fastest body's speed and the
  * bodies' kinetic energy at the end (a stack at rest should have neither:
- * what is left is jitter). */
+ * what is left is jitter); and the end velocities of a few bodies (a
+ * cradle's outgoing balls). */
+#define SB_CONTACT_END_BODIES 10
 typedef struct sb_contact_outcome {
     sb_stand_judgement stand;
-    int has_creep;      /* one body on one plane */
+    int has_creep;             /* one body on one plane */
     sb_creep creep;
-    double end_speed;   /* m/s: the fastest centre */
-    double end_kinetic; /* J: translation and rotation */
+    double slide_acceleration; /* m/s^2: 2 creep / t^2 (has_creep) */
+    double path_angle;         /* rad: the path from the start against the fall line (has_creep; NaN when it
+                                  did not move or the plane is level) */
+    double end_speed;          /* m/s: the fastest centre */
+    double end_kinetic;        /* J: translation and rotation */
+    size_t end_count;          /* bodies whose end velocity is kept: all of them up to SB_CONTACT_END_BODIES */
+    double end_v[SB_CONTACT_END_BODIES][3];
 } sb_contact_outcome;
 int sb_scene_has_body_contacts(const sb_scene *scene);
-sb_contact_outcome sb_contact_outcome_of(const sb_scene *scene, const sb_body_state *now);
+sb_contact_outcome sb_contact_outcome_of(const sb_scene *scene, const sb_body_state *now, double t);
 
 #endif

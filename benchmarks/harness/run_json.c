@@ -1,4 +1,5 @@
 /* Writing a run result as JSON. */
+#include <math.h>
 #include "run_json.h"
 
 #include "json_writer.h"
@@ -58,8 +59,20 @@ void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_res
         sb_json_key(j, "drift_body");
         sb_json_integer(j, (long long)c->stand.which);
         number_or_null(j, "creep", c->has_creep, c->creep.distance);
+        number_or_null(j, "creep_speed", c->has_creep, c->creep.speed);
+        number_or_null(j, "slide_acceleration", c->has_creep, c->slide_acceleration);
+        number_or_null(j, "path_angle", c->has_creep && !isnan(c->path_angle), c->path_angle);
         number_or_null(j, "end_speed", 1, c->end_speed);
         number_or_null(j, "end_kinetic", 1, c->end_kinetic);
+        sb_json_key(j, "end_velocities"); /* the first SB_CONTACT_END_BODIES bodies' */
+        sb_json_array(j);
+        for (size_t i = 0; i < c->end_count; ++i) {
+            sb_json_array(j);
+            for (int d = 0; d < scene->dim; ++d)
+                sb_json_number(j, c->end_v[i][d]);
+            sb_json_end_array(j);
+        }
+        sb_json_end_array(j);
         sb_json_end_object(j);
     }
     sb_json_end_object(j);

@@ -652,7 +652,7 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
             r->steps_taken = steps;
             if (sb_scene_has_body_contacts(scene)) {
                 r->has_contact = 1;
-                r->contact = sb_contact_outcome_of(scene, bodies);
+                r->contact = sb_contact_outcome_of(scene, bodies, t);
             }
             break;
         }

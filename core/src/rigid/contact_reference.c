@@ -117,7 +117,7 @@ int sb_contact_reference_sphere_on_plane(const sb_scene *s, sb_body_reference *r
         }
         cross(arm, F, ref->alpha1);
         for (int d = 0; d < 3; ++d)
-            ref->alpha1[d] /= b->inertia[0];
+            ref->alpha1[d] /= b->inertia[2]; /* the moment k m r^2 about any axis (2-D: z) */;
     } else {
         return fail(why, why_size, "a sphere slipping on a slope");
     }
