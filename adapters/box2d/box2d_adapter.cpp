@@ -30,7 +30,8 @@
 //     colliders restitution 0 and the scene's friction; the restitution
 //     threshold (1 m/s by default) is 0 on every fixture.
 // Rigid bodies (method revolute_joint): box2d_bodies.cpp maps the scene's
-// bodies and hinges (its header comment has the mapping); on a scene of
+// bodies, hinges and their contacts with planes and each other (its header
+// comment has the mapping); on a scene of
 // particles alone revolute_joint is the `forces` mapping (no springs).
 // Limits that remain: float state (about 7 digits), and Box2D caps a body's
 // translation at b2_maxTranslation = 2 m per step (it scales the velocity
@@ -62,6 +63,10 @@ constexpr uint16 kCategoryParticle = 1, kCategoryStatic = 2;
 // scene here, short enough for float (1e3 m keeps 0.1 mm resolution).
 constexpr float kPlaneHalfLength = 1000.0f;
 
+// revolute_joint: bodies and hinges, and their contacts (planes, body pairs)
+constexpr uint64_t kRevoluteCaps = SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS;
+constexpr uint64_t kBodyContactCaps = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+
 const sb_method kMethods[] = {
     {"forces", "springs and drag as forces the adapter applies each step; Box2D integrates (symplectic Euler, float)",
      1, kCaps},
@@ -70,8 +75,12 @@ const sb_method kMethods[] = {
      1, kCaps},
     {"revolute_joint",
      "bodies as b2Body (mass data at the centre), hinges as b2RevoluteJoint; symplectic Euler + position iterations "
-     "(velocity_iterations=8, position_iterations=3), float, sleep off, damping 0, <= pi/2 rad and 2 m a step (hard-coded)",
-     1, SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS},
+     "(velocity_iterations=8, position_iterations=3), float, sleep off, damping 0, <= pi/2 rad and 2 m a step (hard-coded); "
+     "contacts: circle, box and capsule (box + 2 circles) fixtures with the 1 cm polygon skin taken off, a plane a "
+     "2000 m two-sided edge; every fixture mu and e (sqrt and max combine), restitutionThreshold 0 (default 1 m/s), "
+     "Coulomb friction per manifold point, penetration by position iterations (baumgarte 0.2, linearSlop 5 mm "
+     "overlap tolerated, hard-coded), warm starting on, CCD off",
+     1, kRevoluteCaps | kBodyContactCaps},
 };
 
 }  // namespace
@@ -115,8 +124,9 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         return SB_OK;
     }
     // revolute_joint on particles alone: the `forces` mapping, refusing
-    // whatever its capabilities lack (springs, pins, contacts)
-    const uint64_t lacking = revolute ? sb_scene_needs(scene) & ~kMethods[2].capabilities : 0;
+    // whatever its joint capabilities lack (springs, pins, contacts: its
+    // contact capabilities are the bodies')
+    const uint64_t lacking = revolute ? sb_scene_needs(scene) & ~kRevoluteCaps : 0;
     for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit) {
         if (lacking & (uint64_t(1) << bit)) {
             std::snprintf(err, err_size, "method revolute_joint cannot express %s (methods forces and distance_joint can)",

@@ -1,5 +1,5 @@
-// Box2D 2.4 rigid bodies and revolute joints (method revolute_joint): the
-// part of the adapter that maps a scene's sb_body and sb_joint, apart from
+// Box2D 2.4 rigid bodies, revolute joints and contacts (method revolute_joint): the
+// part of the adapter that maps a scene's sb_body, sb_joint and planes, apart from
 // the particle mapping in box2d_adapter.cpp.
 #pragma once
 
