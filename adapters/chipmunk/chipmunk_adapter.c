@@ -30,8 +30,9 @@
  *     and particle against particle both get the scene's e and mu. The
  *     collision slop (0.1 m by default: a whole particle radius in these
  *     metre scenes) is set to 1e-6 m.
- * Rigid bodies (method pivot_joint): chipmunk_bodies.c maps the scene's bodies
- * and hinges (its header comment has the mapping); on a scene of particles
+ * Rigid bodies (method pivot_joint): chipmunk_bodies.c maps the scene's bodies,
+ * hinges and their contacts with planes and each other (its header comment
+ * has the mapping); on a scene of particles
  * alone pivot_joint is the `forces` mapping (no springs, pins or contacts).
  * Debian's libchipmunk is a debug build: its first cpSpaceNew prints a
  * banner on stdout (the adapter sends it to /dev/null, since stdout carries
@@ -65,6 +66,10 @@
 /* Beyond this the next steps reach infinity, which the debug build aborts on. */
 #define DIVERGED_BOUND 1e150
 
+/* pivot_joint: bodies and hinges, and their contacts (planes, body pairs) */
+#define PIVOT_CAPS (SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS)
+#define BODY_CONTACT_CAPS (SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION)
+
 static const sb_method chipmunk_methods[] = {
     {"forces",
      "springs and drag as forces in the velocity update (at the moved positions): positions-first symplectic Euler",
@@ -74,8 +79,11 @@ static const sb_method chipmunk_methods[] = {
      CHIPMUNK_CAPS},
     {"pivot_joint",
      "bodies as cpBody (mass, moment), hinges as cpPivotJoint; positions-first symplectic Euler + sequential impulses "
-     "(iterations=10, error_bias=(1-0.1)^60), double, sleep off, damping 0, no speed cap",
-     1, SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS},
+     "(iterations=10, error_bias=(1-0.1)^60), double, sleep off, damping 0, no speed cap; contacts: circle, sharp box "
+     "and capsule (segment of radius r) shapes, a plane a 2e4 m segment of radius 0; every shape sqrt(mu) and "
+     "sqrt(e) (product combine), no restitution threshold, Coulomb friction per contact point, collisionSlop 1e-4 m "
+     "(default 0.1), collisionBias (1-0.1)^60 by bias velocities, persistence 3 steps",
+     1, PIVOT_CAPS | BODY_CONTACT_CAPS},
 };
 
 struct sb_instance {
@@ -220,8 +228,9 @@ static sb_status chipmunk_create(const sb_scene *scene, const char *method, cons
         return SB_OK;
     }
     /* pivot_joint on particles alone: the `forces` mapping, refusing
-     * whatever its capabilities lack (springs, pins, contacts) */
-    const uint64_t lacking = pivot ? sb_scene_needs(scene) & ~chipmunk_methods[2].capabilities : 0;
+     * whatever its joint capabilities lack (springs, pins, contacts: its
+     * contact capabilities are the bodies') */
+    const uint64_t lacking = pivot ? sb_scene_needs(scene) & ~(uint64_t)PIVOT_CAPS : 0;
     for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit) {
         if (lacking & ((uint64_t)1 << bit)) {
             snprintf(err, err_size, "method pivot_joint cannot express %s (methods forces and damped_spring can)",

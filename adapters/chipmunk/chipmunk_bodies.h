@@ -1,5 +1,5 @@
-/* Chipmunk2D rigid bodies and pivot joints (method pivot_joint): the part of
- * the adapter that maps a scene's sb_body and sb_joint, apart from the
+/* Chipmunk2D rigid bodies, pivot joints and contacts (method pivot_joint): the
+ * part of the adapter that maps a scene's sb_body, sb_joint and planes, apart from the
  * particle mapping in chipmunk_adapter.c. */
 #ifndef SB_CHIPMUNK_BODIES_H
 #define SB_CHIPMUNK_BODIES_H
