@@ -35,8 +35,10 @@
  *     removes the fraction 1 - collisionBias^h of the overlap beyond the
  *     collision slop; collisionBias stays Chipmunk's (1 - 0.1)^60 = 1.8e-3
  *     left after 1 s, the slop (0.1 m by default: a box's half height in
- *     these scenes) is set to COLLISION_SLOP = 1e-4 m; contact persistence
- *     stays 3 steps;
+ *     these scenes) is set to COLLISION_SLOP = 1e-4 m (the contact scenes
+ *     start touching and the velocity solve keeps them within microns, so
+ *     none of their figures moves with it: the slop matters where bodies
+ *     come to overlap, as at an impact); contact persistence stays 3 steps;
  *   - defaults made explicit: sleeping off (sleep time threshold infinite,
  *     Chipmunk's default), space damping 1 (none), iterations 10 (option
  *     iterations; Chipmunk's default). No angular-speed cap exists.

@@ -213,7 +213,9 @@ TEST(RigidBox2d, NewtonsCradleSolvesTouchingBallsTogether)
     // 3-4 does not, so the striker meets the pair (2, 3) as one body of twice its mass and leaves at
     // (1 - 2)/3 = -1/3, the pair at 2/3; in the next step the pair meets the touching pair (4, 5)
     // and they swap. Measured (-0.33331, 0.00127, 0.00133, 0.66405, 0.66666): the 8 velocity
-    // iterations in float leave 1.3e-3 m/s in the middle pair.
+    // iterations in float leave 1.3e-3 m/s in the middle pair. (With Box2D's default
+    // restitutionThreshold of 1 m/s the 1 m/s impact does not bounce: measured 0.196 to 0.207 m/s
+    // for every ball, 0.100 J of the 0.5 J left; the adapter sets it to 0.)
     const std::vector<double> v = outgoing_velocities(*r), expected = {-1.0 / 3, 0, 0, 2.0 / 3, 2.0 / 3};
     for (size_t i = 0; i < 5; ++i)
         EXPECT_NEAR(v[i], expected[i], 5e-3) << "ball " << i;
