@@ -203,8 +203,9 @@ TEST(RigidChipmunk, ASlidingDiscStopsSlippingAtTStarAndRollsAtFiveSeventhsV0)
     EXPECT_LT(t, tstar + kDt) << t;
     // then it rolls at 5/7 v0 = 1.428571 m/s: measured to 1e-15
     EXPECT_NEAR(length(body(*r, r->r.sample_count - 1).v), 5.0 / 7.0 * 2.0, 1e-12);
-    // (r.max_pos is not checked: the 2-D closed form turns the disc by the friction torque over
-    // inertia[0], which a 2-D body sets to I_z / 2, so it spins twice as fast and the run is 2 m off)
+    // the error against the closed form, sampled every step: measured 7.48e-3 m (the axis tips), as the core's 3-D
+    // ball at 7.4e-3: first order in dt
+    EXPECT_NEAR(r->r.max_pos, 7.48e-3, 0.02 * 7.48e-3);
 }
 
 TEST(RigidChipmunk, NewtonsCradleSolvesTouchingBallsTogether)
