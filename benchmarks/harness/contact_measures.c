@@ -64,6 +64,7 @@ int sb_scene_has_body_contacts(const sb_scene *s)
 sb_contact_outcome sb_contact_outcome_of(const sb_scene *s, const sb_body_state *now, double t)
 {
     sb_contact_outcome o = {0};
+    o.reference_acceleration = NAN;
     sb_body_state *start = malloc(sizeof *start * s->body_count);
     if (!start) {
         o.stand.stands = 0;

@@ -47,6 +47,8 @@ typedef struct sb_contact_outcome {
     int has_creep;             /* one body on one plane */
     sb_creep creep;
     double slide_acceleration; /* m/s^2: 2 creep / t^2 (has_creep) */
+    double reference_acceleration; /* m/s^2: the closed form's, a slide or a roll from rest at one
+                                      acceleration throughout (simulate.c sets it); NaN when none */
     double path_angle;         /* rad: the path from the start against the fall line (has_creep; NaN when it
                                   did not move or the plane is level) */
     double end_speed;          /* m/s: the fastest centre */

@@ -53,6 +53,8 @@ void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_res
         const sb_contact_outcome *c = &r->contact;
         sb_json_key(j, "contact");
         sb_json_object(j);
+        sb_json_key(j, "bodies");
+        sb_json_integer(j, (long long)scene->body_count);
         sb_json_key(j, "stands");
         sb_json_bool(j, c->stand.stands);
         number_or_null(j, "drift", 1, c->stand.drift);
@@ -61,6 +63,7 @@ void sb_write_rigid_measures(sb_json *j, const sb_scene *scene, const sb_run_res
         number_or_null(j, "creep", c->has_creep, c->creep.distance);
         number_or_null(j, "creep_speed", c->has_creep, c->creep.speed);
         number_or_null(j, "slide_acceleration", c->has_creep, c->slide_acceleration);
+        number_or_null(j, "reference_acceleration", !isnan(c->reference_acceleration), c->reference_acceleration);
         number_or_null(j, "path_angle", c->has_creep && !isnan(c->path_angle), c->path_angle);
         number_or_null(j, "end_speed", 1, c->end_speed);
         number_or_null(j, "end_kinetic", 1, c->end_kinetic);

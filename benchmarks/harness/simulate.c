@@ -653,6 +653,13 @@ int sb_simulate(const sb_engine *e, const char *method, const sb_scene *scene,
             if (sb_scene_has_body_contacts(scene)) {
                 r->has_contact = 1;
                 r->contact = sb_contact_outcome_of(scene, bodies, t);
+                /* a box or ball from rest at one acceleration all along: its closed form's */
+                if (has_body_ref && isinf(body_ref->t1) && scene->bodies[0].v[0] == 0.0 &&
+                    scene->bodies[0].v[1] == 0.0 && scene->bodies[0].v[2] == 0.0 &&
+                    (body_ref->form == SB_BODY_FORM_BOX_ON_PLANE || body_ref->form == SB_BODY_FORM_SPHERE_ON_PLANE))
+                    r->contact.reference_acceleration = sqrt(body_ref->a1[0] * body_ref->a1[0] +
+                                                             body_ref->a1[1] * body_ref->a1[1] +
+                                                             body_ref->a1[2] * body_ref->a1[2]);
             }
             break;
         }
