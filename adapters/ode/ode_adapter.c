@@ -26,10 +26,11 @@
  *     mu; ODE keeps its soft-contact ERP 0.2 and CFM 1e-10, so a resting
  *     contact sinks slightly and is pushed out over a few steps.
  *   - rigid bodies and hinge/ball joints (methods gyro_implicit, gyro_off,
- *     quick_gyro_implicit): ode_bodies.c, which says how they map. Those
- *     methods step a scene of bodies alone; on a scene of free particles
- *     (what their caps let through) they run as `forces` does, with
- *     dWorldQuickStep for the quick one.
+ *     quick_gyro_implicit): ode_bodies.c, which says how they map, and how
+ *     the bodies collide with plane colliders and each other (issue 24).
+ *     Those methods step a scene of bodies alone; on a scene of free particles
+ *     without contacts (what their caps let through) they run as `forces`
+ *     does, with dWorldQuickStep for the quick one.
  */
 #include <ode/ode.h>
 #include <stdint.h>
@@ -138,7 +139,16 @@ static sb_status body_method_fits(const sb_scene *scene, const char *method, cha
     known.body_count = 0;
     known.joint_count = 0;
     memcpy(&known, scene, scene->struct_size < sizeof known ? scene->struct_size : sizeof known);
-    const uint64_t lacking = sb_scene_needs(&known) & ~(uint64_t)ODE_BODY_CAPS;
+    uint64_t lacking = sb_scene_needs(&known) & ~(uint64_t)ODE_BODY_CAPS;
+    if (known.body_count)
+        lacking &= ~(uint64_t)(SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER); /* ode_bodies_create names them */
+    else if (known.collider_count || known.contact.pairs) {
+        /* the caps' contacts are the bodies' (ode_bodies.c); particles
+         * collide in forces and dball, whose mu is another mapping */
+        snprintf(err, err_size, "method %s collides rigid bodies: a particle scene's contacts are stepped by forces "
+                 "and dball", method);
+        return SB_ERR_UNSUPPORTED;
+    }
     if (lacking & SB_CAP_DIM2) {
         snprintf(err, err_size, "method %s is 3-D (ODE's bodies turn in 3-D here): a 2-D scene is skipped", method);
         return SB_ERR_UNSUPPORTED;

@@ -27,6 +27,39 @@
  *     I (w' - w)/h = -w' x I w', Lacoursiere); 0 drops it, so a
  *     torque-free body's world omega stays constant (E and |L| kept
  *     exactly, the body never flips).
+ *   - contacts (issue 24), made only when the scene has colliders or
+ *     contact.pairs, so a scene without them steps as before: each body's
+ *     shape is a geom on its dBody, centred on the centre of mass in the
+ *     body frame (a dSphere; a dBox of twice the half extents; a dCapsule
+ *     of the radius and 2 half_length, whose axis ODE puts along the geom's
+ *     z, turned onto the body's y by dGeomSetOffsetRotation R_x(-90 deg));
+ *     a body with no shape has no geom. A plane collider n.x = offset,
+ *     solid where n.x < offset, is dCreatePlane(n, offset): ODE's plane
+ *     a x + b y + c z = d is solid on the same side (depth d - n.p). Bodies
+ *     collide with the planes, and with each other only when the scene sets
+ *     contact.pairs (category bits); two bodies a joint connects do not
+ *     collide (the usual ODE near callback: a hinge's links overlap at the
+ *     anchor by construction). Each step dSpaceCollide calls the near
+ *     callback, which makes up to 8 dContact joints a pair in one group,
+ *     the step solves them with the bodies' joints, and the group is
+ *     emptied;
+ *   - a contact: the normal row is u_n >= 0 with force >= 0; with e > 0
+ *     dContactBounce asks u_n' >= -e u_n for any approach speed
+ *     (bounce_vel = 0, the lowest threshold ODE takes). Penetration is
+ *     pushed out by the world's ERP and CFM (Baumgarte: erp * depth / h
+ *     a step, no cap: dWorldSetContactMaxCorrectingVel dInfinity and
+ *     surface layer 0, both ODE's defaults, set here), not a contact's own
+ *     dContactSoftERP/SoftCFM. Friction is a pyramid: two rows along
+ *     dPlaneSpace(n) (ODE's fixed pair of tangents of the normal, not the
+ *     slip's direction; no dContactFDir1), each bounded by mu times the
+ *     contact's normal force (dContactApprox1; without it mu would be a
+ *     force limit in newtons). Sliding obliquely to those two directions,
+ *     both rows saturate and the friction is mu N (+-1, +-1): up to sqrt 2
+ *     stronger than Coulomb's cone and not against the slip, so a slope
+ *     turned to them slides slower and bends its path (the test measures
+ *     it). mu and e are the scene's contact.friction and contact.restitution
+ *     set on every contact in the callback, so a pair's values are exact
+ *     and no combine rule enters.
  * Every default that changes the answer is set here, not inherited:
  * auto-disable (sleeping) off, linear and angular damping 0, the angular
  * speed cap dInfinity, the world's ERP/CFM from the options (ODE's 0.2 and
@@ -45,11 +78,19 @@
 #include "stepbench/quaternion.h"
 
 struct ode_bodies {
-    const sb_scene *scene; /* borrowed: the host keeps it alive */
-    dWorldID world;        /* owns the bodies and joints */
-    dBodyID *bodies;       /* scene order */
+    const sb_scene *scene;  /* borrowed: the host keeps it alive */
+    dWorldID world;         /* owns the bodies and joints */
+    dBodyID *bodies;        /* scene order */
     int quickstep;
+    dSpaceID space;         /* NULL without contacts; owns the geoms */
+    dJointGroupID contacts; /* this step's contact joints */
 };
+
+/* geom categories: bodies collide with the planes, and with each other
+ * only when the scene asks for contact pairs */
+#define CATEGORY_BODY 1u
+#define CATEGORY_PLANE 2u
+enum { MAX_CONTACTS = 8 }; /* a pair's contact points: dBox-dBox gives up to 8 */
 
 static const char *const kBodyMethods[ODE_BODY_METHOD_COUNT] = {"gyro_implicit", "gyro_off", "quick_gyro_implicit"};
 
@@ -94,6 +135,10 @@ void ode_bodies_destroy(ode_bodies *b)
 {
     if (!b)
         return;
+    if (b->contacts)
+        dJointGroupDestroy(b->contacts);
+    if (b->space)
+        dSpaceDestroy(b->space); /* destroys its geoms */
     if (b->world)
         dWorldDestroy(b->world); /* destroys its bodies and joints */
     free(b->bodies);
@@ -123,6 +168,69 @@ static void body_frame_tensor(const sb_body *body, double T[3][3])
     T[1][0] = T[0][1], T[2][0] = T[0][2], T[2][1] = T[1][2];
 }
 
+/* The bodies' shapes and the scene's planes as geoms in one space (see
+ * the mapping above), and the world's contact settings. */
+static void add_geoms(ode_bodies *b, const sb_scene *scene)
+{
+    const size_t n = scene->body_count;
+    dWorldSetContactMaxCorrectingVel(b->world, dInfinity); /* ODE's default: no cap on the push-out */
+    dWorldSetContactSurfaceLayer(b->world, 0.0);           /* ODE's default: no allowed penetration */
+    b->space = n < 64 ? dSimpleSpaceCreate(0) : dHashSpaceCreate(0);
+    b->contacts = dJointGroupCreate(0);
+    for (size_t i = 0; i < n; ++i) {
+        const sb_shape *sh = &scene->bodies[i].shape;
+        dGeomID g;
+        if (sh->type == SB_SHAPE_SPHERE) {
+            g = dCreateSphere(b->space, sh->radius);
+        } else if (sh->type == SB_SHAPE_BOX) {
+            g = dCreateBox(b->space, 2 * sh->half_extents[0], 2 * sh->half_extents[1], 2 * sh->half_extents[2]);
+        } else if (sh->type == SB_SHAPE_CAPSULE) {
+            g = dCreateCapsule(b->space, sh->radius, 2 * sh->half_length);
+        } else {
+            continue; /* no shape: the body collides with nothing */
+        }
+        dGeomSetBody(g, b->bodies[i]);
+        if (sh->type == SB_SHAPE_CAPSULE) {
+            /* ODE's capsule lies along the geom's z; R_x(-90 deg) takes z
+             * to the body's y (its columns: the geom's axes in the body) */
+            dMatrix3 R;
+            dRFromAxisAndAngle(R, 1, 0, 0, -M_PI / 2);
+            dGeomSetOffsetRotation(g, R);
+        }
+        dGeomSetCategoryBits(g, CATEGORY_BODY);
+        dGeomSetCollideBits(g, CATEGORY_PLANE | (scene->contact.pairs ? CATEGORY_BODY : 0u));
+    }
+    for (size_t c = 0; c < scene->collider_count; ++c) {
+        const sb_collider *col = &scene->colliders[c]; /* a plane: create refused the rest */
+        dGeomID g = dCreatePlane(b->space, col->normal[0], col->normal[1], col->normal[2], col->offset);
+        dGeomSetCategoryBits(g, CATEGORY_PLANE);
+        dGeomSetCollideBits(g, CATEGORY_BODY);
+    }
+}
+
+/* dSpaceCollide's callback for a pair whose bounding boxes overlap: the
+ * pair's contact points, each a contact joint with the scene's mu and e. */
+static void near_callback(void *data, dGeomID ga, dGeomID gb)
+{
+    ode_bodies *b = data;
+    const dBodyID ba = dGeomGetBody(ga), bb = dGeomGetBody(gb);
+    if (ba && bb && dAreConnectedExcluding(ba, bb, dJointTypeContact))
+        return; /* jointed bodies do not collide */
+    dContact contact[MAX_CONTACTS];
+    const int count = dCollide(ga, gb, MAX_CONTACTS, &contact[0].geom, sizeof(dContact));
+    const sb_contact_params *cp = &b->scene->contact;
+    for (int i = 0; i < count; ++i) {
+        dSurfaceParameters *s = &contact[i].surface;
+        memset(s, 0, sizeof *s);
+        s->mode = dContactApprox1 | (cp->restitution > 0.0 ? dContactBounce : 0);
+        s->mu = cp->friction;             /* Coulomb: the bound is mu times the normal force (Approx1) */
+        s->bounce = cp->restitution;      /* Newton's e */
+        s->bounce_vel = 0.0;              /* no threshold: every approach bounces */
+        const dJointID j = dJointCreateContact(b->world, b->contacts, &contact[i]);
+        dJointAttach(j, ba, bb);          /* the normal points into ga's body, as dCollide gives it */
+    }
+}
+
 sb_status ode_bodies_create(const sb_scene *scene, const char *method, const ode_body_settings *settings,
                             ode_bodies **out, char *err, size_t err_size)
 {
@@ -132,13 +240,21 @@ sb_status ode_bodies_create(const sb_scene *scene, const char *method, const ode
                  scene->dim);
         return SB_ERR_UNSUPPORTED;
     }
-    if (scene->particle_count || scene->spring_count || scene->collider_count || scene->contact.pairs) {
+    if (scene->particle_count || scene->spring_count) {
         snprintf(err, err_size,
                  "method %s steps rigid bodies alone: the scene also has %zu particles, %zu springs, %zu colliders%s",
                  method, scene->particle_count, scene->spring_count, scene->collider_count,
                  scene->contact.pairs ? " and sphere contacts" : "");
         return SB_ERR_UNSUPPORTED;
     }
+    for (size_t c = 0; c < scene->collider_count; ++c)
+        if (scene->colliders[c].type != SB_COLLIDER_PLANE) {
+            snprintf(err, err_size,
+                     "method %s cannot express colliders[%zu]: a %s collider (its bodies collide with planes and "
+                     "each other; static spheres and boxes are not mapped)",
+                     method, c, scene->colliders[c].type == SB_COLLIDER_SPHERE ? "sphere" : "box");
+            return SB_ERR_UNSUPPORTED;
+        }
     const size_t n = scene->body_count;
     for (size_t k = 0; k < scene->joint_count; ++k) {
         const sb_joint *j = &scene->joints[k];
@@ -213,13 +329,19 @@ sb_status ode_bodies_create(const sb_scene *scene, const char *method, const ode
             dJointSetBallAnchor(id, j->anchor[0], j->anchor[1], j->anchor[2]);
         }
     }
+    if (scene->collider_count || scene->contact.pairs)
+        add_geoms(b, scene);
     *out = b;
     return SB_OK;
 }
 
 sb_status ode_bodies_step(ode_bodies *b, double h, char *err, size_t err_size)
 {
+    if (b->space)
+        dSpaceCollide(b->space, b, near_callback);
     const int ok = b->quickstep ? dWorldQuickStep(b->world, h) : dWorldStep(b->world, h);
+    if (b->contacts)
+        dJointGroupEmpty(b->contacts);
     if (!ok) {
         snprintf(err, err_size, "%s returned failure (out of memory in ODE's step)",
                  b->quickstep ? "dWorldQuickStep" : "dWorldStep");
