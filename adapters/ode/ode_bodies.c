@@ -63,8 +63,9 @@
  * Every default that changes the answer is set here, not inherited:
  * auto-disable (sleeping) off, linear and angular damping 0, the angular
  * speed cap dInfinity, the world's ERP/CFM from the options (ODE's 0.2 and
- * 1e-10 by default), quickstep's iterations (ODE's 20) and
- * over-relaxation (ODE's 1.3, not an option).
+ * 1e-10 by default), quickstep's iterations (ODE's 20),
+ * over-relaxation (ODE's 1.3, not an option) and its random row order
+ * (seeded with 0 at create).
  */
 #include "ode_bodies.h"
 
@@ -287,6 +288,11 @@ sb_status ode_bodies_create(const sb_scene *scene, const char *method, const ode
     dWorldSetAngularDamping(b->world, 0.0);
     dWorldSetMaxAngularSpeed(b->world, dInfinity);
     dWorldSetQuickStepNumIterations(b->world, settings->iterations);
+    /* dWorldQuickStep reorders its rows at random every 8 sweeps (ODE's
+     * RANDOMLY_REORDER_CONSTRAINTS, from the process-wide dRand): a fixed
+     * seed at create makes a run repeat whatever ran before it. */
+    if (settings->quickstep)
+        dRandSetSeed(0);
     for (size_t i = 0; i < n; ++i) {
         const sb_body *body = &scene->bodies[i];
         double T[3][3];

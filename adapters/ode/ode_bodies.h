@@ -41,7 +41,8 @@
      1, ODE_BODY_CAPS},                                                                                            \
     {"quick_gyro_implicit",                                                                                        \
      "dWorldQuickStep (projected SOR, iterations=20, over-relaxation 1.3; maximal coordinates) with the "          \
-     "gyroscopic term implicit (ODE's default); world erp=0.2 cfm=1e-10; sleeping off, damping 0, no speed cap"      \
+     "gyroscopic term implicit (ODE's default); world erp=0.2 cfm=1e-10; sleeping off, damping 0, no speed cap; "    \
+     "its random row order seeded with dRandSetSeed(0) at create"                                                 \
      ODE_BODY_CONTACTS,                                                                                           \
      1, ODE_BODY_CAPS }
 

@@ -1,4 +1,6 @@
-// ode's rigid bodies and joints through its adapter (issue 23).
+// ode's rigid bodies and joints through its adapter (issue 23), and their
+// contacts (issue 24).
+#include "contact_checks.h"
 #include "rigid_checks.h"
 
 extern "C" {
@@ -59,7 +61,9 @@ TEST(RigidOde, MethodsNameTheirGyroscopicSettingAndClaimBodiesAndJoints)
 {
     const sb_engine &e = sbtest::engine("ode");
     ASSERT_NE(e.read_bodies, nullptr);
-    const uint64_t caps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+    // issue 24 added the contacts: planes, body pairs, friction, restitution
+    const uint64_t caps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS | SB_CAP_PLANE |
+                          SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
     int found = 0;
     for (uint32_t i = 0; i < e.method_count; ++i) {
         const sb_method &m = e.methods[i];
@@ -450,6 +454,307 @@ TEST(RigidOde, RefusesWhatItCannotExpressWithTheReason)
     // the options taken
     EXPECT_EQ(refusal(box.s, "quick_gyro_implicit", &st, {{"iterations", "7"}, {"erp", "1"}, {"cfm", "1e-5"}}), "");
     EXPECT_EQ(st, SB_OK);
+}
+
+// ---- contacts (issue 24) ----------------------------------------------------
+// Every contact scene at dt 1e-3 s (the probes' step), on all three methods:
+// gyro_implicit and gyro_off step with dWorldStep (Dantzig LCP), quick_gyro_implicit
+// with dWorldQuickStep (projected SOR, 20 iterations).
+
+using sbtest::contact::acceleration;
+using sbtest::contact::body;
+
+const double kG = 9.81, kDt = 1e-3;
+
+TEST(RigidOde, ContactMethodsStateTheirContactSettings)
+{
+    const sb_engine &e = sbtest::engine("ode");
+    for (const char *m : kMethods) {
+        const sb_method *method = nullptr;
+        for (uint32_t i = 0; i < e.method_count; ++i)
+            if (std::string(e.methods[i].name) == m)
+                method = &e.methods[i];
+        ASSERT_NE(method, nullptr) << m;
+        const std::string d = method->description;
+        for (const char *said : {"pyramid friction", "dContactApprox1", "dPlaneSpace", "bounce_vel=0",
+                                 "world's erp/cfm", "max correcting vel inf", "surface layer 0", "no CCD"})
+            EXPECT_NE(d.find(said), std::string::npos) << m << ": " << said;
+    }
+}
+
+TEST(RigidOde, BoxSlidesDownTheSlopeAtTheCoulombAcceleration)
+{
+    // incline_slide: a box on a 30 degree slope, mu 0.3. The slope's normal
+    // (0.5, 0.866, 0) has z = 0, so ODE's first friction direction
+    // dPlaneSpace(n) = (-0.866, 0.5, 0) is the fall line itself: the pyramid
+    // acts as the cone and the box slides at a = g (sin 30 - mu cos 30) =
+    // 2.356287 m/s^2. Measured from 0.25 s to 1 s: the closed form to
+    // 3.6e-15 (relative) on dWorldStep, 1.4e-10 on dWorldQuickStep (its SOR
+    // stops short of the exact friction); 1e-9 bounds both. The position
+    // error against the closed form is symplectic Euler's a h t / 2 =
+    // 1.178e-3 m at 1 s (measured 1.1781e-3): within 2 % of that term. The
+    // path keeps to the fall line (measured 0 rad; 1e-6 allows round-off).
+    sbtest::Scene scene("incline_slide");
+    const double a_closed = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2);
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(scene.s, "ode", m, kDt);
+        const double a = acceleration(*r, 0.25, 1.0);
+        EXPECT_NEAR(a / a_closed, 1.0, 1e-9) << m;
+        ASSERT_TRUE(r->r.has_reference) << m;
+        EXPECT_NEAR(r->r.max_pos, a_closed * kDt * 1.0 / 2, 0.02 * a_closed * kDt / 2) << m;
+        const double *n = scene.s.colliders[0].normal;
+        EXPECT_LT(sbtest::contact::path_angle_from_fall_line(*r, scene.s, n, r->r.sample_count - 1), 1e-6) << m;
+    }
+}
+
+// ODE's friction pyramid on a plane of normal n: two rows along
+// p = dPlaneSpace(n) and q = n x p (for |n_z| <= 1/sqrt 2, p = (-n_y, n_x, 0)
+// / |(n_x, n_y)|), each bounded by mu N on its own. Sliding with the slip
+// u having u.p and u.q of fixed signs, both rows are at their bounds, so
+// the friction is -mu N (sgn(u.p) p + sgn(u.q) q), constant, and the box
+// accelerates at the constant a = g_t - mu g_n (sgn p + sgn q) from rest
+// (u along g_t at the start): a straight path at a fixed angle to the fall
+// line, with |friction| = sqrt 2 mu N.
+void pyramid_slide(const double n[3], double mu, double a_out[3])
+{
+    const double g[3] = {0, -kG, 0};
+    const double gn = g[0] * n[0] + g[1] * n[1] + g[2] * n[2];
+    const double l = std::hypot(n[0], n[1]);
+    const double p[3] = {-n[1] / l, n[0] / l, 0};
+    const double q[3] = {n[1] * p[2] - n[2] * p[1], n[2] * p[0] - n[0] * p[2], n[0] * p[1] - n[1] * p[0]};
+    double gt[3];
+    for (int c = 0; c < 3; ++c)
+        gt[c] = g[c] - gn * n[c];
+    const double sp = gt[0] * p[0] + gt[1] * p[1] + gt[2] * p[2] > 0 ? 1 : -1;
+    const double sq = gt[0] * q[0] + gt[1] * q[1] + gt[2] * q[2] > 0 ? 1 : -1;
+    for (int c = 0; c < 3; ++c)
+        a_out[c] = gt[c] + mu * gn * (sp * p[c] + sq * q[c]);  // gn < 0: against the slip
+}
+
+TEST(RigidOde, OnTheTurnedSlopeThePyramidSlowsTheSlideAndBendsItsPath)
+{
+    // incline_slide_turned: the same slope turned 45 degrees about y, normal
+    // (0.354, 0.866, -0.354). dPlaneSpace's directions are now 40.9 and 49.1
+    // degrees from the fall line, both rows saturate, and the friction is
+    // sqrt 2 mu N at 45 degrees between them instead of mu N up the slope:
+    // the box slides at |a| = 1.33502 m/s^2, not the cone's 2.35629 (43 %
+    // slower), 11.148 degrees off the fall line (pyramid_slide). Measured
+    // 1.3350199 m/s^2 on dWorldStep, 1.3350205 on dWorldQuickStep (relative
+    // to the pyramid's: -9.6e-7, -5.4e-7; 1e-5 bounds it), and the path from
+    // the start at 11.069 / 11.068 degrees: the first step's settling turns
+    // it 0.08 degree less than the constant acceleration's; 0.2 degree
+    // bounds that.
+    sbtest::Scene scene("incline_slide_turned");
+    const double *n = scene.s.colliders[0].normal;
+    double a_pyramid[3];
+    pyramid_slide(n, 0.3, a_pyramid);
+    const double a_closed = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2);
+    const double g_t[3] = {kG * n[1] * n[0], -kG + kG * n[1] * n[1], kG * n[1] * n[2]};
+    const double pyramid_angle = std::acos((a_pyramid[0] * g_t[0] + a_pyramid[1] * g_t[1] + a_pyramid[2] * g_t[2]) /
+                                           (sbtest::contact::length(a_pyramid) * sbtest::contact::length(g_t)));
+    EXPECT_NEAR(sbtest::contact::length(a_pyramid), 1.33502, 1e-5);  // the derivation's figures
+    EXPECT_NEAR(pyramid_angle * 180 / M_PI, 11.148, 1e-3);
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(scene.s, "ode", m, kDt);
+        const double a = acceleration(*r, 0.25, 1.0);
+        const double angle = sbtest::contact::path_angle_from_fall_line(*r, scene.s, n, r->r.sample_count - 1);
+        EXPECT_NEAR(a / sbtest::contact::length(a_pyramid), 1.0, 1e-5) << m;
+        EXPECT_LT(a / a_closed - 1, -0.4) << m;  // measured -0.433: the cone's closed form is not met
+        EXPECT_NEAR(angle, pyramid_angle, 0.2 * M_PI / 180) << m;
+    }
+}
+
+TEST(RigidOde, FrictionHoldsTheBoxOnTheSteepSlopeAndQuickStepLetsItCreep)
+{
+    // incline_stick: mu 0.8 > tan 30 on the same slope, 10 s. dWorldStep's
+    // LCP holds the box (measured creep 1.23e-9 m and speed 1.2e-10 m/s at
+    // 10 s); bounds 1e-8 m, 1e-9 m/s. dWorldQuickStep's 20 SOR sweeps leave the friction rows short
+    // of converged and the box creeps down the slope in stick-slip: measured
+    // 6.38e-5 m at 1 s and 5.80e-4 m at 10 s (5.8e-5 m/s on average), the
+    // speed at a sample anywhere from 1e-10 to 4.5e-4 m/s (1.19e-10 at 10 s).
+    // Bounds: the distance 1.5x the measured and at least a tenth of it (a
+    // creep that is there), the speed under 1e-3 m/s (the slips' peaks).
+    sbtest::Scene scene("incline_stick");
+    const double *n = scene.s.colliders[0].normal;
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(scene.s, "ode", m, kDt);
+        const sb_creep c = sbtest::contact::creep(*r, n);
+        if (std::string(m) != "quick_gyro_implicit") {
+            EXPECT_LT(c.distance, 1e-8) << m;
+            EXPECT_LT(c.speed, 1e-9) << m;
+        } else {
+            EXPECT_LT(c.distance, 1.5 * 5.80e-4);
+            EXPECT_GT(c.distance, 5.80e-4 / 10);
+            EXPECT_LT(c.speed, 1e-3);
+        }
+    }
+}
+
+TEST(RigidOde, SphereRollsDownTheSlopeAtFiveSeventhsOfGSinTheta)
+{
+    // rolling_sphere: r 0.1, I = 2/5 m r^2, mu 0.5 >= (2/7) tan 30. The
+    // fall line is dPlaneSpace's first direction again, so the rolling
+    // friction stays inside one row's bound and a = (5/7) g sin 30 =
+    // 3.503571 m/s^2. Measured from 0.5 s to 2 s: the closed form to 1.5e-14
+    // (relative) on every method; 1e-12 bounds it.
+    sbtest::Scene scene("rolling_sphere");
+    const double a_closed = 5.0 / 7 * kG * 0.5;
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(scene.s, "ode", m, kDt);
+        const double a = acceleration(*r, 0.5, 2.0);
+        EXPECT_NEAR(a / a_closed, 1.0, 1e-12) << m;
+    }
+}
+
+TEST(RigidOde, SlidingBallStopsSlippingAtTheClosedFormTime)
+{
+    // sliding_to_rolling: v0 = 2 m/s, w0 = 0, mu 0.2 on flat ground: the
+    // slip falls at (7/2) mu g and stops at t* = 2 v0 / (7 mu g) = 0.29125 s,
+    // then the ball rolls at 5/7 v0 = 1.428571 m/s. The samples are 5 ms
+    // apart (201 over 1 s): the first with slip < 1e-3 m/s is 0.295 s on
+    // every method, the first after t*; within one sample. The final speed:
+    // measured 1.42857143 m/s on every method (relative error 2e-14); 1e-12
+    // bounds it.
+    sbtest::Scene scene("sliding_to_rolling");
+    const double v0 = 2.0, t_star = 2 * v0 / (7 * 0.2 * kG), n[3] = {0, 1, 0};
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(scene.s, "ode", m, kDt);
+        const double t = sbtest::contact::slip_stop_time(*r, n, 0.1, 1e-3);
+        const double v = sbtest::contact::length(body(*r, r->r.sample_count - 1).v);
+        EXPECT_GE(t, t_star) << m;
+        EXPECT_LE(t, t_star + 0.005) << m;
+        EXPECT_NEAR(v / (5.0 / 7 * v0), 1.0, 1e-12) << m;
+    }
+}
+
+TEST(RigidOde, CradleQuickStepMovesSeveralBallsAndTheLcpStepLetsTheStrikerThrough)
+{
+    // newtons_cradle: five touching balls, the first striking at 1 m/s,
+    // e = 1, mu 0; the closed form (binary collisions) is 0, 0, 0, 0, 1.
+    // ODE solves every contact of a step at once. dWorldQuickStep: the
+    // striker's contact bounces (target +1 m/s apart) while the resting
+    // contacts only keep from closing, so the least impulse moves balls 2-4
+    // together: (-0.5, 0.5, 0.5, 0.5, 0); next step the 4-5 contact bounces
+    // in turn and leaves (-0.5, 0.25, 0.25, 0.25, 0.75), momentum 1 and
+    // energy 1/2 kept, but every ball moving. Measured -0.49999983,
+    // 0.24999995, 0.25000002, 0.25000003, 0.74999983 (SOR's residue); 1e-6
+    // bounds it.
+    // dWorldStep: ODE's Dantzig LCP prints "LCP internal error, s <= 0
+    // (s=0)" on stderr at every step of the contact and drops the rest of
+    // the solve (x and w of the rows left set to 0). Our reading of its
+    // ratio test: a resting contact has w = 0 exactly (no gravity; balls 2
+    // and 3 are 0.2 - 0.1 = 0.1 = r1 + r2 apart exactly in doubles), so the
+    // striker's push gives a zero-length pivot, which it takes for failure:
+    // no contact impulse,
+    // the striker passes through the row at 1 m/s and the others never move
+    // (measured 1, 0, 0, 0, 0 to round-off). A world cfm of 1e-8 happens to
+    // avoid the zero pivot and gives quickstep's figures; 1e-5 does not: not
+    // a fix, so the method keeps ODE's cfm and shows the failure.
+    sbtest::Scene scene("newtons_cradle");
+    const std::vector<double> quick = {-0.5, 0.25, 0.25, 0.25, 0.75}, through = {1, 0, 0, 0, 0};
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(scene.s, "ode", m, kDt);
+        const std::vector<double> v = sbtest::contact::outgoing_velocities(*r);
+        const std::vector<double> &expect = std::string(m) == "quick_gyro_implicit" ? quick : through;
+        ASSERT_EQ(v.size(), 5u);
+        for (size_t i = 0; i < 5; ++i)
+            EXPECT_NEAR(v[i], expect[i], 1e-6) << m << " ball " << i;
+    }
+}
+
+sb_stand_judgement stack_judgement(const char *name, const char *method, double duration = 0.0)
+{
+    sbtest::Scene scene(name);
+    sbtest::Run r(scene.s, method, kDt, duration, -1, "ode");
+    const sb_stand_judgement j = sbtest::contact::stand(r, scene.s);
+    return j;
+}
+
+TEST(RigidOde, BoxStackStandsTenSecondsOnQuickStep)
+{
+    // box_stack: ten 0.2 m boxes on the ground for its 10 s: it stands (the
+    // harness's judgement: every box within 0.1 m of its start). Measured
+    // drift 9.308e-4 m (box 2: 20 SOR sweeps leave the stack springier than
+    // the LCP's, and it settles unevenly); bound 1.5x.
+    const sb_stand_judgement j = stack_judgement("box_stack", "quick_gyro_implicit");
+    EXPECT_EQ(j.stands, 1);
+    EXPECT_LT(j.drift, 1.5 * 9.308e-4);
+}
+
+TEST(RigidOde, BoxStackStandsOnTheLcpStep)
+{
+    // The same stack on dWorldStep (Dantzig LCP), 2 s of its 10 (10 s take
+    // 10 s here, 40 contact points and 120 rows a step): it settles into its
+    // contacts by erp in the first steps and then does not move. Measured
+    // drift 2.4434e-4 m (the top box) at 2 s and at 10 s alike, on
+    // gyro_implicit and gyro_off alike (the boxes do not turn); bound 1.5x.
+    const sb_stand_judgement j = stack_judgement("box_stack", "gyro_implicit", 2.0);
+    EXPECT_EQ(j.stands, 1);
+    EXPECT_LT(j.drift, 1.5 * 2.4434e-4);
+    EXPECT_EQ(j.which, 9u);
+}
+
+TEST(RigidOde, HarmonicStackTwentyPercentOutFallsAndInStands)
+{
+    // Four blocks with overhangs 1/(2i), scaled by 1 + 20 % (must fall) and
+    // 1 - 20 % (must stand), 3 s: every method judges both right. Measured
+    // drift (m): falls 0.2680 / 0.2682 / 0.2692 (gyro_implicit / gyro_off /
+    // quick; the top block gone), stands 2.5e-6 / 2.5e-6 / 3.7e-4.
+    for (const char *m : kMethods) {
+        EXPECT_EQ(stack_judgement("harmonic_stack_falls_20", m).stands, 0) << m;
+        EXPECT_EQ(stack_judgement("harmonic_stack_stands_20", m).stands, 1) << m;
+    }
+}
+
+TEST(RigidOde, HarmonicStackFivePercentOutFallsAndInStands)
+{
+    // The same at 1 -+ 5 %: ODE gets this pair right too, on every method.
+    // Measured drift (m): falls 0.2700 / 0.2700 / 0.2734, stands 2.2e-5 /
+    // 2.2e-5 / 1.9e-4.
+    for (const char *m : kMethods) {
+        EXPECT_EQ(stack_judgement("harmonic_stack_falls_5", m).stands, 0) << m;
+        EXPECT_EQ(stack_judgement("harmonic_stack_stands_5", m).stands, 1) << m;
+    }
+}
+
+TEST(RigidOde, CapsuleStandsOnItsEndAlongTheBodysY)
+{
+    // A capsule (r 0.05, half_length 0.2) upright on the ground, its centre
+    // at r + half_length = 0.25 m: ODE's capsule lies along the geom's z, and
+    // the offset rotation puts it along the body's y, so the end cap carries
+    // it where it is (measured drift -4.9e-12 m in 0.2 s). Left along z it
+    // would lie flat at 0.05 m, a drop of 0.2 m.
+    sbtest::Parsed p(R"({"duration": 0.2, "samples": 21, "gravity": [0, -9.81, 0],
+        "bodies": [{"mass": 1, "shape": {"type": "capsule", "radius": 0.05, "half_length": 0.2}, "x": [0, 0.25, 0]}],
+        "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+        "contact": {"restitution": 0, "friction": 0.5}})");
+    ASSERT_EQ(p.error, "");
+    for (const char *m : kMethods) {
+        auto r = sbtest::contact::run(p.s, "ode", m, kDt);
+        const double y = body(*r, r->r.sample_count - 1).x[1];
+        EXPECT_NEAR(y, 0.25, 1e-3) << m;
+    }
+}
+
+TEST(RigidOde, ContactsRefuseWhatTheBodyMethodsDoNotMap)
+{
+    sb_status st;
+    // a box collider beside bodies: ODE has dBox, but the body methods map
+    // planes alone, and say so
+    sbtest::Parsed boxed(R"({"duration": 1, "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1},
+        "x": [0, 1, 0]}], "colliders": [{"type": "box", "min": [-1, -1, -1], "max": [1, 0, 1]}]})");
+    ASSERT_EQ(boxed.error, "");
+    EXPECT_EQ(refusal(boxed.s, "gyro_implicit", &st),
+              "method gyro_implicit cannot express colliders[0]: a box collider (its bodies collide with planes and "
+              "each other; static spheres and boxes are not mapped)");
+    EXPECT_EQ(st, SB_ERR_UNSUPPORTED);
+    // a particle scene with contacts: the body methods' contact caps are the
+    // bodies' (forces and dball collide particles, with mu a force limit)
+    sbtest::Scene ball("bouncing_ball");
+    EXPECT_EQ(refusal(ball.s, "quick_gyro_implicit", &st),
+              "method quick_gyro_implicit collides rigid bodies: a particle scene's contacts are stepped by forces "
+              "and dball");
+    EXPECT_EQ(st, SB_ERR_UNSUPPORTED);
 }
 
 }  // namespace
