@@ -125,7 +125,7 @@ add_subdirectory(core)
 add_subdirectory(adapters)
 add_subdirectory(benchmarks)
 add_subdirectory(adapters/sdk)  # the installed plugin SDK: CMake package, pkg-config
-install(FILES reports/make_report.py reports/verdict.py DESTINATION share/stepbench/reports)
+install(FILES reports/make_report.py reports/verdict.py reports/contact_section.py DESTINATION share/stepbench/reports)
 
 include(CTest)
 if(BUILD_TESTING)

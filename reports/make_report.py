@@ -29,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.transforms import Bbox  # noqa: E402
 
 from verdict import render_verdict  # noqa: E402  (reports/verdict.py, beside this script)
+from contact_section import render_contact  # noqa: E402  (reports/contact_section.py)
 
 PROBLEMS = ("skipped", "crashed", "timeout", "failed")
 
@@ -734,6 +735,7 @@ def render(r, machines, cases, out):
         r.table(["scene", "engine/method", "dt (s)", "max |E − E₀|/|E₀|", "at the end"], rows)
 
     render_rigid(r, cases)
+    render_contact(r, cases, label, sci, plt, fit_slope)
 
     # convergence
     conv = [c for c in cases if c.get("kind") == "convergence" and c.get("status") == "ok"]
