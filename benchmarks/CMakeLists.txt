@@ -23,6 +23,7 @@ add_library(stepbench_harness STATIC
   harness/case_accuracy.c
   harness/case_convergence.c
   harness/case_self_convergence.c
+  harness/case_stand_limit.c
   harness/case_stability.c
   harness/case_pairs.c
   harness/case_extreme.c

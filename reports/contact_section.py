@@ -24,7 +24,8 @@ def expected_to_fall(scene):
 def render_contact(r, cases, label, sci, plt, fit_slope):
     contact = contact_cases(cases)
     self_runs = [c for c in cases if c.get("kind") == "self_convergence" and c.get("status") == "ok"]
-    if not contact and not self_runs:
+    limits = [c for c in cases if c.get("kind") == "stand_limit" and c.get("status") == "ok"]
+    if not contact and not self_runs and not limits:
         return
     r.heading("Contact")
     r.para("Bodies against planes and each other, every surface with the scene's μ and e (so every engine's "
@@ -34,6 +35,7 @@ def render_contact(r, cases, label, sci, plt, fit_slope):
     render_slopes(r, contact, label, sci)
     render_cradle(r, contact, label)
     render_stacks(r, contact, label)
+    render_stand_limits(r, limits, label)
     render_cost(r, contact, label, plt, fit_slope)
     render_self_convergence(r, self_runs, label, sci)
 
@@ -116,6 +118,29 @@ def render_stacks(r, contact, label):
             rows.append(row)
         r.para(f"**{scene}** — must {'fall' if expected_to_fall(scene) else 'stand'}")
         r.table(["engine/method"] + [f"dt {dt:.3g} s" for dt in dts], rows)
+
+
+def render_stand_limits(r, limits, label):
+    if not limits:
+        return
+    r.heading("The largest step a stack stands at", 3)
+    r.para("A stability limit for contact: from dt_max the step is halved until the stack stands at the end of its "
+           "run, then bisected to 1 % between the largest step that stood and the smallest that fell. Standing "
+           "need not be monotone in dt: this is the limit that search finds, with the largest displacement (m) on "
+           "either side of it.")
+    rows = []
+    for c in sorted(limits, key=lambda c: (c["scene"], label(c))):
+        if c.get("limit_dt") is None:
+            what = c.get("status_detail") or "—"
+            at = c.get("stands_at") or c.get("falls_down_to")
+            rows.append([c["scene"], label(c), what, f"{at:.3g}" if at else "—",
+                         f"{c['drift']:.2g}" if c.get("drift") is not None else "—", "—"])
+            continue
+        rows.append([c["scene"], label(c), f"{c['limit_dt']:.3g}", f"{c['falls_dt']:.3g}",
+                     f"{c['drift']:.2g}" if c.get("drift") is not None else "—",
+                     f"{c['falls_drift']:.2g}" if c.get("falls_drift") is not None else "—"])
+    r.table(["scene", "engine/method", "stands up to dt (s)", "falls at dt (s)", "displacement at the limit (m)",
+             "displacement past it (m)"], rows)
 
 
 def render_cost(r, contact, label, plt, fit_slope):

@@ -182,7 +182,7 @@ TEST_F(Cli, SuiteFilesAreValidatedWithTheirPath)
     struct Case { std::string json, message; };
     const std::vector<Case> cases = {
         {R"({"groups": [{"kind": "speed"}]})",
-         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"self_convergence\", \"stability\", \"stiffness\", "
+         ": groups[0].kind: expected one of \"accuracy\", \"convergence\", \"self_convergence\", \"stability\", \"stand_limit\", \"stiffness\", "
          "\"pairs\", \"extreme\", \"determinism\", got \"speed\""},
         {R"({"groups": [{"kind": "accuracy", "scenes": ["free_fall"], "engines": {"core": ["rk4"]}, "dt": [0.1], "colour": 1}]})",
          ": groups[0].colour: unknown field; expected one of kind, scenes, engines, dt, repeats, base_steps, levels, dt_max, n, dim, k, shows, baseline, options, horizon"},
@@ -547,7 +547,7 @@ TEST_F(Cli, TunnellingWithAndWithoutContinuousCollisionDetection)
     Result bad = run({"run", suite.string(), "--out", (dir / "bad.jsonl").string()});
     EXPECT_EQ(bad.status, 1);
     EXPECT_EQ(bad.err, "stepbench: " + suite.string() +
-                           ": groups[0].options: only accuracy, extreme and determinism groups take options\n");
+                           ": groups[0].options: only accuracy, stand_limit, extreme and determinism groups take options\n");
     // a horizon belongs to self_convergence groups only
     std::ofstream(suite, std::ios::trunc) << R"({"groups": [{"kind": "convergence", "scenes": ["drag_decay"],
         "engines": {"core": ["rk4"]}, "horizon": 1}]})";

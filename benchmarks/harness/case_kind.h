@@ -75,7 +75,7 @@ extern const sb_case_kind *const sb_case_kinds[];
 const sb_case_kind *sb_case_kind_named(const char *name);
 
 extern const sb_case_kind sb_case_kind_accuracy, sb_case_kind_convergence, sb_case_kind_self_convergence,
-    sb_case_kind_stability,
+    sb_case_kind_stability, sb_case_kind_stand_limit,
     sb_case_kind_stiffness, sb_case_kind_pairs, sb_case_kind_extreme, sb_case_kind_determinism;
 
 #ifdef __cplusplus

@@ -6,6 +6,7 @@
 
 const sb_case_kind *const sb_case_kinds[] = {
     &sb_case_kind_accuracy, &sb_case_kind_convergence, &sb_case_kind_self_convergence, &sb_case_kind_stability,
+    &sb_case_kind_stand_limit,
     &sb_case_kind_stiffness, &sb_case_kind_pairs, &sb_case_kind_extreme, &sb_case_kind_determinism,
     NULL,
 };

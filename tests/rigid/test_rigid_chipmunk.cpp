@@ -3,6 +3,7 @@
 // and the gyroscopic term vanishes, so the spinning (3-D) scenes are
 // refused by dimension. Their contacts (issue 24): the _2d contact scenes
 // against their closed forms at dt 1e-3, and the harness's stands / falls.
+#include "cli_support.h"
 #include "contact_checks.h"
 #include "planar_checks.h"
 
@@ -298,3 +299,34 @@ TEST(RigidChipmunk, ACapsuleRestsOnItsRoundedSideAsAStadium)
 }
 
 }  // namespace
+
+// The stand_limit kind on the ten-box stack: halved from dt_max, then
+// bisected to 1 %. What it reports must hold when run again: the stack
+// stands at the limit and falls at the step just above it (measured:
+// stands at 9.03e-3 s with 0.086 m of drift, falls at 9.08e-3 s).
+using ChipmunkCli = clitest::Cli;
+
+TEST_F(ChipmunkCli, TheStandLimitIsTheLargestStepAtWhichTheStackStillStands)
+{
+    const std::string suite = write_scene("limit.json", R"({"groups": [{"kind": "stand_limit",
+        "scenes": ["box_stack_2d"], "engines": {"chipmunk": ["pivot_joint"]}, "dt_max": 0.05}]})");
+    const std::filesystem::path results = dir / "limit.jsonl";
+    const clitest::Result r = run({"run", suite, "--out", results.string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto records = clitest::records_by_id(results);
+    ASSERT_EQ(records.size(), 1u);
+    json_t *c = records.begin()->second;
+    ASSERT_STREQ(json_string_value(json_object_get(c, "status")), "ok");
+    const double limit = json_number_value(json_object_get(c, "limit_dt"));
+    const double falls = json_number_value(json_object_get(c, "falls_dt"));
+    EXPECT_GT(falls, limit);
+    EXPECT_LE(falls - limit, 0.01 * limit);
+    EXPECT_NEAR(limit, 9.03e-3, 0.05 * 9.03e-3);
+    sbtest::Scene s("box_stack_2d");
+    for (const double dt : {limit, falls}) {
+        auto run_at = sbtest::contact::run(s.s, "chipmunk", "pivot_joint", dt, 2);
+        ASSERT_EQ(run_at->r.status, SB_RUN_OK) << dt;
+        EXPECT_EQ(run_at->r.contact.stand.stands, dt == limit) << dt;
+    }
+    json_decref(c);
+}
