@@ -23,13 +23,17 @@
  *     Forces set once per step (qfrc_applied) would hold RK4 to first order.
  *     The callback is one global of the library: the adapter finds the
  *     instance by its model, so any number of instances may live at once;
- *   - contacts: MuJoCo's contacts are soft (solref, solimp) and have no
- *     coefficient of restitution; scenes with colliders or sphere contacts
- *     are skipped with that reason;
+ *   - contacts of particles: MuJoCo's contacts are soft (solref, solimp)
+ *     and have no coefficient of restitution; particle scenes with colliders
+ *     or sphere contacts are skipped with that reason;
  *   - rigid bodies and hinge/ball joints (methods `euler`, `rk4`,
  *     `implicit`): an MJCF kinematic tree in reduced coordinates, written and
- *     read back by mujoco_bodies.c (its opening comment has the mapping);
- *     bodies take nothing beside them (no particles, springs, colliders).
+ *     read back by mujoco_bodies.c (its opening comment has the mapping),
+ *     with the bodies' shapes colliding with the scene's colliders and, with
+ *     contact.pairs, with each other (the contact mapping is there too:
+ *     soft contacts, the restitution as the contact spring's damping ratio,
+ *     options cone, impedance, timeconst); bodies take no particles,
+ *     springs or drag beside them.
  * MuJoCo's errors call mju_user_error, whose default exits the process: the
  * adapter's handler jumps back to the entry point, which returns the
  * message. Warnings (its default prints them on stdout, where the
@@ -52,20 +56,29 @@
 
 #define MUJOCO_CAPS \
     (SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED)
-#define MUJOCO_RIGID_CAPS (SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS)
+#define MUJOCO_RIGID_CAPS                                                                                         \
+    (SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS | SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS |        \
+     SB_CAP_FRICTION | SB_CAP_RESTITUTION)
+/* what every rigid method's contacts are (mujoco_bodies.c derives them) */
+#define MUJOCO_CONTACTS                                                                                           \
+    "; contacts soft: solref (-1/T^2, -2 zeta/T), T = timeconst 0.02 s, zeta from e (1 for e <= 0.135, 0 for e = "   \
+    "1), solimp d = impedance 0.9999 (MuJoCo's 0.9-0.95), condim 3, friction (mu, 0, 0), margin 0, gap 0, cone "      \
+    "pyramidal (option cone=elliptic), Newton 100 iterations, tolerance 1e-8, noslip 0; options cone, impedance, "    \
+    "timeconst"
 
 static const sb_method mujoco_methods[] = {
     {"euler",
      "mjINT_EULER (semi-implicit Euler); springs as spatial tendons, drag as joint damping; bodies in reduced "
-     "coordinates, gyroscopic term explicit (bias force), exp-map quaternion; no speed cap or sleeping in 2.2",
+     "coordinates, gyroscopic term explicit (bias force), exp-map quaternion; no speed cap or sleeping in 2.2" MUJOCO_CONTACTS,
      1, MUJOCO_CAPS | MUJOCO_RIGID_CAPS},
     {"rk4",
      "mjINT_RK4 (classical Runge-Kutta); springs as spatial tendons, drag as joint damping; bodies in reduced "
-     "coordinates, gyroscopic term in every stage; no speed cap or sleeping in 2.2",
+     "coordinates, gyroscopic term in every stage; no speed cap or sleeping in 2.2" MUJOCO_CONTACTS,
      4, MUJOCO_CAPS | MUJOCO_RIGID_CAPS},
     {"implicit",
      "mjINT_IMPLICIT (damping and the bias force's velocity derivative implicit in 2.2); springs as spatial tendons, "
-     "drag as joint damping; bodies in reduced coordinates, gyroscopic term linearised; no speed cap or sleeping in 2.2",
+     "drag as joint damping; bodies in reduced coordinates, gyroscopic term linearised; no speed cap or sleeping in 2.2"
+     MUJOCO_CONTACTS,
      1, MUJOCO_CAPS | MUJOCO_RIGID_CAPS},
     {"euler_forces", "mjINT_EULER; springs and drag as forces in mjcb_passive", 1, MUJOCO_CAPS},
     {"rk4_forces", "mjINT_RK4; springs and drag as forces in mjcb_passive (every stage)", 4, MUJOCO_CAPS},
@@ -265,19 +278,57 @@ static int method_index(const char *method)
     return -1;
 }
 
+/* The rigid methods' options: cone=pyramidal|elliptic, impedance=D (solimp
+ * d in [0.0001, 0.9999]), timeconst=T (s, > 0). */
+static int parse_contact_options(const char *method, const sb_option *options, size_t option_count,
+                                 mujoco_contact_settings *out, char *err, size_t err_size)
+{
+    *out = mujoco_contact_settings_default();
+    for (size_t i = 0; i < option_count; ++i) {
+        const sb_option *o = &options[i];
+        if (strcmp(o->name, "cone") == 0) {
+            if (strcmp(o->value, "pyramidal") != 0 && strcmp(o->value, "elliptic") != 0) {
+                snprintf(err, err_size, "option cone: expected pyramidal or elliptic, got \"%s\"", o->value);
+                return -1;
+            }
+            out->elliptic = strcmp(o->value, "elliptic") == 0;
+        } else if (strcmp(o->name, "impedance") == 0) {
+            if (sb_adapter_option_positive(o, &out->impedance, err, err_size) != 0)
+                return -1;
+            if (!(out->impedance >= mjMINIMP && out->impedance <= mjMAXIMP)) {
+                snprintf(err, err_size, "option impedance: expected a number in [%g, %g], got \"%s\"", mjMINIMP,
+                         mjMAXIMP, o->value);
+                return -1;
+            }
+        } else if (strcmp(o->name, "timeconst") == 0) {
+            if (sb_adapter_option_positive(o, &out->timeconst, err, err_size) != 0)
+                return -1;
+        } else {
+            snprintf(err, err_size, "method %s has no option \"%s\" (options: cone, impedance, timeconst)", method,
+                     o->name);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 /* A scene of rigid bodies and joints (mujoco_bodies.c has the mapping). */
-static sb_status create_bodies(const sb_scene *scene, int which, sb_instance **out, char *err, size_t err_size)
+static sb_status create_bodies(const sb_scene *scene, int which, const sb_option *options, size_t option_count,
+                               sb_instance **out, char *err, size_t err_size)
 {
     const char *method = mujoco_methods[which].name;
     if (which >= 3) {
         snprintf(err, err_size, "method %s has no rigid bodies: use euler, rk4 or implicit", method);
         return SB_ERR_UNSUPPORTED;
     }
+    mujoco_contact_settings contact;
+    if (parse_contact_options(method, options, option_count, &contact, err, err_size) != 0)
+        return SB_ERR_INVALID;
     const char *beside = scene->particle_count ? "particles" : scene->spring_count ? "springs"
-                         : scene->collider_count ? "colliders" : scene->drag > 0.0 ? "drag"
-                         : scene->contact.pairs ? "sphere contacts" : NULL;
+                         : scene->drag > 0.0 ? "drag" : NULL;
     if (beside) {
-        snprintf(err, err_size, "engine mujoco's rigid bodies take no %s beside them (bodies and joints only)", beside);
+        snprintf(err, err_size, "engine mujoco's rigid bodies take no %s beside them (bodies, joints and contacts only)",
+                 beside);
         return SB_ERR_UNSUPPORTED;
     }
     install_handlers();
@@ -290,7 +341,7 @@ static sb_status create_bodies(const sb_scene *scene, int which, sb_instance **o
     static const char *const integrators[3] = {"Euler", "RK4", "implicit"};
     sb_status status;
     mujoco_files files;
-    if (mujoco_bodies_mjcf(scene, integrators[which], &inst->tree, &files, &status, err, err_size) != 0) {
+    if (mujoco_bodies_mjcf(scene, integrators[which], &contact, &inst->tree, &files, &status, err, err_size) != 0) {
         mujoco_destroy(inst);
         return status;
     }
@@ -341,16 +392,37 @@ static sb_status mujoco_create(const sb_scene *scene, const char *method, const 
         snprintf(err, err_size, "engine mujoco has no method \"%s\"", method);
         return SB_ERR_INVALID;
     }
+    if (mujoco_scene_body_count(scene) > 0)
+        return create_bodies(scene, which, options, option_count, out, err, err_size);
     if (option_count > 0) {
-        snprintf(err, err_size, "method %s has no option \"%s\" (it takes none)", method, options[0].name);
+        snprintf(err, err_size, "method %s has no option \"%s\" (it takes none)",
+                 method, options[0].name);
         return SB_ERR_INVALID;
     }
-    if (mujoco_scene_body_count(scene) > 0)
-        return create_bodies(scene, which, out, err, err_size);
     if (scene->collider_count > 0 || scene->contact.pairs) {
+        /* the rigid methods claim planes, sphere contacts, restitution and
+         * friction for their bodies: particles are refused here, naming
+         * what the scene needs as the host would */
+        char needs[160] = "";
+        static const struct { uint64_t cap; const char *name; } kinds[] = {
+            {SB_CAP_PLANE, "plane_collider"},   {SB_CAP_SPHERE_COLLIDER, "sphere_collider"},
+            {SB_CAP_BOX_COLLIDER, "box_collider"}, {SB_CAP_SPHERE_CONTACTS, "sphere_contacts"},
+            {SB_CAP_RESTITUTION, "restitution"}, {SB_CAP_FRICTION, "friction"}};
+        uint64_t wanted = scene->contact.pairs ? SB_CAP_SPHERE_CONTACTS : 0;
+        for (size_t k = 0; k < scene->collider_count; ++k)
+            wanted |= scene->colliders[k].type == SB_COLLIDER_PLANE    ? SB_CAP_PLANE
+                      : scene->colliders[k].type == SB_COLLIDER_SPHERE ? SB_CAP_SPHERE_COLLIDER
+                                                                       : SB_CAP_BOX_COLLIDER;
+        wanted |= (scene->contact.restitution > 0.0 ? SB_CAP_RESTITUTION : 0) |
+                  (scene->contact.friction > 0.0 ? SB_CAP_FRICTION : 0);
+        for (size_t k = 0; k < sizeof kinds / sizeof kinds[0]; ++k)
+            if (wanted & kinds[k].cap)
+                snprintf(needs + strlen(needs), sizeof needs - strlen(needs), "%s%s", needs[0] ? ", " : "",
+                         kinds[k].name);
         snprintf(err, err_size,
-                 "engine mujoco cannot express the scene's contacts: MuJoCo's contacts are soft (solref, solimp) "
-                 "and have no coefficient of restitution");
+                 "engine mujoco, method %s cannot express: %s for particles (MuJoCo's contacts are soft, solref and "
+                 "solimp, with no coefficient of restitution; only its rigid bodies collide)",
+                 method, needs);
         return SB_ERR_UNSUPPORTED;
     }
     install_handlers();

@@ -25,8 +25,9 @@
  *     The linear velocities of jointed bodies follow from the joints; a
  *     scene whose velocities break a joint is refused, as no reduced
  *     coordinate holds them;
- *   - no geoms: no contacts (the contact flag is off too); the body's shape
- *     is not used. Gravity from the scene. MuJoCo 2.2 has no sleeping and no
+ *   - contacts (a scene with colliders or contact.pairs; otherwise no geoms
+ *     and the contact flag off, as before): below. Gravity from the scene.
+ *     MuJoCo 2.2 has no sleeping and no
  *     angular-speed cap; the gyroscopic term is always in the bias force
  *     (explicit in mjINT_EULER and mjINT_RK4's stages, linearised with the
  *     rest of the bias force's velocity derivative in mjINT_IMPLICIT);
@@ -37,6 +38,67 @@
  * 2-D scenes map as they are: their bodies turn about z (a 2-D body's
  * moments about x and y are half its z moment, which never act in planar
  * motion), their hinges are about z and gravity lies in the plane.
+ *
+ * Contacts. Each body's shape is a geom in its body frame: box (size = the
+ * half extents), sphere, capsule (fromto (0, -l, 0) .. (0, l, 0): MuJoCo's
+ * capsule lies along its geom's z, this puts it along the body's y); a body
+ * without a shape has no geom. Geoms never set the inertia (compiler
+ * inertiafromgeom false: the <inertial> above is the body's). Each plane
+ * collider is a plane geom on the world body at offset n, its z axis (the
+ * plane geom's normal: solid below z = 0) along n (zaxis), so the half-space
+ * n.x >= offset is outside; a sphere collider a world sphere geom (the
+ * bodies outside it; inside is refused: a geom is solid), a box collider a
+ * world box geom. Who meets whom, by contype/conaffinity (a pair collides
+ * when contype1 & conaffinity2 or contype2 & conaffinity1): world geoms
+ * contype 1 conaffinity 2, body geoms contype 2 and conaffinity 1, or 3
+ * with contact.pairs so that body geoms also meet each other. MuJoCo drops
+ * the pairs of a body and its parent (filterparent) except when the parent
+ * is the world, so free bodies (children of the world) meet the world's
+ * geoms; a jointed child never meets its parent's geom.
+ *
+ * Every geom carries the same contact parameters, so every combine rule
+ * (friction: the larger of the two; solref, solimp: mixed by solmix, equal
+ * here) returns them:
+ *   - condim 3 (normal and sliding friction; no torsional or rolling
+ *     friction, 4 and 6, which the scenes' Coulomb contact has not),
+ *     friction (mu, 0, 0); margin 0 and gap 0 (a contact exists while the
+ *     shapes overlap); priority 0, solmix 1;
+ *   - MuJoCo's contact is soft: a constraint row with violation r (< 0:
+ *     overlap) and speed v reaches acceleration a1 with
+ *       a1 + d (b v + k r) = (1 - d) a0
+ *     (a0 the unconstrained acceleration, d the impedance solimp). With
+ *     dmin = dmax = d (no dependence on the overlap) and solref in its direct
+ *     form (-K, -B), b = B/d and k = K/d^2, so under no other force a
+ *     contact is a unit-mass spring and damper, r'' = -B r' - K r: omega0 =
+ *     sqrt(K), damping ratio zeta = B / (2 omega0). The adapter writes
+ *     K = 1/T^2, B = 2 zeta / T (T = timeconst: with zeta = 1 that is
+ *     MuJoCo's default solref (0.02, 1)). The (1 - d) a0 leak is what makes
+ *     a held contact creep and sink: a box resting under g sinks by
+ *     (1 - d) g / (d K), and friction holding a tangential pull a0_t lets
+ *     it slide at (1 - d) a0_t / (d B); d = 0.9999 (MuJoCo's largest; its
+ *     default is 0.9 rising to 0.95 over 1 mm) makes both 1e-4 of the
+ *     default's 0.05;
+ *   - restitution (MuJoCo has no coefficient): the contact is a spring and
+ *     damper that pushes and never pulls, so the body leaves when the force
+ *     K r + B r' reaches zero, not when r does. From r(0) = 0, r'(0) = -v0:
+ *     r = -(v0/wd) e^(-zeta w0 t) sin(wd t), wd = w0 sqrt(1 - zeta^2); the
+ *     force vanishes at wd t = pi - 2 asin(zeta) = 2 acos(zeta), where the
+ *     speed is v0 e^(-zeta w0 t), so
+ *       e = exp(-2 zeta acos(zeta) / sqrt(1 - zeta^2))
+ *     (1 at zeta = 0, exp(-2) = 0.135 at zeta = 1: a critically damped
+ *     contact spring still throws the body back). The adapter inverts it
+ *     (mujoco_damping_ratio, bisection); e <= exp(-2) takes zeta = 1, so an
+ *     impact with e = 0 leaves with up to 0.135 of its approach speed (less
+ *     under a steady load such as gravity): more damping B = 2 zeta / T is
+ *     explicit in the step and unsettles it once h B > 2;
+ *   - solver: Newton (MuJoCo's default), iterations 100, tolerance 1e-8,
+ *     noslip iterations 0 (all MuJoCo's defaults, written out), impratio 1, cone pyramidal (MuJoCo's default:
+ *     condim 3 gives four edges n +- mu t1, n +- mu t2 in the contact frame
+ *     MuJoCo makes from the normal) or elliptic (option cone); MuJoCo 2.2
+ *     has no continuous collision detection (multiccd, several points per
+ *     convex pair, off: the box pairs have their own functions). The reference acceleration's safety clamp
+ *     (refsafe) applies to the positive solref only: the direct one is
+ *     stable while h w0 < 2 and h B < 2, h < 0.02 s at T = 0.02.
  */
 #include "mujoco_bodies.h"
 
@@ -81,6 +143,34 @@ void mujoco_tree_free(mujoco_tree *tree)
 {
     free(tree->parent), free(tree->joint), free(tree->body_id);
     tree->parent = tree->joint = tree->body_id = NULL;
+}
+
+mujoco_contact_settings mujoco_contact_settings_default(void)
+{
+    return (mujoco_contact_settings){0, 0.9999, 0.02};
+}
+
+/* e(zeta) of the opening comment, and its inverse on [0, 1] */
+static double restitution_of(double zeta)
+{
+    return zeta >= 1.0 ? exp(-2.0) : exp(-2.0 * zeta * acos(zeta) / sqrt(1.0 - zeta * zeta));
+}
+
+double mujoco_damping_ratio(double restitution)
+{
+    if (restitution >= 1.0)
+        return 0.0;
+    if (restitution <= exp(-2.0))
+        return 1.0;
+    double lo = 0.0, hi = 1.0; /* e falls as zeta grows */
+    for (int k = 0; k < 100; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        if (restitution_of(mid) > restitution)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
 }
 
 /* ---- small vector algebra (MuJoCo's quaternions: (w, x, y, z)) ------------ */
@@ -238,6 +328,8 @@ typedef struct writer {
     const mujoco_tree *tree;
     int *first_child, *next_sibling; /* per body, -1: none */
     mujoco_files *files;
+    int contacts;                    /* the scene has colliders or contact.pairs: geoms */
+    char surface[400];               /* every geom's contact attributes (the opening comment) */
 } writer;
 
 static size_t new_part(mujoco_files *f)
@@ -302,6 +394,20 @@ static void put_body(writer *w, size_t part, size_t i, int depth)
                "%*s  <inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\" "
                "quat=\"%.17g %.17g %.17g %.17g\"/>\n",
                indent, "", b->mass, b->inertia[0], b->inertia[1], b->inertia[2], f[0], f[1], f[2], f[3]);
+    const sb_shape *shape = &b->shape;
+    if (w->contacts && shape->type != SB_SHAPE_NONE) {
+        const char *type = shape->type == SB_SHAPE_BOX ? "box" : shape->type == SB_SHAPE_SPHERE ? "sphere" : "capsule";
+        mujoco_put(&w->files->part[part], "%*s  <geom name=\"g%zu\" type=\"%s\" contype=\"2\" conaffinity=\"%d\" %s", indent,
+                   "", i, type, s->contact.pairs ? 3 : 1, w->surface);
+        if (shape->type == SB_SHAPE_BOX)
+            mujoco_put(&w->files->part[part], " size=\"%.17g %.17g %.17g\"/>\n", shape->half_extents[0],
+                       shape->half_extents[1], shape->half_extents[2]);
+        else if (shape->type == SB_SHAPE_SPHERE)
+            mujoco_put(&w->files->part[part], " size=\"%.17g\"/>\n", shape->radius);
+        else /* along the body's y */
+            mujoco_put(&w->files->part[part], " size=\"%.17g\" fromto=\"0 %.17g 0 0 %.17g 0\"/>\n", shape->radius,
+                       -shape->half_length, shape->half_length);
+    }
     if (w->first_child[i] >= 0 && depth + 1 >= MJCF_PART_DEPTH) {
         const size_t more = new_part(w->files);
         if (w->files->failed)
@@ -326,8 +432,48 @@ void mujoco_files_free(mujoco_files *f)
     *f = (mujoco_files){0};
 }
 
-int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, mujoco_tree *tree, mujoco_files *files,
-                       sb_status *status, char *err, size_t err_size)
+/* The scene's colliders as geoms of the world body (the opening comment). */
+static void put_colliders(writer *w)
+{
+    const sb_scene *s = w->s;
+    mujoco_text *t = &w->files->part[0];
+    for (size_t k = 0; k < s->collider_count; ++k) {
+        const sb_collider *c = &s->colliders[k];
+        mujoco_put(t, "    <geom name=\"c%zu\" contype=\"1\" conaffinity=\"2\" %s", k, w->surface);
+        if (c->type == SB_COLLIDER_PLANE)
+            mujoco_put(t, " type=\"plane\" size=\"0 0 1\" pos=\"%.17g %.17g %.17g\" zaxis=\"%.17g %.17g %.17g\"/>\n",
+                       c->offset * c->normal[0], c->offset * c->normal[1], c->offset * c->normal[2], c->normal[0],
+                       c->normal[1], c->normal[2]);
+        else if (c->type == SB_COLLIDER_SPHERE)
+            mujoco_put(t, " type=\"sphere\" size=\"%.17g\" pos=\"%.17g %.17g %.17g\"/>\n", c->radius, c->center[0],
+                       c->center[1], c->center[2]);
+        else
+            mujoco_put(t, " type=\"box\" size=\"%.17g %.17g %.17g\" pos=\"%.17g %.17g %.17g\"/>\n",
+                       0.5 * (c->max[0] - c->min[0]), 0.5 * (c->max[1] - c->min[1]), 0.5 * (c->max[2] - c->min[2]),
+                       0.5 * (c->max[0] + c->min[0]), 0.5 * (c->max[1] + c->min[1]), 0.5 * (c->max[2] + c->min[2]));
+    }
+}
+
+/* What the contacts cannot express: non-zero with the reason. */
+static int check_contacts(const sb_scene *s, char *err, size_t err_size)
+{
+    if (s->dim == 2) {
+        snprintf(err, err_size,
+                 "engine mujoco's contacts are 3-D: a 2-D scene's bodies are free 3-D bodies, and a pyramid edge "
+                 "off the plane would push them out of it");
+        return -1;
+    }
+    for (size_t k = 0; k < s->collider_count; ++k)
+        if (s->colliders[k].type == SB_COLLIDER_SPHERE && s->colliders[k].inside) {
+            snprintf(err, err_size,
+                     "engine mujoco cannot express collider %zu: bodies inside a sphere (a MuJoCo geom is solid)", k);
+            return -1;
+        }
+    return 0;
+}
+
+int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, const mujoco_contact_settings *contact,
+                       mujoco_tree *tree, mujoco_files *files, sb_status *status, char *err, size_t err_size)
 {
     const size_t n = mujoco_scene_body_count(s);
     *files = (mujoco_files){0};
@@ -342,10 +488,18 @@ int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, mujoco_tree *t
     }
     const int walk = find_tree(s, tree, err, err_size);
     *status = walk == -2 ? SB_ERR_INVALID : walk == -3 ? SB_ERR_NOMEM : SB_ERR_UNSUPPORTED;
-    if (walk != 0 || check_velocities(s, tree, err, err_size) != 0)
+    const int contacts = s->collider_count > 0 || s->contact.pairs;
+    if (walk != 0 || check_velocities(s, tree, err, err_size) != 0 || (contacts && check_contacts(s, err, err_size)))
         return -1;
     *status = SB_ERR_NOMEM;
-    writer w = {s, tree, malloc(sizeof(int) * (n ? n : 1)), malloc(sizeof(int) * (n ? n : 1)), files};
+    writer w = {s, tree, malloc(sizeof(int) * (n ? n : 1)), malloc(sizeof(int) * (n ? n : 1)), files, contacts, ""};
+    /* solref (-K, -B), solimp (d, d, ...): the opening comment */
+    const double T = contact->timeconst, d = contact->impedance;
+    const double zeta = mujoco_damping_ratio(s->contact.restitution);
+    snprintf(w.surface, sizeof w.surface,
+             "condim=\"3\" friction=\"%.17g 0 0\" solref=\"%.17g %.17g\" solimp=\"%.17g %.17g 0.001 0.5 2\" "
+             "margin=\"0\" gap=\"0\" priority=\"0\" solmix=\"1\"",
+             s->contact.friction, -1.0 / (T * T), -2.0 * zeta / T, d, d);
     if (!w.first_child || !w.next_sibling) {
         free(w.first_child), free(w.next_sibling);
         snprintf(err, err_size, "out of memory for the model of %zu bodies", n);
@@ -358,12 +512,23 @@ int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, mujoco_tree *t
             w.next_sibling[i] = w.first_child[tree->parent[i]], w.first_child[tree->parent[i]] = (int)i;
     new_part(files);
     const double gz = s->dim == 3 ? s->gravity[2] : 0.0;
-    if (!files->failed)
+    if (!files->failed && !contacts)
         mujoco_put(&files->part[0],
                    "<mujoco model=\"stepbench_bodies\">\n"
                    "  <option gravity=\"%.17g %.17g %.17g\" timestep=\"0.001\" integrator=\"%s\">\n"
                    "    <flag contact=\"disable\"/>\n  </option>\n  <worldbody>\n",
                    s->gravity[0], s->gravity[1], gz, integrator);
+    if (!files->failed && contacts) {
+        mujoco_put(&files->part[0],
+                   "<mujoco model=\"stepbench_bodies\">\n  <compiler inertiafromgeom=\"false\"/>\n"
+                   "  <option gravity=\"%.17g %.17g %.17g\" timestep=\"0.001\" integrator=\"%s\" cone=\"%s\" "
+                   "impratio=\"1\" solver=\"Newton\" iterations=\"100\" tolerance=\"1e-8\" "
+                   "noslip_iterations=\"0\">\n"
+                   "    <flag contact=\"enable\" multiccd=\"disable\" filterparent=\"enable\" refsafe=\"enable\"/>\n"
+                   "  </option>\n  <worldbody>\n",
+                   s->gravity[0], s->gravity[1], gz, integrator, contact->elliptic ? "elliptic" : "pyramidal");
+        put_colliders(&w);
+    }
     for (size_t i = 0; i < n && !files->failed; ++i)
         if (tree->parent[i] < 0)
             put_body(&w, 0, i, 0);

@@ -41,14 +41,29 @@ typedef struct mujoco_files {
 
 void mujoco_files_free(mujoco_files *files);
 
+/// How a body scene's contacts are made (the rigid methods' options;
+/// mujoco_bodies.c derives each from MuJoCo's soft-contact model).
+typedef struct mujoco_contact_settings {
+    int elliptic;      ///< 0: pyramidal friction cone (MuJoCo's default), 1: elliptic (option cone)
+    double impedance;  ///< solimp d, dmin = dmax, in [0.0001, 0.9999]; default 0.9999 (MuJoCo's 0.9 .. 0.95)
+    double timeconst;  ///< s, > 0: the contact spring's 1/omega0; default 0.02 (MuJoCo's default timeconst)
+} mujoco_contact_settings;
+
+/// The defaults above.
+mujoco_contact_settings mujoco_contact_settings_default(void);
+
+/// The scene's contact restitution as the damping ratio of MuJoCo's contact
+/// spring (mujoco_bodies.c derives it); 1 (critical) for e <= exp(-2).
+double mujoco_damping_ratio(double restitution);
+
 /// Finds the tree and writes the scene as MJCF (integrator: "Euler", "RK4"
-/// or "implicit") into *files. On failure returns non-zero with a one-line
+/// or "implicit"; contacts as `contact` says) into *files. On failure returns non-zero with a one-line
 /// reason in err and the status in *status (SB_ERR_UNSUPPORTED for a loop or
 /// velocities no tree of joints can have, SB_ERR_INVALID for a joint naming
 /// no body, SB_ERR_NOMEM) and *files empty. The tree's arrays are the
 /// caller's to free with mujoco_tree_free, whatever the outcome.
-int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, mujoco_tree *tree, mujoco_files *files,
-                       sb_status *status, char *err, size_t err_size);
+int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, const mujoco_contact_settings *contact,
+                       mujoco_tree *tree, mujoco_files *files, sb_status *status, char *err, size_t err_size);
 
 /// After the model is loaded: each body's id, and the scene's velocities as
 /// qvel (free: world v and body-frame omega; hinge: the relative turn rate
