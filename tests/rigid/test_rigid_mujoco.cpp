@@ -413,6 +413,410 @@ TEST(RigidMujoco, AChainDeeperThanMujocosXmlParserNestsStillLoads)
     EXPECT_LE(r.worst_drift.axis_angle, 1e-12);
 }
 
+// ---- contacts (issue 24) ---------------------------------------------------
+// The bodies' shapes against the scene's planes and each other: MuJoCo's
+// soft contacts (mujoco_bodies.c derives the mapping), at dt 1e-3 as the
+// rigid tests above. Each figure measured, asserted against its closed form.
+
+#include "contact_checks.h"
+
+namespace {
+
+namespace contact = sbtest::contact;
+
+const double kG = 9.81;
+
+double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// The pyramid's slide: MuJoCo's contact frame for a normal n (mju_makeFrame
+// in 2.2: the first tangent is (0, 1, 0) made orthogonal to n, or (0, 0, 1)
+// when |n_y| >= 0.5), and the friction of condim 3's four edges n +- mu t1,
+// n +- mu t2 opposing a slip at angle alpha to t1: the edges' forces
+// f1 t1 + f2 t2 in the ratio cos : sin sum to N, so |F| = mu N /
+// (|cos alpha| + |sin alpha|), the cone's mu N only along an axis.
+double pyramid_slide(const sb_scene &s)
+{
+    const double *n = s.colliders[0].normal;
+    double t1[3] = {0, 0, 0};
+    t1[std::fabs(n[1]) < 0.5 ? 1 : 2] = 1;
+    const double along = dot3(n, t1);
+    for (int k = 0; k < 3; ++k)
+        t1[k] -= along * n[k];
+    double down[3];
+    const double gn = dot3(s.gravity, n);
+    for (int k = 0; k < 3; ++k)
+        down[k] = s.gravity[k] - gn * n[k];
+    const double c = std::fabs(dot3(t1, down)) / (contact::length(t1) * contact::length(down));
+    const double sine = std::sqrt(1 - c * c), cosine_slope = -gn / kG, sine_slope = contact::length(down) / kG;
+    const double mu = s.contact.friction;
+    return kG * (sine_slope - mu * cosine_slope / (c + sine));
+}
+
+// A ball of radius 0.1 m meeting the plane y = 0 at 1 m/s with no gravity:
+// the speed it leaves with, over the speed it came in with.
+double bounce(const char *method, double restitution)
+{
+    const std::string json =
+        R"({"name": "bounce", "dim": 3, "gravity": [0, 0, 0], "duration": 0.3, "samples": 2, "bodies": [)"
+        R"({"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0.11, 0], "v": [0, -1, 0]}],)"
+        R"( "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}], "contact": {"restitution": )" +
+        std::to_string(restitution) + R"(, "friction": 0}})";
+    sbtest::Parsed scene(json);
+    EXPECT_EQ(scene.error, "");
+    auto run = contact::run(scene.s, "mujoco", method, 1e-3);
+    EXPECT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    return contact::body(*run, run->r.sample_count - 1).v[1];
+}
+
+}  // namespace
+
+TEST(RigidMujoco, EveryRigidMethodClaimsPlanesPairsFrictionAndRestitution)
+{
+    const sb_engine &e = sbtest::engine("mujoco");
+    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+    for (uint32_t k = 0; k < e.method_count; ++k) {
+        const sb_method &m = e.methods[k];
+        const bool forces = std::string(m.name).find("_forces") != std::string::npos;
+        EXPECT_EQ((m.capabilities & contacts) == contacts, !forces) << m.name;
+        // sphere and box colliders are not claimed (the particles cannot collide)
+        EXPECT_EQ(m.capabilities & (SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER), 0u) << m.name;
+        if (!forces) {
+            EXPECT_NE(std::string(m.description).find("solimp d = impedance 0.9999"), std::string::npos) << m.name;
+        }
+    }
+}
+
+TEST(RigidMujoco, TheBoxSlidesDownTheSlopeAtTheClosedFormsAcceleration)
+{
+    // a = g (sin 30 - 0.3 cos 30) = 2.3563 m/s^2, from the speeds at 0.2 s
+    // and 1 s. Measured: euler 2.36431 (+0.34 %), rk4 2.36246 (+0.26 %),
+    // implicit 2.35502 (-0.05 %); the error is the soft box rocking on its
+    // four corner contacts, not a steady bias (euler at 5e-4 s: -0.41 %, at
+    // 2.5e-4 s: +0.06 %), so 0.5 % for every method. The position error
+    // against x = a t^2 / 2 (r.max_pos): euler 4.99e-3 m, rk4 8.2e-4,
+    // implicit 3.97e-3, bounds 1.3 times those.
+    sbtest::Scene s("incline_slide");
+    const double a = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2);
+    struct Expect { const char *method; double max_pos; };
+    for (const Expect &x : {Expect{"euler", 4.99e-3}, Expect{"rk4", 8.2e-4}, Expect{"implicit", 3.97e-3}}) {
+        auto run = contact::run(s.s, "mujoco", x.method, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 1.0) / a, 1.0, 5e-3) << x.method;
+        EXPECT_LE(run->r.max_pos, 1.3 * x.max_pos) << x.method;
+        // it slides straight down the fall line (measured 4.3e-4 rad euler)
+        EXPECT_LT(contact::path_angle_from_fall_line(*run, s.s, s.s.colliders[0].normal, run->r.sample_count - 1),
+                  2e-3)
+            << x.method;
+    }
+}
+
+TEST(RigidMujoco, OnTheTurnedSlopeThePyramidWeakensFrictionAndBendsThePath)
+{
+    // The same slope turned 45 degrees about y. MuJoCo's contact frame does
+    // not turn with it: the fall line lies 49.2 degrees from the first
+    // tangent (pyramid_slide), so the pyramid's friction is mu N / 1.411 and
+    // the box slides at g (sin 30 - 0.3 cos 30 / 1.411) = 3.098 m/s^2 where
+    // the cone gives 2.356: measured euler 3.0892, rk4 3.0864, implicit
+    // 3.0848 (0.3 to 0.4 % under the pyramid's figure: the path bends, 1 %
+    // bound). Its path turns off the fall line by 0.0573 rad (euler), 0.0582
+    // (rk4), 0.0593 (implicit): the edges' forces do not exactly oppose the
+    // slip; 0.058 +- 0.005. On the straight slope the fall line is MuJoCo's
+    // second tangent, one pair of edges acts and the pyramid is exact (above).
+    sbtest::Scene turned("incline_slide_turned"), straight("incline_slide");
+    const double cone = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2), pyramid = pyramid_slide(turned.s);
+    EXPECT_NEAR(pyramid, 3.098, 1e-3);
+    EXPECT_NEAR(pyramid_slide(straight.s), cone, 1e-12);
+    const double *n = turned.s.colliders[0].normal;
+    for (const char *m : kRigidMethods) {
+        auto run = contact::run(turned.s, "mujoco", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        const double a = contact::acceleration(*run, 0.2, 1.0);
+        EXPECT_NEAR(a / pyramid, 1.0, 1e-2) << m;
+        EXPECT_GT(a / cone, 1.25) << m;  // 31 % faster than Coulomb's cone
+        EXPECT_NEAR(contact::path_angle_from_fall_line(*run, turned.s, n, run->r.sample_count - 1), 0.058, 5e-3)
+            << m;
+    }
+}
+
+TEST(RigidMujoco, WithTheEllipticConeTheTurnedSlopeIsTheStraightOne)
+{
+    // cone=elliptic: friction is a cone in MuJoCo's contact frame, which
+    // has no preferred direction, so the turned slope is the straight one
+    // turned: measured the same acceleration to 7 digits (euler 2.367129,
+    // +0.46 % of the closed form; rk4 2.361267, +0.21 %; implicit 2.378190,
+    // +0.93 %: the rocking above, 1 % bound) and a path 6.9e-4 rad (euler)
+    // to 1.2e-3 rad (rk4) off the fall line (bound 2e-3).
+    sbtest::Scene turned("incline_slide_turned"), straight("incline_slide");
+    const double cone = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2);
+    const std::vector<sb_option> elliptic = {{"cone", "elliptic"}};
+    for (const char *m : kRigidMethods) {
+        auto a = contact::run(turned.s, "mujoco", m, 1e-3, -1, elliptic);
+        auto b = contact::run(straight.s, "mujoco", m, 1e-3, -1, elliptic);
+        ASSERT_EQ(a->r.status, SB_RUN_OK) << a->r.detail;
+        ASSERT_EQ(b->r.status, SB_RUN_OK) << b->r.detail;
+        const double turned_a = contact::acceleration(*a, 0.2, 1.0), straight_a = contact::acceleration(*b, 0.2, 1.0);
+        EXPECT_NEAR(turned_a / cone, 1.0, 1e-2) << m;
+        EXPECT_NEAR(turned_a / straight_a, 1.0, 1e-6) << m;
+        EXPECT_LT(contact::path_angle_from_fall_line(*a, turned.s, turned.s.colliders[0].normal, a->r.sample_count - 1),
+                  2e-3)
+            << m;
+    }
+}
+
+TEST(RigidMujoco, FrictionHoldsTheBoxButTheSoftContactLetsItCreep)
+{
+    // mu 0.8 > tan 30: it must stay. A soft contact leaks (1 - d) of the
+    // pull (mujoco_bodies.c), so it creeps: measured over 10 s 9.96e-5 m
+    // (euler, implicit), 6.67e-5 m (rk4), at 3.25e-6 m/s (all three) with
+    // d = 0.9999; bounds 1.3 times those. At MuJoCo's default d = 0.95 the
+    // leak is 500 times larger: measured 1.62e-3 m/s, 1.63e-2 m in 10 s.
+    sbtest::Scene s("incline_stick");
+    const double *n = s.s.colliders[0].normal;
+    struct Expect { const char *method; double distance; };
+    for (const Expect &x : {Expect{"euler", 9.96e-5}, Expect{"rk4", 6.67e-5}, Expect{"implicit", 9.96e-5}}) {
+        auto run = contact::run(s.s, "mujoco", x.method, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        const sb_creep creep = contact::creep(*run, n);
+        EXPECT_LE(creep.distance, 1.3 * x.distance) << x.method;
+        EXPECT_LE(creep.speed, 1.3 * 3.25e-6) << x.method;
+    }
+    auto loose = contact::run(s.s, "mujoco", "euler", 1e-3, -1, {{"impedance", "0.95"}});
+    ASSERT_EQ(loose->r.status, SB_RUN_OK) << loose->r.detail;
+    const sb_creep creep = contact::creep(*loose, n);
+    EXPECT_GT(creep.speed, 400 * 3.25e-6);
+    EXPECT_GT(creep.distance, 100 * 9.96e-5);
+}
+
+TEST(RigidMujoco, ARestingBoxSinksByTheSoftContactsLeak)
+{
+    // A 1 kg box (0.2 x 0.1 x 0.2 m) resting on the plane y = 0 for 1 s: it
+    // sinks until its contacts' leak is held, measured 1.533e-8 m with
+    // d = 0.9999 and 7.664e-6 m with MuJoCo's default d = 0.95, the same in
+    // every method (at rest, to 2e-15 m/s). One contact row would sink by
+    // (1 - d) g / (d K) = 3.9e-7 m and 2.1e-4 m (K = 1/T^2 = 2500 /s^2): the
+    // four corners' sixteen pyramid edges share the load, and the box sinks
+    // 1/26 of that in both. Bounds 1 % (the figure is steady).
+    const std::string json =
+        R"({"name": "resting_box", "dim": 3, "gravity": [0, -9.81, 0], "duration": 1, "samples": 11, "bodies": [)"
+        R"({"mass": 1, "shape": {"type": "box", "half_extents": [0.1, 0.05, 0.1]}, "x": [0, 0.05, 0]}],)"
+        R"( "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}], "contact": {"restitution": 0, "friction": 0.5}})";
+    sbtest::Parsed scene(json);
+    ASSERT_EQ(scene.error, "");
+    for (const char *m : kRigidMethods) {
+        for (const char *d : {"0.9999", "0.95"}) {
+            auto run = contact::run(scene.s, "mujoco", m, 1e-3, -1, {{"impedance", d}});
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+            const sb_body_state &end = contact::body(*run, run->r.sample_count - 1);
+            EXPECT_NEAR(0.05 - end.x[1], std::string(d) == "0.95" ? 7.664e-6 : 1.533e-8,
+                        std::string(d) == "0.95" ? 7.664e-8 : 1.533e-10)
+                << m << " " << d;
+            EXPECT_LT(std::fabs(end.v[1]), 1e-12) << m << " " << d;
+        }
+    }
+}
+
+TEST(RigidMujoco, TheSphereRollsAtFiveSeventhsOfGSinTheta)
+{
+    // a = (5/7) g sin 30 = 3.5036 m/s^2: measured 3.503571 in every method
+    // (the closed form's 3.5035714), so 1e-5 relative.
+    sbtest::Scene s("rolling_sphere");
+    for (const char *m : kRigidMethods) {
+        auto run = contact::run(s.s, "mujoco", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 2.0) / (5.0 / 7.0 * kG * 0.5), 1.0, 1e-5) << m;
+    }
+}
+
+TEST(RigidMujoco, TheSlidingBallStopsSlippingLateByTheSoftFrictionsTail)
+{
+    // v0 = 2 m/s, mu 0.2: Coulomb stops the slip at t* = 2 v0 / (7 mu g) =
+    // 0.29125 s at 5/7 v0 = 1.4286 m/s. MuJoCo's friction row asks for the
+    // acceleration -B u of a slip u (B = 2/T = 100 /s) and is capped by
+    // mu N: the cap holds (the slip falls at a_s = 7/2 mu g = 6.87 m/s^2)
+    // until B u < a_s, then the slip decays as e^(-B t). So it falls below
+    // 1e-3 m/s at t* + (ln(a_s / (B 1e-3)) - 1) / B = 0.3236 s, the next
+    // sample (every 5 ms) 0.325 s: measured 0.325 in every method. The final
+    // speed: measured 1.428517 (euler, implicit: -5.5e-5 m/s), 1.428564
+    // (rk4: -7e-6), bound 7e-5 m/s.
+    sbtest::Scene s("sliding_to_rolling");
+    const double *n = s.s.colliders[0].normal;
+    const double t_star = 2 * 2.0 / (7 * 0.2 * kG), a_s = 3.5 * 0.2 * kG, B = 100;
+    const double t_soft = t_star + (std::log(a_s / (B * 1e-3)) - 1) / B;
+    EXPECT_NEAR(t_soft, 0.3236, 1e-4);
+    for (const char *m : kRigidMethods) {
+        auto run = contact::run(s.s, "mujoco", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        const double t = contact::slip_stop_time(*run, n, 0.1, 1e-3);
+        EXPECT_GE(t, t_soft) << m;
+        EXPECT_LT(t, t_soft + 0.005) << m;  // the first sample after it
+        EXPECT_NEAR(contact::length(contact::body(*run, run->r.sample_count - 1).v), 5.0 / 7.0 * 2.0, 7e-5) << m;
+    }
+}
+
+TEST(RigidMujoco, TheCradleMovesTheFourTouchingBallsAsOneBlock)
+{
+    // Closed form with e = 1: 0, 0, 0, 0, 1 m/s. MuJoCo solves every
+    // contact at once, and a soft contact's rows follow r'' = -B r' - K r in
+    // constraint space: the three contacts between the touching balls start
+    // at r = 0, r' = 0 and stay there, so balls 1-4 are one 4 kg block the
+    // striker meets elastically (e = 1: B = 0): (1 - 4)/5 = -0.6 m/s back,
+    // 2/5 = 0.4 forward for each of the four. Measured euler -0.6019,
+    // 0.3982, 0.3995, 0.4012, 0.4030 (the block's own contacts ring a
+    // little), rk4 -0.6005, 0.3995, 0.3999, 0.4002, 0.4008, implicit as
+    // euler to 2e-4: bounds 0.005 (euler, implicit), 0.001 (rk4). Momentum
+    // is kept to the solver's tolerance (measured 3.2e-10 euler, 3.0e-10
+    // rk4, 1e-16 implicit; bound 1e-9); the undamped contact spring gains
+    // energy in the explicit steps: measured E/E0 1.00387 (euler), 1.00103
+    // (rk4), 1.00388 (implicit), bounds 1.3 times the gain.
+    sbtest::Scene s("newtons_cradle");
+    const double expect[5] = {-0.6, 0.4, 0.4, 0.4, 0.4};
+    struct Gain { const char *method; double energy; };
+    for (const Gain &g : {Gain{"euler", 3.87e-3}, Gain{"rk4", 1.03e-3}, Gain{"implicit", 3.88e-3}}) {
+        const char *m = g.method;
+        auto run = contact::run(s.s, "mujoco", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        const std::vector<double> v = contact::outgoing_velocities(*run);
+        ASSERT_EQ(v.size(), 5u);
+        double momentum = 0, energy = 0;
+        for (size_t i = 0; i < 5; ++i) {
+            EXPECT_NEAR(v[i], expect[i], std::string(m) == "rk4" ? 1e-3 : 5e-3) << m << " ball " << i;
+            momentum += v[i];
+            energy += 0.5 * v[i] * v[i];
+        }
+        EXPECT_NEAR(momentum, 1.0, 1e-9) << m;
+        EXPECT_GE(energy / 0.5 - 1, 0.0) << m;
+        EXPECT_LE(energy / 0.5 - 1, 1.3 * g.energy) << m;
+    }
+}
+
+TEST(RigidMujoco, TheTenBoxStackStands)
+{
+    // Ten 0.2 m boxes: every box within its half side (0.1 m) of its
+    // start. The scene's 10 s take 4 s (euler) to 17 s (rk4) here, and the
+    // stack has settled by 2 s: the drift (the box that moved most) at 2 s
+    // is the 10 s one to 4 digits, measured euler 9.121e-5 m (box 1),
+    // implicit 2.437e-4 (box 8), rk4 4.717e-5 (box 2: not run here, 3.4 s
+    // for 2 s). The stack sinks by its contacts and stays; bounds 1.3 times.
+    sbtest::Scene s("box_stack");
+    struct Expect { const char *method; double drift; };
+    for (const Expect &x : {Expect{"euler", 9.121e-5}, Expect{"implicit", 2.437e-4}}) {
+        sbtest::Run run(s.s, x.method, 1e-3, 2.0, 21, "mujoco");
+        ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+        const sb_stand_judgement j = contact::stand(run, s.s);
+        EXPECT_EQ(j.stands, 1) << x.method;
+        EXPECT_LE(j.drift, 1.3 * x.drift) << x.method;
+        EXPECT_GT(j.drift, 0.7 * x.drift) << x.method;  // it does sink
+    }
+}
+
+// Four 1 m blocks with overhangs 1/(2i) of their length scaled by 1 + eps
+// must fall and by 1 - eps stand; MuJoCo gets eps = 20 % and 5 % right in
+// every method. The scenes' 3 s take 0.6 to 2 s a run here: the judgement is
+// made at 1 s, where the top block has already gone (the 3 s runs judge
+// alike: drifts 0.26 m and 0.27 m falling, 1e-6 to 6e-6 m standing).
+TEST(RigidMujoco, TheHarmonicStacksBeyondTheBalanceFall)
+{
+    // Measured drift at 1 s (the top block, box 3): falls_20 0.2626 m
+    // (euler), 0.2609 (rk4), 0.2626 (implicit); falls_5 0.301, 0.297, 0.300.
+    // Falling: beyond its size 0.1 m; bound 0.2 m.
+    for (const char *m : kRigidMethods)
+        for (const char *name : {"harmonic_stack_falls_20", "harmonic_stack_falls_5"}) {
+            sbtest::Scene s(name);
+            sbtest::Run run(s.s, m, 1e-3, 1.0, 21, "mujoco");
+            ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+            const sb_stand_judgement j = contact::stand(run, s.s);
+            EXPECT_EQ(j.stands, 0) << name << " " << m;
+            EXPECT_GT(j.drift, 0.2) << name << " " << m;
+            EXPECT_EQ(j.which, 3u) << name << " " << m;
+        }
+}
+
+TEST(RigidMujoco, TheHarmonicStacksWithinTheBalanceStand)
+{
+    // Measured drift at 1 s: stands_20 2.3e-6 m (euler), 4.6e-6 (rk4), 2.2e-6
+    // (implicit); stands_5 2.3e-6, 8.3e-7, 6.4e-6: the contacts' sink, no
+    // tipping (bound 1e-5 m).
+    for (const char *m : kRigidMethods)
+        for (const char *name : {"harmonic_stack_stands_20", "harmonic_stack_stands_5"}) {
+            sbtest::Scene s(name);
+            sbtest::Run run(s.s, m, 1e-3, 1.0, 21, "mujoco");
+            ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+            const sb_stand_judgement j = contact::stand(run, s.s);
+            EXPECT_EQ(j.stands, 1) << name << " " << m;
+            EXPECT_LT(j.drift, 1e-5) << name << " " << m;
+        }
+}
+
+TEST(RigidMujoco, RestitutionIsTheContactSpringsDampingRatio)
+{
+    // A ball meets a plane at 1 m/s with no gravity: the contact spring's
+    // damping ratio zeta(e) (mujoco_bodies.c) returns it at e v0, or at
+    // exp(-2) = 0.135 for e <= exp(-2) (critical damping). Measured:
+    //   e         0      0.1    0.3     0.5     0.8     1
+    //   euler     0.1240 0.1240 0.2890  0.4917  0.7968  1.00018
+    //   rk4       0.1331 0.1331 0.2975  0.4979  0.7990  1.00003
+    //   implicit  as euler (to 2e-5)
+    // Euler's error is its first order in h w0 = 0.05 (the spring and the
+    // damper taken at the step's start); bounds 0.015 (euler, implicit),
+    // 0.005 (rk4).
+    for (const char *m : kRigidMethods)
+        for (double e : {0.0, 0.1, 0.3, 0.5, 0.8, 1.0}) {
+            const double target = std::fmax(e, std::exp(-2.0));
+            EXPECT_NEAR(bounce(m, e), target, std::string(m) == "rk4" ? 5e-3 : 1.5e-2) << m << " e " << e;
+        }
+}
+
+TEST(RigidMujoco, RefusesWhatItsContactsCannotExpress)
+{
+    // a 2-D scene with contacts: its bodies are free 3-D bodies in MuJoCo
+    {
+        sbtest::Scene scene("rolling_sphere_2d");
+        Instance run(scene.s, "euler");
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_STREQ(run.err,
+                     "engine mujoco's contacts are 3-D: a 2-D scene's bodies are free 3-D bodies, and a pyramid edge "
+                     "off the plane would push them out of it");
+    }
+    sbtest::Scene scene("rolling_sphere");
+    // bodies inside a sphere collider: a MuJoCo geom is solid
+    {
+        sb_collider inside{};
+        inside.type = SB_COLLIDER_SPHERE;
+        inside.radius = 10;
+        inside.inside = 1;
+        sb_collider *own = scene.s.colliders;
+        scene.s.colliders = &inside;
+        Instance run(scene.s, "rk4");
+        scene.s.colliders = own;
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_STREQ(run.err, "engine mujoco cannot express collider 0: bodies inside a sphere (a MuJoCo geom is solid)");
+    }
+    // the options
+    {
+        const sb_engine &e = sbtest::engine("mujoco");
+        sb_instance *inst = nullptr;
+        char err[256] = "";
+        const sb_option bad[] = {{"cone", "round"}, {"impedance", "1"}, {"substeps", "2"}};
+        const char *expect[] = {"option cone: expected pyramidal or elliptic, got \"round\"",
+                                "option impedance: expected a number in [0.0001, 0.9999], got \"1\"",
+                                "method implicit has no option \"substeps\" (options: cone, impedance, timeconst)"};
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(e.create(&scene.s, "implicit", &bad[k], 1, &inst, err, sizeof err), SB_ERR_INVALID);
+            EXPECT_STREQ(err, expect[k]);
+        }
+    }
+    // particles collide with nothing: refused by the adapter, naming the needs
+    {
+        sbtest::Scene ball("bouncing_ball");
+        Instance run(ball.s, "euler");
+        EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
+        EXPECT_STREQ(run.err,
+                     "engine mujoco, method euler cannot express: plane_collider, restitution for particles (MuJoCo's "
+                     "contacts are soft, solref and solimp, with no coefficient of restitution; only its rigid bodies "
+                     "collide)");
+    }
+}
+
 #include "cli_support.h"
 
 namespace {
@@ -443,3 +847,4 @@ TEST_F(Cli, IdentifyNamesTheCoreMethodOfEachRotationUpdate)
         json_decref(j);
     }
 }
+
