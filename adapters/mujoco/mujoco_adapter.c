@@ -62,9 +62,9 @@
 /* what every rigid method's contacts are (mujoco_bodies.c derives them) */
 #define MUJOCO_CONTACTS                                                                                           \
     "; contacts soft: solref (-1/T^2, -2 zeta/T), T = timeconst 0.02 s, zeta from e (1 for e <= 0.135, 0 for e = "   \
-    "1), solimp d = impedance 0.9999 (MuJoCo's 0.9-0.95), condim 3, friction (mu, 0, 0), margin 0, gap 0, cone "      \
-    "pyramidal (option cone=elliptic), Newton 100 iterations, tolerance 1e-8, noslip 0; options cone, impedance, "    \
-    "timeconst"
+    "1), T >= 2 h as refsafe, solimp d = impedance 0.9999 (MuJoCo's 0.9-0.95), condim 3, friction (mu, 0, 0), "     \
+    "margin 0, gap 0, cone pyramidal (option cone=elliptic), Newton 100 iterations, tolerance 1e-8, noslip 0; "       \
+    "options cone, impedance, timeconst"
 
 static const sb_method mujoco_methods[] = {
     {"euler",
@@ -96,6 +96,9 @@ struct sb_instance {
     int diverged;
     double *x, *v, *f;     /* dof-long scratch for the forces */
     mujoco_tree tree;      /* a scene of rigid bodies: its tree (tree.count bodies) */
+    int contacts;          /* bodies with geoms: the contact spring follows the step (step_solref) */
+    mujoco_contact_settings contact;
+    double solref_h;       /* the step the geoms' solref was made for, 0: none yet */
 };
 
 /* ---- MuJoCo's errors and warnings ----------------------------------------- */
@@ -338,6 +341,8 @@ static sb_status create_bodies(const sb_scene *scene, int which, const sb_option
         return SB_ERR_NOMEM;
     }
     inst->scene = scene;
+    inst->contacts = scene->collider_count > 0 || scene->contact.pairs;
+    inst->contact = contact;
     static const char *const integrators[3] = {"Euler", "RK4", "implicit"};
     sb_status status;
     mujoco_files files;
@@ -500,10 +505,29 @@ static sb_status mujoco_read_state(sb_instance *inst, double *positions, double 
     return SB_OK;
 }
 
+/* MuJoCo's refsafe keeps a positive solref's time constant at 2 h or more;
+ * the direct solref (-1/T^2, -2 zeta/T) the adapter writes (mujoco_bodies.c)
+ * gets the same here: T = max(timeconst, 2 h), so h w0 <= 1/2 and h B =
+ * 2 zeta h / T <= zeta <= 1, and the step stays stable at any h. At T =
+ * 0.02 s nothing changes for h <= 0.01 s. */
+static void step_solref(sb_instance *inst, double h)
+{
+    if (!inst->contacts || h == inst->solref_h)
+        return;
+    const double T = fmax(inst->contact.timeconst, 2.0 * h);
+    const double zeta = mujoco_damping_ratio(inst->scene->contact.restitution);
+    for (int g = 0; g < inst->model->ngeom; ++g) {
+        inst->model->geom_solref[mjNREF * g] = -1.0 / (T * T);
+        inst->model->geom_solref[mjNREF * g + 1] = -2.0 * zeta / T;
+    }
+    inst->solref_h = h;
+}
+
 static sb_status mujoco_step(sb_instance *inst, double h, char *err, size_t err_size)
 {
     if (inst->diverged)
         return SB_OK;
+    step_solref(inst, h);
     jmp_buf jump;
     error_jump = &jump;
     if (setjmp(jump) != 0) {

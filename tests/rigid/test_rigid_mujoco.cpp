@@ -817,6 +817,60 @@ TEST(RigidMujoco, RefusesWhatItsContactsCannotExpress)
     }
 }
 
+TEST(RigidMujoco, TheContactSpringFollowsTheStepAsRefsafeWould)
+{
+    // MuJoCo's refsafe (T >= 2 h) does not act on the direct solref, so
+    // the adapter's step sets T = max(0.02, 2 h) itself. Without it the
+    // ten-box stack blew up at h = 0.02 s (h B = 2: measured drift 15 m in
+    // 2 s, euler); with it it stands, measured drift 1.40e-2 m (euler),
+    // 2.70e-2 m (implicit) at 2 s (bounds 1.3 times; its own half side is
+    // 0.1 m). At h <= 0.01 s nothing changes (the drifts above at 1e-3 s;
+    // 1.31e-3 m at 0.01 s, euler). At 0.04 s it falls (1.0 m, euler).
+    sbtest::Scene s("box_stack");
+    struct Expect { const char *method; double drift; };
+    for (const Expect &x : {Expect{"euler", 1.40e-2}, Expect{"implicit", 2.70e-2}}) {
+        sbtest::Run run(s.s, x.method, 0.02, 2.0, 21, "mujoco");
+        ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+        const sb_stand_judgement j = contact::stand(run, s.s);
+        EXPECT_EQ(j.stands, 1) << x.method;
+        EXPECT_LE(j.drift, 1.3 * x.drift) << x.method;
+    }
+}
+
+TEST(RigidMujoco, CapsulesLieAlongTheBodysYAndBoxCollidersHoldBodies)
+{
+    // A capsule (radius 0.05 m, half length 0.2 m) standing on its end on
+    // the plane y = 0 rests with its centre at 0.25 m: MuJoCo's capsule lies
+    // along its geom's z, the adapter's fromto puts it along the body's y
+    // (along z it would drop to 0.05 m). A box resting on a box collider
+    // (the static box [-1, 1] x [-1, 0] x [-1, 1]) stays on its top face.
+    // Measured sink 6.13e-8 m (capsule, one contact at its end) and 3.07e-8
+    // m (box on box, MuJoCo's box-box contacts), every method; bound 1e-6 m.
+    const std::string capsule =
+        R"({"name": "standing_capsule", "dim": 3, "gravity": [0, -9.81, 0], "duration": 1, "samples": 11, "bodies": [)"
+        R"({"mass": 1, "shape": {"type": "capsule", "radius": 0.05, "half_length": 0.2}, "x": [0, 0.25, 0]}],)"
+        R"( "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}], "contact": {"restitution": 0, "friction": 0.5}})";
+    const std::string box =
+        R"({"name": "box_on_box", "dim": 3, "gravity": [0, -9.81, 0], "duration": 1, "samples": 11, "bodies": [)"
+        R"({"mass": 1, "shape": {"type": "box", "half_extents": [0.1, 0.05, 0.1]}, "x": [0, 0.05, 0]}],)"
+        R"( "colliders": [{"type": "box", "min": [-1, -1, -1], "max": [1, 0, 1]}], "contact": {"restitution": 0, "friction": 0.5}})";
+    struct Case { const std::string *json; double rest; };
+    for (const Case &c : {Case{&capsule, 0.25}, Case{&box, 0.05}}) {
+        sbtest::Parsed scene(*c.json);
+        ASSERT_EQ(scene.error, "");
+        for (const char *m : kRigidMethods) {
+            Instance run(scene.s, m);
+            ASSERT_EQ(run.status, SB_OK) << run.err;
+            for (int k = 0; k < 1000; ++k)
+                ASSERT_EQ(run.e.step(run.inst, 1e-3, run.err, sizeof run.err), SB_OK) << run.err;
+            sb_body_state st{};
+            run.e.read_bodies(run.inst, &st);
+            EXPECT_GE(c.rest - st.x[1], 0.0) << m;
+            EXPECT_LT(c.rest - st.x[1], 1e-6) << m;
+        }
+    }
+}
+
 #include "cli_support.h"
 
 namespace {
