@@ -60,11 +60,11 @@
     (SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS | SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS |        \
      SB_CAP_FRICTION | SB_CAP_RESTITUTION)
 /* what every rigid method's contacts are (mujoco_bodies.c derives them) */
-#define MUJOCO_CONTACTS                                                                                           \
-    "; contacts soft: solref (-1/T^2, -2 zeta/T), T = timeconst 0.02 s, zeta from e (1 for e <= 0.135, 0 for e = "   \
-    "1), T >= 2 h as refsafe, solimp d = impedance 0.9999 (MuJoCo's 0.9-0.95), condim 3, friction (mu, 0, 0), "     \
-    "margin 0, gap 0, cone pyramidal (option cone=elliptic), Newton 100 iterations, tolerance 1e-8, noslip 0; "       \
-    "options cone, impedance, timeconst"
+#define MUJOCO_CONTACTS                                                                                      \
+    "; contacts soft: solref (-1/T^2, -2 zeta/T), T = timeconst 0.02 s (T >= 2 h as refsafe), zeta from e (1 "   \
+    "for e <= 0.135, 0 for e = 1), solimp d = impedance 0.9999 (MuJoCo's 0.9-0.95), condim 3 (1 if mu = 0), "    \
+    "friction (mu, 0, 0), margin 0, gap 0, cone pyramidal (option cone=elliptic), Newton 100 iterations, "       \
+    "tolerance 1e-8, noslip 0; options cone, impedance, timeconst"
 
 static const sb_method mujoco_methods[] = {
     {"euler",

@@ -60,8 +60,9 @@
  * (friction: the larger of the two; solref, solimp: mixed by solmix, equal
  * here) returns them:
  *   - condim 3 (normal and sliding friction; no torsional or rolling
- *     friction, 4 and 6, which the scenes' Coulomb contact has not),
- *     friction (mu, 0, 0); margin 0 and gap 0 (a contact exists while the
+ *     friction, 4 and 6, which the scenes' Coulomb contact has not), or 1
+ *     (frictionless) when mu = 0, which MuJoCo would raise to its least
+ *     friction 1e-5 (mjMINMU); friction (mu, 0, 0); margin 0 and gap 0 (a contact exists while the
  *     shapes overlap); priority 0, solmix 1;
  *   - MuJoCo's contact is soft: a constraint row with violation r (< 0:
  *     overlap) and speed v reaches acceleration a1 with
@@ -465,8 +466,8 @@ static int check_contacts(const sb_scene *s, char *err, size_t err_size)
 {
     if (s->dim == 2) {
         snprintf(err, err_size,
-                 "engine mujoco's contacts are 3-D: a 2-D scene's bodies are free 3-D bodies, and a pyramid edge "
-                 "off the plane would push them out of it");
+                 "engine mujoco's contacts are 3-D: a 2-D scene's bodies are free 3-D bodies that only symmetry "
+                 "would keep in the plane, and its boxes have no depth");
         return -1;
     }
     for (size_t k = 0; k < s->collider_count; ++k)
@@ -503,9 +504,9 @@ int mujoco_bodies_mjcf(const sb_scene *s, const char *integrator, const mujoco_c
     const double T = contact->timeconst, d = contact->impedance;
     const double zeta = mujoco_damping_ratio(s->contact.restitution);
     snprintf(w.surface, sizeof w.surface,
-             "condim=\"3\" friction=\"%.17g 0 0\" solref=\"%.17g %.17g\" solimp=\"%.17g %.17g 0.001 0.5 2\" "
+             "condim=\"%d\" friction=\"%.17g 0 0\" solref=\"%.17g %.17g\" solimp=\"%.17g %.17g 0.001 0.5 2\" "
              "margin=\"0\" gap=\"0\" priority=\"0\" solmix=\"1\"",
-             s->contact.friction, -1.0 / (T * T), -2.0 * zeta / T, d, d);
+             s->contact.friction > 0.0 ? 3 : 1, s->contact.friction, -1.0 / (T * T), -2.0 * zeta / T, d, d);
     if (!w.first_child || !w.next_sibling) {
         free(w.first_child), free(w.next_sibling);
         snprintf(err, err_size, "out of memory for the model of %zu bodies", n);

@@ -661,17 +661,17 @@ TEST(RigidMujoco, TheCradleMovesTheFourTouchingBallsAsOneBlock)
     // at r = 0, r' = 0 and stay there, so balls 1-4 are one 4 kg block the
     // striker meets elastically (e = 1: B = 0): (1 - 4)/5 = -0.6 m/s back,
     // 2/5 = 0.4 forward for each of the four. Measured euler -0.6019,
-    // 0.3982, 0.3995, 0.4012, 0.4030 (the block's own contacts ring a
-    // little), rk4 -0.6005, 0.3995, 0.3999, 0.4002, 0.4008, implicit as
-    // euler to 2e-4: bounds 0.005 (euler, implicit), 0.001 (rk4). Momentum
-    // is kept to the solver's tolerance (measured 3.2e-10 euler, 3.0e-10
-    // rk4, 1e-16 implicit; bound 1e-9); the undamped contact spring gains
-    // energy in the explicit steps: measured E/E0 1.00387 (euler), 1.00103
-    // (rk4), 1.00388 (implicit), bounds 1.3 times the gain.
+    // 0.3982, 0.3995, 0.4012, 0.4031 (the block's own contacts ring a
+    // little), rk4 -0.6005, 0.3995, 0.3999, 0.4002, 0.4009, implicit as
+    // euler to 1e-4: bounds 0.005 (euler, implicit), 0.001 (rk4). Momentum
+    // is kept to round-off (measured 1.5e-14 euler, 3.6e-15 rk4, 0 implicit,
+    // with mu = 0 written as condim 1; bound 1e-12); the undamped contact
+    // spring gains energy in the explicit steps: measured E/E0 1.003857
+    // (euler, implicit), 1.001027 (rk4), bounds 1.3 times the gain.
     sbtest::Scene s("newtons_cradle");
     const double expect[5] = {-0.6, 0.4, 0.4, 0.4, 0.4};
     struct Gain { const char *method; double energy; };
-    for (const Gain &g : {Gain{"euler", 3.87e-3}, Gain{"rk4", 1.03e-3}, Gain{"implicit", 3.88e-3}}) {
+    for (const Gain &g : {Gain{"euler", 3.857e-3}, Gain{"rk4", 1.027e-3}, Gain{"implicit", 3.857e-3}}) {
         const char *m = g.method;
         auto run = contact::run(s.s, "mujoco", m, 1e-3);
         ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
@@ -683,7 +683,7 @@ TEST(RigidMujoco, TheCradleMovesTheFourTouchingBallsAsOneBlock)
             momentum += v[i];
             energy += 0.5 * v[i] * v[i];
         }
-        EXPECT_NEAR(momentum, 1.0, 1e-9) << m;
+        EXPECT_NEAR(momentum, 1.0, 1e-12) << m;
         EXPECT_GE(energy / 0.5 - 1, 0.0) << m;
         EXPECT_LE(energy / 0.5 - 1, 1.3 * g.energy) << m;
     }
@@ -768,14 +768,15 @@ TEST(RigidMujoco, RestitutionIsTheContactSpringsDampingRatio)
 
 TEST(RigidMujoco, RefusesWhatItsContactsCannotExpress)
 {
-    // a 2-D scene with contacts: its bodies are free 3-D bodies in MuJoCo
+    // a 2-D scene with contacts: its bodies are free 3-D bodies in MuJoCo,
+    // its boxes' third half extent 0
     {
         sbtest::Scene scene("rolling_sphere_2d");
         Instance run(scene.s, "euler");
         EXPECT_EQ(run.status, SB_ERR_UNSUPPORTED);
         EXPECT_STREQ(run.err,
-                     "engine mujoco's contacts are 3-D: a 2-D scene's bodies are free 3-D bodies, and a pyramid edge "
-                     "off the plane would push them out of it");
+                     "engine mujoco's contacts are 3-D: a 2-D scene's bodies are free 3-D bodies that only "
+                     "symmetry would keep in the plane, and its boxes have no depth");
     }
     sbtest::Scene scene("rolling_sphere");
     // bodies inside a sphere collider: a MuJoCo geom is solid
