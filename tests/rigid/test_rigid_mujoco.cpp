@@ -618,12 +618,23 @@ TEST(RigidMujoco, ARestingBoxSinksByTheSoftContactsLeak)
 TEST(RigidMujoco, TheSphereRollsAtFiveSeventhsOfGSinTheta)
 {
     // a = (5/7) g sin 30 = 3.5036 m/s^2: measured 3.503571 in every method
-    // (the closed form's 3.5035714), so 1e-5 relative.
+    // (the closed form's 3.5035714), so 1e-5 relative. The position error
+    // against the closed form (r.max_pos, an axis tip at 1 m): euler and
+    // implicit 3.755e-2 m, the core's semi-implicit Euler term a h t / 2
+    // (1 + 1/r) = 3.854e-2 m (test_rigid_contacts.cpp; bound 5 %); rk4
+    // 3.70e-4 m, bound 1.3 times: first order too (7.5e-4, 3.7e-4, 1.9e-4,
+    // 1.0e-4 m at 2, 1, 0.5, 0.25 ms), 1/100 of Euler's: RK4's stages do
+    // not make the contact fourth order.
     sbtest::Scene s("rolling_sphere");
+    const double a = 5.0 / 7.0 * kG * 0.5;
     for (const char *m : kRigidMethods) {
         auto run = contact::run(s.s, "mujoco", m, 1e-3);
         ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
-        EXPECT_NEAR(contact::acceleration(*run, 0.2, 2.0) / (5.0 / 7.0 * kG * 0.5), 1.0, 1e-5) << m;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 2.0) / a, 1.0, 1e-5) << m;
+        if (std::string(m) == "rk4")
+            EXPECT_LE(run->r.max_pos, 1.3 * 3.70e-4);
+        else
+            EXPECT_NEAR(run->r.max_pos, a * 1e-3 * 2.0 / 2 * (1 + 1 / 0.1), 0.05 * 3.854e-2) << m;
     }
 }
 
