@@ -39,7 +39,9 @@
 // bullet_bodies.cpp (btRigidBody: gyro_implicit_body, gyro_implicit_world,
 // gyro_explicit, gyro_off) and bullet_multibody.cpp (btMultiBody:
 // multibody); the particle methods refuse a scene with bodies, and a body
-// method runs a scene of free particles (no bodies) as `forces` does.
+// method runs a scene of free particles (no bodies) as `forces` does. The
+// btRigidBody methods collide the bodies' shapes with planes and each other
+// (issue 24; the mapping in bullet_bodies.cpp), btMultiBody does not.
 // Every entry point catches C++ exceptions at the extern "C" edge.
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
@@ -137,7 +139,7 @@ sb_status create_with_bodies(const sb_scene *full, const char *method, const sb_
                              size_t option_count, sb_instance **out, char *err, size_t err_size)
 {
     const sb_scene known = known_part(full), *scene = &known;
-    const uint64_t lacking = sb_scene_needs(scene) & ~sb_bullet::kBodyCaps;
+    const uint64_t lacking = sb_scene_needs(scene) & ~sb_bullet::body_method_caps(method);
     if (lacking) {
         char names[256] = "";
         for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit)
@@ -148,7 +150,8 @@ sb_status create_with_bodies(const sb_scene *full, const char *method, const sb_
         std::snprintf(err, err_size, "engine bullet, method %s cannot express: %s", method, names);
         return SB_ERR_UNSUPPORTED;
     }
-    // springs, drag, colliders and contacts are refused above by their capabilities
+    // springs, drag, sphere and box colliders (and, for multibody, every
+    // contact) are refused above by their capabilities
     if (scene->body_count > 0 && scene->particle_count > 0) {
         std::snprintf(err, err_size, "engine bullet, method %s: no particles beside rigid bodies yet", method);
         return SB_ERR_UNSUPPORTED;

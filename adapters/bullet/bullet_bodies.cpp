@@ -48,6 +48,14 @@ namespace {
 #define SB_BULLET_JOINTS                                                                                           \
     "; hinge btHingeConstraint, ball btPoint2PointConstraint, sequential impulse (options erp 0.2, cfm 0, "        \
     "iterations 10: Bullet's defaults); no damping, no sleeping; a step's turn |w| h saturates beyond pi/4 rad (hard-coded)"
+// Contact settings (issue 24), one line too.
+#define SB_BULLET_CONTACTS                                                                                         \
+    "; contacts: planes (btStaticPlaneShape) and body pairs of spheres, boxes (margin inside the box) and "         \
+    "capsules; every surface sqrt(mu), sqrt(e) (Bullet multiplies them; mu <= 10, its cap); one friction row per "   \
+    "point along the slip (Bullet's default; option friction_directions=2 adds one across it); restitution "         \
+    "velocity threshold 0 (Bullet's 0.2 m/s); penetration shallower than split_threshold -0.04 m by Baumgarte "     \
+    "(erp2 0.2) in the velocity, deeper by split impulse; warm starting 0.85, no slop, contact processing "          \
+    "threshold unlimited (Bullet's defaults); plane contacts multipoint, 3 perturbations (Bullet's: none); CCD off"
 
 struct GyroMethod {
     const char *name;
@@ -74,28 +82,29 @@ const GyroMethod *find_gyro(const char *method)
 const sb_method kBodyMethods[kBodyMethodCount] = {
     {"gyro_implicit_body",
      "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term implicit in the body frame, one Newton "
-     "step (flag 8, Bullet's default)" SB_BULLET_JOINTS,
-     1, kBodyCaps},
+     "step (flag 8, Bullet's default)" SB_BULLET_JOINTS SB_BULLET_CONTACTS,
+     1, kBodyCaps | kContactCaps},
     {"gyro_implicit_world",
      "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term implicit in the world frame, one Newton "
-     "step (flag 4)" SB_BULLET_JOINTS,
-     1, kBodyCaps},
+     "step (flag 4)" SB_BULLET_JOINTS SB_BULLET_CONTACTS,
+     1, kBodyCaps | kContactCaps},
     {"gyro_explicit",
      "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term explicit (flag 2), its cap "
-     "m_maxGyroscopicForce (100) lifted (option max_gyroscopic_force)" SB_BULLET_JOINTS,
-     1, kBodyCaps},
+     "m_maxGyroscopicForce (100) lifted (option max_gyroscopic_force)" SB_BULLET_JOINTS SB_BULLET_CONTACTS,
+     1, kBodyCaps | kContactCaps},
     {"gyro_off",
      "btRigidBody, symplectic Euler, exp-map orientation; gyroscopic term off (flags 0): w changes only by torques, "
-     "never flips" SB_BULLET_JOINTS,
-     1, kBodyCaps},
+     "never flips" SB_BULLET_JOINTS SB_BULLET_CONTACTS,
+     1, kBodyCaps | kContactCaps},
     {"multibody",
      "btMultiBody (Featherstone, reduced coordinates: exact joints), symplectic Euler, exp-map base and ball "
      "rotations; gyroscopic term explicit; damping 0 (its default 0.04), coordinate-speed cap 100 lifted, no "
-     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded)",
+     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded); no contacts (they need btMultiBodyLinkCollider)",
      1, kBodyCaps},
 };
 
 #undef SB_BULLET_JOINTS
+#undef SB_BULLET_CONTACTS
 
 bool is_body_method(const char *method)
 {
@@ -103,6 +112,14 @@ bool is_body_method(const char *method)
         if (std::strcmp(kBodyMethods[i].name, method) == 0)
             return true;
     return false;
+}
+
+uint64_t body_method_caps(const char *method)
+{
+    for (size_t i = 0; i < kBodyMethodCount; ++i)
+        if (std::strcmp(kBodyMethods[i].name, method) == 0)
+            return kBodyMethods[i].capabilities;
+    return 0;
 }
 
 // ---- frames ------------------------------------------------------------------
@@ -139,6 +156,8 @@ struct RigidOptions {
     btScalar cfm = 0.0;         // m_globalCfm, Bullet's default
     int iterations = 10;        // m_numIterations, Bullet's default
     btScalar max_gyroscopic_force = std::numeric_limits<btScalar>::infinity();  // lifted; Bullet's is 100
+    int friction_directions = 1;  // contact scenes: 1 (Bullet's default) or 2 (SOLVER_USE_2_FRICTION_DIRECTIONS)
+    btScalar split_threshold = -0.04;  // m_splitImpulsePenetrationThreshold, Bullet's default (m, <= 0)
 };
 
 // A finite number in [lo, hi]; 0 on success.
@@ -179,12 +198,22 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
         } else if (std::strcmp(o.name, "iterations") == 0) {
             if (sb_adapter_option_count(&o, &out->iterations, err, err_size) != 0)
                 return SB_ERR_INVALID;
+        } else if (std::strcmp(o.name, "friction_directions") == 0) {
+            if (std::strcmp(o.value, "1") != 0 && std::strcmp(o.value, "2") != 0) {
+                std::snprintf(err, err_size, "option friction_directions: expected 1 or 2, got \"%s\"", o.value);
+                return SB_ERR_INVALID;
+            }
+            out->friction_directions = o.value[0] - '0';
+        } else if (std::strcmp(o.name, "split_threshold") == 0) {
+            if (option_number(o, -1e3, 0.0, "[-1e3, 0]", &value, err, err_size) != 0)
+                return SB_ERR_INVALID;
+            out->split_threshold = value;
         } else if (explicit_gyro && std::strcmp(o.name, "max_gyroscopic_force") == 0) {
             if (option_number(o, 0.0, 1e300, "[0, 1e300]", &value, err, err_size) != 0)
                 return SB_ERR_INVALID;
             out->max_gyroscopic_force = value;
         } else {
-            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: erp, cfm, iterations%s)", method,
+            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: erp, cfm, iterations, friction_directions, split_threshold%s)", method,
                           o.name, explicit_gyro ? ", max_gyroscopic_force" : "");
             return SB_ERR_INVALID;
         }
@@ -194,9 +223,64 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
 
 // ---- the maximal-coordinate world ------------------------------------------------
 
+// Contacts (issue 24), only in a scene with colliders or body pairs (a
+// scene without them builds the world it did before: no shapes, a simple
+// broad phase nothing is ever paired in, Bullet's solver settings).
+//
+// Shapes, centred on the centre of mass like the scene's:
+//   sphere   btSphereShape(r): a point grown by its margin r, exact;
+//   box      btBoxShape(half extents): its margin, min(0.04, 0.1 x the
+//            smallest half side) (setSafeMargin), lies INSIDE the box, so
+//            against a plane (the support vertex with the margin) and a box
+//            (btBoxBoxDetector) the box is exact; only a GJK pair (box with
+//            capsule) sees its edges rounded by the margin;
+//   capsule  btCapsuleShape(r, 2 half_length), along y as the scene's;
+//            margin r, exact;
+//   none     collides with nothing (filtered out), as the core's.
+// Bullet's body frame is the principal frame (bullet_bodies.h), so a body
+// whose inertia frame f is turned gets its shape as a btCompoundShape child
+// turned by f^-1. Planes are static btRigidBody with btStaticPlaneShape(n,
+// offset): solid where n.x < offset, as the scene's.
+//
+// Combine rules: Bullet multiplies the two surfaces' friction (the product
+// capped at 10) and restitution, so every surface carries sqrt(mu) and
+// sqrt(e): body on plane and body on body both get the scene's mu and e
+// (to one rounding). mu > 10 is refused (the cap would cut it).
+//
+// The solver (btSequentialImpulseConstraintSolver, 3.24): each contact point
+// is a non-negative normal row, its target normal velocity
+//   u_n' = e max(-u_n, 0) - (d / h if d > 0: a speculative contact closes its gap d exactly),
+// (restitution from the velocity before the step's gravity; no velocity
+// threshold here, Bullet's m_restitutionVelocityThreshold is 0.2 m/s), and
+// ONE friction row per point along the slip u_t/|u_t| of the point's
+// velocity at the start of the step (or any tangent from btPlaneSpace1 when
+// it is below 1.5e-8 m/s), clamped to |j_t| <= mu j_n of the current
+// iterate: a cone per point, the friction direction the slip's, not the
+// axes'. Option friction_directions=2 (SOLVER_USE_2_FRICTION_DIRECTIONS)
+// adds a row across the slip, clamped apart: a square about the slip.
+// Penetration d < 0 (Bullet's default, kept: option split_threshold, m):
+// deeper than 4 cm by split impulse, a second solve of the position error
+// d erp2 / h (erp2 0.2) whose velocity moves the positions only (turn erp
+// 0.1); shallower in the velocity row itself, Baumgarte's -d erp2 / h,
+// which adds energy: the cradle's last ball leaves at 0.82 v, not 0.75 v,
+// its 0.5 mm overlap pushed at 0.1 m/s. split_threshold=0 splits every
+// depth and keeps the energy, but the split's push, free of friction,
+// walks a ten-box stack 7.6 cm sideways in 10 s (0.3 mm by default) and
+// lets a held box creep 1e-7 m (6e-11 m by default): measured, tests.
+// Warm starting on (0.85 of last step's impulse, Bullet's default),
+// `iterations` sweeps (10), no slop, contact processing threshold
+// unlimited (every manifold point within Bullet's breaking threshold
+// 0.02 x the shape's size is solved), box/capsule-on-plane multipoint: each
+// step tests the support vertex and three perturbed ones (Bullet's default
+// is one, so a resting box's face would be found one corner a step), CCD off.
+
+constexpr int kGroupBody = 1, kGroupStatic = 2;
+
+bool identity_frame(const double f[4]) { return f[0] == 1.0 && f[1] == 0.0 && f[2] == 0.0 && f[3] == 0.0; }
+
 class RigidWorld final : public BodyWorld {
 public:
-    explicit RigidWorld(const sb_scene *scene) : scene_(scene), dispatcher_(&configuration_) {}
+    explicit RigidWorld(const sb_scene *scene) : scene_(scene) {}
 
     ~RigidWorld() override
     {
@@ -206,33 +290,76 @@ public:
             world_->removeConstraint(c.get());
         for (auto &b : bodies_)
             world_->removeRigidBody(b.get());
+        for (auto &b : statics_)
+            world_->removeRigidBody(b.get());
     }
 
     void build(int gyro_flags, const RigidOptions &o)
     {
-        world_ = std::make_unique<btDiscreteDynamicsWorld>(&dispatcher_, &broadphase_, &solver_, &configuration_);
+        const bool contacts = scene_->collider_count > 0 || scene_->contact.pairs;
+        if (contacts)
+            configuration_.setPlaneConvexMultipointIterations(3, 3);
+        dispatcher_ = std::make_unique<btCollisionDispatcher>(&configuration_);
+        if (contacts)
+            broadphase_ = std::make_unique<btDbvtBroadphase>();
+        else
+            broadphase_ = std::make_unique<btSimpleBroadphase>();
+        world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), &solver_,
+                                                           &configuration_);
         world_->setGravity(to_bt3(scene_->gravity));
         btContactSolverInfo &info = world_->getSolverInfo();
         info.m_erp = o.erp;
         info.m_globalCfm = o.cfm;
         info.m_numIterations = o.iterations;
         info.m_maxGyroscopicForce = o.max_gyroscopic_force;
+        if (contacts) {
+            info.m_restitutionVelocityThreshold = 0.0;     // Bullet's 0.2 m/s
+            info.m_splitImpulse = 1;                       // Bullet's default
+            info.m_splitImpulsePenetrationThreshold = o.split_threshold;  // Bullet's -0.04 m
+            info.m_erp2 = 0.2;                             // Bullet's default
+            info.m_splitImpulseTurnErp = 0.1;              // Bullet's default
+            info.m_linearSlop = 0.0;                       // Bullet's default
+            info.m_warmstartingFactor = 0.85;              // Bullet's default
+            info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD |
+                                (o.friction_directions == 2 ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+        }
+        const btScalar friction = std::sqrt(scene_->contact.friction),
+                       restitution = std::sqrt(scene_->contact.restitution);
         for (size_t i = 0; i < scene_->body_count; ++i) {
             const sb_body &b = scene_->bodies[i];
-            btRigidBody::btRigidBodyConstructionInfo ci(b.mass, nullptr, &shape_, to_bt3(b.inertia));
+            btCollisionShape *shape = contacts ? body_shape(b) : nullptr;
+            btRigidBody::btRigidBodyConstructionInfo ci(b.mass, nullptr, shape ? shape : &empty_, to_bt3(b.inertia));
             ci.m_startWorldTransform = btTransform(principal_rotation(b), to_bt3(b.x));
             ci.m_linearDamping = 0.0;
             ci.m_angularDamping = 0.0;
             ci.m_additionalDamping = false;
+            ci.m_friction = friction;
+            ci.m_restitution = restitution;
+            ci.m_rollingFriction = 0.0;
+            ci.m_spinningFriction = 0.0;
             auto body = std::make_unique<btRigidBody>(ci);
             body->setFlags(gyro_flags);  // also clears BT_DISABLE_WORLD_GRAVITY: the world's gravity acts
             body->setLinearVelocity(to_bt3(b.v));
             body->setAngularVelocity(to_bt3(b.omega));  // world frame, as Bullet keeps it
             body->setActivationState(DISABLE_DEACTIVATION);
             body->setSleepingThresholds(0.0, 0.0);
-            // No contacts yet: group and mask 0, so the broad phase never pairs it.
-            world_->addRigidBody(body.get(), 0, 0);
+            body->setCcdMotionThreshold(0.0);  // CCD off (Bullet's default)
+            // Without a shape (or without contacts): group and mask 0, so the broad phase never pairs it.
+            if (shape)
+                world_->addRigidBody(body.get(), kGroupBody, kGroupStatic | (scene_->contact.pairs ? kGroupBody : 0));
+            else
+                world_->addRigidBody(body.get(), 0, 0);
             bodies_.push_back(std::move(body));
+        }
+        for (size_t c = 0; c < scene_->collider_count; ++c) {
+            const sb_collider &col = scene_->colliders[c];  // planes only: the caps refuse the others
+            shapes_.push_back(std::make_unique<btStaticPlaneShape>(to_bt3(col.normal), col.offset));
+            btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shapes_.back().get());
+            ci.m_friction = friction;
+            ci.m_restitution = restitution;
+            auto plane = std::make_unique<btRigidBody>(ci);
+            world_->addRigidBody(plane.get(), kGroupStatic, kGroupBody);
+            statics_.push_back(std::move(plane));
         }
         for (size_t j = 0; j < scene_->joint_count; ++j)
             add_joint(scene_->joints[j]);
@@ -251,6 +378,26 @@ public:
     }
 
 private:
+    // Body b's collision shape in Bullet's (principal) frame, or nullptr
+    // when it has none.
+    btCollisionShape *body_shape(const sb_body &b)
+    {
+        const sb_shape &s = b.shape;
+        switch (s.type) {
+        case SB_SHAPE_SPHERE: shapes_.push_back(std::make_unique<btSphereShape>(s.radius)); break;
+        case SB_SHAPE_BOX: shapes_.push_back(std::make_unique<btBoxShape>(to_bt3(s.half_extents))); break;
+        case SB_SHAPE_CAPSULE: shapes_.push_back(std::make_unique<btCapsuleShape>(s.radius, 2 * s.half_length)); break;
+        default: return nullptr;
+        }
+        if (identity_frame(b.inertia_frame))
+            return shapes_.back().get();
+        // x_world = q_body p_body = (q_body f) f^-1 p_body: the child turned by f^-1
+        auto compound = std::make_unique<btCompoundShape>(false, 1);
+        compound->addChildShape(btTransform(to_bt(b.inertia_frame).inverse()), shapes_.back().get());
+        shapes_.push_back(std::move(compound));
+        return shapes_.back().get();
+    }
+
     // A world point and direction in body i's (principal) frame at t = 0.
     btVector3 local_point(size_t i, const btVector3 &p) const
     {
@@ -263,7 +410,8 @@ private:
     }
 
     // Hinge: the pivot coincides and the axes align (5 rows); ball: the
-    // pivot coincides (3 rows). b = SB_WORLD: Bullet's fixed body.
+    // pivot coincides (3 rows). b = SB_WORLD: Bullet's fixed body. Jointed
+    // bodies do not collide with each other (addConstraint's flag).
     void add_joint(const sb_joint &jt)
     {
         const btVector3 anchor = to_bt3(jt.anchor), axis = to_bt3(jt.axis);
@@ -290,12 +438,14 @@ private:
 
     const sb_scene *scene_;
     btDefaultCollisionConfiguration configuration_;
-    btCollisionDispatcher dispatcher_;
-    btSimpleBroadphase broadphase_;
+    std::unique_ptr<btCollisionDispatcher> dispatcher_;
+    std::unique_ptr<btBroadphaseInterface> broadphase_;
     btSequentialImpulseConstraintSolver solver_;
-    btEmptyShape shape_;
+    btEmptyShape empty_;
+    std::vector<std::unique_ptr<btCollisionShape>> shapes_;
     std::unique_ptr<btDiscreteDynamicsWorld> world_;
     std::vector<std::unique_ptr<btRigidBody>> bodies_;
+    std::vector<std::unique_ptr<btRigidBody>> statics_;  // the planes
     std::vector<std::unique_ptr<btTypedConstraint>> joints_;
 };
 
@@ -321,6 +471,13 @@ sb_status create_body_world(const sb_scene *scene, const char *method, const sb_
     if (!g) {
         std::snprintf(err, err_size, "engine bullet has no body method \"%s\"", method);
         return SB_ERR_INVALID;
+    }
+    const bool contacts = scene->collider_count > 0 || scene->contact.pairs;
+    if (contacts && scene->contact.friction > 10.0) {
+        std::snprintf(err, err_size,
+                      "method %s cannot express friction %g: Bullet caps the combined friction at 10", method,
+                      scene->contact.friction);
+        return SB_ERR_UNSUPPORTED;
     }
     auto w = std::make_unique<RigidWorld>(scene);
     w->build(g->flags, o);

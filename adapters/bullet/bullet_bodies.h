@@ -27,12 +27,21 @@ namespace sb_bullet {
 /// ball joints (the 2-D scenes are skipped by these caps).
 constexpr uint64_t kBodyCaps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
 
+/// What the btRigidBody methods add (issue 24): the bodies' shapes collide
+/// with the scene's planes and, when the scene asks, with each other, with
+/// Coulomb friction and restitution. btMultiBody (`multibody`) does not:
+/// its links would need btMultiBodyLinkCollider and its own contact rows.
+constexpr uint64_t kContactCaps = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+
 /// The body methods, in descriptor order (appended after the particle methods).
 constexpr size_t kBodyMethodCount = 5;
 extern const sb_method kBodyMethods[kBodyMethodCount];
 
 /// True when `method` is one of kBodyMethods.
 bool is_body_method(const char *method);
+
+/// The capabilities of body method `method` (0 when it is not one).
+uint64_t body_method_caps(const char *method);
 
 /// A scene of rigid bodies (and joints) stepped by Bullet.
 class BodyWorld {
@@ -51,8 +60,9 @@ sb_status check_body_options(const char *method, const sb_option *options, size_
                              size_t err_size);
 
 /// Builds the world of body method `method` for a scene that has bodies
-/// and nothing else beside them (the caller checked the capabilities and
-/// the mix). SB_OK and *out, or a status and a one-line message.
+/// and, beside them, nothing but planes and contact parameters (the caller
+/// checked the capabilities and the mix); what a scene's shapes or
+/// parameters ask beyond Bullet is refused here (SB_ERR_UNSUPPORTED). SB_OK and *out, or a status and a one-line message.
 sb_status create_body_world(const sb_scene *scene, const char *method, const sb_option *options,
                             size_t option_count, std::unique_ptr<BodyWorld> *out, char *err, size_t err_size);
 

@@ -79,10 +79,13 @@ TEST(RigidBullet, BodyMethodsClaimRigidBodiesAndJointsIn3DOnly)
     EXPECT_EQ(e.precision, SB_PRECISION_DOUBLE);  // bullet-float64: btScalar is double
     ASSERT_NE(e.read_bodies, nullptr);
     const uint64_t body = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+    // issue 24: the btRigidBody methods collide with planes and each other;
+    // btMultiBody does not (no btMultiBodyLinkCollider): its caps refuse contact scenes
+    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
     for (const char *name : kBodyMethods) {
         const sb_method *m = find_method(name);
         ASSERT_NE(m, nullptr) << name;
-        EXPECT_EQ(m->capabilities, body) << name;  // no 2-D: the planar scenes are skipped by the caps
+        EXPECT_EQ(m->capabilities, body | (is(name, "multibody") ? 0 : contacts)) << name;  // no 2-D: the planar scenes are skipped by the caps
         EXPECT_EQ(m->order, 1) << name;            // symplectic Euler
         EXPECT_EQ(std::string(m->description).find('\n'), std::string::npos) << name;
     }
@@ -510,5 +513,258 @@ TEST(RigidBullet, ParticleScenesOnABodyMethodRunAsForces)
         sbtest::Run run(scene.s, method, 1e-3, 0, -1, "bullet");
         ASSERT_EQ(run.r.status, SB_RUN_OK) << method << ": " << run.r.detail;
         EXPECT_EQ(sbtest::relative_difference(forces.r, run.r, scene.s), 0.0) << method;
+    }
+}
+
+// ---- contacts (issue 24) ------------------------------------------------------
+// The btRigidBody methods collide (bullet_bodies.cpp has the mapping);
+// every figure below was measured at dt 1e-3 s, the rigid tests' step.
+
+#include "contact_checks.h"
+
+namespace {
+
+namespace contact = sbtest::contact;
+
+constexpr double kG = 9.81;
+
+}  // namespace
+
+// The slide's closed form a = g (sin 30 - mu cos 30) (contact_reference.c).
+double slide_acceleration(double mu) { return kG * (std::sin(M_PI / 6) - mu * std::cos(M_PI / 6)); }
+
+// The mean acceleration of the slide over its whole second, v(1 s) / 1 s:
+// the box rocks on its contact points (|w| up to 4e-2 rad/s), so the speed
+// gained between two close samples swings by 4e-3 relative around it.
+double mean_slide_acceleration(const sbtest::Run &run) { return contact::acceleration(run, 0.0, 1.0); }
+
+const char *const kContactMethods[] = {"gyro_implicit_body", "gyro_implicit_world", "gyro_explicit", "gyro_off"};
+
+TEST(RigidBulletContacts, ABoxSlidesDownThirtyDegreesAtTheCoulombAcceleration)
+{
+    // incline_slide (mu 0.3): a = 2.3563 m/s^2; measured 2.355028 (-5.5e-4
+    // relative) for gyro_implicit_body. The friction row's clamp mu j_n is
+    // exact per point; what is off is the rocking: the four points'
+    // normal impulses (and a Baumgarte push of the shallow overlap, below
+    // 4 cm) share the load unevenly from step to step. Bound 1.5e-3, about
+    // three times the measured, the same for every gyroscopic setting
+    // (they differ only by the small w x I w of the rocking).
+    sbtest::Scene s("incline_slide");
+    const double a = slide_acceleration(0.3);
+    ASSERT_NEAR(a, 2.3563, 1e-4);
+    for (const char *method : kContactMethods) {
+        auto r = contact::run(s.s, "bullet", method, 1e-3);
+        ASSERT_EQ(r->r.status, SB_RUN_OK) << method << ": " << r->r.detail;
+        ASSERT_TRUE(r->r.has_reference);
+        const double measured = mean_slide_acceleration(*r);
+        EXPECT_NEAR(measured, a, 1.5e-3 * a) << method << " " << measured;
+        // the error against x(t) = a t^2 / 2 straight down the slope, q fixed:
+        // measured 1.185e-3 m (gyro_implicit_body); bound 2.5e-3
+        EXPECT_LT(r->r.max_pos, 2.5e-3) << method;
+        EXPECT_GT(r->r.max_pos, 1e-5) << method;  // it is not the closed form: the box rocks
+    }
+}
+
+TEST(RigidBulletContacts, TheTurnedSlopeSlidesStraightDownTheFallLine)
+{
+    // incline_slide_turned: the same slope turned 45 deg about y. Bullet's one
+    // friction row per point lies along that point's slip, whatever the
+    // world axes, so friction is a cone per point: the path stays on the fall
+    // line (measured 7.43e-5 rad off it after 1 s). A pyramid on the plane's
+    // axes, 45 deg off the slip here, would clamp both components at mu N:
+    // friction sqrt(2) mu N, a = g (sin 30 - sqrt(2) 0.3 cos 30) = 1.31 m/s^2.
+    // Measured mean 2.345763 m/s^2 (-4.5e-3 relative; straight -5.5e-4): the
+    // box rocks more on this slope (|w| up to 5e-2 rad/s), because its
+    // contact points come from perturbations about btPlaneSpace1(n)'s
+    // tangents, which sit differently on the box when the slope turns: the
+    // rocking's error, a hundredth of the pyramid's. Bounds: 6e-3 relative,
+    // the angle 2e-4 rad.
+    sbtest::Scene s("incline_slide_turned"), straight("incline_slide");
+    const double a = slide_acceleration(0.3), *n = s.s.colliders[0].normal;
+    auto r = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3);
+    auto q = contact::run(straight.s, "bullet", "gyro_implicit_body", 1e-3);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    const double measured = mean_slide_acceleration(*r);
+    const double angle = contact::path_angle_from_fall_line(*r, s.s, n, r->r.sample_count - 1);
+    EXPECT_NEAR(measured, a, 6e-3 * a) << measured;
+    EXPECT_NEAR(measured, mean_slide_acceleration(*q), 6e-3 * a);
+    EXPECT_LT(angle, 2e-4) << angle;
+    EXPECT_LT(r->r.max_pos, 1e-2) << r->r.max_pos;  // measured 7.06e-3 m: the rocking again
+    // option friction_directions=2 (a second row across the slip, clamped
+    // apart: a square about the slip, still not the axes') bends it more, to
+    // 2.62e-3 rad (measured), bound 3.5e-3
+    auto two = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3, -1, {{"friction_directions", "2"}});
+    ASSERT_EQ(two->r.status, SB_RUN_OK) << two->r.detail;
+    const double angle2 = contact::path_angle_from_fall_line(*two, s.s, n, two->r.sample_count - 1);
+    EXPECT_GT(angle2, 5 * angle) << angle2;
+    EXPECT_LT(angle2, 3.5e-3) << angle2;
+}
+
+TEST(RigidBulletContacts, FrictionHoldsTheBoxAtMuPointEight)
+{
+    // incline_stick (mu 0.8 > tan 30), 10 s: measured creep 6.47e-11 m, speed
+    // 1.19e-12 m/s. At rest the slip is below Bullet's 1.5e-8 m/s, so the one
+    // friction row goes along btPlaneSpace1(n)'s first tangent,
+    // (-n_y, n_x, 0)/|.|: on this slope exactly the fall line, which holds
+    // gravity's pull whole. Turned 45 deg the same tangent lies 45 deg off
+    // the fall line, the pull across it is unresisted until its slip passes
+    // 1.5e-8 m/s and the row turns to it: the box creeps 5.07e-7 m at
+    // 5.1e-8 m/s (incline_stick_turned). Bounds ten times the measured (the
+    // figures are round-off sized).
+    const double *n;
+    sbtest::Scene s("incline_stick"), turned("incline_stick_turned");
+    auto r = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    n = s.s.colliders[0].normal;
+    const sb_creep c = contact::creep(*r, n);
+    EXPECT_LT(c.distance, 1e-9) << c.distance;
+    EXPECT_LT(c.speed, 1e-10) << c.speed;
+    auto t = contact::run(turned.s, "bullet", "gyro_implicit_body", 1e-3);
+    ASSERT_EQ(t->r.status, SB_RUN_OK) << t->r.detail;
+    const sb_creep ct = contact::creep(*t, turned.s.colliders[0].normal);
+    EXPECT_LT(ct.distance, 5e-6) << ct.distance;
+    EXPECT_LT(ct.speed, 5e-7) << ct.speed;
+    EXPECT_GT(ct.distance, 100 * c.distance);  // the turned slope creeps, measurably more
+}
+
+TEST(RigidBulletContacts, ASphereRollsAtFiveSeventhsOfGSinTheta)
+{
+    // rolling_sphere (mu 0.5): a = (5/7) g sin 30 = 3.5036 m/s^2; measured
+    // 3.503571428571 between 1 s and 2 s, -2.4e-14 relative: one point, one
+    // friction row along the slip, whose impulse is the exact rolling one
+    // (t.K t = (7/2)/m), as the core's sequential_impulses. Bound 1e-12.
+    // Its error against the closed form: semi-implicit Euler's a h t/2 on
+    // the centre and the turn's on an axis tip 1 m out, a h t/2 (1 + 1/r) =
+    // 3.854e-2 m (measured 3.825e-2), within 2 %.
+    sbtest::Scene s("rolling_sphere");
+    const double a = 5.0 / 7.0 * kG * std::sin(M_PI / 6);
+    ASSERT_NEAR(a, 3.5036, 1e-4);
+    for (const char *method : kContactMethods) {
+        auto r = contact::run(s.s, "bullet", method, 1e-3);
+        ASSERT_EQ(r->r.status, SB_RUN_OK) << method << ": " << r->r.detail;
+        EXPECT_NEAR(contact::acceleration(*r, 1.0, 2.0), a, 1e-12 * a) << method;
+        EXPECT_NEAR(r->r.max_pos, a * 1e-3 * 2.0 / 2 * (1 + 1 / 0.1), 0.02 * 3.854e-2) << method;
+    }
+}
+
+TEST(RigidBulletContacts, ASlidingBallStopsSlippingAtTStarAndRollsAtFiveSeventhsV0)
+{
+    // sliding_to_rolling (v0 2 m/s, mu 0.2): t* = 2 v0/(7 mu g) = 0.29125 s;
+    // measured: the slip 1.7e-3 m/s at 0.291 s, 2.2e-16 at 0.292 s: it stops
+    // in the step that contains t*, as the core's; then 5/7 v0 = 1.4285714
+    // m/s (measured 1.428571428571, w 14.285714285714 rad/s).
+    sbtest::Scene s("sliding_to_rolling");
+    const double v0 = 2.0, mu = 0.2, tstar = 2 * v0 / (7 * mu * kG), dt = 1e-3;
+    ASSERT_NEAR(tstar, 0.29125, 1e-5);
+    auto r = contact::run(s.s, "bullet", "gyro_implicit_body", dt, 1001);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    const double stop = contact::slip_stop_time(*r, s.s.colliders[0].normal, 0.1, 1e-9);
+    EXPECT_GE(stop, tstar);
+    EXPECT_LT(stop - tstar, dt) << stop;
+    const sb_body_state &end = contact::body(*r, 1000);
+    EXPECT_NEAR(contact::length(end.v), 5.0 / 7.0 * v0, 1e-9);
+    EXPECT_NEAR(contact::length(end.omega), 5.0 / 7.0 * v0 / 0.1, 1e-8);
+    EXPECT_LT(r->r.max_pos, 8e-3) << r->r.max_pos;  // measured 7.42e-3 m, as the core's 7.4e-3
+}
+
+// Each ball's outgoing velocity and the kinetic energy after.
+struct Cradle {
+    std::vector<double> v;
+    double energy = 0;
+};
+
+Cradle cradle(const std::vector<sb_option> &options)
+{
+    sbtest::Scene s("newtons_cradle");
+    auto r = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3, -1, options);
+    Cradle c;
+    if (r->r.status != SB_RUN_OK)
+        return c;
+    c.v = contact::outgoing_velocities(*r);
+    for (double v : c.v)
+        c.energy += 0.5 * v * v;
+    return c;
+}
+
+TEST(RigidBulletContacts, NewtonsCradleMovesBlocksOfBallsNotOneBall)
+{
+    // The closed form (binary collisions, e = 1): 0, 0, 0, 0, 1 m/s. Bullet
+    // takes every touching contact of a step in one solve, and its
+    // restitution target e max(-u_n, 0) is each contact's approach at the
+    // start of the step: balls touching at rest have none, so they move as
+    // one inelastic block while the struck contact is elastic. In the scene
+    // balls 1-2 and 2-3 touch (centres 0.1 and 0.09999999999999998 apart),
+    // 3-4 do not by 3e-17 m (0.4 - 0.3 rounds up): the striker meets the
+    // block {1, 2, 3} (mass 3, e = 1: -0.5 and +0.5 m/s), which meets ball 4
+    // a step later (0.25 and 0.75 m/s). Converged (iterations 100, every
+    // overlap split) that is exactly (-0.5, 0.25, 0.25, 0.25, 0.75), 0.5 J.
+    const double blocks[5] = {-0.5, 0.25, 0.25, 0.25, 0.75};
+    const Cradle converged = cradle({{"iterations", "100"}, {"split_threshold", "0"}});
+    ASSERT_EQ(converged.v.size(), 5u);
+    for (size_t i = 0; i < 5; ++i)
+        EXPECT_NEAR(converged.v[i], blocks[i], 1e-9) << i;  // measured to 1e-9 printed digits
+    EXPECT_NEAR(converged.energy, 0.5, 1e-9);
+    // Bullet's 10 iterations leave the sweeps unconverged by 1e-3: measured
+    // (-0.499023, 0.249024, 0.250488, 0.250488, 0.749022), 0.498780 J
+    const double ten[5] = {-0.499023, 0.249024, 0.250488, 0.250488, 0.749022};
+    const Cradle split = cradle({{"split_threshold", "0"}});
+    ASSERT_EQ(split.v.size(), 5u);
+    for (size_t i = 0; i < 5; ++i)
+        EXPECT_NEAR(split.v[i], ten[i], 2e-6) << i;
+    EXPECT_NEAR(split.energy, 0.498780, 2e-6);
+    // and by default the 0.5 mm overlap ball 3 makes with ball 4 in its
+    // step is pushed out by Baumgarte in the velocity (erp2 0.2: 0.1 m/s),
+    // so the last ball leaves at 0.823925 m/s and the energy rises 8 %
+    // (measured 0.539899 J)
+    const double pushed[5] = {-0.499023, 0.223829, 0.225635, 0.225635, 0.823925};
+    const Cradle byDefault = cradle({});
+    ASSERT_EQ(byDefault.v.size(), 5u);
+    for (size_t i = 0; i < 5; ++i)
+        EXPECT_NEAR(byDefault.v[i], pushed[i], 2e-6) << i;
+    EXPECT_NEAR(byDefault.energy, 0.539899, 2e-6);
+}
+
+TEST(RigidBulletContacts, TenBoxesStand)
+{
+    // box_stack, 10 s at 1e-3: stands; the largest drift measured 2.85e-4 m
+    // (box 1), against the judgement's 0.1 m. Bound 1e-3.
+    sbtest::Scene s("box_stack");
+    auto r = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    const sb_stand_judgement j = contact::stand(*r, s.s);
+    EXPECT_EQ(j.stands, 1);
+    EXPECT_LT(j.drift, 1e-3) << j.drift;
+    // split_threshold=0 (every overlap split, the cradle's energy kept): the
+    // split's push knows no friction and the stack walks, the top box 7.6e-2
+    // m sideways (measured 7.645e-2): it still "stands" by 2.4 cm
+    auto split = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3, -1, {{"split_threshold", "0"}});
+    ASSERT_EQ(split->r.status, SB_RUN_OK) << split->r.detail;
+    const sb_stand_judgement js = contact::stand(*split, s.s);
+    EXPECT_EQ(js.stands, 1);
+    EXPECT_GT(js.drift, 5e-2) << js.drift;
+    EXPECT_LT(js.drift, 0.1) << js.drift;
+}
+
+TEST(RigidBulletContacts, HarmonicStacksFallAndStandAsTheyShould)
+{
+    // Paterson-Zwick stacks scaled by 1 +- 20 % and 1 +- 5 %, 3 s at 1e-3:
+    // Bullet gets all four right. Measured drifts: falls_20 0.456 m,
+    // stands_20 2.7e-4 m, falls_5 0.279 m, stands_5 1.9e-4 m (the
+    // judgement's limit is the boxes' 0.1 m half height).
+    struct Case {
+        const char *scene;
+        int stands;
+    };
+    for (const Case c : {Case{"harmonic_stack_falls_20", 0}, Case{"harmonic_stack_stands_20", 1},
+                         Case{"harmonic_stack_falls_5", 0}, Case{"harmonic_stack_stands_5", 1}}) {
+        sbtest::Scene s(c.scene);
+        auto r = contact::run(s.s, "bullet", "gyro_implicit_body", 1e-3);
+        ASSERT_EQ(r->r.status, SB_RUN_OK) << c.scene << ": " << r->r.detail;
+        const sb_stand_judgement j = contact::stand(*r, s.s);
+        EXPECT_EQ(j.stands, c.stands) << c.scene << " drift " << j.drift;
+        if (c.stands)
+            EXPECT_LT(j.drift, 1e-3) << c.scene;
+        else
+            EXPECT_GT(j.drift, 0.2) << c.scene;
     }
 }
