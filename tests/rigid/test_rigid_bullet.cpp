@@ -768,3 +768,69 @@ TEST(RigidBulletContacts, HarmonicStacksFallAndStandAsTheyShould)
             EXPECT_GT(j.drift, 0.2) << c.scene;
     }
 }
+
+TEST(RigidBulletContacts, ShapesSitOnThePlaneAsTheSceneHasThem)
+{
+    // A box whose principal frame is turned 90 deg about z in its body frame
+    // (the shape then a btCompoundShape child turned back: Bullet's body
+    // frame is the principal one) and a capsule lying along x (its axis is
+    // the body's y, as btCapsuleShape's), each resting on the plane: both
+    // stay where they are (measured drift in 1 s: 1.65e-6 m the box, 9.5e-7
+    // m the capsule). With the box's shape turned with its inertia (no
+    // compound) it stood on its 0.3 m side and moved 2.04 m (measured).
+    sbtest::Parsed box(R"({"name": "turned_frame_box", "duration": 1, "samples": 11,
+      "bodies": [{"mass": 1, "inertia": {"principal": [0.0333333, 0.0041667, 0.0308333],
+                  "frame": [0.7071067811865476, 0, 0, 0.7071067811865475]},
+                  "shape": {"type": "box", "half_extents": [0.3, 0.05, 0.1]}, "x": [0, 0.05, 0]}],
+      "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+      "contact": {"restitution": 0, "friction": 0.5}})");
+    sbtest::Parsed capsule(R"({"name": "lying_capsule", "duration": 1, "samples": 11,
+      "bodies": [{"mass": 1, "inertia": [0.01, 0.002, 0.01],
+                  "shape": {"type": "capsule", "radius": 0.05, "half_length": 0.3},
+                  "x": [0, 0.05, 0], "q": [0.7071067811865476, 0, 0, 0.7071067811865475]}],
+      "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+      "contact": {"restitution": 0, "friction": 0.5}})");
+    for (const sbtest::Parsed *p : {&box, &capsule}) {
+        ASSERT_EQ(p->error, "");
+        auto r = contact::run(p->s, "bullet", "gyro_implicit_body", 1e-3);
+        ASSERT_EQ(r->r.status, SB_RUN_OK) << p->s.name << ": " << r->r.detail;
+        const sb_stand_judgement j = contact::stand(*r, p->s);
+        EXPECT_LT(j.drift, 1e-4) << p->s.name;  // 5 % of a box's 0.05 m half side
+    }
+}
+
+TEST(RigidBulletContacts, WhatBulletCannotExpressIsRefusedWithItsReason)
+{
+    std::string err;
+    // friction above Bullet's cap on the combined friction
+    sbtest::Parsed grippy(R"({"name": "grippy", "duration": 1, "samples": 0,
+      "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0.1, 0]}],
+      "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+      "contact": {"restitution": 0, "friction": 12}})");
+    ASSERT_EQ(grippy.error, "");
+    for (const char *method : kContactMethods) {
+        EXPECT_EQ(create_status(grippy.s, method, {}, &err), SB_ERR_UNSUPPORTED) << method;
+        EXPECT_EQ(err, std::string("method ") + method +
+                           " cannot express friction 12: Bullet caps the combined friction at 10");
+    }
+    // btMultiBody does not collide: its caps refuse every contact scene, the
+    // host skips it with the capabilities' names
+    sbtest::Scene rolling("rolling_sphere"), cradle("newtons_cradle");
+    EXPECT_EQ(create_status(rolling.s, "multibody", {}, &err), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(err, "engine bullet, method multibody cannot express: plane_collider, friction");
+    sbtest::Run skipped(cradle.s, "multibody", 1e-3, 0, -1, "bullet");
+    EXPECT_EQ(skipped.r.status, SB_RUN_SKIPPED);
+    EXPECT_NE(std::string(skipped.r.detail).find("sphere_contacts"), std::string::npos) << skipped.r.detail;
+    // sphere and box colliders are not in the btRigidBody methods' caps
+    sbtest::Parsed bowl(R"({"name": "ball_on_ball", "duration": 1, "samples": 0,
+      "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 1.1, 0]}],
+      "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})");
+    ASSERT_EQ(bowl.error, "");
+    EXPECT_EQ(create_status(bowl.s, "gyro_off", {}, &err), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(err, "engine bullet, method gyro_off cannot express: sphere_collider");
+    // the contact options' values
+    EXPECT_EQ(create_status(rolling.s, "gyro_off", {{"friction_directions", "3"}}, &err), SB_ERR_INVALID);
+    EXPECT_EQ(err, "option friction_directions: expected 1 or 2, got \"3\"");
+    EXPECT_EQ(create_status(rolling.s, "gyro_off", {{"split_threshold", "0.01"}}, &err), SB_ERR_INVALID);
+    EXPECT_EQ(err, "option split_threshold: expected a number in [-1e3, 0], got \"0.01\"");
+}
