@@ -40,8 +40,8 @@
 // gyro_explicit, gyro_off) and bullet_multibody.cpp (btMultiBody:
 // multibody); the particle methods refuse a scene with bodies, and a body
 // method runs a scene of free particles (no bodies) as `forces` does. The
-// btRigidBody methods collide the bodies' shapes with planes and each other
-// (issue 24; the mapping in bullet_bodies.cpp), btMultiBody does not.
+// body methods collide the bodies' shapes with planes and each other
+// (issue 24; the mappings in bullet_bodies.cpp and bullet_multibody.cpp).
 // Every entry point catches C++ exceptions at the extern "C" edge.
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/ConstraintSolver/btGeneric6DofSpring2Constraint.h>
@@ -150,8 +150,7 @@ sb_status create_with_bodies(const sb_scene *full, const char *method, const sb_
         std::snprintf(err, err_size, "engine bullet, method %s cannot express: %s", method, names);
         return SB_ERR_UNSUPPORTED;
     }
-    // springs, drag, sphere and box colliders (and, for multibody, every
-    // contact) are refused above by their capabilities
+    // springs, drag, sphere and box colliders are refused above by their capabilities
     if (scene->body_count > 0 && scene->particle_count > 0) {
         std::snprintf(err, err_size, "engine bullet, method %s: no particles beside rigid bodies yet", method);
         return SB_ERR_UNSUPPORTED;

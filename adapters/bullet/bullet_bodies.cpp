@@ -99,8 +99,12 @@ const sb_method kBodyMethods[kBodyMethodCount] = {
     {"multibody",
      "btMultiBody (Featherstone, reduced coordinates: exact joints), symplectic Euler, exp-map base and ball "
      "rotations; gyroscopic term explicit; damping 0 (its default 0.04), coordinate-speed cap 100 lifted, no "
-     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded); no contacts (they need btMultiBodyLinkCollider)",
-     1, kBodyCaps},
+     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded); contacts: btMultiBodyLinkCollider shapes as "
+     "the btRigidBody methods', sqrt(mu), sqrt(e), restitution threshold 0 (0.2 m/s), two friction rows on "
+     "btPlaneSpace1's fixed tangents (Bullet's one leaves the other free) scaled into mu j_n together (implicit "
+     "cone friction, Bullet's), every overlap by Baumgarte erp2 0.2 (no split impulse), warm starting 0.85, "
+     "plane contacts multipoint; a tree's bodies do not collide with each other",
+     1, kBodyCaps | kContactCaps},
 };
 
 #undef SB_BULLET_JOINTS
@@ -183,7 +187,7 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
         const sb_option &o = options[i];
         double value = 0;
         if (multibody) {
-            std::snprintf(err, err_size, "method multibody has no option \"%s\" (it takes none: its joints are exact)",
+            std::snprintf(err, err_size, "method multibody has no option \"%s\" (it takes none: its joints are exact, its contact settings fixed)",
                           o.name);
             return SB_ERR_INVALID;
         }
@@ -274,9 +278,41 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
 // step tests the support vertex and three perturbed ones (Bullet's default
 // is one, so a resting box's face would be found one corner a step), CCD off.
 
-constexpr int kGroupBody = 1, kGroupStatic = 2;
-
 bool identity_frame(const double f[4]) { return f[0] == 1.0 && f[1] == 0.0 && f[2] == 0.0 && f[3] == 0.0; }
+
+}  // namespace
+
+btCollisionShape *collision_shape(const sb_body &b, std::vector<std::unique_ptr<btCollisionShape>> *owned)
+{
+    const sb_shape &s = b.shape;
+    switch (s.type) {
+    case SB_SHAPE_SPHERE: owned->push_back(std::make_unique<btSphereShape>(s.radius)); break;
+    case SB_SHAPE_BOX: owned->push_back(std::make_unique<btBoxShape>(to_bt3(s.half_extents))); break;
+    case SB_SHAPE_CAPSULE: owned->push_back(std::make_unique<btCapsuleShape>(s.radius, 2 * s.half_length)); break;
+    default: return nullptr;
+    }
+    if (identity_frame(b.inertia_frame))
+        return owned->back().get();
+    // x_world = q_body p_body = (q_body f) f^-1 p_body: the child turned by f^-1
+    auto compound = std::make_unique<btCompoundShape>(false, 1);
+    compound->addChildShape(btTransform(to_bt(b.inertia_frame).inverse()), owned->back().get());
+    owned->push_back(std::move(compound));
+    return owned->back().get();
+}
+
+void set_contact_solver(btContactSolverInfo &info, int friction_directions, btScalar split_threshold)
+{
+    info.m_restitutionVelocityThreshold = 0.0;                 // Bullet's 0.2 m/s
+    info.m_splitImpulse = 1;                                   // Bullet's default
+    info.m_splitImpulsePenetrationThreshold = split_threshold; // Bullet's -0.04 m
+    info.m_erp2 = 0.2;                                         // Bullet's default
+    info.m_splitImpulseTurnErp = 0.1;                          // Bullet's default
+    info.m_linearSlop = 0.0;                                   // Bullet's default
+    info.m_warmstartingFactor = 0.85;                          // Bullet's default
+    info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | (friction_directions == 2 ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+}
+
+namespace {
 
 class RigidWorld final : public BodyWorld {
 public:
@@ -312,22 +348,13 @@ public:
         info.m_globalCfm = o.cfm;
         info.m_numIterations = o.iterations;
         info.m_maxGyroscopicForce = o.max_gyroscopic_force;
-        if (contacts) {
-            info.m_restitutionVelocityThreshold = 0.0;     // Bullet's 0.2 m/s
-            info.m_splitImpulse = 1;                       // Bullet's default
-            info.m_splitImpulsePenetrationThreshold = o.split_threshold;  // Bullet's -0.04 m
-            info.m_erp2 = 0.2;                             // Bullet's default
-            info.m_splitImpulseTurnErp = 0.1;              // Bullet's default
-            info.m_linearSlop = 0.0;                       // Bullet's default
-            info.m_warmstartingFactor = 0.85;              // Bullet's default
-            info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD |
-                                (o.friction_directions == 2 ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
-        }
+        if (contacts)
+            set_contact_solver(info, o.friction_directions, o.split_threshold);
         const btScalar friction = std::sqrt(scene_->contact.friction),
                        restitution = std::sqrt(scene_->contact.restitution);
         for (size_t i = 0; i < scene_->body_count; ++i) {
             const sb_body &b = scene_->bodies[i];
-            btCollisionShape *shape = contacts ? body_shape(b) : nullptr;
+            btCollisionShape *shape = contacts ? collision_shape(b, &shapes_) : nullptr;
             btRigidBody::btRigidBodyConstructionInfo ci(b.mass, nullptr, shape ? shape : &empty_, to_bt3(b.inertia));
             ci.m_startWorldTransform = btTransform(principal_rotation(b), to_bt3(b.x));
             ci.m_linearDamping = 0.0;
@@ -378,26 +405,6 @@ public:
     }
 
 private:
-    // Body b's collision shape in Bullet's (principal) frame, or nullptr
-    // when it has none.
-    btCollisionShape *body_shape(const sb_body &b)
-    {
-        const sb_shape &s = b.shape;
-        switch (s.type) {
-        case SB_SHAPE_SPHERE: shapes_.push_back(std::make_unique<btSphereShape>(s.radius)); break;
-        case SB_SHAPE_BOX: shapes_.push_back(std::make_unique<btBoxShape>(to_bt3(s.half_extents))); break;
-        case SB_SHAPE_CAPSULE: shapes_.push_back(std::make_unique<btCapsuleShape>(s.radius, 2 * s.half_length)); break;
-        default: return nullptr;
-        }
-        if (identity_frame(b.inertia_frame))
-            return shapes_.back().get();
-        // x_world = q_body p_body = (q_body f) f^-1 p_body: the child turned by f^-1
-        auto compound = std::make_unique<btCompoundShape>(false, 1);
-        compound->addChildShape(btTransform(to_bt(b.inertia_frame).inverse()), shapes_.back().get());
-        shapes_.push_back(std::move(compound));
-        return shapes_.back().get();
-    }
-
     // A world point and direction in body i's (principal) frame at t = 0.
     btVector3 local_point(size_t i, const btVector3 &p) const
     {
@@ -465,19 +472,19 @@ sb_status create_body_world(const sb_scene *scene, const char *method, const sb_
     const sb_status st = parse_options(method, options, option_count, &o, err, err_size);
     if (st != SB_OK)
         return st;
-    if (std::strcmp(method, "multibody") == 0)
-        return create_multibody_world(scene, out, err, err_size);
-    const GyroMethod *g = find_gyro(method);
-    if (!g) {
-        std::snprintf(err, err_size, "engine bullet has no body method \"%s\"", method);
-        return SB_ERR_INVALID;
-    }
     const bool contacts = scene->collider_count > 0 || scene->contact.pairs;
     if (contacts && scene->contact.friction > 10.0) {
         std::snprintf(err, err_size,
                       "method %s cannot express friction %g: Bullet caps the combined friction at 10", method,
                       scene->contact.friction);
         return SB_ERR_UNSUPPORTED;
+    }
+    if (std::strcmp(method, "multibody") == 0)
+        return create_multibody_world(scene, out, err, err_size);
+    const GyroMethod *g = find_gyro(method);
+    if (!g) {
+        std::snprintf(err, err_size, "engine bullet has no body method \"%s\"", method);
+        return SB_ERR_INVALID;
     }
     auto w = std::make_unique<RigidWorld>(scene);
     w->build(g->flags, o);

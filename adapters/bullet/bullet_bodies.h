@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 extern "C" {
 #include "stepbench/plugin.h"
@@ -27,10 +28,10 @@ namespace sb_bullet {
 /// ball joints (the 2-D scenes are skipped by these caps).
 constexpr uint64_t kBodyCaps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
 
-/// What the btRigidBody methods add (issue 24): the bodies' shapes collide
-/// with the scene's planes and, when the scene asks, with each other, with
-/// Coulomb friction and restitution. btMultiBody (`multibody`) does not:
-/// its links would need btMultiBodyLinkCollider and its own contact rows.
+/// What every body method adds (issue 24): the bodies' shapes collide with
+/// the scene's planes and, when the scene asks, with each other, with
+/// Coulomb friction and restitution (btMultiBody through
+/// btMultiBodyLinkCollider and its own contact rows).
 constexpr uint64_t kContactCaps = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
 
 /// The body methods, in descriptor order (appended after the particle methods).
@@ -91,6 +92,18 @@ btQuaternion principal_rotation(const sb_body &body);
 /// plugin.h's state of `body` from its principal frame's pose and world velocities.
 sb_body_state to_body_state(const sb_body &body, const btVector3 &x, const btQuaternion &q_principal,
                             const btVector3 &v, const btVector3 &omega);
+
+/// Contact scenes: the collision groups of bodies and of the static planes.
+constexpr int kGroupBody = 1, kGroupStatic = 2;
+
+/// Body b's collision shape in Bullet's (principal) frame, owned by
+/// `owned`, or nullptr when it has none (bullet_bodies.cpp has the mapping).
+btCollisionShape *collision_shape(const sb_body &b, std::vector<std::unique_ptr<btCollisionShape>> *owned);
+
+/// The contact settings both worlds share (bullet_bodies.cpp): restitution
+/// threshold 0, split impulse below `split_threshold` (m, <= 0), Bullet's
+/// erp2, turn erp, slop and warm starting, 1 or 2 friction directions.
+void set_contact_solver(btContactSolverInfo &info, int friction_directions, btScalar split_threshold);
 
 /// The reduced-coordinate world (bullet_multibody.cpp); options were checked.
 sb_status create_multibody_world(const sb_scene *scene, std::unique_ptr<BodyWorld> *out, char *err,

@@ -35,12 +35,33 @@
 // Traps: finalizeMultiDof() before setBaseOmega / setJointVel (it sizes the
 // velocity buffer: segfault otherwise); setWorldToBaseRot takes the world-
 // to-base rotation, the inverse of the base's orientation.
+//
+// Contacts (issue 24), only in a scene with colliders or body pairs: each
+// body's shape (collision_shape, bullet_bodies.cpp) on a
+// btMultiBodyLinkCollider (the base's link -1), the planes static
+// btRigidBody, sqrt(mu) and sqrt(e) on every surface, the solver settings
+// of the btRigidBody methods (set_contact_solver) with these differences,
+// read in btMultiBodyConstraintSolver (3.24) and measured (tests):
+//   - friction rows along btPlaneSpace1(n)'s two FIXED tangents, never the
+//     slip (the velocity-aligned code is commented out there): with
+//     Bullet's one direction the other tangent has no friction at all (the
+//     turned held box slid 20 m in 10 s, the ten-box stack fell), so the
+//     method sets SOLVER_USE_2_FRICTION_DIRECTIONS; the pair is then
+//     rescaled into mu j_n together (Bullet's implicit cone friction,
+//     SOLVER_DISABLE_IMPLICIT_CONE_FRICTION unset), not clamped row by row
+//     (which, set, gave the pyramid: 1.33 m/s^2 on the turned slope, its
+//     path 0.195 rad off the fall line);
+//   - no split impulse: every overlap is pushed out by Baumgarte (erp2 0.2)
+//     in the velocity rows;
+//   - one tree's bodies never collide with each other (self collision off).
 #include "bullet_bodies.h"
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <vector>
@@ -74,6 +95,10 @@ public:
     {
         if (!world_)
             return;
+        for (auto &c : colliders_)
+            world_->removeCollisionObject(c.get());
+        for (auto &b : statics_)
+            world_->removeRigidBody(b.get());
         for (Tree &t : trees_)
             if (t.mb)
                 world_->removeMultiBody(t.mb.get());
@@ -149,10 +174,31 @@ public:
 
     void build()
     {
-        world_ = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher_, &broadphase_, &solver_, &configuration_);
+        contacts_ = scene_->collider_count > 0 || scene_->contact.pairs;
+        if (contacts_) {
+            configuration_.setPlaneConvexMultipointIterations(3, 3);  // as bullet_bodies.cpp's
+            broadphase_ = std::make_unique<btDbvtBroadphase>();
+        } else {
+            broadphase_ = std::make_unique<btSimpleBroadphase>();
+        }
+        world_ = std::make_unique<btMultiBodyDynamicsWorld>(&dispatcher_, broadphase_.get(), &solver_, &configuration_);
         world_->setGravity(to_bt3(scene_->gravity));
+        friction_ = std::sqrt(scene_->contact.friction);
+        restitution_ = std::sqrt(scene_->contact.restitution);
+        if (contacts_)
+            set_contact_solver(world_->getSolverInfo(), 2, -0.04);
         for (Tree &t : trees_)
             build_tree(t);
+        for (size_t c = 0; c < scene_->collider_count; ++c) {
+            const sb_collider &col = scene_->colliders[c];  // planes only: the caps refuse the others
+            shapes_.push_back(std::make_unique<btStaticPlaneShape>(to_bt3(col.normal), col.offset));
+            btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shapes_.back().get());
+            ci.m_friction = friction_;
+            ci.m_restitution = restitution_;
+            auto plane = std::make_unique<btRigidBody>(ci);
+            world_->addRigidBody(plane.get(), kGroupStatic, kGroupBody);
+            statics_.push_back(std::move(plane));
+        }
     }
 
     sb_status step(double h, char *err, size_t err_size) override { return step_once(*world_, h, err, err_size); }
@@ -258,14 +304,45 @@ private:
             }
         }
         world_->addMultiBody(t.mb.get(), 0, 0);
+        if (!contacts_)
+            return;
+        // each body's shape on a btMultiBodyLinkCollider (link -1: the base);
+        // one tree's links never collide with each other (self collision off)
+        if (!fixed)
+            mb.setBaseCollider(add_collider(mb, -1, t.base_body));
+        for (size_t k = 0; k < t.link_body.size(); ++k)
+            mb.getLink((int)k).m_collider = add_collider(mb, (int)k, t.link_body[k]);
+    }
+
+    btMultiBodyLinkCollider *add_collider(btMultiBody &mb, int link, int body)
+    {
+        const sb_body &b = scene_->bodies[body];
+        btCollisionShape *shape = collision_shape(b, &shapes_);
+        if (!shape)
+            return nullptr;  // no shape: collides with nothing
+        auto c = std::make_unique<btMultiBodyLinkCollider>(&mb, link);
+        c->setCollisionShape(shape);
+        c->setWorldTransform(btTransform(rotation_of(body), position_of(body)));
+        c->setFriction(friction_);
+        c->setRestitution(restitution_);
+        c->setRollingFriction(0.0);
+        c->setSpinningFriction(0.0);
+        world_->addCollisionObject(c.get(), kGroupBody, kGroupStatic | (scene_->contact.pairs ? kGroupBody : 0));
+        colliders_.push_back(std::move(c));
+        return colliders_.back().get();
     }
 
     const sb_scene *scene_;
     btDefaultCollisionConfiguration configuration_;
     btCollisionDispatcher dispatcher_;
-    btSimpleBroadphase broadphase_;
+    std::unique_ptr<btBroadphaseInterface> broadphase_;
     btMultiBodyConstraintSolver solver_;
     std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+    bool contacts_ = false;
+    btScalar friction_ = 0, restitution_ = 0;  // each surface's: sqrt(mu), sqrt(e)
+    std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+    std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+    std::vector<std::unique_ptr<btRigidBody>> statics_;  // the planes
     std::vector<Tree> trees_;
     std::vector<Place> places_;  // where each scene body is
 };

@@ -79,13 +79,12 @@ TEST(RigidBullet, BodyMethodsClaimRigidBodiesAndJointsIn3DOnly)
     EXPECT_EQ(e.precision, SB_PRECISION_DOUBLE);  // bullet-float64: btScalar is double
     ASSERT_NE(e.read_bodies, nullptr);
     const uint64_t body = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
-    // issue 24: the btRigidBody methods collide with planes and each other;
-    // btMultiBody does not (no btMultiBodyLinkCollider): its caps refuse contact scenes
+    // issue 24: every body method collides with planes and each other
     const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
     for (const char *name : kBodyMethods) {
         const sb_method *m = find_method(name);
         ASSERT_NE(m, nullptr) << name;
-        EXPECT_EQ(m->capabilities, body | (is(name, "multibody") ? 0 : contacts)) << name;  // no 2-D: the planar scenes are skipped by the caps
+        EXPECT_EQ(m->capabilities, body | contacts) << name;  // no 2-D: the planar scenes are skipped by the caps
         EXPECT_EQ(m->order, 1) << name;            // symplectic Euler
         EXPECT_EQ(std::string(m->description).find('\n'), std::string::npos) << name;
     }
@@ -792,10 +791,12 @@ TEST(RigidBulletContacts, ShapesSitOnThePlaneAsTheSceneHasThem)
       "contact": {"restitution": 0, "friction": 0.5}})");
     for (const sbtest::Parsed *p : {&box, &capsule}) {
         ASSERT_EQ(p->error, "");
-        auto r = contact::run(p->s, "bullet", "gyro_implicit_body", 1e-3);
-        ASSERT_EQ(r->r.status, SB_RUN_OK) << p->s.name << ": " << r->r.detail;
-        const sb_stand_judgement j = contact::stand(*r, p->s);
-        EXPECT_LT(j.drift, 1e-4) << p->s.name;  // 5 % of a box's 0.05 m half side
+        for (const char *method : {"gyro_implicit_body", "multibody"}) {  // btMultiBody's base: the same shapes
+            auto r = contact::run(p->s, "bullet", method, 1e-3);
+            ASSERT_EQ(r->r.status, SB_RUN_OK) << p->s.name << " " << method << ": " << r->r.detail;
+            const sb_stand_judgement j = contact::stand(*r, p->s);
+            EXPECT_LT(j.drift, 1e-4) << p->s.name << " " << method << " " << j.drift;  // 5 % of a box's 0.05 m half side
+        }
     }
 }
 
@@ -808,29 +809,139 @@ TEST(RigidBulletContacts, WhatBulletCannotExpressIsRefusedWithItsReason)
       "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
       "contact": {"restitution": 0, "friction": 12}})");
     ASSERT_EQ(grippy.error, "");
-    for (const char *method : kContactMethods) {
+    for (const char *method : kBodyMethods) {
         EXPECT_EQ(create_status(grippy.s, method, {}, &err), SB_ERR_UNSUPPORTED) << method;
         EXPECT_EQ(err, std::string("method ") + method +
                            " cannot express friction 12: Bullet caps the combined friction at 10");
     }
-    // btMultiBody does not collide: its caps refuse every contact scene, the
-    // host skips it with the capabilities' names
-    sbtest::Scene rolling("rolling_sphere"), cradle("newtons_cradle");
-    EXPECT_EQ(create_status(rolling.s, "multibody", {}, &err), SB_ERR_UNSUPPORTED);
-    EXPECT_EQ(err, "engine bullet, method multibody cannot express: plane_collider, friction");
-    sbtest::Run skipped(cradle.s, "multibody", 1e-3, 0, -1, "bullet");
-    EXPECT_EQ(skipped.r.status, SB_RUN_SKIPPED);
-    EXPECT_NE(std::string(skipped.r.detail).find("sphere_contacts"), std::string::npos) << skipped.r.detail;
-    // sphere and box colliders are not in the btRigidBody methods' caps
+    sbtest::Scene rolling("rolling_sphere");
+    // sphere and box colliders are not in the body methods' caps
     sbtest::Parsed bowl(R"({"name": "ball_on_ball", "duration": 1, "samples": 0,
       "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 1.1, 0]}],
       "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})");
     ASSERT_EQ(bowl.error, "");
-    EXPECT_EQ(create_status(bowl.s, "gyro_off", {}, &err), SB_ERR_UNSUPPORTED);
-    EXPECT_EQ(err, "engine bullet, method gyro_off cannot express: sphere_collider");
+    for (const char *method : kBodyMethods) {
+        EXPECT_EQ(create_status(bowl.s, method, {}, &err), SB_ERR_UNSUPPORTED) << method;
+        EXPECT_EQ(err, std::string("engine bullet, method ") + method + " cannot express: sphere_collider");
+    }
     // the contact options' values
     EXPECT_EQ(create_status(rolling.s, "gyro_off", {{"friction_directions", "3"}}, &err), SB_ERR_INVALID);
     EXPECT_EQ(err, "option friction_directions: expected 1 or 2, got \"3\"");
     EXPECT_EQ(create_status(rolling.s, "gyro_off", {{"split_threshold", "0.01"}}, &err), SB_ERR_INVALID);
     EXPECT_EQ(err, "option split_threshold: expected a number in [-1e3, 0], got \"0.01\"");
+    // btMultiBody's contact settings are fixed (bullet_multibody.cpp)
+    EXPECT_EQ(create_status(rolling.s, "multibody", {{"friction_directions", "1"}}, &err), SB_ERR_INVALID);
+    EXPECT_NE(err.find("method multibody has no option \"friction_directions\""), std::string::npos) << err;
+}
+
+// btMultiBody's contacts (bullet_multibody.cpp): friction rows on the
+// plane's two fixed btPlaneSpace1 tangents, scaled into mu j_n together,
+// Baumgarte for every overlap.
+
+TEST(RigidBulletContacts, MultibodyFrictionLiesOnThePlanesTangentsNotTheSlip)
+{
+    // The straight slope's first tangent, (-n_y, n_x, 0)/|.|, is its fall
+    // line: the slide is right, mean 2.355480 m/s^2 (-3.4e-4), on the fall
+    // line to 2.8e-5 rad, error 1.39e-3 m. Turned 45 deg, the tangents lie
+    // 41 and 49 deg off the slip and the two rows, each solved on its own
+    // and then scaled together into mu j_n, oppose it with less than mu N and
+    // push it sideways: measured 2.588337 m/s^2 (+9.8 %), the path 7.42e-3
+    // rad off the fall line, the box turning about n at 0.16 rad/s by 1 s.
+    // (Clamped row by row instead, SOLVER_DISABLE_IMPLICIT_CONE_FRICTION, it
+    // was the pyramid: 1.334 m/s^2, 0.195 rad.) The btRigidBody methods'
+    // slip-aligned row gives both slopes alike (tests above). Bounds:
+    // straight 1.5e-3 relative as theirs; turned the measured +-1 %.
+    const double a = slide_acceleration(0.3);
+    sbtest::Scene straight("incline_slide"), turned("incline_slide_turned");
+    auto r = contact::run(straight.s, "bullet", "multibody", 1e-3);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    EXPECT_NEAR(mean_slide_acceleration(*r), a, 1.5e-3 * a);
+    EXPECT_LT(contact::path_angle_from_fall_line(*r, straight.s, straight.s.colliders[0].normal, r->r.sample_count - 1), 2e-4);
+    EXPECT_LT(r->r.max_pos, 2.5e-3) << r->r.max_pos;
+    auto t = contact::run(turned.s, "bullet", "multibody", 1e-3);
+    ASSERT_EQ(t->r.status, SB_RUN_OK) << t->r.detail;
+    const double measured = mean_slide_acceleration(*t);
+    const double angle = contact::path_angle_from_fall_line(*t, turned.s, turned.s.colliders[0].normal, t->r.sample_count - 1);
+    EXPECT_NEAR(measured / a, 1.0985, 0.01) << measured;
+    EXPECT_NEAR(angle, 7.42e-3, 0.1 * 7.42e-3) << angle;
+    // held (mu 0.8), 10 s: the two rows hold it, but it creeps more than
+    // the btRigidBody methods' box (6.5e-11 m): measured 1.57e-5 m at
+    // 1.57e-6 m/s straight, 2.08e-6 m at 2.09e-7 m/s turned (the cause not
+    // isolated: the rows' scaling into mu j_n and Baumgarte for every
+    // overlap both differ). Bounds three times the measured.
+    for (const char *name : {"incline_stick", "incline_stick_turned"}) {
+        sbtest::Scene s(name);
+        auto h = contact::run(s.s, "bullet", "multibody", 1e-3);
+        ASSERT_EQ(h->r.status, SB_RUN_OK) << h->r.detail;
+        const sb_creep c = contact::creep(*h, s.s.colliders[0].normal);
+        EXPECT_LT(c.distance, 5e-5) << name << " " << c.distance;
+        EXPECT_LT(c.speed, 5e-6) << name << " " << c.speed;
+    }
+}
+
+TEST(RigidBulletContacts, MultibodyRollsAndStopsSlippingAsTheRigidBodiesDo)
+{
+    // A ball on flat ground or down the straight slope slips along a tangent
+    // of btPlaneSpace1 (x, or the fall line), so one row takes it whole:
+    // rolling 3.503571429 m/s^2 (-1.4e-14), slip stops at 0.292 s (t* =
+    // 0.29125 s) rolling at 1.428571429 m/s, error 3.825e-2 and 7.42e-3 m:
+    // the btRigidBody methods' figures.
+    sbtest::Scene rolling("rolling_sphere"), sliding("sliding_to_rolling");
+    const double a = 5.0 / 7.0 * kG * std::sin(M_PI / 6), tstar = 2 * 2.0 / (7 * 0.2 * kG);
+    auto r = contact::run(rolling.s, "bullet", "multibody", 1e-3);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    EXPECT_NEAR(contact::acceleration(*r, 1.0, 2.0), a, 1e-12 * a);
+    EXPECT_NEAR(r->r.max_pos, a * 1e-3 * 2.0 / 2 * (1 + 1 / 0.1), 0.02 * 3.854e-2);
+    auto s = contact::run(sliding.s, "bullet", "multibody", 1e-3, 1001);
+    ASSERT_EQ(s->r.status, SB_RUN_OK) << s->r.detail;
+    const double stop = contact::slip_stop_time(*s, sliding.s.colliders[0].normal, 0.1, 1e-9);
+    EXPECT_GE(stop, tstar);
+    EXPECT_LT(stop - tstar, 1e-3) << stop;
+    EXPECT_NEAR(contact::length(contact::body(*s, 1000).v), 5.0 / 7.0 * 2.0, 1e-9);
+    // the cradle: the btRigidBody methods' default row exactly (blocks, and
+    // the 0.5 mm overlap pushed by Baumgarte), measured
+    // (-0.499023, 0.223829, 0.225635, 0.225635, 0.823925)
+    sbtest::Scene cradle("newtons_cradle");
+    auto c = contact::run(cradle.s, "bullet", "multibody", 1e-3);
+    ASSERT_EQ(c->r.status, SB_RUN_OK) << c->r.detail;
+    const std::vector<double> v = contact::outgoing_velocities(*c);
+    const double pushed[5] = {-0.499023, 0.223829, 0.225635, 0.225635, 0.823925};
+    ASSERT_EQ(v.size(), 5u);
+    for (size_t i = 0; i < 5; ++i)
+        EXPECT_NEAR(v[i], pushed[i], 2e-6) << i;
+}
+
+TEST(RigidBulletContacts, MultibodyTenBoxesStand)
+{
+    // box_stack, 10 s at 1e-3: stands, the largest drift measured 7.22e-4 m
+    // (box 0). Bound 1e-3, the btRigidBody methods'.
+    sbtest::Scene s("box_stack");
+    auto r = contact::run(s.s, "bullet", "multibody", 1e-3);
+    ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
+    const sb_stand_judgement j = contact::stand(*r, s.s);
+    EXPECT_EQ(j.stands, 1);
+    EXPECT_LT(j.drift, 1e-3) << j.drift;
+}
+
+TEST(RigidBulletContacts, MultibodyHarmonicStacksFallAndStandAsTheyShould)
+{
+    // measured drifts: falls_20 0.268 m, stands_20 1.53e-3 m, falls_5 0.274
+    // m, stands_5 1.59e-3 m: all four judged right. Bounds: 2e-3 m (stands,
+    // 1.3 x the measured) and 0.2 m (falls).
+    struct Case {
+        const char *scene;
+        int stands;
+    };
+    for (const Case c : {Case{"harmonic_stack_falls_20", 0}, Case{"harmonic_stack_stands_20", 1},
+                         Case{"harmonic_stack_falls_5", 0}, Case{"harmonic_stack_stands_5", 1}}) {
+        sbtest::Scene s(c.scene);
+        auto r = contact::run(s.s, "bullet", "multibody", 1e-3);
+        ASSERT_EQ(r->r.status, SB_RUN_OK) << c.scene << ": " << r->r.detail;
+        const sb_stand_judgement j = contact::stand(*r, s.s);
+        EXPECT_EQ(j.stands, c.stands) << c.scene << " drift " << j.drift;
+        if (c.stands)
+            EXPECT_LT(j.drift, 2e-3) << c.scene;
+        else
+            EXPECT_GT(j.drift, 0.2) << c.scene;
+    }
 }
