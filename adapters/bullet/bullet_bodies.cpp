@@ -1,6 +1,7 @@
 // Bullet's rigid bodies in maximal coordinates: btDiscreteDynamicsWorld
 // with one btRigidBody per scene body, joints btHingeConstraint and
-// btPoint2PointConstraint solved by btSequentialImpulseConstraintSolver.
+// btPoint2PointConstraint solved by btSequentialImpulseConstraintSolver,
+// and contacts (issue 24; the mapping above RigidWorld below).
 //
 // The step (btDiscreteDynamicsWorld::internalSingleStepSimulation, Bullet
 // 3.24): the solver integrates the velocities,
@@ -187,7 +188,9 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
         const sb_option &o = options[i];
         double value = 0;
         if (multibody) {
-            std::snprintf(err, err_size, "method multibody has no option \"%s\" (it takes none: its joints are exact, its contact settings fixed)",
+            std::snprintf(err, err_size,
+                          "method multibody has no option \"%s\" (it takes none: its joints are exact, its "
+                          "contact settings fixed)",
                           o.name);
             return SB_ERR_INVALID;
         }
@@ -217,8 +220,10 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
                 return SB_ERR_INVALID;
             out->max_gyroscopic_force = value;
         } else {
-            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: erp, cfm, iterations, friction_directions, split_threshold%s)", method,
-                          o.name, explicit_gyro ? ", max_gyroscopic_force" : "");
+            std::snprintf(err, err_size,
+                          "method %s has no option \"%s\" (options: erp, cfm, iterations, friction_directions, "
+                          "split_threshold%s)",
+                          method, o.name, explicit_gyro ? ", max_gyroscopic_force" : "");
             return SB_ERR_INVALID;
         }
     }
@@ -253,7 +258,7 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
 //
 // The solver (btSequentialImpulseConstraintSolver, 3.24): each contact point
 // is a non-negative normal row, its target normal velocity
-//   u_n' = e max(-u_n, 0) - (d / h if d > 0: a speculative contact closes its gap d exactly),
+//   u_n' = e max(-u_n, 0) - (d / h when d > 0: a speculative contact closes its gap d exactly)
 // (restitution from the velocity before the step's gravity; no velocity
 // threshold here, Bullet's m_restitutionVelocityThreshold is 0.2 m/s), and
 // ONE friction row per point along the slip u_t/|u_t| of the point's
@@ -273,10 +278,13 @@ sb_status parse_options(const char *method, const sb_option *options, size_t opt
 // lets a held box creep 1e-7 m (6e-11 m by default): measured, tests.
 // Warm starting on (0.85 of last step's impulse, Bullet's default),
 // `iterations` sweeps (10), no slop, contact processing threshold
-// unlimited (every manifold point within Bullet's breaking threshold
-// 0.02 x the shape's size is solved), box/capsule-on-plane multipoint: each
-// step tests the support vertex and three perturbed ones (Bullet's default
-// is one, so a resting box's face would be found one corner a step), CCD off.
+// unlimited (every manifold point is solved: the manifold keeps points
+// within Bullet's breaking threshold, 0.02 x the shape's angular motion
+// disc), CCD off. A box on a plane is multipoint: each step tests its
+// support vertex and three perturbed ones (Bullet's default tests one, so
+// a resting face is found a corner a step and the box rocks: the slide
+// came out 3.9 % slow, measured with split_threshold=0); spheres and
+// capsules are not polyhedral and keep the one point.
 
 bool identity_frame(const double f[4]) { return f[0] == 1.0 && f[1] == 0.0 && f[2] == 0.0 && f[3] == 0.0; }
 
@@ -309,7 +317,8 @@ void set_contact_solver(btContactSolverInfo &info, int friction_directions, btSc
     info.m_splitImpulseTurnErp = 0.1;                          // Bullet's default
     info.m_linearSlop = 0.0;                                   // Bullet's default
     info.m_warmstartingFactor = 0.85;                          // Bullet's default
-    info.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_SIMD | (friction_directions == 2 ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
+    info.m_solverMode =
+        SOLVER_USE_WARMSTARTING | SOLVER_SIMD | (friction_directions == 2 ? SOLVER_USE_2_FRICTION_DIRECTIONS : 0);
 }
 
 namespace {
@@ -355,7 +364,8 @@ public:
         for (size_t i = 0; i < scene_->body_count; ++i) {
             const sb_body &b = scene_->bodies[i];
             btCollisionShape *shape = contacts ? collision_shape(b, &shapes_) : nullptr;
-            btRigidBody::btRigidBodyConstructionInfo ci(b.mass, nullptr, shape ? shape : &empty_, to_bt3(b.inertia));
+            btRigidBody::btRigidBodyConstructionInfo ci(b.mass, nullptr, shape ? shape : &empty_,
+                                                        to_bt3(b.inertia));
             ci.m_startWorldTransform = btTransform(principal_rotation(b), to_bt3(b.x));
             ci.m_linearDamping = 0.0;
             ci.m_angularDamping = 0.0;
@@ -373,7 +383,8 @@ public:
             body->setCcdMotionThreshold(0.0);  // CCD off (Bullet's default)
             // Without a shape (or without contacts): group and mask 0, so the broad phase never pairs it.
             if (shape)
-                world_->addRigidBody(body.get(), kGroupBody, kGroupStatic | (scene_->contact.pairs ? kGroupBody : 0));
+                world_->addRigidBody(body.get(), kGroupBody,
+                                     kGroupStatic | (scene_->contact.pairs ? kGroupBody : 0));
             else
                 world_->addRigidBody(body.get(), 0, 0);
             bodies_.push_back(std::move(body));

@@ -63,7 +63,8 @@ sb_status check_body_options(const char *method, const sb_option *options, size_
 /// Builds the world of body method `method` for a scene that has bodies
 /// and, beside them, nothing but planes and contact parameters (the caller
 /// checked the capabilities and the mix); what a scene's shapes or
-/// parameters ask beyond Bullet is refused here (SB_ERR_UNSUPPORTED). SB_OK and *out, or a status and a one-line message.
+/// parameters ask beyond Bullet is refused here (SB_ERR_UNSUPPORTED).
+/// SB_OK and *out, or a status and a one-line message.
 sb_status create_body_world(const sb_scene *scene, const char *method, const sb_option *options,
                             size_t option_count, std::unique_ptr<BodyWorld> *out, char *err, size_t err_size);
 

@@ -795,7 +795,8 @@ TEST(RigidBulletContacts, ShapesSitOnThePlaneAsTheSceneHasThem)
             auto r = contact::run(p->s, "bullet", method, 1e-3);
             ASSERT_EQ(r->r.status, SB_RUN_OK) << p->s.name << " " << method << ": " << r->r.detail;
             const sb_stand_judgement j = contact::stand(*r, p->s);
-            EXPECT_LT(j.drift, 1e-4) << p->s.name << " " << method << " " << j.drift;  // 5 % of a box's 0.05 m half side
+            // 5 % of a box's 0.05 m half side
+            EXPECT_LT(j.drift, 1e-4) << p->s.name << " " << method << " " << j.drift;
         }
     }
 }
@@ -856,12 +857,13 @@ TEST(RigidBulletContacts, MultibodyFrictionLiesOnThePlanesTangentsNotTheSlip)
     auto r = contact::run(straight.s, "bullet", "multibody", 1e-3);
     ASSERT_EQ(r->r.status, SB_RUN_OK) << r->r.detail;
     EXPECT_NEAR(mean_slide_acceleration(*r), a, 1.5e-3 * a);
-    EXPECT_LT(contact::path_angle_from_fall_line(*r, straight.s, straight.s.colliders[0].normal, r->r.sample_count - 1), 2e-4);
+    const double *ns = straight.s.colliders[0].normal, *nt = turned.s.colliders[0].normal;
+    EXPECT_LT(contact::path_angle_from_fall_line(*r, straight.s, ns, r->r.sample_count - 1), 2e-4);
     EXPECT_LT(r->r.max_pos, 2.5e-3) << r->r.max_pos;
     auto t = contact::run(turned.s, "bullet", "multibody", 1e-3);
     ASSERT_EQ(t->r.status, SB_RUN_OK) << t->r.detail;
     const double measured = mean_slide_acceleration(*t);
-    const double angle = contact::path_angle_from_fall_line(*t, turned.s, turned.s.colliders[0].normal, t->r.sample_count - 1);
+    const double angle = contact::path_angle_from_fall_line(*t, turned.s, nt, t->r.sample_count - 1);
     EXPECT_NEAR(measured / a, 1.0985, 0.01) << measured;
     EXPECT_NEAR(angle, 7.42e-3, 0.1 * 7.42e-3) << angle;
     // held (mu 0.8), 10 s: the two rows hold it, but it creeps more than
