@@ -4,9 +4,12 @@
 // read-back's frames, the large pendulum against its closed form, the
 // hinge chain's joint drift and energy, the heavy top, fast_spin's caps
 // (lifted, hard-coded, and the explicit term's own limit), and the refusals
-// with their reasons. Every figure quoted was measured on this machine
-// (Bullet 3.24, bullet-float64, g++ -O2).
+// with their reasons; and contacts (issue 24): the slopes, the rolling and
+// sliding balls, the cradle and the stacks against their closed forms and
+// judgements, for btRigidBody and btMultiBody. Every figure quoted was
+// measured on this machine (Bullet 3.24, bullet-float64, g++ -O2).
 #include "rigid_checks.h"
+#include "contact_checks.h"
 
 #include <string>
 
@@ -516,18 +519,15 @@ TEST(RigidBullet, ParticleScenesOnABodyMethodRunAsForces)
 }
 
 // ---- contacts (issue 24) ------------------------------------------------------
-// The btRigidBody methods collide (bullet_bodies.cpp has the mapping);
-// every figure below was measured at dt 1e-3 s, the rigid tests' step.
-
-#include "contact_checks.h"
+// Every body method collides (bullet_bodies.cpp and bullet_multibody.cpp
+// have the mappings); every figure below was measured at dt 1e-3 s, the
+// rigid tests' step.
 
 namespace {
 
 namespace contact = sbtest::contact;
 
 constexpr double kG = 9.81;
-
-}  // namespace
 
 // The slide's closed form a = g (sin 30 - mu cos 30) (contact_reference.c).
 double slide_acceleration(double mu) { return kG * (std::sin(M_PI / 6) - mu * std::cos(M_PI / 6)); }
@@ -539,13 +539,16 @@ double mean_slide_acceleration(const sbtest::Run &run) { return contact::acceler
 
 const char *const kContactMethods[] = {"gyro_implicit_body", "gyro_implicit_world", "gyro_explicit", "gyro_off"};
 
+}  // namespace
+
 TEST(RigidBulletContacts, ABoxSlidesDownThirtyDegreesAtTheCoulombAcceleration)
 {
     // incline_slide (mu 0.3): a = 2.3563 m/s^2; measured 2.355028 (-5.5e-4
     // relative) for gyro_implicit_body. The friction row's clamp mu j_n is
-    // exact per point; what is off is the rocking: the four points'
-    // normal impulses (and a Baumgarte push of the shallow overlap, below
-    // 4 cm) share the load unevenly from step to step. Bound 1.5e-3, about
+    // exact per point; the error comes with the box's rocking (|w| up to
+    // 5e-2 rad/s about axes in the slope): its four points' normal impulses
+    // (and the Baumgarte push of an overlap below 4 cm) share the load
+    // unevenly from step to step. Bound 1.5e-3, about
     // three times the measured, the same for every gyroscopic setting
     // (they differ only by the small w x I w of the rocking).
     sbtest::Scene s("incline_slide");
@@ -666,6 +669,8 @@ TEST(RigidBulletContacts, ASlidingBallStopsSlippingAtTStarAndRollsAtFiveSevenths
     EXPECT_LT(r->r.max_pos, 8e-3) << r->r.max_pos;  // measured 7.42e-3 m, as the core's 7.4e-3
 }
 
+namespace {
+
 // Each ball's outgoing velocity and the kinetic energy after.
 struct Cradle {
     std::vector<double> v;
@@ -684,6 +689,8 @@ Cradle cradle(const std::vector<sb_option> &options)
         c.energy += 0.5 * v * v;
     return c;
 }
+
+}  // namespace
 
 TEST(RigidBulletContacts, NewtonsCradleMovesBlocksOfBallsNotOneBall)
 {
