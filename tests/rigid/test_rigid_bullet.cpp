@@ -543,7 +543,7 @@ const char *const kContactMethods[] = {"gyro_implicit_body", "gyro_implicit_worl
 
 TEST(RigidBulletContacts, ABoxSlidesDownThirtyDegreesAtTheCoulombAcceleration)
 {
-    // incline_slide (mu 0.3): a = 2.3563 m/s^2; measured 2.355028 (-5.5e-4
+    // incline_slide (mu 0.3): a = 2.3563 m/s^2; measured 2.355028 (-5.3e-4
     // relative) for gyro_implicit_body. The friction row's clamp mu j_n is
     // exact per point; the error comes with the box's rocking (|w| up to
     // 5e-2 rad/s about axes in the slope): its four points' normal impulses
@@ -575,7 +575,7 @@ TEST(RigidBulletContacts, TheTurnedSlopeSlidesStraightDownTheFallLine)
     // line (measured 7.43e-5 rad off it after 1 s). A pyramid on the plane's
     // axes, 45 deg off the slip here, would clamp both components at mu N:
     // friction sqrt(2) mu N, a = g (sin 30 - sqrt(2) 0.3 cos 30) = 1.31 m/s^2.
-    // Measured mean 2.345763 m/s^2 (-4.5e-3 relative; straight -5.5e-4): the
+    // Measured mean 2.345763 m/s^2 (-4.5e-3 relative; straight -5.3e-4): the
     // box rocks more on this slope (|w| up to 5e-2 rad/s), because its
     // contact points come from perturbations about btPlaneSpace1(n)'s
     // tangents, which sit differently on the box when the slope turns: the
