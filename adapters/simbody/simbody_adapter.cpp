@@ -25,9 +25,17 @@
 //   - rigid bodies and joints (simbody_bodies.cpp): a tree of Free (Planar
 //     in 2-D), Pin and Ball mobilizers on Ground, under UniformGravity; the
 //     same methods step them, with the same options;
-//   - contacts: Simbody's compliant contact has a speed-dependent
-//     restitution (Hunt-Crossley), not the scene's constant coefficient:
-//     scenes with colliders or sphere contacts are skipped with that reason.
+//   - contacts of rigid bodies (simbody_contacts.cpp): Simbody's compliant
+//     contact (CompliantContactSubsystem): Hertz/Hunt-Crossley spheres on
+//     planes and on each other, a brick-half-space penalty for boxes on
+//     planes, Stribeck friction (vt 0.01 m/s); restitution only 0 or 1 (its
+//     Hunt-Crossley restitution depends on the impact speed), no capsule,
+//     no box against another body; the option transition_velocity=V sets
+//     the friction's vt (m/s; a held body creeps at a fraction of it, and
+//     the friction's slope mu N / vt stiffens the equations as it drops).
+//     Particles collide with nothing here:
+//     a particle scene with colliders or contacts is refused with the
+//     capabilities it lacks.
 // Simbody is slow for these scenes (tens of microseconds a step for one
 // particle) but it is a reference nobody here wrote. A spring whose two
 // ends meet has no direction: Simbody throws, and the step fails with its
@@ -48,15 +56,24 @@ extern "C" {
 }
 
 #include "simbody_bodies.h"
+#include "simbody_contacts.h"
 
 namespace {
 
-constexpr uint64_t kCaps = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG |
-                           SB_CAP_PINNED | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+// What the particle path expresses, and what rigid bodies add (contacts).
+constexpr uint64_t kParticleCaps = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG |
+                                   SB_CAP_PINNED;
+constexpr uint64_t kCaps = kParticleCaps | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS |
+                           SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
 
 // What every method does with rigid bodies (simbody_bodies.cpp): the same
 // integrator on Free/Pin/Ball mobilizers, equations exact.
-#define SB_SIMBODY_BODIES "; bodies: Free/Pin/Ball mobilizers (reduced), exact gyroscopic term, no damping or caps"
+#define SB_SIMBODY_BODIES                                                                                         \
+    "; bodies: Free/Pin/Ball mobilizers (reduced), exact gyroscopic term, no damping or caps; contacts: "          \
+    "CompliantContactSubsystem, spheres Hertz/Hunt-Crossley E 1e8 Pa (pair), boxes brick-half-space penalty "      \
+    "k 1e5 N/m per face vertex (pair), dissipation c 20 s/m for e = 0 and 0 for e = 1 (other e refused), "         \
+    "Stribeck friction mu_s = mu_d = mu, mu_v 0, transition velocity 0.01 m/s (held bodies creep), a cone per "    \
+    "point, combine 2 mu1 mu2/(mu1 + mu2); no capsules, no box against another body, no sleeping"
 #define SB_SIMBODY_FIXED "fixed step (accuracy=TOL: error-controlled, interpolate=on: Simbody's interpolant)"
 
 const sb_method kMethods[] = {
@@ -92,6 +109,7 @@ struct sb_instance {
     double built_for = 0.0;         // the h the integrator was made for
     SimTK::State initial;           // the state a run starts from
     sb_simbody::BodyTree tree;      // a scene of rigid bodies: where each body is
+    sb_simbody::ContactSubsystems contacts;  // a body scene with contacts: its subsystems
 };
 
 namespace {
@@ -117,10 +135,12 @@ SimTK::Vec3 vec3(const double *x, int dim) { return SimTK::Vec3(x[0], x[1], dim 
 
 // A scene of rigid bodies and joints (simbody_bodies.cpp): its tree of
 // mobilizers under uniform gravity.
-sb_status create_bodies(const sb_scene *scene, size_t which, double accuracy, bool interpolate, sb_instance **out,
-                        char *err, size_t err_size)
+sb_status create_bodies(const sb_scene *scene, size_t which, double accuracy, bool interpolate, double transition,
+                        sb_instance **out, char *err, size_t err_size)
 {
     sb_status status = sb_simbody::check_body_scene(*scene, err, err_size);
+    if (status == SB_OK)
+        status = sb_simbody::check_contacts(*scene, kMethods[which].name, err, err_size);
     if (status != SB_OK)
         return status;
     auto inst = std::make_unique<sb_instance>();
@@ -129,6 +149,7 @@ sb_status create_bodies(const sb_scene *scene, size_t which, double accuracy, bo
     status = sb_simbody::build_bodies(*scene, inst->matter, inst->tree, err, err_size);
     if (status != SB_OK)
         return status;
+    sb_simbody::add_contacts(*scene, inst->system, inst->matter, inst->tree, transition, inst->contacts);
     inst->system.realizeTopology();
     SimTK::State state = inst->system.getDefaultState();
     status = sb_simbody::fit_initial_state(*scene, inst->system, inst->matter, inst->tree, state, err, err_size);
@@ -153,7 +174,7 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         std::snprintf(err, err_size, "engine simbody has no method \"%s\"", method);
         return SB_ERR_INVALID;
     }
-    double accuracy = 0.0;
+    double accuracy = 0.0, transition = sb_simbody::kTransitionVelocity;
     int interpolate = 0;
     for (size_t i = 0; i < option_count; ++i) {
         if (std::strcmp(options[i].name, "accuracy") == 0) {
@@ -162,9 +183,13 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         } else if (std::strcmp(options[i].name, "interpolate") == 0) {
             if (sb_adapter_option_on_off(&options[i], &interpolate, err, err_size) != 0)
                 return SB_ERR_INVALID;
+        } else if (std::strcmp(options[i].name, "transition_velocity") == 0) {
+            if (sb_adapter_option_positive(&options[i], &transition, err, err_size) != 0)
+                return SB_ERR_INVALID;
         } else {
-            std::snprintf(err, err_size, "method %s has no option \"%s\" (options: accuracy, interpolate)", method,
-                          options[i].name);
+            std::snprintf(err, err_size,
+                          "method %s has no option \"%s\" (options: accuracy, interpolate, transition_velocity)",
+                          method, options[i].name);
             return SB_ERR_INVALID;
         }
     }
@@ -178,11 +203,18 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         return SB_ERR_INVALID;
     }
     if (sb_simbody::scene_has_bodies(*scene))
-        return create_bodies(scene, which, accuracy, interpolate != 0, out, err, err_size);
-    if (scene->collider_count > 0 || scene->contact.pairs) {
-        std::snprintf(err, err_size,
-                      "engine simbody cannot express the scene's contacts: its compliant contact's restitution "
-                      "depends on the impact speed (Hunt-Crossley), not a constant coefficient");
+        return create_bodies(scene, which, accuracy, interpolate != 0, transition, out, err, err_size);
+    // Particles collide with nothing here (only rigid bodies do): the
+    // capabilities a particle scene lacks, named as the host names them.
+    if (const uint64_t lacking = sb_scene_needs(scene) & ~kParticleCaps) {
+        char names[256] = "";
+        for (unsigned bit = 0; bit < SB_CAP_COUNT; ++bit)
+            if (lacking & (1ull << bit)) {
+                const size_t used = std::strlen(names);
+                std::snprintf(names + used, sizeof names - used, "%s%s", used ? ", " : "", sb_capability_name(bit));
+            }
+        std::snprintf(err, err_size, "engine simbody, method %s cannot express: %s (for particles; rigid bodies collide)",
+                      method, names);
         return SB_ERR_UNSUPPORTED;
     }
     auto inst = std::make_unique<sb_instance>();
@@ -239,15 +271,18 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
 void build_integrator(sb_instance *inst, double h)
 {
     const SimTK::State from = inst->integrator ? inst->integrator->getState() : inst->initial;
-    inst->integrator = make_integrator(inst->which, inst->system, h);
+    std::unique_ptr<SimTK::Integrator> integ = make_integrator(inst->which, inst->system, h);
     // Off unless interpolate=on: every state returned is a step's, the last
     // step shortened to land on the call's time. On (Simbody's default) the
     // integrator keeps its own steps and returns an interpolant between them.
-    inst->integrator->setAllowInterpolation(inst->interpolate);
+    integ->setAllowInterpolation(inst->interpolate);
     if (inst->accuracy > 0.0)
-        inst->integrator->setAccuracy(inst->accuracy);
-    inst->integrator->setInternalStepLimit(100000000);
-    inst->integrator->initialize(from);
+        integ->setAccuracy(inst->accuracy);
+    integ->setInternalStepLimit(100000000);
+    // Kept only once initialised: Debian's Simbody asserts (aborts) when an
+    // uninitialised integrator is asked for its counters.
+    integ->initialize(from);
+    inst->integrator = std::move(integ);
     inst->built_for = h;
 }
 

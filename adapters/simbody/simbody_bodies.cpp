@@ -83,8 +83,6 @@ sb_status check_body_scene(const sb_scene &s, char *err, size_t err_size)
 {
     const char *beside = s.particle_count ? "particles"
                          : s.spring_count ? "springs"
-                         : s.collider_count ? "colliders"
-                         : s.contact.pairs ? "sphere contacts"
                          : s.drag > 0.0 ? "drag"
                                         : nullptr;
     if (beside) {

@@ -24,8 +24,8 @@ struct BodyTree {
 /// Whether the scene has rigid bodies (a host of ABI < 1.3 fills no bodies).
 bool scene_has_bodies(const sb_scene &scene);
 
-/// Refuses what the rigid-body mapping cannot express: particles, springs,
-/// drag or colliders beside the bodies. SB_OK or SB_ERR_UNSUPPORTED with a line.
+/// Refuses what the rigid-body mapping cannot express: particles, springs
+/// or drag beside the bodies (their contacts: simbody_contacts.h). SB_OK or SB_ERR_UNSUPPORTED with a line.
 sb_status check_body_scene(const sb_scene &scene, char *err, size_t err_size);
 
 /// Adds one mobilized body per scene body to `matter`, walking the joints

@@ -2,8 +2,9 @@
 // probe's rows, the flip, the read-back's frames, the pendulum against its
 // closed form, the heavy top's steady precession, the hinge chain's joints
 // and energy, the accuracy-1e-12 references of the jointed scenes, and the
-// refusals.
+// refusals; and its contacts (issue 24) against the closed forms.
 #include "rigid_checks.h"
+#include "contact_checks.h"
 
 #include <chrono>
 #include <cstdio>
@@ -450,4 +451,340 @@ TEST(RigidSimbody, RefusesWhatATreeOfMobilizersCannotExpress)
                    "needs accuracy=TOL");
     EXPECT_EQ(create_status(box.s, "rk_merson", {{"interpolate", "yes"}}, &err), SB_ERR_INVALID);
     EXPECT_EQ(err, "option interpolate: expected on or off, got \"yes\"");
+}
+
+// ---------------------------------------------------------------------------
+// Contacts (issue 24): Simbody's compliant contact (simbody_contacts.cpp),
+// Hunt-Crossley spheres and the brick-half-space penalty, Stribeck friction
+// with transition velocity vt = 0.01 m/s. Every run at 1e-3 s, RK-Merson at
+// a fixed step unless a test says otherwise.
+
+namespace {
+
+namespace contact = sbtest::contact;
+
+const double kG = 9.81;
+
+const double *plane_normal(const sb_scene &s) { return s.colliders[0].normal; }
+
+// Simbody's Stribeck curve below the transition velocity vt (mu_s = mu_d):
+// mu(u) = mu step5(u / vt), step5(x) = 10 x^3 - 15 x^4 + 6 x^5. A body
+// friction holds needs mu(u) = `needed`: it creeps at u = vt x with
+// step5(x) = needed / mu (bisection; step5 rises on [0, 1]).
+double creep_fraction(double needed, double mu)
+{
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 60; ++k) {
+        const double x = 0.5 * (lo + hi), step5 = x * x * x * (10 + x * (-15 + 6 * x));
+        (step5 < needed / mu ? lo : hi) = x;
+    }
+    return 0.5 * (lo + hi);
+}
+
+double wall_seconds(std::chrono::steady_clock::time_point since)
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+TEST(RigidSimbody, EveryMethodClaimsPlanesPairsFrictionAndRestitution)
+{
+    const sb_engine &e = sbtest::engine("simbody");
+    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+    for (uint32_t k = 0; k < e.method_count; ++k) {
+        EXPECT_EQ(e.methods[k].capabilities & contacts, contacts) << e.methods[k].name;
+        EXPECT_NE(std::string(e.methods[k].description).find("transition velocity 0.01 m/s"), std::string::npos);
+    }
+}
+
+TEST(RigidSimbody, ABoxSlidesDownTheSlopeAtTheClosedFormAcceleration)
+{
+    // incline_slide: a = g (sin 30 - 0.3 cos 30) = 2.3563 m/s^2. Sliding
+    // faster than 3 vt = 0.03 m/s the Stribeck curve is mu_d = 0.3 exactly,
+    // and the box has settled 2.1e-5 m into its penalty contact within the
+    // first hundredth of a second, so from 0.2 s on the slide is Coulomb's:
+    // measured a rel. error 8.7e-12 at a fixed 1e-3 s (bound 1e-9: the
+    // round-off of 0.8 s of speeds). max_pos, the position against the
+    // closed form, is the start's: below vt the friction is mu step5(u/vt) <
+    // mu, so the box gains 4.4e-4 m (measured 4.44e-4; bound 5e-4) in the
+    // first milliseconds and keeps it.
+    sbtest::Scene scene("incline_slide");
+    const double closed = kG * (0.5 - 0.3 * std::sqrt(0.75));
+    EXPECT_NEAR(closed, 2.3563, 5e-5);
+    auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3);
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    const double a = contact::acceleration(*run, 0.2, 1.0);
+    std::printf("[ measured ] incline_slide rk_merson 1e-3: a %.9f m/s^2 (rel %.3g), max_pos %.3g m\n", a,
+                a / closed - 1, run->r.max_pos);
+    EXPECT_NEAR(a / closed, 1.0, 1e-9);
+    EXPECT_GT(run->r.max_pos, 3e-4);
+    EXPECT_LT(run->r.max_pos, 5e-4);
+}
+
+TEST(RigidSimbody, EveryMethodSlidesTheBoxAt1e3)
+{
+    // The same slide on every integrator at a fixed 1e-3 s (cpodes error-
+    // controlled to 1e-8): the contact's normal mode, sqrt(4 k / m) = 632
+    // rad/s, is h w = 0.63 a step, inside every method's stability but
+    // explicit Euler's (an undamped mode grows under it; the penalty's
+    // one-sided spring caps it, the box hopping): Euler's acceleration is
+    // 0.23 % low (measured -0.00225; bound 0.3 %), every other method's
+    // within 1e-10 (measured <= 8.9e-11; bound 1e-9), max_pos the start's
+    // 3e-4 to 1.9e-3 m (measured rk2 3.1e-4 ... semi-explicit Euler 1.9e-3).
+    sbtest::Scene scene("incline_slide");
+    const double closed = kG * (0.5 - 0.3 * std::sqrt(0.75));
+    for (const char *m : kMethods) {
+        auto run = contact::run(scene.s, "simbody", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const double rel = contact::acceleration(*run, 0.2, 1.0) / closed - 1;
+        std::printf("[ measured ] incline_slide %s 1e-3: a rel %.3g, max_pos %.3g m\n", m, rel, run->r.max_pos);
+        if (std::string(m) == "explicit_euler")
+            EXPECT_NEAR(rel, -0.00225, 0.00075) << m;
+        else
+            EXPECT_NEAR(rel, 0.0, 1e-9) << m;
+        EXPECT_LT(run->r.max_pos, 2e-3) << m;
+    }
+}
+
+TEST(RigidSimbody, TheTurnedSlopeSlidesDownItsFallLine)
+{
+    // The slope turned 45 degrees about y: Simbody's friction is a circular
+    // cone at each contact point (f_t = mu(|u|) f_n against the slip u), so
+    // nothing depends on the world axes: the same acceleration (measured rel.
+    // error 8.7e-12) and a path along the fall line (measured 1.8e-5 rad, the
+    // same as on the plain slope: the start's settling; bound 1e-4). A
+    // pyramid along the world axes would bend the path off the fall line
+    // and change a.
+    sbtest::Scene scene("incline_slide_turned");
+    const double closed = kG * (0.5 - 0.3 * std::sqrt(0.75));
+    auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3);
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    const double a = contact::acceleration(*run, 0.2, 1.0);
+    const double angle =
+        contact::path_angle_from_fall_line(*run, scene.s, plane_normal(scene.s), run->r.sample_count - 1);
+    std::printf("[ measured ] incline_slide_turned rk_merson 1e-3: a %.9f m/s^2 (rel %.3g), angle %.3g rad, max_pos "
+                "%.3g m\n",
+                a, a / closed - 1, angle, run->r.max_pos);
+    EXPECT_NEAR(a / closed, 1.0, 1e-9);
+    EXPECT_LE(angle, 1e-4);
+}
+
+TEST(RigidSimbody, AHeldBoxCreepsAtAFractionOfTheTransitionVelocity)
+{
+    // incline_stick (mu 0.8 > tan 30): Simbody's friction has no sticking;
+    // it holds the box where mu step5(u/vt) = tan 30, so the box creeps
+    // down the slope at u = 0.6231 vt = 6.231 mm/s (creep_fraction), 6.2 cm
+    // in the 10 s. Measured at 1e-3 s: 6.2312e-3 m/s (rel. 1e-6 of the
+    // fixed point; bound 1e-4) and 0.0623125 m (bound: 10 s of it within
+    // 0.5 %, the start's settling). 1.3 s of CPU (RK-Merson, 10^4 steps;
+    // more wall time on a loaded machine).
+    // The friction's slope there, mu N step5'/vt = 1100 N s/m on 1 kg, is
+    // stiff: at 2e-3 s RK-Merson, and at 1e-3 s RK2 and Verlet, creep
+    // faster (measured 7.9, 7.3, 7.5 mm/s: a limit cycle around the fixed
+    // point, not the fixed point).
+    sbtest::Scene scene("incline_stick");
+    const double vc = 0.01 * creep_fraction(std::tan(M_PI / 6), 0.8);
+    auto t0 = std::chrono::steady_clock::now();
+    auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3);
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    const sb_creep c = contact::creep(*run, plane_normal(scene.s));
+    std::printf("[ measured ] incline_stick rk_merson 1e-3: creep %.7g m, speed %.7g m/s (fixed point %.7g; %.2f s)\n",
+                c.distance, c.speed, vc, wall_seconds(t0));
+    EXPECT_NEAR(vc, 6.231e-3, 1e-6);
+    EXPECT_NEAR(c.speed / vc, 1.0, 1e-4);
+    EXPECT_NEAR(c.distance / (10 * vc), 1.0, 5e-3);
+}
+
+TEST(RigidSimbody, ASmallerTransitionVelocityCreepsInProportion)
+{
+    // transition_velocity=1e-3: the creep's fixed point is 10x slower
+    // (0.6231 mm/s) and the friction 10x stiffer (11000 N s/m): RK-Merson
+    // needs 1e-4 s to land on it (measured 0.62312 mm/s over 0.5 s, rel.
+    // 1e-5; bound 1e-3); at 2e-4 s it creeps at 0.82 mm/s (a limit cycle).
+    sbtest::Scene scene("incline_stick");
+    const double vc = 1e-3 * creep_fraction(std::tan(M_PI / 6), 0.8);
+    sbtest::Run run(scene.s, "rk_merson", 1e-4, 0.5, 51, "simbody", {{"transition_velocity", "1e-3"}});
+    ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
+    const sb_creep c = contact::creep(run, plane_normal(scene.s));
+    std::printf("[ measured ] incline_stick vt 1e-3 rk_merson 1e-4: speed %.7g m/s (fixed point %.7g)\n", c.speed, vc);
+    EXPECT_NEAR(c.speed / vc, 1.0, 1e-3);
+}
+
+TEST(RigidSimbody, ASphereRollsDownTheSlopeAtFiveSevenths)
+{
+    // rolling_sphere: a = (5/7) g sin 30 = 3.5036 m/s^2. Rolling needs
+    // (2/7) tan 30 = 0.165 of mu = 0.5: the Stribeck curve gives it at a
+    // slip of 0.407 vt at the contact point, so the ball rolls with a small
+    // steady slip. The compliant ball rolls on a radius r' = r - x0/2 (the
+    // contact point is mid-overlap, x0 = 3.44e-5 m on the slope), so
+    // a = g sin 30 / (1 + (2/5)(r/r')^2): rel. -9.83e-5. Measured -9.82e-5
+    // from 0.2 s to 2 s, the same at 1e-3, 5e-4 and 2.5e-4 s (bounds
+    // 1e-5 about it). The slip at r below the centre (slip()) is the contact
+    // point's less w x0/2: measured 2.9 mm/s at 2 s.
+    sbtest::Scene scene("rolling_sphere");
+    const double closed = 5.0 / 7.0 * kG * 0.5;
+    EXPECT_NEAR(closed, 3.5036, 5e-5);
+    auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3);
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    const double a = contact::acceleration(*run, 0.2, 2.0);
+    const double slip = contact::slip(contact::body(*run, run->r.sample_count - 1), plane_normal(scene.s), 0.1);
+    std::printf("[ measured ] rolling_sphere rk_merson 1e-3: a %.7f m/s^2 (rel %.3g), slip %.3g m/s, max_pos %.3g m\n",
+                a, a / closed - 1, slip, run->r.max_pos);
+    const double x0 = std::pow(kG * std::sqrt(0.75) / (4.0 / 3.0 * std::sqrt(0.1) * 1e8), 2.0 / 3.0);
+    const double rr = 0.1 / (0.1 - x0 / 2), compliant = kG * 0.5 / (1 + 0.4 * rr * rr);
+    EXPECT_NEAR(x0, 3.44e-5, 0.01e-5);
+    EXPECT_NEAR(a / closed - 1, compliant / closed - 1, 1e-5);
+    EXPECT_LT(slip, 0.01);  // below vt: rolling
+}
+
+TEST(RigidSimbody, ASlidingBallStartsRollingAtTheClosedFormTime)
+{
+    // sliding_to_rolling: t* = 2 v0/(7 mu g) = 0.29125 s, then 5/7 v0 =
+    // 1.4286 m/s. The slip falls at (1 + 1/k) mu g = 6.867 m/s^2 while it is
+    // above 3 vt; it passes vt (the tolerance) at t* - vt / 6.867 = 0.28979
+    // s. Sampled every 1 ms: measured 0.2900 s (bound: the sample and the
+    // Stribeck band, 2 ms); the final speed 1.428446 m/s, rel. -8.8e-5 of
+    // 5/7 v0 (bound 2e-4: the ball rolls on r - x0/2, x0 = 3.8e-5 m, which
+    // alone gives -1.1e-4, and the slip's last part decays in the band).
+    sbtest::Scene scene("sliding_to_rolling");
+    const double t_star = 2 * 2.0 / (7 * 0.2 * kG);
+    EXPECT_NEAR(t_star, 0.29125, 5e-6);
+    auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3, 1001);
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    const double t = contact::slip_stop_time(*run, plane_normal(scene.s), 0.1, 0.01);
+    const double v = contact::length(contact::body(*run, run->r.sample_count - 1).v);
+    std::printf("[ measured ] sliding_to_rolling rk_merson 1e-3: slip < vt at %.4f s (t* %.5f), v %.6f (5/7 v0 %.6f), "
+                "max_pos %.3g m\n",
+                t, t_star, v, 5.0 / 7.0 * 2.0, run->r.max_pos);
+    EXPECT_NEAR(t, t_star - 0.01 / (3.5 * 0.2 * kG), 2e-3);
+    EXPECT_NEAR(v / (5.0 / 7.0 * 2.0), 1.0, 2e-4);
+}
+
+TEST(RigidSimbody, TheCradlesCompliantContactsMoveSeveralBalls)
+{
+    // newtons_cradle, e = 1 (c = 0: Hertz contacts conserve energy). The
+    // binary-collision closed form is 0, 0, 0, 0, 1; Simbody's contacts are
+    // simultaneous and compliant (the four touching balls form a Hertz
+    // chain, f ~ x^(3/2)), so the pulse disperses: the last ball leaves at
+    // 0.989 m/s, the fourth follows at 0.127, the first three recoil
+    // (Hinch and Saint-Jean's dispersion of a Hertzian chain). Error-
+    // controlled to 1e-8 and reported every 1e-3 s, measured -0.071085,
+    // -0.030274, -0.014464, 0.127045, 0.988777 (1e-10 agrees to 1e-7;
+    // bounds 1e-5), momentum 1 and energy 0.5 J kept (measured 5.8e-8 below;
+    // bound 2e-7). At a fixed 1e-3 s
+    // a 3 ms contact gets three steps: the energy falls to 0.4869 J
+    // (measured; the last ball 0.974).
+    sbtest::Scene scene("newtons_cradle");
+    auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3, -1, {{"accuracy", "1e-8"}});
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    const std::vector<double> v = contact::outgoing_velocities(*run);
+    const double expect[5] = {-0.071085, -0.030274, -0.014464, 0.127045, 0.988777};
+    double p = 0, e = 0;
+    std::printf("[ measured ] newtons_cradle rk_merson accuracy 1e-8:");
+    for (size_t i = 0; i < v.size(); ++i) {
+        std::printf(" %.6f", v[i]);
+        EXPECT_NEAR(v[i], expect[i], 1e-5) << "ball " << i;
+        p += v[i];
+        e += 0.5 * v[i] * v[i];
+    }
+    std::printf(" (p %.9f, E %.9f)\n", p, e);
+    EXPECT_NEAR(p, 1.0, 1e-7);
+    EXPECT_NEAR(e, 0.5, 2e-7);
+    auto fixed = contact::run(scene.s, "simbody", "rk_merson", 1e-3);
+    ASSERT_EQ(fixed->r.status, SB_RUN_OK) << fixed->r.detail;
+    double ef = 0;
+    for (double x : contact::outgoing_velocities(*fixed))
+        ef += 0.5 * x * x;
+    EXPECT_NEAR(ef, 0.4869, 1e-3);
+}
+
+TEST(RigidSimbody, RestitutionMapsOnlyItsEnds)
+{
+    // A 1 kg ball of r = 0.1 m meeting the floor at 1 m/s, no gravity,
+    // error-controlled to 1e-6 (a 1 m/s Hertz impact lasts ~3 ms: at a fixed
+    // 1e-3 s the e = 0 run's damping, 1.5 c f_H, blows up in its first
+    // step). e = 1 is c = 0: it leaves at 0.99998 m/s (measured; bound 1e-4,
+    // the integrator's energy error). e = 0 is c = 20 s/m: it leaves at
+    // 0.0333 m/s (measured 0.033333; bound 5e-4), Hunt-Crossley's e at 1 m/s.
+    struct Expect { double e, out, tol; };
+    for (const Expect &x : {Expect{0.0, 0.033333, 5e-4}, Expect{1.0, 1.0, 1e-4}}) {
+        char json[512];
+        std::snprintf(json, sizeof json, R"({"duration": 0.1, "samples": 101, "gravity": [0, 0, 0],
+            "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0.1, 0], "v": [0, -1, 0]}],
+            "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+            "contact": {"restitution": %g, "friction": 0}})",
+                      x.e);
+        sbtest::Parsed drop(json);
+        ASSERT_EQ(drop.error, "");
+        auto run = contact::run(drop.s, "simbody", "rk_merson", 1e-3, -1, {{"accuracy", "1e-6"}});
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+        const double out = contact::body(*run, run->r.sample_count - 1).v[1];
+        std::printf("[ measured ] drop at 1 m/s, e %g: leaves at %.6f m/s\n", x.e, out);
+        EXPECT_NEAR(out, x.out, x.tol) << "e " << x.e;
+    }
+}
+
+TEST(RigidSimbody, TwoDimensionalContactsAreTheThreeDimensionalOnes)
+{
+    // The 2-D scenes on Planar mobilizers: a disc is Simbody's sphere, a box
+    // a brick (z half extent = x's): the same forces in the plane, so the
+    // 3-D figures (measured equal to 7 digits: slide a 2.356287, creep
+    // 0.0624 m, roll 3.503227, final speed 1.428446, cradle's last ball
+    // 0.974 at a fixed step).
+    struct Expect { const char *name; double t1, t2, a, tol; };
+    const double slide = kG * (0.5 - 0.3 * std::sqrt(0.75)), roll = 5.0 / 7.0 * kG * 0.5;
+    for (const Expect &x : {Expect{"incline_slide_2d", 0.2, 1.0, slide, 1e-9},
+                            Expect{"rolling_sphere_2d", 0.2, 2.0, roll, 2e-4},
+                            Expect{"sliding_to_rolling_2d", 0.5, 1.0, 0.0, 1e-3}}) {
+        sbtest::Scene scene(x.name);
+        auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << x.name << ": " << run->r.detail;
+        const double a = contact::acceleration(*run, x.t1, x.t2);
+        std::printf("[ measured ] %s rk_merson 1e-3: a %.7f m/s^2, max_pos %.3g m\n", x.name, a, run->r.max_pos);
+        if (x.a > 0)
+            EXPECT_NEAR(a / x.a, 1.0, x.tol) << x.name;
+        else
+            EXPECT_NEAR(a, 0.0, x.tol) << x.name;  // rolling on flat ground: constant speed
+    }
+    sbtest::Scene roll2("sliding_to_rolling_2d");
+    auto run = contact::run(roll2.s, "simbody", "rk_merson", 1e-3);
+    const double v = contact::length(contact::body(*run, run->r.sample_count - 1).v);
+    EXPECT_NEAR(v / (5.0 / 7.0 * 2.0), 1.0, 2e-4);
+}
+
+TEST(RigidSimbody, RefusesWhatItsCompliantContactCannotExpress)
+{
+    std::string err;
+    // box pairs: Simbody has no brick-brick contact, so no stack
+    for (const char *name : {"box_stack", "harmonic_stack_falls_20", "harmonic_stack_stands_20",
+                             "harmonic_stack_falls_5", "harmonic_stack_stands_5", "box_stack_2d"}) {
+        sbtest::Scene scene(name);
+        EXPECT_EQ(create_status(scene.s, "rk_merson", {}, &err), SB_ERR_UNSUPPORTED) << name;
+        EXPECT_EQ(err, "method rk_merson cannot express body 0 against the other bodies: a box (Simbody's compliant "
+                       "contact has brick-half-space only, no brick-brick or brick-sphere contact)")
+            << name;
+        auto run = contact::run(scene.s, "simbody", "rk_merson", 1e-3, 2);
+        EXPECT_EQ(run->r.status, SB_RUN_SKIPPED) << name;  // the harness skips it with the line
+    }
+    // a capsule
+    sbtest::Parsed capsule(R"({"duration": 1, "bodies": [{"mass": 1,
+        "shape": {"type": "capsule", "radius": 0.1, "half_length": 0.2}, "x": [0, 0.3, 0]}],
+        "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}]})");
+    ASSERT_EQ(capsule.error, "");
+    EXPECT_EQ(create_status(capsule.s, "verlet", {}, &err), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(err, "method verlet cannot express body 0: a capsule (Simbody has no capsule contact geometry)");
+    // a restitution between the ends
+    sbtest::Parsed half(R"({"duration": 1, "bodies": [{"mass": 1,
+        "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0.3, 0]}],
+        "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}], "contact": {"restitution": 0.5}})");
+    ASSERT_EQ(half.error, "");
+    EXPECT_EQ(create_status(half.s, "rk_merson", {}, &err), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(err, "method rk_merson cannot express restitution 0.5: Simbody's Hunt-Crossley restitution depends on "
+                   "the impact speed (e ~ 1 - (2/3) c v); only e = 0 (c = 20 s/m) and e = 1 (c = 0) map");
+    // particles collide with nothing here: the capabilities they lack
+    sbtest::Scene ball("bouncing_ball");
+    EXPECT_EQ(create_status(ball.s, "rk_merson", {}, &err), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(err, "engine simbody, method rk_merson cannot express: plane_collider, restitution (for particles; "
+                   "rigid bodies collide)");
 }
