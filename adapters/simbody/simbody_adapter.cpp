@@ -33,9 +33,8 @@
 //     no box against another body; the option transition_velocity=V sets
 //     the friction's vt (m/s; a held body creeps at a fraction of it, and
 //     the friction's slope mu N / vt stiffens the equations as it drops).
-//     Particles collide with nothing here:
-//     a particle scene with colliders or contacts is refused with the
-//     capabilities it lacks.
+//     Particles collide with nothing here: a particle scene with colliders
+//     or contacts is refused with the capabilities it lacks.
 // Simbody is slow for these scenes (tens of microseconds a step for one
 // particle) but it is a reference nobody here wrote. A spring whose two
 // ends meet has no direction: Simbody throws, and the step fails with its
@@ -72,8 +71,9 @@ constexpr uint64_t kCaps = kParticleCaps | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JO
     "; bodies: Free/Pin/Ball mobilizers (reduced), exact gyroscopic term, no damping or caps; contacts: "          \
     "CompliantContactSubsystem, spheres Hertz/Hunt-Crossley E 1e8 Pa (pair), boxes brick-half-space penalty "      \
     "k 1e5 N/m per face vertex (pair), dissipation c 20 s/m for e = 0 and 0 for e = 1 (other e refused), "         \
-    "Stribeck friction mu_s = mu_d = mu, mu_v 0, transition velocity 0.01 m/s (held bodies creep), a cone per "    \
-    "point, combine 2 mu1 mu2/(mu1 + mu2); no capsules, no box against another body, no sleeping"
+    "Stribeck friction mu_s = mu_d = mu, mu_v 0, transition velocity 0.01 m/s (option transition_velocity; held "  \
+    "bodies creep), a cone per point, combine 2 mu1 mu2/(mu1 + mu2); compliant forces: no iterations, slop, "      \
+    "Baumgarte or CCD; no capsules, no box against another body, no sleeping"
 #define SB_SIMBODY_FIXED "fixed step (accuracy=TOL: error-controlled, interpolate=on: Simbody's interpolant)"
 
 const sb_method kMethods[] = {
@@ -213,8 +213,9 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
                 const size_t used = std::strlen(names);
                 std::snprintf(names + used, sizeof names - used, "%s%s", used ? ", " : "", sb_capability_name(bit));
             }
-        std::snprintf(err, err_size, "engine simbody, method %s cannot express: %s (for particles; rigid bodies collide)",
-                      method, names);
+        std::snprintf(err, err_size,
+                      "engine simbody, method %s cannot express: %s (for particles; rigid bodies collide)", method,
+                      names);
         return SB_ERR_UNSUPPORTED;
     }
     auto inst = std::make_unique<sb_instance>();

@@ -34,13 +34,14 @@
 //     sqrt(4 k / m) = 632 rad/s (h w = 0.63 at 1e-3 s);
 //   - spheres: E = 1e8 Pa (the pair's), so a 1 kg ball of r = 0.1 m rests
 //     (m g / ((4/3) sqrt(r) E))^(2/3) = 3.8e-5 m deep, the normal mode at
-//     sqrt((3/2) m g / x0) / sqrt(m) = 620 rad/s;
+//     sqrt((3/2) m g / x0) / sqrt(m) = 623 rad/s;
 //   - restitution: Hunt-Crossley's c is a speed-dependent restitution,
-//     e ~ 1 - (2/3) c v for small c v (Hertz), e ~ 1 - c v (linear), so only
-//     the ends map: e = 1 is c = 0 (Hertz and the penalty spring conserve
-//     energy), e = 0 is c = 20 s/m (impacts faster than ~0.1 m/s lose
-//     nearly all their normal speed, a resting contact's mode is damped at
-//     zeta ~ 0.1-0.2); any other e is refused;
+//     e ~ 1 - (2/3) c v for small c v (Hertz), so only the ends map: e = 1
+//     is c = 0 (Hertz and the penalty spring conserve energy), e = 0 is
+//     c = 20 s/m (a 1 m/s impact leaves at 0.033 m/s, measured; a resting
+//     contact's mode is damped at zeta = c m g / (2 sqrt(K m)), 0.13 for
+//     the box, 0.24 for the ball, K its normal stiffness there); any other
+//     e is refused;
 //   - a plane n.x >= offset is outside: Simbody's HalfSpace is the solid
 //     x > 0 of its frame with outward normal -x (ContactGeometry.h), so its
 //     frame on Ground has x = -n and origin offset n;
@@ -68,17 +69,6 @@ using SimTK::Rotation;
 using SimTK::Transform;
 using SimTK::Vec3;
 
-const char *shape_name(sb_shape_type t)
-{
-    switch (t) {
-    case SB_SHAPE_SPHERE: return "a sphere";
-    case SB_SHAPE_BOX: return "a box";
-    case SB_SHAPE_CAPSULE: return "a capsule";
-    case SB_SHAPE_NONE: break;
-    }
-    return "no shape";
-}
-
 const char *collider_name(sb_collider_type t)
 {
     return t == SB_COLLIDER_SPHERE ? "a sphere collider" : t == SB_COLLIDER_BOX ? "a box collider" : "a plane";
@@ -88,8 +78,9 @@ const char *collider_name(sb_collider_type t)
 double dissipation(const sb_scene &s) { return s.contact.restitution >= 1.0 ? 0.0 : kDissipationForRestitution0; }
 
 // One surface's material, so that a pair of equal ones combines to the
-// pair's stiffness `pair_k` (series: k = k1 k2/(k1 + k2), each 2 k), or,
-// for Hertz, to the pair's modulus (E = (E1^(2/3)/2)^(3/2), each 2^(3/2) E).
+// pair's brick stiffness kBrickStiffness (series: k = k1 k2/(k1 + k2), so
+// each 2 k) or, for Hertz, to the pair's modulus kSphereModulus
+// (E = (E1^(2/3)/2)^(3/2), so each 2^(3/2) E); c and mu combine to themselves.
 SimTK::ContactMaterial material(const sb_scene &s, bool hertz)
 {
     const double each = hertz ? std::pow(2.0, 1.5) * kSphereModulus : 2.0 * kBrickStiffness;
@@ -137,9 +128,9 @@ sb_status check_contacts(const sb_scene &s, const char *method, char *err, size_
         for (size_t i = 0; i < s.body_count; ++i)
             if (s.bodies[i].shape.type == SB_SHAPE_BOX) {
                 std::snprintf(err, err_size,
-                              "method %s cannot express body %zu against the other bodies: %s (Simbody's "
+                              "method %s cannot express body %zu against the other bodies: a box (Simbody's "
                               "compliant contact has brick-half-space only, no brick-brick or brick-sphere contact)",
-                              method, i, shape_name(SB_SHAPE_BOX));
+                              method, i);
                 return SB_ERR_UNSUPPORTED;
             }
     }

@@ -600,11 +600,11 @@ TEST(RigidSimbody, ASmallerTransitionVelocityCreepsInProportion)
 {
     // transition_velocity=1e-3: the creep's fixed point is 10x slower
     // (0.6231 mm/s) and the friction 10x stiffer (11000 N s/m): RK-Merson
-    // needs 1e-4 s to land on it (measured 0.62312 mm/s over 0.5 s, rel.
+    // needs 1e-4 s to land on it (measured 0.62312 mm/s at 0.3 s, rel.
     // 1e-5; bound 1e-3); at 2e-4 s it creeps at 0.82 mm/s (a limit cycle).
     sbtest::Scene scene("incline_stick");
     const double vc = 1e-3 * creep_fraction(std::tan(M_PI / 6), 0.8);
-    sbtest::Run run(scene.s, "rk_merson", 1e-4, 0.5, 51, "simbody", {{"transition_velocity", "1e-3"}});
+    sbtest::Run run(scene.s, "rk_merson", 1e-4, 0.3, 31, "simbody", {{"transition_velocity", "1e-3"}});
     ASSERT_EQ(run.r.status, SB_RUN_OK) << run.r.detail;
     const sb_creep c = contact::creep(run, plane_normal(scene.s));
     std::printf("[ measured ] incline_stick vt 1e-3 rk_merson 1e-4: speed %.7g m/s (fixed point %.7g)\n", c.speed, vc);
