@@ -527,10 +527,11 @@ TEST(RigidSimbody, EveryMethodSlidesTheBoxAt1e3)
     // The same slide on every integrator at a fixed 1e-3 s (cpodes error-
     // controlled to 1e-8): the contact's normal mode, sqrt(4 k / m) = 632
     // rad/s, is h w = 0.63 a step, inside every method's stability but
-    // explicit Euler's (an undamped mode grows under it; the penalty's
-    // one-sided spring caps it, the box hopping): Euler's acceleration is
-    // 0.23 % low (measured -0.00225; bound 0.3 %), every other method's
-    // within 1e-10 (measured <= 8.9e-11; bound 1e-9), max_pos the start's
+    // explicit Euler's (|1 + h lambda|^2 = 1.24 at zeta 0.13: the mode grows
+    // until the one-sided contact lets go, so it stays bounded): Euler's
+    // acceleration is 0.23 % low (measured -0.00225; bound 0.3 %; on
+    // incline_stick it creeps at 56 mm/s, 9x the fixed point), every other
+    // method's within 1e-10 (measured <= 8.9e-11; bound 1e-9), max_pos the start's
     // 3e-4 to 1.9e-3 m (measured rk2 3.1e-4 ... semi-explicit Euler 1.9e-3).
     sbtest::Scene scene("incline_slide");
     const double closed = kG * (0.5 - 0.3 * std::sqrt(0.75));
@@ -581,8 +582,10 @@ TEST(RigidSimbody, AHeldBoxCreepsAtAFractionOfTheTransitionVelocity)
     // more wall time on a loaded machine).
     // The friction's slope there, mu N step5'/vt = 1100 N s/m on 1 kg, is
     // stiff: at 2e-3 s RK-Merson, and at 1e-3 s RK2 and Verlet, creep
-    // faster (measured 7.9, 7.3, 7.5 mm/s: a limit cycle around the fixed
-    // point, not the fixed point).
+    // faster (measured 7.9, 7.3, 7.5 mm/s: h times that slope is 1.1-2.2,
+    // the steps do not resolve it); cpodes lands on it too (measured), and
+    // the turned slope's box creeps the same 6.231 mm/s, 3.4e-4 rad off its
+    // fall line (measured).
     sbtest::Scene scene("incline_stick");
     const double vc = 0.01 * creep_fraction(std::tan(M_PI / 6), 0.8);
     auto t0 = std::chrono::steady_clock::now();
@@ -600,8 +603,9 @@ TEST(RigidSimbody, ASmallerTransitionVelocityCreepsInProportion)
 {
     // transition_velocity=1e-3: the creep's fixed point is 10x slower
     // (0.6231 mm/s) and the friction 10x stiffer (11000 N s/m): RK-Merson
-    // needs 1e-4 s to land on it (measured 0.62312 mm/s at 0.3 s, rel.
-    // 1e-5; bound 1e-3); at 2e-4 s it creeps at 0.82 mm/s (a limit cycle).
+    // needs 1e-4 s to land on it (measured 0.6231198 mm/s at 0.3 s, the
+    // fixed point to 7 digits; bound 1e-3); at 2e-4 s it creeps faster,
+    // 0.82 mm/s (measured).
     sbtest::Scene scene("incline_stick");
     const double vc = 1e-3 * creep_fraction(std::tan(M_PI / 6), 0.8);
     sbtest::Run run(scene.s, "rk_merson", 1e-4, 0.3, 31, "simbody", {{"transition_velocity", "1e-3"}});
