@@ -507,8 +507,10 @@ TEST(RigidSimbody, ABoxSlidesDownTheSlopeAtTheClosedFormAcceleration)
     // measured a rel. error 8.7e-12 at a fixed 1e-3 s (bound 1e-9: the
     // round-off of 0.8 s of speeds). max_pos, the position against the
     // closed form, is the start's: below vt the friction is mu step5(u/vt) <
-    // mu, so the box gains 4.4e-4 m (measured 4.44e-4; bound 5e-4) in the
-    // first milliseconds and keeps it.
+    // mu, so the box gains 4.1e-4 m/s in its first milliseconds (measured
+    // v(0.2 s) - 0.2 a) and runs 4.1e-4 m ahead by 1 s (measured; max_pos
+    // 4.44e-4 m with the axis tips at 1 m, the orientation; bounds 3e-4 to
+    // 5e-4).
     sbtest::Scene scene("incline_slide");
     const double closed = kG * (0.5 - 0.3 * std::sqrt(0.75));
     EXPECT_NEAR(closed, 2.3563, 5e-5);
@@ -625,7 +627,11 @@ TEST(RigidSimbody, ASphereRollsDownTheSlopeAtFiveSevenths)
     // a = g sin 30 / (1 + (2/5)(r/r')^2): rel. -9.83e-5. Measured -9.82e-5
     // from 0.2 s to 2 s, the same at 1e-3, 5e-4 and 2.5e-4 s (bounds
     // 1e-5 about it). The slip at r below the centre (slip()) is the contact
-    // point's less w x0/2: measured 2.9 mm/s at 2 s.
+    // point's less w x0/2: measured 2.9 mm/s at 2 s. max_pos (measured
+    // 0.054 m) is the axis tips' at 1 m: the spin's angle off the closed
+    // form's, which the slip and r' accumulate; the centre runs 1.6e-3 m
+    // ahead at 2 s (measured: the start's gain, as the box's, less what
+    // the smaller radius costs).
     sbtest::Scene scene("rolling_sphere");
     const double closed = 5.0 / 7.0 * kG * 0.5;
     EXPECT_NEAR(closed, 3.5036, 5e-5);
