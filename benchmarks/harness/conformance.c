@@ -13,7 +13,6 @@
 #include <string.h>
 
 #include "convergence.h"
-#include "simulate.h"
 #include "stepbench/rigid_body.h"
 #include "stepbench/scene_load.h"
 #include "stepbench/sphere_tree.h"
@@ -164,67 +163,6 @@ static int probe_scene(int dim, unsigned cap, sb_scene *scene)
     return sb_scene_parse(t.buf, t.used, "probe", scene, err, sizeof err);
 }
 
-/* The contact capabilities bodies have too (plugin_host.c's
- * sb_method_steps_particles): a method that steps particles and rigid
- * bodies may claim them for its bodies alone. */
-#define BODY_CONTACT_CAPS (SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION | SB_CAP_FRICTION)
-
-/* The body probe of such a capability: two balls (r 0.1 m, 1 kg) dropped
- * sliding onto the plane y = 0 (friction 0.3 or restitution 0.5 when the
- * capability is theirs), or, for sphere contacts, meeting head on without
- * gravity. */
-static int body_probe_scene(int dim, unsigned cap, sb_scene *scene)
-{
-    const unsigned bit = 1u << cap;
-    const int pairs = bit == SB_CAP_SPHERE_CONTACTS;
-    text t = {.used = 0};
-    char g[96], n[96], xa[96], xb[96], va[96], vb[96];
-    vector(g, sizeof g, dim, 0, pairs ? 0 : -9.81, 0);
-    vector(n, sizeof n, dim, 0, 1, 0);
-    vector(xa, sizeof xa, dim, 0, pairs ? 1 : 0.15, 0);
-    vector(xb, sizeof xb, dim, pairs ? 0.5 : 1, pairs ? 1 : 0.3, pairs ? 0 : 0.4);
-    vector(va, sizeof va, dim, pairs ? 1 : 0.5, 0, 0);
-    vector(vb, sizeof vb, dim, pairs ? -1 : -0.3, 0, 0);
-    put(&t, "{\"name\": \"probe_%s_bodies_%dd\", \"dim\": %d, \"gravity\": %s, \"duration\": 1, \"samples\": 0, "
-            "\"bodies\": [{\"mass\": 1, \"shape\": {\"type\": \"sphere\", \"radius\": 0.1}, \"x\": %s, \"v\": %s}, "
-            "{\"mass\": 1, \"shape\": {\"type\": \"sphere\", \"radius\": 0.1}, \"x\": %s, \"v\": %s}]",
-        probe_name(cap), dim, dim, g, xa, va, xb, vb);
-    if (!pairs)
-        put(&t, ", \"colliders\": [{\"type\": \"plane\", \"normal\": %s, \"offset\": 0}]", n);
-    put(&t, ", \"contact\": {\"restitution\": %g, \"friction\": %g, \"pairs\": %s}}",
-        bit & SB_CAP_RESTITUTION ? 0.5 : 0.0, bit & SB_CAP_FRICTION ? 0.3 : 0.0, pairs ? "true" : "false");
-    char err[512];
-    return sb_scene_parse(t.buf, t.used, "probe", scene, err, sizeof err);
-}
-
-/* A claimed contact capability whose particle probe the method refused:
- * 1 when the body probe runs 200 steps of 1 ms within the harness's
- * bounds, 0 when it is refused too (why: the engine's reason), -1 when it
- * fails otherwise (why: how). */
-static int body_probe_handled(const sb_engine *e, const sb_method *m, int dim, unsigned cap, char *why,
-                              size_t why_size)
-{
-    sb_scene s;
-    if (body_probe_scene(dim, cap, &s) != 0) {
-        snprintf(why, why_size, "no body probe");
-        return -1;
-    }
-    sb_run_config cfg = sb_run_config_default();
-    cfg.dt = 1e-3;
-    cfg.duration = 0.2;
-    cfg.samples = 0;
-    sb_run_result r;
-    int handled = -1;
-    if (sb_simulate(e, m->name, &s, &cfg, &r, why, why_size) == 0) {
-        handled = r.status == SB_RUN_OK ? 1 : r.status == SB_RUN_SKIPPED ? 0 : -1;
-        if (handled < 1)
-            snprintf(why, why_size, "bodies: %s (%s)", r.detail, sb_run_status_name(r.status));
-        sb_run_result_free(&r);
-    }
-    sb_scene_free(&s);
-    return handled;
-}
-
 static int has_dim(uint64_t caps, int dim) { return (caps & (dim == 2 ? SB_CAP_DIM2 : SB_CAP_DIM3)) != 0; }
 static int first_dim(uint64_t caps) { return has_dim(caps, 3) ? 3 : 2; }
 
@@ -260,6 +198,78 @@ static int all_finite(const double *a, size_t n)
         if (!isfinite(a[i]))
             return 0;
     return 1;
+}
+
+/* The contact capabilities bodies have too (plugin_host.c's
+ * sb_method_steps_particles): a method that steps particles and rigid
+ * bodies may claim them for its bodies alone. */
+#define BODY_CONTACT_CAPS (SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION | SB_CAP_FRICTION)
+
+/* The body probe of such a capability: two balls (r 0.1 m, 1 kg) dropped
+ * sliding onto the plane y = 0 (friction 0.3 or restitution 0.5 when the
+ * capability is theirs), or, for sphere contacts, meeting head on at
+ * 0.2 m/s without gravity, 2 cm apart (slow enough for a stiff compliant
+ * contact at 1 ms steps): within the probe's 0.2 s both land or meet. */
+static int body_probe_scene(int dim, unsigned cap, sb_scene *scene)
+{
+    const unsigned bit = 1u << cap;
+    const int pairs = bit == SB_CAP_SPHERE_CONTACTS;
+    text t = {.used = 0};
+    char g[96], n[96], xa[96], xb[96], va[96], vb[96];
+    vector(g, sizeof g, dim, 0, pairs ? 0 : -9.81, 0);
+    vector(n, sizeof n, dim, 0, 1, 0);
+    vector(xa, sizeof xa, dim, 0, pairs ? 1 : 0.15, 0);
+    vector(xb, sizeof xb, dim, pairs ? 0.22 : 1, pairs ? 1 : 0.3, pairs ? 0 : 0.4);
+    vector(va, sizeof va, dim, pairs ? 0.1 : 0.5, 0, 0); /* slow enough for a stiff compliant contact at 1 ms */
+    vector(vb, sizeof vb, dim, pairs ? -0.1 : -0.3, 0, 0);
+    put(&t, "{\"name\": \"probe_%s_bodies_%dd\", \"dim\": %d, \"gravity\": %s, \"duration\": 1, \"samples\": 0, "
+            "\"bodies\": [{\"mass\": 1, \"shape\": {\"type\": \"sphere\", \"radius\": 0.1}, \"x\": %s, \"v\": %s}, "
+            "{\"mass\": 1, \"shape\": {\"type\": \"sphere\", \"radius\": 0.1}, \"x\": %s, \"v\": %s}]",
+        probe_name(cap), dim, dim, g, xa, va, xb, vb);
+    if (!pairs)
+        put(&t, ", \"colliders\": [{\"type\": \"plane\", \"normal\": %s, \"offset\": 0}]", n);
+    put(&t, ", \"contact\": {\"restitution\": %g, \"friction\": %g, \"pairs\": %s}}",
+        bit & SB_CAP_RESTITUTION ? 0.5 : 0.0, bit & SB_CAP_FRICTION ? 0.3 : 0.0, pairs ? "true" : "false");
+    char err[512];
+    return sb_scene_parse(t.buf, t.used, "probe", scene, err, sizeof err);
+}
+
+/* A claimed contact capability whose particle probe the method refused:
+ * 1 when the body probe is created and stepped 200 x 1 ms and its bodies
+ * read back finite (as the particle probes are judged: handling, not
+ * stability), 0 when it is refused too with SB_ERR_UNSUPPORTED (why: the
+ * engine's reason), -1 when it fails otherwise (why: how). */
+static int body_probe_handled(const sb_engine *e, const sb_method *m, int dim, unsigned cap, char *why,
+                              size_t why_size)
+{
+    sb_scene s;
+    if (body_probe_scene(dim, cap, &s) != 0) {
+        snprintf(why, why_size, "no body probe");
+        return -1;
+    }
+    char err[400] = "";
+    sb_instance *inst = NULL;
+    sb_status st = e->create(&s, m->name, NULL, 0, &inst, err, sizeof err);
+    int handled = -1;
+    if (st != SB_OK || !inst) {
+        handled = st == SB_ERR_UNSUPPORTED && err[0] ? 0 : -1;
+        snprintf(why, why_size, "bodies: create: %s (status %d)", err[0] ? err : "no message", (int)st);
+    } else {
+        for (int k = 0; k < 200 && st == SB_OK; ++k)
+            if ((st = e->step(inst, 1e-3, err, sizeof err)) != SB_OK)
+                snprintf(why, why_size, "bodies: step %d: %s (status %d)", k + 1, err, (int)st);
+        sb_body_state b[2];
+        if (st == SB_OK && e->read_bodies && (st = e->read_bodies(inst, b)) != SB_OK)
+            snprintf(why, why_size, "bodies: read_bodies: status %d", (int)st);
+        if (st == SB_OK && !(all_finite(b[0].x, 3) && all_finite(b[1].x, 3) && all_finite(b[0].v, 3) &&
+                             all_finite(b[1].v, 3)))
+            snprintf(why, why_size, "bodies: non-finite state after 200 steps of 1 ms");
+        else if (st == SB_OK)
+            handled = 1;
+        e->destroy(inst);
+    }
+    sb_scene_free(&s);
+    return handled;
 }
 
 /* ---- descriptor and arguments -------------------------------------------- */
@@ -392,8 +402,9 @@ static void check_capabilities(const sb_engine *e, const sb_method *m, sb_confor
                     snprintf(item + strlen(item), sizeof item - strlen(item), ": particles: %s; %s", why, body_why);
                     list_add(refused_both, sizeof refused_both, item);
                 } else if (st != SB_OK || !all_finite(x, dof(&s)) || !all_finite(v, dof(&s))) {
-                    snprintf(item + strlen(item), sizeof item - strlen(item), ": %s",
-                             st != SB_OK ? why : "non-finite state after 200 steps of 1 ms");
+                    snprintf(item + strlen(item), sizeof item - strlen(item), ": %s%s%s",
+                             st != SB_OK ? why : "non-finite state after 200 steps of 1 ms", body_why[0] ? "; " : "",
+                             body_why);
                     list_add(failed, sizeof failed, item);
                 } else {
                     list_add(in_dim, sizeof in_dim, probe_name(cap));
