@@ -4,6 +4,7 @@
 // the read-back's frames, the pendulum against its closed form, the hinge
 // chain's drift and energy, and what the rigid-body methods refuse.
 #include "rigid_checks.h"
+#include "contact_checks.h"
 
 #include "stepbench/elliptic.h"
 
@@ -337,4 +338,231 @@ TEST(RigidPhysx, RefusesWhatItCannotExpress)
     EXPECT_NE(why.find("gyro_off, gyro_on, articulation"), std::string::npos) << why;
     // the particle methods do not take bodies.
     EXPECT_EQ(create_status(box.s, "forces", {}, &why), SB_ERR_UNSUPPORTED);
+}
+
+// Contact (issue 24): every rigid-body method collides (contacts.rs: patch
+// friction, average combine, restitution threshold 1e-6 m/s, contact offset
+// 1e-3 m, rest offset 0, PGS with 4 position and 1 velocity iteration), at
+// dt 1e-3 as the tests above. Each figure was measured for gyro_off /
+// gyro_on / articulation (a free body is a one-link articulation).
+namespace {
+
+namespace contact = sbtest::contact;
+
+// g (sin 30 - mu cos 30), the slide's closed form (2.356287 m/s^2 at mu 0.3).
+double slide_acceleration(double mu) { return 9.81 * (std::sin(M_PI / 6) - mu * std::cos(M_PI / 6)); }
+
+}  // namespace
+
+// The box slides down the 30 degree slope (mu 0.3) at the closed form's
+// acceleration, from its speed at 0.2 s and 1 s. Measured 2.356291 /
+// 2.356291 / 2.356295 m/s^2 (+1.7e-6 / +1.7e-6 / +3.4e-6 relative); the
+// run's error against the closed form (axis tips included) 2.21e-3 /
+// 2.19e-3 / 1.26e-3 m at 1 s, the path 1.6e-3 / 1.6e-3 / 3.7e-4 rad off
+// the fall line.
+TEST(RigidPhysx, ABoxSlidesDownTheSlopeAtGTimesSinMinusMuCos)
+{
+    sbtest::Scene s("incline_slide");
+    const double a0 = slide_acceleration(0.3), *n = s.s.colliders[0].normal;
+    for (const char *m : kMethods) {
+        const auto run = contact::run(s.s, "physx", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 1.0), a0, 2e-5 * a0) << m;  // 6x the worst measured, 3.4e-6: float
+        ASSERT_TRUE(run->r.has_reference) << m;
+        EXPECT_LT(run->r.max_pos, 4e-3) << m;  // measured 2.2e-3 m at most
+        EXPECT_LT(contact::path_angle_from_fall_line(*run, s.s, n, run->r.sample_count - 1), 3e-3) << m;  // measured 1.6e-3 rad
+    }
+}
+
+// The same slope turned 45 degrees about y. PhysX's patch friction clamps
+// each of its two tangent rows apart (a per-row clamp, a pyramid in the
+// rows' frame), but the first row is along the bodies' relative tangent
+// velocity once it passes 0.01 m/s (DyContactPrep.cpp: |v_t|^2 > 1e-4;
+// a fallback n x (1, 0, 0) before), so a slide is clamped along its own
+// direction: the path stays on the fall line and the acceleration is the
+// cone's. Measured at dt 1e-3: 2.356264 / 2.356269 / 2.356287 m/s^2
+// (-9.8e-6 / -7.6e-6 / 0 relative), path angle 3.07e-3 / 3.03e-3 /
+// 1.85e-3 rad. At dt 1e-4 (gyro_off) the start, before the slip passes
+// 0.01 m/s, bends it more: 8.86e-2 rad and 2.338489 m/s^2 (-7.6e-3):
+// measured, asserted, not explained further here.
+TEST(RigidPhysx, TheTurnedSlopeKeepsTheFallLineAtDt1e3)
+{
+    sbtest::Scene s("incline_slide_turned");
+    const double a0 = slide_acceleration(0.3), *n = s.s.colliders[0].normal;
+    for (const char *m : kMethods) {
+        const auto run = contact::run(s.s, "physx", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 1.0), a0, 3e-5 * a0) << m;  // 3x the worst measured, 9.8e-6
+        EXPECT_LT(contact::path_angle_from_fall_line(*run, s.s, n, run->r.sample_count - 1), 5e-3) << m;  // measured 3.1e-3 rad
+    }
+    const auto fine = contact::run(s.s, "physx", "gyro_off", 1e-4);
+    ASSERT_EQ(fine->r.status, SB_RUN_OK) << fine->r.detail;
+    const double angle = contact::path_angle_from_fall_line(*fine, s.s, n, fine->r.sample_count - 1);
+    EXPECT_NEAR(angle, 8.86e-2, 2e-2);  // measured 8.86e-2 rad: the rows' clamp at the start
+    EXPECT_NEAR(contact::acceleration(*fine, 0.2, 1.0), 2.338489, 5e-3);  // measured 2.338489 m/s^2 (a0 - 7.6e-3 relative)
+}
+
+// mu 0.8 holds the box on the 30 degree slope (tan 30 = 0.577) for 10 s,
+// straight and turned. Measured creep 7.4e-7 / 7.4e-7 / 4.7e-7 m (turned
+// 9.0e-7 / 9.0e-7 / 5.7e-7 m); the speed at 10 s 3.0e-4 / 3.0e-4 / 1.8e-4
+// m/s: a jitter of float's contact solve, not a creep (the distance does
+// not grow with it).
+TEST(RigidPhysx, FrictionHoldsTheBoxOnTheSlope)
+{
+    for (const char *name : {"incline_stick", "incline_stick_turned"}) {
+        sbtest::Scene s(name);
+        for (const char *m : kMethods) {
+            const auto run = contact::run(s.s, "physx", m, 1e-3);
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << name << " " << m << ": " << run->r.detail;
+            const sb_creep c = contact::creep(*run, s.s.colliders[0].normal);
+            EXPECT_LT(c.distance, 1e-5) << name << " " << m;  // 10x the worst measured, 9.0e-7 m
+            EXPECT_LT(c.speed, 1e-3) << name << " " << m;     // 3x the worst measured, 3.0e-4 m/s
+        }
+    }
+}
+
+// A sphere rolls down the 30 degree slope (mu 0.5) at (5/7) g sin 30 =
+// 3.503571 m/s^2. Measured 3.503363 / 3.503352 / 3.503356 (-5.9e-5 /
+// -6.2e-5 / -6.1e-5 relative: float's rolling constraint); the run's
+// error 3.69e-2 / 3.66e-2 / 3.69e-2 m at 2 s (the core's semi-implicit
+// Euler: 3.84e-2, the axis tips' a h t / 2 (1 + 1/r)).
+TEST(RigidPhysx, ASphereRollsAtFiveSeventhsOfGSinTheta)
+{
+    sbtest::Scene s("rolling_sphere");
+    const double a0 = 5.0 / 7.0 * 9.81 * 0.5;
+    for (const char *m : kMethods) {
+        const auto run = contact::run(s.s, "physx", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 2.0), a0, 1.5e-4 * a0) << m;  // 2.4x the worst measured, 6.2e-5
+        EXPECT_NEAR(run->r.max_pos, 3.7e-2, 3e-3) << m;                           // measured 3.66e-2 to 3.69e-2 m
+    }
+}
+
+// A ball launched sliding at 2 m/s on flat ground (mu 0.2) stops slipping
+// at t* = 2 v0 / (7 mu g) = 0.29125 s and rolls on at 5/7 v0 = 1.428571
+// m/s. Sampled every 1 ms: the slip first below 1e-3 m/s at 0.292 s
+// (+0.75 ms, within the step the slip ends in) for every method; final
+// speed 1.428509 / 1.428505 / 1.428488 m/s (-4.3e-5 / -4.6e-5 / -5.8e-5).
+TEST(RigidPhysx, ASlidingBallStopsSlippingAtTStar)
+{
+    sbtest::Scene s("sliding_to_rolling");
+    const double v0 = 2.0, tstar = 2 * v0 / (7 * 0.2 * 9.81), *n = s.s.colliders[0].normal;
+    for (const char *m : kMethods) {
+        const auto run = contact::run(s.s, "physx", m, 1e-3, 1001);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        // 1e-3 m/s: float's rolling slip after t* stays below 1e-4 m/s (measured)
+        const double t = contact::slip_stop_time(*run, n, 0.1, 1e-3);
+        EXPECT_GE(t, tstar - 1e-3) << m;  // one step either side of t*: measured +0.75 ms
+        EXPECT_LT(t, tstar + 1e-3) << m;
+        EXPECT_NEAR(contact::length(contact::body(*run, run->r.sample_count - 1).v), 5.0 / 7.0 * v0, 1.5e-4 * v0) << m;  // measured -5.8e-5 at worst
+    }
+}
+
+// Newton's cradle (e = 1, the striker at 1 m/s): the closed form sends the
+// last ball off alone (0, 0, 0, 0, 1). PhysX's PGS solves the row's four
+// contacts together (one velocity iteration, restitution as each contact's
+// target speed): every ball moves and the striker bounces back. Measured
+// at 0.5 s: (-0.37043, 0.30615, 0.30615, 0.37906, 0.37906) under
+// gyro_off and gyro_on, (-0.36614, 0.25590, 0.35044, 0.35181, 0.40799)
+// under the articulation; momentum 1 is kept, the energy is not (0.31 J
+// of 0.5). velocity_iterations=10 gives (-0.43852, 0.35880, 0.35880,
+// 0.36046, 0.36046): not the sequence either.
+TEST(RigidPhysx, NewtonsCradleMovesEveryBall)
+{
+    sbtest::Scene s("newtons_cradle");
+    const double gyro[5] = {-0.37043, 0.30615, 0.30615, 0.37906, 0.37906};
+    const double art[5] = {-0.36614, 0.25590, 0.35044, 0.35181, 0.40799};
+    for (const char *m : kMethods) {
+        const auto run = contact::run(s.s, "physx", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const std::vector<double> v = contact::outgoing_velocities(*run);
+        ASSERT_EQ(v.size(), 5u);
+        const double *expected = std::strcmp(m, "articulation") == 0 ? art : gyro;
+        double momentum = 0;
+        for (size_t i = 0; i < 5; ++i) {
+            EXPECT_NEAR(v[i], expected[i], 1e-3) << m << " ball " << i;  // float: measured to 1e-5
+            momentum += v[i];
+        }
+        EXPECT_NEAR(momentum, 1.0, 1e-4) << m;  // measured 1 to 1e-5
+        EXPECT_LT(v[0], -0.3) << m;             // the striker bounces back, where the closed form stops it
+    }
+}
+
+// Ten boxes stacked stand for 10 s: the top box drifts 5.30e-4 m (every
+// method), the rest offset 0 and PGS's penetration recovery leaving each
+// contact slightly in.
+TEST(RigidPhysx, TenBoxesStackedStand)
+{
+    sbtest::Scene s("box_stack");
+    for (const char *m : kMethods) {
+        const auto run = contact::run(s.s, "physx", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const sb_stand_judgement j = contact::stand(*run, s.s);
+        EXPECT_EQ(j.stands, 1) << m;
+        EXPECT_LT(j.drift, 1e-3) << m;  // measured 5.30e-4 m
+    }
+}
+
+// The harmonic stacks at +20 % and +5 % fall (drift 0.27 / 0.75 / 0.27 m
+// and 0.26 / 0.82 / 0.31 m in 3 s), at -20 % and -5 % stand (8.1e-5 and
+// 9.8e-5 m): PhysX gets the 5 % pair right, every method.
+TEST(RigidPhysx, HarmonicStacksFallAboveBalanceAndStandBelow)
+{
+    for (const char *m : kMethods) {
+        for (const char *name : {"harmonic_stack_falls_20", "harmonic_stack_falls_5"}) {
+            sbtest::Scene s(name);
+            const auto run = contact::run(s.s, "physx", m, 1e-3);
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << name << " " << m << ": " << run->r.detail;
+            EXPECT_EQ(contact::stand(*run, s.s).stands, 0) << name << " " << m;
+        }
+        for (const char *name : {"harmonic_stack_stands_20", "harmonic_stack_stands_5"}) {
+            sbtest::Scene s(name);
+            const auto run = contact::run(s.s, "physx", m, 1e-3);
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << name << " " << m << ": " << run->r.detail;
+            const sb_stand_judgement j = contact::stand(*run, s.s);
+            EXPECT_EQ(j.stands, 1) << name << " " << m;
+            EXPECT_LT(j.drift, 5e-4) << name << " " << m;  // measured 9.8e-5 m at most
+        }
+    }
+}
+
+// A capsule (along the body's y) stands on the ground on its end: its
+// centre stays at r + half_length = 0.3 m, where PhysX's own capsule
+// (along x) would lie at r = 0.1 m. Measured 0.30000025 m after 0.5 s.
+TEST(RigidPhysx, ACapsuleStandsAlongItsY)
+{
+    sbtest::Parsed p(R"({"name": "capsule_standing", "dim": 3, "gravity": [0, -9.81, 0], "duration": 0.5,
+        "samples": 11, "bodies": [{"mass": 1, "shape": {"type": "capsule", "radius": 0.1, "half_length": 0.2},
+        "x": [0, 0.3, 0]}], "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+        "contact": {"restitution": 0, "friction": 0.5}})");
+    ASSERT_EQ(p.error, "");
+    for (const char *m : kMethods) {
+        const auto run = contact::run(p.s, "physx", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::body(*run, run->r.sample_count - 1).x[1], 0.3, 1e-5) << m;  // measured 0.30000025 m (float)  // measured 2e-6 m in
+    }
+}
+
+// What the contact scenes' methods refuse: a collider other than a plane
+// (by the caps), particles beside bodies in a contact scene.
+TEST(RigidPhysx, RefusesColliderKindsAndParticlesBesideContactBodies)
+{
+    std::string why;
+    sbtest::Scene slope("incline_slide");
+    sb_collider ball = slope.s.colliders[0];
+    ball.type = SB_COLLIDER_SPHERE;
+    ball.radius = 1.0;
+    sb_scene with_ball = slope.s;
+    with_ball.colliders = &ball;
+    for (const char *m : kMethods) {
+        EXPECT_EQ(create_status(with_ball, m, {}, &why), SB_ERR_UNSUPPORTED) << m;
+        EXPECT_EQ(why, "physx: cannot express: sphere_collider") << m;
+        EXPECT_EQ(create_status(slope.s, m, {}, &why), SB_OK) << m << ": " << why;
+    }
+    Scene fall("free_fall");
+    sb_scene mixed = slope.s;
+    mixed.particle_count = fall.s.particle_count;
+    mixed.particles = fall.s.particles;
+    EXPECT_EQ(create_status(mixed, "gyro_off", {}, &why), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(why, "physx: bodies beside particles or springs (1 particles, 0 springs): the rigid-body methods simulate bodies, joints and their contacts alone");
 }

@@ -18,6 +18,12 @@
 //! position 0 and velocity the child's angular velocity relative to its
 //! parent in the joint frame, then updateKinematic(velocity) sets the links'.
 //!
+//! Contacts: each link carries its body's shape (contacts.rs), as a
+//! PxRigidDynamic would; PhysX filters a link's contacts with its parent
+//! and child. A free body is a one-link articulation: its contacts are
+//! solved through the articulation's response (measured within 5e-6 of the
+//! maximal method on the slope, tests/rigid/test_rigid_physx.cpp).
+//!
 //! Gyroscopic term: always on, explicit: the articulation's bias force
 //! (DyFeatherstoneArticulation.cpp, computeZ) holds w x I w at the step's
 //! start; eENABLE_GYROSCOPIC_FORCES is not used by articulations.
@@ -144,6 +150,9 @@ pub unsafe fn populate(world: &mut Rigid, physics: *mut PxPhysics, settings: Rig
                 return Err(format!("physx: articulation: body {i}: createLink failed: {}", crate::sdk::take_error().unwrap_or_default()));
             }
             set_body(link as *mut PxRigidBody, b);
+            if !world.material.is_null() {
+                crate::contacts::attach_body(physics, link as *mut PxRigidActor, b, s, world.material)?;
+            }
             links.push((i, link));
             world.bodies[i] = link as *mut PxRigidBody;
             if let Some(k) = place.joint {

@@ -6,7 +6,9 @@
 //! setMassSpaceInertiaTensor takes the principal moments. getGlobalPose is
 //! then the body frame, getLinearVelocity the centre of mass's velocity and
 //! getAngularVelocity the world-frame omega: the scene's frames, read back
-//! as they are. No shapes (nothing collides in these scenes).
+//! as they are. In a scene with planes or `contact.pairs` each body gets
+//! its shape and collides (contacts.rs, with every contact setting);
+//! otherwise it has none.
 //!
 //! Defaults made explicit (PhysX's in brackets): linear and angular damping
 //! 0 [0, 0.05], max angular and linear velocity 1e18 [100 rad/s, 1e16 m/s],
@@ -131,17 +133,28 @@ pub struct Rigid {
     pub joints: Vec<*mut PxJoint>,
     /// Reduced coordinates: each tree.
     pub articulations: Vec<*mut PxArticulationReducedCoordinate>,
+    /// Contact scenes: the planes' static actors and the one material
+    /// (null without contacts).
+    pub statics: Vec<*mut PxRigidActor>,
+    pub material: *mut PxMaterial,
     pub scene_ptr: *const sb_scene,
 }
 
-/// Refuses what the rigid-body methods do not simulate beside bodies.
-pub unsafe fn refuse_mix(s: &sb_scene) -> Result<(), String> {
-    if s.particle_count > 0 || s.spring_count > 0 || s.collider_count > 0 || s.contact.pairs != 0 {
+/// Refuses what the rigid-body methods do not simulate beside bodies:
+/// particles and springs (asked before the caps, whose contact checks are
+/// about particles).
+pub unsafe fn refuse_particles(s: &sb_scene) -> Result<(), String> {
+    if s.body_count > 0 && (s.particle_count > 0 || s.spring_count > 0) {
         return Err(format!(
-            "physx: bodies beside particles, springs or colliders ({} particles, {} springs, {} colliders): the rigid-body methods simulate bodies and joints alone",
-            s.particle_count, s.spring_count, s.collider_count
+            "physx: bodies beside particles or springs ({} particles, {} springs): the rigid-body methods simulate bodies, joints and their contacts alone",
+            s.particle_count, s.spring_count
         ));
     }
+    Ok(())
+}
+
+/// Refuses a body scene the rigid-body methods cannot hold: a planar one.
+pub unsafe fn refuse_mix(s: &sb_scene) -> Result<(), String> {
     if s.dim != 3 {
         return Err("physx: rigid bodies are 3-D here (PhysX has no planar bodies)".into());
     }
@@ -163,6 +176,10 @@ impl Rigid {
             desc.cpuDispatcher = sdk.dispatcher as *mut PxCpuDispatcher;
             desc.filterShader = get_default_simulation_filter_shader();
             desc.solverType = settings.solver;
+            let contacts = crate::contacts::has_contacts(s);
+            if contacts {
+                crate::contacts::describe(&mut desc);
+            }
             let px_scene = PxPhysics_createScene_mut(sdk.physics, &desc);
             if px_scene.is_null() {
                 return Err(format!("physx: createScene failed: {}", take_error().unwrap_or_default()));
@@ -173,13 +190,23 @@ impl Rigid {
                 dynamics: Vec::new(),
                 joints: Vec::new(),
                 articulations: Vec::new(),
+                statics: Vec::new(),
+                material: null_mut(),
                 scene_ptr: scene,
             };
-            let made = if settings.articulation {
+            let made = if contacts {
+                crate::contacts::material(sdk.physics, s).and_then(|m| {
+                    world.material = m;
+                    crate::contacts::add_planes(sdk.physics, px_scene, s, m, &mut world.statics)
+                })
+            } else {
+                Ok(())
+            };
+            let made = made.and_then(|()| if settings.articulation {
                 crate::articulation::populate(&mut world, sdk.physics, settings)
             } else {
                 world.populate_maximal(sdk.physics, settings)
-            };
+            });
             let made = made.and_then(|()| match take_error() {
                 Some(why) => Err(format!("physx: {why}")),
                 None => Ok(()),
@@ -201,6 +228,9 @@ impl Rigid {
             let body = PxPhysics_createRigidDynamic_mut(physics, &px_pose(b.x, b.q));
             let rigid = body as *mut PxRigidBody;
             set_body(rigid, b);
+            if !self.material.is_null() {
+                crate::contacts::attach_body(physics, body as *mut PxRigidActor, b, s, self.material)?;
+            }
             PxRigidBody_setRigidBodyFlag_mut(rigid, PxRigidBodyFlag::EnableGyroscopicForces, settings.gyroscopic);
             PxRigidDynamic_setSleepThreshold_mut(body, 0.0);
             PxRigidDynamic_setStabilizationThreshold_mut(body, 0.0);
@@ -289,7 +319,13 @@ impl Drop for Rigid {
             for articulation in self.articulations.drain(..) {
                 PxArticulationReducedCoordinate_release_mut(articulation);
             }
+            for actor in self.statics.drain(..) {
+                PxRigidActor_release_mut(actor);
+            }
             PxScene_release_mut(self.scene);
+            if !self.material.is_null() {
+                PxRefCounted_release_mut(self.material as *mut PxRefCounted);
+            }
         }
     }
 }

@@ -10,19 +10,24 @@ use stepbench_abi::*;
 
 mod articulation;
 mod bodies;
+mod contacts;
 mod pairs;
 mod sdk;
 mod world;
 
-use bodies::{refuse_mix, Rigid, RigidSettings};
+use bodies::{refuse_mix, refuse_particles, Rigid, RigidSettings};
 use world::{Settings, World};
 
 const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAPS_RIGID_BODY_ENGINE;
 
 /// The rigid-body methods: 3-D bodies with hinge and ball joints (a
 /// particle scene with no more than that, free particles under gravity,
-/// runs as under `forces`).
-const RIGID_CAPS: u64 = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+/// runs as under `forces`) ...
+const JOINTED_CAPS: u64 = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+/// ... and their contacts (contacts.rs): spheres, boxes and capsules on
+/// the scene's planes and on each other, with Coulomb friction and
+/// restitution.
+const RIGID_CAPS: u64 = JOINTED_CAPS | SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
 
 static METHODS: StaticMethods<5> = StaticMethods([
     sb_method {
@@ -39,19 +44,19 @@ static METHODS: StaticMethods<5> = StaticMethods([
     },
     sb_method {
         name: c"gyro_off".as_ptr(),
-        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, gyroscopic term off (PhysX's default); no damping, caps, sleep; solver=pgs|tgs (pgs), substeps=N position iterations (4), velocity_iterations=N (1)".as_ptr(),
+        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, gyroscopic term off (PhysX's default); no damping, caps, sleep; solver=pgs|tgs (pgs), substeps=N position iterations (4), velocity_iterations=N (1); contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
     sb_method {
         name: c"gyro_on".as_ptr(),
-        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, eENABLE_GYROSCOPIC_FORCES on: explicit gyroscopic step on body-frame L rescaled to keep |L|; no damping, caps, sleep; solver, substeps, velocity_iterations as gyro_off".as_ptr(),
+        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, eENABLE_GYROSCOPIC_FORCES on: explicit gyroscopic step on body-frame L rescaled to keep |L|; no damping, caps, sleep; solver, substeps, velocity_iterations as gyro_off; contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
     sb_method {
         name: c"articulation".as_ptr(),
-        description: c"PxArticulationReducedCoordinate (reduced coordinates, Featherstone; trees found from the world, free root for a free body), gyroscopic term always on (explicit, in the bias force); no damping, joint friction, caps, sleep; solver, substeps, velocity_iterations as gyro_off".as_ptr(),
+        description: c"PxArticulationReducedCoordinate (reduced coordinates, Featherstone; trees found from the world, free root for a free body), gyroscopic term always on (explicit, in the bias force); no damping, joint friction, caps, sleep; solver, substeps, velocity_iterations as gyro_off; contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
@@ -164,8 +169,11 @@ unsafe extern "C" fn create(
         if matches!(name, "gyro_off" | "gyro_on" | "articulation") {
             let settings = rigid_settings(name, options, option_count)?;
             let s = &*scene;
+            refuse_particles(s).map_err(|e| (SB_ERR_UNSUPPORTED, e))?;
             refuse_inexpressible("physx", s, RIGID_CAPS, "sphere shape")?;
             if s.body_count == 0 {
+                // Particles collide under forces and distance_joint only.
+                refuse_inexpressible("physx", s, JOINTED_CAPS, "sphere shape")?;
                 // Free particles alone: the particle world, nothing to apply.
                 let particles = Settings { native_springs: false, solver: settings.solver, substeps: 1, contact_offset: 1e-3 };
                 return World::new(scene, particles).map(Engine::Particles).map_err(|e| (SB_ERR_UNSUPPORTED, e));

@@ -54,13 +54,15 @@ pub struct World {
     f: Vec<f64>,
 }
 
-const PARTICLE: u32 = 1;
-const STATIC: u32 = 2;
+/// Filter categories (word0) and masks (word1); the rigid-body methods'
+/// bodies use PARTICLE's (contacts.rs).
+pub(crate) const PARTICLE: u32 = 1;
+pub(crate) const STATIC: u32 = 2;
 
 /// Contacts between shapes whose word0 (category) meets the other's word1
 /// (mask): particles with statics always, with each other only under
 /// `contact.pairs`. PhysX's default shader sets the pair flags first.
-unsafe extern "C" fn filter(info: *mut FilterShaderCallbackInfo) -> PxFilterFlags {
+pub(crate) unsafe extern "C" fn filter(info: *mut FilterShaderCallbackInfo) -> PxFilterFlags {
     let info = &*info;
     let meets = info.filterData0.word0 & info.filterData1.word1 != 0 && info.filterData1.word0 & info.filterData0.word1 != 0;
     if meets { PxFilterFlags::empty() } else { PxFilterFlags::Suppress }
