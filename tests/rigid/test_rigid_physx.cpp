@@ -485,6 +485,10 @@ TEST(RigidPhysx, NewtonsCradleMovesEveryBall)
         }
         EXPECT_NEAR(momentum, 1.0, 1e-4) << m;  // measured 1 to 1e-5
         EXPECT_LT(v[0], -0.3) << m;             // the striker bounces back, where the closed form stops it
+        double energy = 0;
+        for (double u : v)
+            energy += 0.5 * u * u;
+        EXPECT_NEAR(energy, 0.306, 2e-3) << m;  // measured 0.30602 / 0.30602 / 0.30630 J of 0.5
     }
 }
 
