@@ -6,6 +6,7 @@
 // measured on this machine (x86-64, AVX2 build) and its tolerance is set
 // from the measured value and float's round-off, stated beside it.
 #include "rigid_checks.h"
+#include "contact_checks.h"
 
 #include "stepbench/elliptic.h"
 
@@ -330,4 +331,245 @@ TEST(RigidJolt, RefusesWhatItCannotExpressWithTheReason)
     mixed.particles = &p;
     EXPECT_EQ(refusal(mixed, "gyro_off", {}, why), SB_ERR_UNSUPPORTED);
     EXPECT_NE(why.find("bodies and joints only"), std::string::npos) << why;
+}
+
+// Contact (issue 24): gyro_off and gyro_on collide (shim/jolt_bodies.cpp:
+// a cone per contact point, sqrt(mu1 mu2) and max(e1, e2) combines on one
+// mu and e, restitution at every speed, penetration slop and speculative
+// distance 1e-3 m, Baumgarte 0.2, 10 velocity and 2 position steps, box
+// convex radius 0, planes as a 2 km static slab), at dt 1e-3 as the
+// tests above. Each figure measured for gyro_off / gyro_on.
+namespace {
+
+namespace contact = sbtest::contact;
+
+const char *const kContactMethods[] = {"gyro_off", "gyro_on"};
+
+// g (sin 30 - mu cos 30), the slide's closed form (2.356287 m/s^2 at mu 0.3).
+double slide_acceleration(double mu) { return 9.81 * (std::sin(M_PI / 6) - mu * std::cos(M_PI / 6)); }
+
+sb_status contact_create(const sb_scene &s, const char *method, std::string *why)
+{
+    const sb_engine &e = sbtest::engine("jolt");
+    char err[512] = "";
+    sb_instance *inst = nullptr;
+    const sb_status st = e.create(&s, method, nullptr, 0, &inst, err, sizeof err);
+    if (inst)
+        e.destroy(inst);
+    *why = err;
+    return st;
+}
+
+}  // namespace
+
+// The box slides down the 30 degree slope (mu 0.3) at the closed form's
+// acceleration, from its speed at 0.2 s and 1 s. Measured 2.356362 /
+// 2.356356 m/s^2 (+3.2e-5 / +2.9e-5 relative); the run's error against
+// the closed form 1.31e-3 / 1.32e-3 m at 1 s, the path 3.7e-5 / 3.8e-5
+// rad off the fall line.
+TEST(RigidJolt, ABoxSlidesDownTheSlopeAtGTimesSinMinusMuCos)
+{
+    Scene s("incline_slide");
+    const double a0 = slide_acceleration(0.3), *n = s.s.colliders[0].normal;
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(s.s, "jolt", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 1.0), a0, 1e-4 * a0) << m;  // 3x the worst measured, 3.2e-5
+        ASSERT_TRUE(run->r.has_reference) << m;
+        EXPECT_LT(run->r.max_pos, 3e-3) << m;  // measured 1.32e-3 m at most
+        EXPECT_LT(contact::path_angle_from_fall_line(*run, s.s, n, run->r.sample_count - 1), 2e-4) << m;  // measured 3.8e-5 rad
+    }
+}
+
+// The same slope turned 45 degrees about y: Jolt's friction is a cone per
+// point, yet the box starts to spin about the plane's normal and slides
+// too fast, its path bent. Measured at 1 s: a = 2.591063 / 2.570342 m/s^2
+// (+10.0 % / +9.1 %), path angle 4.28e-2 / 1.31e-1 rad, omega . n = -0.144
+// / -0.609 rad/s, where the straight slope keeps omega below 1e-4. The
+// spin does not come from the slab's in-plane orientation (turned by 0,
+// +-45 deg and 0.3 rad: a 2.56-2.60), the box's convex radius (0 to 0.05
+// m: 2.54-2.60) or dt (1e-4: 2.603); more velocity steps make it larger
+// (40: omega . n = -1.0 rad/s). Why (as read in ContactConstraintManager.
+// cpp): each point's two tangent rows are solved with their own effective
+// masses and then scaled back into the cone, point after point; with the
+// tangents (n's perpendicular, GetNormalizedPerpendicular) at 45 degrees
+// to the box's edges the corners' impulses no longer cancel about the
+// normal, and a spinning box's corners slip sideways, so less of mu N
+// opposes the slide. Recorded as the engine's behaviour.
+TEST(RigidJolt, TheTurnedSlopeSpinsTheBoxAndBendsItsPath)
+{
+    Scene s("incline_slide_turned");
+    const double a0 = slide_acceleration(0.3), *n = s.s.colliders[0].normal;
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(s.s, "jolt", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const double a = contact::acceleration(*run, 0.2, 1.0);
+        EXPECT_GT(a, 1.05 * a0) << m;  // measured +9.1 % to +10.0 %
+        EXPECT_LT(a, 1.15 * a0) << m;
+        const double angle = contact::path_angle_from_fall_line(*run, s.s, n, run->r.sample_count - 1);
+        EXPECT_GT(angle, 1e-2) << m;  // measured 4.28e-2 and 1.31e-1 rad
+        EXPECT_LT(angle, 0.3) << m;
+        const double *w = contact::body(*run, run->r.sample_count - 1).omega;
+        EXPECT_LT(w[0] * n[0] + w[1] * n[1] + w[2] * n[2], -0.05) << m;  // measured -0.144 / -0.609 rad/s
+    }
+}
+
+// mu 0.8 holds the box on the 30 degree slope for 10 s, straight and
+// turned. Measured creep 1.62e-5 m straight (the first steps' settling
+// into the 1 mm slop), 9.3e-9 m turned; speed at 10 s 0 and 1.4e-10 m/s.
+TEST(RigidJolt, FrictionHoldsTheBoxOnTheSlope)
+{
+    for (const char *name : {"incline_stick", "incline_stick_turned"}) {
+        Scene s(name);
+        for (const char *m : kContactMethods) {
+            const auto run = contact::run(s.s, "jolt", m, 1e-3);
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << name << " " << m << ": " << run->r.detail;
+            const sb_creep c = contact::creep(*run, s.s.colliders[0].normal);
+            EXPECT_LT(c.distance, 5e-5) << name << " " << m;  // 3x the worst measured, 1.62e-5 m
+            EXPECT_LT(c.speed, 1e-6) << name << " " << m;     // measured 1.4e-10 m/s at most
+        }
+    }
+}
+
+// A sphere rolls down the 30 degree slope (mu 0.5) at (5/7) g sin 30 =
+// 3.503571 m/s^2. Measured 3.502125 / 3.502350 (-4.1e-4 / -3.5e-4
+// relative); the run's error 4.10e-2 / 4.20e-2 m at 2 s.
+TEST(RigidJolt, ASphereRollsAtFiveSeventhsOfGSinTheta)
+{
+    Scene s("rolling_sphere");
+    const double a0 = 5.0 / 7.0 * 9.81 * 0.5;
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(s.s, "jolt", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::acceleration(*run, 0.2, 2.0), a0, 1e-3 * a0) << m;  // 2.4x the worst measured, 4.1e-4
+        EXPECT_NEAR(run->r.max_pos, 4.15e-2, 4e-3) << m;                          // measured 4.10e-2 / 4.20e-2 m
+    }
+}
+
+// A ball launched sliding at 2 m/s on flat ground (mu 0.2) stops slipping
+// at t* = 2 v0 / (7 mu g) = 0.29125 s and rolls on at 5/7 v0 = 1.428571
+// m/s. Sampled every 1 ms. Jolt's rolling keeps a slip of about 1e-3 m/s
+// (measured 9.1e-4 at 1 s: the contact's float velocity solve), so the
+// stop is read at 5e-3 m/s: 0.290 s under both methods (t* - 1.25 ms,
+// a step and a quarter early: the slip passes 5e-3 m/s there); final speed 1.430585 / 1.430683
+// m/s (+1.4e-3 / +1.5e-3).
+TEST(RigidJolt, ASlidingBallStopsSlippingAtTStar)
+{
+    Scene s("sliding_to_rolling");
+    const double v0 = 2.0, tstar = 2 * v0 / (7 * 0.2 * 9.81), *n = s.s.colliders[0].normal;
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(s.s, "jolt", m, 1e-3, 1001);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const double t = contact::slip_stop_time(*run, n, 0.1, 5e-3);
+        EXPECT_GE(t, tstar - 3e-3) << m;  // measured 0.290: 1.25 ms early
+        EXPECT_LT(t, tstar + 1e-3) << m;
+        EXPECT_NEAR(contact::length(contact::body(*run, run->r.sample_count - 1).v), 5.0 / 7.0 * v0, 3e-3 * v0) << m;  // measured +1.5e-3 at worst
+    }
+}
+
+// Newton's cradle (e = 1, the striker at 1 m/s): the closed form sends the
+// last ball off alone (0, 0, 0, 0, 1). Jolt's sequential impulses over
+// the row's four contacts, 10 velocity steps, move every ball and bounce
+// the striker back. Measured at 0.5 s: (-0.58846, 0.38195, 0.38804,
+// 0.40923, 0.40923) under both methods; momentum 1 kept, energy 0.4888 J
+// of 0.5 (e = 1 at every speed: little is lost, it is spread).
+TEST(RigidJolt, NewtonsCradleMovesEveryBall)
+{
+    Scene s("newtons_cradle");
+    const double expected[5] = {-0.58846, 0.38195, 0.38804, 0.40923, 0.40923};
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(s.s, "jolt", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const std::vector<double> v = contact::outgoing_velocities(*run);
+        ASSERT_EQ(v.size(), 5u);
+        double momentum = 0;
+        for (size_t i = 0; i < 5; ++i) {
+            EXPECT_NEAR(v[i], expected[i], 1e-3) << m << " ball " << i;  // float: measured to 1e-5
+            momentum += v[i];
+        }
+        EXPECT_NEAR(momentum, 1.0, 1e-4) << m;  // measured 1 to 1e-5
+        double energy = 0;
+        for (double u : v)
+            energy += 0.5 * u * u;
+        EXPECT_NEAR(energy, 0.4888, 1e-3) << m;  // measured 0.48884 J
+    }
+}
+
+// Ten boxes stacked stand for 10 s: the top box drifts 1.34e-4 m (each
+// contact settles into the 1 mm penetration slop).
+TEST(RigidJolt, TenBoxesStackedStand)
+{
+    Scene s("box_stack");
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(s.s, "jolt", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        const sb_stand_judgement j = contact::stand(*run, s.s);
+        EXPECT_EQ(j.stands, 1) << m;
+        EXPECT_LT(j.drift, 5e-4) << m;  // measured 1.34e-4 m
+    }
+}
+
+// The harmonic stacks at +20 % and +5 % fall (drift 0.268 / 0.268 m and
+// 0.271 / 0.272 m in 3 s), at -20 % and -5 % stand (2.1e-5 and 2.5e-5 m):
+// Jolt gets the 5 % pair right.
+TEST(RigidJolt, HarmonicStacksFallAboveBalanceAndStandBelow)
+{
+    for (const char *m : kContactMethods) {
+        for (const char *name : {"harmonic_stack_falls_20", "harmonic_stack_falls_5"}) {
+            Scene s(name);
+            const auto run = contact::run(s.s, "jolt", m, 1e-3);
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << name << " " << m << ": " << run->r.detail;
+            EXPECT_EQ(contact::stand(*run, s.s).stands, 0) << name << " " << m;
+        }
+        for (const char *name : {"harmonic_stack_stands_20", "harmonic_stack_stands_5"}) {
+            Scene s(name);
+            const auto run = contact::run(s.s, "jolt", m, 1e-3);
+            ASSERT_EQ(run->r.status, SB_RUN_OK) << name << " " << m << ": " << run->r.detail;
+            const sb_stand_judgement j = contact::stand(*run, s.s);
+            EXPECT_EQ(j.stands, 1) << name << " " << m;
+            EXPECT_LT(j.drift, 2e-4) << name << " " << m;  // measured 2.5e-5 m at most
+        }
+    }
+}
+
+// A capsule (Jolt's, along y as the scene's) stands on the ground on its
+// end: its centre stays at r + half_length = 0.3 m (lying, it would be at
+// 0.1). Measured 0.3 - 3.1e-11 m after 0.5 s: the speculative contact
+// holds it where it starts, touching.
+TEST(RigidJolt, ACapsuleStandsAlongItsY)
+{
+    sbtest::Parsed p(R"({"name": "capsule_standing", "dim": 3, "gravity": [0, -9.81, 0], "duration": 0.5,
+        "samples": 11, "bodies": [{"mass": 1, "shape": {"type": "capsule", "radius": 0.1, "half_length": 0.2},
+        "x": [0, 0.3, 0]}], "colliders": [{"type": "plane", "normal": [0, 1, 0], "offset": 0}],
+        "contact": {"restitution": 0, "friction": 0.5}})");
+    ASSERT_EQ(p.error, "");
+    for (const char *m : kContactMethods) {
+        const auto run = contact::run(p.s, "jolt", m, 1e-3);
+        ASSERT_EQ(run->r.status, SB_RUN_OK) << m << ": " << run->r.detail;
+        EXPECT_NEAR(contact::body(*run, run->r.sample_count - 1).x[1], 0.3, 1e-5) << m;  // measured 0.3 - 3.1e-11 m
+    }
+}
+
+// What the contact scenes' methods refuse: a collider other than a plane
+// (by the caps), particles beside bodies in a contact scene.
+TEST(RigidJolt, RefusesColliderKindsAndParticlesBesideContactBodies)
+{
+    std::string why;
+    Scene slope("incline_slide");
+    sb_collider ball = slope.s.colliders[0];
+    ball.type = SB_COLLIDER_SPHERE;
+    ball.radius = 1.0;
+    sb_scene with_ball = slope.s;
+    with_ball.colliders = &ball;
+    for (const char *m : kContactMethods) {
+        EXPECT_EQ(contact_create(with_ball, m, &why), SB_ERR_UNSUPPORTED) << m;
+        EXPECT_EQ(why, "jolt: cannot express: sphere_collider") << m;
+        EXPECT_EQ(contact_create(slope.s, m, &why), SB_OK) << m << ": " << why;
+    }
+    Scene fall("free_fall");
+    sb_scene mixed = slope.s;
+    mixed.particle_count = fall.s.particle_count;
+    mixed.particles = fall.s.particles;
+    EXPECT_EQ(contact_create(mixed, "gyro_off", &why), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(why, "jolt: rigid bodies beside particles or springs: the rigid-body methods take bodies and joints only, and their contacts");
 }

@@ -15,6 +15,22 @@
 // asleep, gravity factor 1 with the scene's gravity, the gyroscopic flag as
 // the method says (Jolt's default false).
 //
+// Contacts (a scene with planes or contact.pairs): each body gets the
+// scene's shape instead of the ghost sphere, in layer kMoving (touching the
+// planes) or kMovingPairs (and each other): SphereShape, BoxShape with
+// convex radius 0 (Jolt's default 0.05 m would round the corners; 0 makes
+// the box the scene's, its penetration found by EPA), CapsuleShape (Jolt's
+// is along y, as the scene's); its mass and inertia still the provided
+// ones. Every body and plane has mFriction = mu and mRestitution = e, so
+// Jolt's combines (sqrt(mu1 mu2), max(e1, e2)) give the scene's. Friction
+// is a circular cone per contact point (ContactConstraintManager: the two
+// tangent impulses clamped together to mu lambda_n). Settings that change
+// a contact's answer, made explicit [Jolt's default]:
+// mMinVelocityForRestitution 0 [1 m/s], mPenetrationSlop 1e-3 m [0.02 m],
+// mSpeculativeContactDistance 1e-3 m [0.02 m], mBaumgarte as the option
+// [0.2], mAllowSleeping false [true], no CCD (EMotionQuality::Discrete, the
+// default), one thread (JobSystemSingleThreaded).
+//
 // One step, Update(h, N): each of the N collision steps of h/N does
 //   v += (h/N) g;  w_b' = rescale(w_b - (h/N) I^-1 (w_b x I w_b))  [gyroscopic on]
 //   velocity solve of the constraints (velocity_steps iterations, warm started)
@@ -32,6 +48,8 @@
 #include <Jolt/Core/TempAllocator.h>
 #include <Jolt/Physics/Body/BodyCreationSettings.h>
 #include <Jolt/Physics/Body/BodyLock.h>
+#include <Jolt/Physics/Collision/Shape/BoxShape.h>
+#include <Jolt/Physics/Collision/Shape/CapsuleShape.h>
 #include <Jolt/Physics/Collision/Shape/SphereShape.h>
 #include <Jolt/Physics/Constraints/HingeConstraint.h>
 #include <Jolt/Physics/Constraints/PointConstraint.h>
@@ -62,16 +80,18 @@ Vec3 normal_to(Vec3 axis) { return axis.GetNormalizedPerpendicular(); }
 }  // namespace
 
 struct sbj_rigid {
-    explicit sbj_rigid(uint max_bodies) : temp_allocator((1u << 20) + max_bodies * 4096u) {}
+    explicit sbj_rigid(uint max_bodies) : temp_allocator((4u << 20) + max_bodies * 16384u) {}
     BroadPhaseLayers broad_phase_layers;
     ObjectVsBroadPhase object_vs_broad_phase;
     LayerPairs layer_pairs;
-    TempAllocatorImpl temp_allocator;  // no contacts: constraints and islands only
+    TempAllocatorImpl temp_allocator;  // constraints, islands and (contact scenes) pairs and manifolds
     JobSystemSingleThreaded jobs{cMaxPhysicsJobs};
     PhysicsSystem system;
-    std::vector<BodyID> bodies;
+    std::vector<BodyID> bodies, statics;
     std::vector<Ref<Constraint>> joints;
     int collision_steps = 1;
+    bool contacts = false, pairs = false;
+    float friction = 0, restitution = 0;
 
     BodyInterface &body_interface() { return system.GetBodyInterfaceNoLock(); }
     const BodyInterface &body_interface() const { return system.GetBodyInterfaceNoLock(); }
@@ -107,8 +127,17 @@ sbj_rigid *sbj_rigid_new(const sbj_rigid_settings *settings)
         physics.mNumVelocitySteps = settings->velocity_steps;
         physics.mNumPositionSteps = settings->position_steps;
         physics.mBaumgarte = (float)settings->baumgarte;
+        if (settings->contacts) {
+            physics.mMinVelocityForRestitution = 0.0f;     // Jolt's 1 m/s: bounces at every speed
+            physics.mPenetrationSlop = 1e-3f;              // Jolt's 0.02 m sunk in before it pushes out
+            physics.mSpeculativeContactDistance = 1e-3f;   // Jolt's 0.02 m
+        }
         w->system.SetPhysicsSettings(physics);
         w->collision_steps = (int)settings->collision_steps;
+        w->contacts = settings->contacts != 0;
+        w->pairs = settings->pairs != 0;
+        w->friction = (float)settings->friction;
+        w->restitution = (float)settings->restitution;
         return w;
     } catch (...) {
         return nullptr;
@@ -122,18 +151,31 @@ void sbj_rigid_free(sbj_rigid *w)
     for (const Ref<Constraint> &c : w->joints)
         w->system.RemoveConstraint(c);
     w->joints.clear();
-    for (BodyID id : w->bodies) {
-        w->body_interface().RemoveBody(id);
-        w->body_interface().DestroyBody(id);
-    }
+    for (const std::vector<BodyID> *ids : {&w->bodies, &w->statics})
+        for (BodyID id : *ids) {
+            w->body_interface().RemoveBody(id);
+            w->body_interface().DestroyBody(id);
+        }
     delete w;
 }
 
 int sbj_rigid_add_body(sbj_rigid *w, const sbj_body_def *d)
 {
     try {
-        const Ref<Shape> sphere = new SphereShape(0.01f);  // a shape Jolt needs; its mass is overridden
-        BodyCreationSettings s(sphere.GetPtr(), rvec3(d->x), quat(d->q), EMotionType::Dynamic, kGhost);
+        Ref<Shape> shape = new SphereShape(0.01f);  // a shape Jolt needs; its mass is overridden
+        ObjectLayer layer = kGhost;
+        if (w->contacts && d->shape != 0) {
+            layer = w->pairs ? kMovingPairs : kMoving;
+            if (d->shape == 1)
+                shape = new SphereShape((float)d->radius);
+            else if (d->shape == 2)
+                shape = new BoxShape(vec3(d->half_extents), 0.0f);
+            else
+                shape = new CapsuleShape((float)d->half_length, (float)d->radius);
+        }
+        BodyCreationSettings s(shape.GetPtr(), rvec3(d->x), quat(d->q), EMotionType::Dynamic, layer);
+        s.mFriction = w->friction;
+        s.mRestitution = w->restitution;
         s.mLinearVelocity = vec3(d->v);
         s.mAngularVelocity = vec3(d->omega);  // world frame, as Jolt's
         s.mLinearDamping = 0.0f;
@@ -197,6 +239,27 @@ int sbj_rigid_add_ball(sbj_rigid *w, int parent, int child, const double anchor[
         s.mSpace = EConstraintSpace::WorldSpace;
         s.mPoint1 = s.mPoint2 = rvec3(anchor);
         return w->add_joint(s, parent, child);
+    } catch (...) {
+        return -1;
+    }
+}
+
+int sbj_rigid_add_plane(sbj_rigid *w, const double normal[3], double offset)
+{
+    try {
+        // Thin (2 m) so that its local coordinates near a body stay small in
+        // float; corners exact (convex radius 0). As jolt_world.cpp's plane.
+        const Vec3 n = vec3(normal).Normalized();
+        const Ref<Shape> slab = new BoxShape(Vec3(1000.0f, 1.0f, 1000.0f), 0.0f);
+        const RVec3 centre = RVec3(normal[0], normal[1], normal[2]) * (offset - 1.0);
+        BodyCreationSettings s(slab.GetPtr(), centre, Quat::sFromTo(Vec3::sAxisY(), n), EMotionType::Static, kStatic);
+        s.mFriction = w->friction;
+        s.mRestitution = w->restitution;
+        const BodyID id = w->body_interface().CreateAndAddBody(s, EActivation::DontActivate);
+        if (id.IsInvalid())
+            return -1;
+        w->statics.push_back(id);
+        return 0;
     } catch (...) {
         return -1;
     }

@@ -22,6 +22,13 @@ typedef struct sbj_rigid_settings {
     unsigned velocity_steps;   /* PhysicsSettings::mNumVelocitySteps, Jolt's default 10 */
     unsigned position_steps;   /* PhysicsSettings::mNumPositionSteps, Jolt's default 2 */
     double baumgarte;          /* PhysicsSettings::mBaumgarte, Jolt's default 0.2 */
+    /* Contacts (issue 24): 0 for a scene without planes or pairs (every body
+     * a ghost, as before). friction and restitution go on every body and
+     * plane (Jolt combines them as sqrt(f1 f2) and max(e1, e2)). */
+    int contacts;
+    int pairs;                 /* bodies touch each other (contact.pairs) */
+    double friction;           /* mu */
+    double restitution;        /* e */
 } sbj_rigid_settings;
 
 /* A rigid body as the scene gives it. */
@@ -31,6 +38,10 @@ typedef struct sbj_body_def {
     double inertia_frame[4];  /* principal frame in the body frame, (w, x, y, z) */
     double x[3], q[4], v[3], omega[3];
     int gyroscopic;           /* BodyCreationSettings::mApplyGyroscopicForce */
+    /* The scene's shape (sb_shape_type: 0 none, 1 sphere, 2 box, 3 capsule
+     * along the body's y) and its sizes, m. */
+    int shape;
+    double radius, half_extents[3], half_length;
 } sbj_body_def;
 
 /* NULL when Jolt could not make the world. */
@@ -43,6 +54,9 @@ int sbj_rigid_add_body(sbj_rigid *w, const sbj_body_def *def);
  * anchor (and unit world axis) of t = 0. 0, or -1 (Jolt made none). */
 int sbj_rigid_add_hinge(sbj_rigid *w, int parent, int child, const double anchor[3], const double axis[3]);
 int sbj_rigid_add_ball(sbj_rigid *w, int parent, int child, const double anchor[3]);
+/* A static plane n.x = offset (solid below): Jolt 5.0 has no plane shape,
+ * a box 2 km wide and 2 m thick whose top face is the plane. 0, or -1. */
+int sbj_rigid_add_plane(sbj_rigid *w, const double normal[3], double offset);
 /* One PhysicsSystem::Update(h); 0, or -1 with Jolt's error code written. */
 int sbj_rigid_step(sbj_rigid *w, double h, int *error);
 void sbj_rigid_read(const sbj_rigid *w, int body, double x[3], double q[4], double v[3], double omega[3]);

@@ -5,7 +5,9 @@
 //! Baumgarte position solve), the world as Body::sFixedToWorld. The Jolt
 //! calls are the C++ shim's (shim/jolt_bodies.cpp, its interface
 //! shim/jolt_bodies.h, declared again below), which states the step and
-//! every default it changes.
+//! every default it changes. In a scene with planes or `contact.pairs`
+//! each body carries its shape and collides (the shim's head lists every
+//! contact setting); otherwise it is a ghost that touches nothing.
 //!
 //! Options: `substeps=N` (Jolt's collision steps per Update, default 1),
 //! `velocity_steps=N` (PhysicsSettings::mNumVelocitySteps, Jolt's default
@@ -28,6 +30,10 @@ struct sbj_rigid_settings {
     velocity_steps: c_uint,
     position_steps: c_uint,
     baumgarte: f64,
+    contacts: c_int,
+    pairs: c_int,
+    friction: f64,
+    restitution: f64,
 }
 
 #[repr(C)]
@@ -40,6 +46,10 @@ struct sbj_body_def {
     v: [f64; 3],
     omega: [f64; 3],
     gyroscopic: c_int,
+    shape: c_int,
+    radius: f64,
+    half_extents: [f64; 3],
+    half_length: f64,
 }
 
 extern "C" {
@@ -48,12 +58,17 @@ extern "C" {
     fn sbj_rigid_add_body(w: *mut sbj_rigid, def: *const sbj_body_def) -> c_int;
     fn sbj_rigid_add_hinge(w: *mut sbj_rigid, parent: c_int, child: c_int, anchor: *const f64, axis: *const f64) -> c_int;
     fn sbj_rigid_add_ball(w: *mut sbj_rigid, parent: c_int, child: c_int, anchor: *const f64) -> c_int;
+    fn sbj_rigid_add_plane(w: *mut sbj_rigid, normal: *const f64, offset: f64) -> c_int;
     fn sbj_rigid_step(w: *mut sbj_rigid, h: f64, error: *mut c_int) -> c_int;
     fn sbj_rigid_read(w: *const sbj_rigid, body: c_int, x: *mut f64, q: *mut f64, v: *mut f64, omega: *mut f64);
 }
 
-/// What the rigid-body methods express: 3-D bodies, hinges and balls.
-pub const RIGID_CAPS: u64 = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+/// What the rigid-body methods express: 3-D bodies, hinges and balls ...
+pub const JOINTED_CAPS: u64 = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
+/// ... and their contacts (shim/jolt_bodies.cpp): spheres, boxes and
+/// capsules on the scene's planes and on each other, with Coulomb friction
+/// and restitution.
+pub const RIGID_CAPS: u64 = JOINTED_CAPS | SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
 
 /// The rigid-body methods' settings: the gyroscopic flag (the method's
 /// name) and the solver's options, Jolt's defaults unless given.
@@ -106,11 +121,13 @@ impl Rigid {
     /// # Safety
     /// `scene` is the host's scene, alive until the instance is destroyed.
     pub unsafe fn new(scene: &sb_scene, o: &RigidOptions) -> Result<Rigid, (sb_status, String)> {
-        refuse_inexpressible("jolt", scene, RIGID_CAPS, "sphere shape")?;
-        if scene.particle_count > 0 || scene.spring_count > 0 || scene.collider_count > 0 || scene.contact.pairs != 0 {
-            let why = "jolt: rigid bodies beside particles, springs or colliders: the rigid-body methods take bodies and joints only";
+        // Particles first: the caps' contact checks are about particles.
+        if scene.particle_count > 0 || scene.spring_count > 0 {
+            let why = "jolt: rigid bodies beside particles or springs: the rigid-body methods take bodies and joints only, and their contacts";
             return Err((SB_ERR_UNSUPPORTED, why.into()));
         }
+        refuse_inexpressible("jolt", scene, RIGID_CAPS, "sphere shape")?;
+        let contacts = scene.collider_count > 0 || scene.contact.pairs != 0;
         let bodies = bodies(scene);
         let settings = sbj_rigid_settings {
             gravity: scene.gravity,
@@ -119,6 +136,10 @@ impl Rigid {
             velocity_steps: o.velocity_steps as c_uint,
             position_steps: o.position_steps as c_uint,
             baumgarte: o.baumgarte,
+            contacts: contacts as c_int,
+            pairs: (scene.contact.pairs != 0) as c_int,
+            friction: scene.contact.friction,
+            restitution: scene.contact.restitution,
         };
         let world = sbj_rigid_new(&settings);
         if world.is_null() {
@@ -135,9 +156,19 @@ impl Rigid {
                 v: b.v,
                 omega: b.omega,
                 gyroscopic: o.gyroscopic as c_int,
+                shape: b.shape.type_ as c_int,
+                radius: b.shape.radius,
+                half_extents: b.shape.half_extents,
+                half_length: b.shape.half_length,
             };
             if sbj_rigid_add_body(world, &def) < 0 {
                 return Err((SB_ERR_UNSUPPORTED, format!("jolt: bodies[{i}]: Jolt made no body")));
+            }
+        }
+        for (i, c) in colliders(scene).iter().enumerate() {
+            // The caps leave planes alone.
+            if c.type_ != SB_COLLIDER_PLANE || sbj_rigid_add_plane(world, c.normal.as_ptr(), c.offset) != 0 {
+                return Err((SB_ERR_UNSUPPORTED, format!("jolt: colliders[{i}]: Jolt made no plane")));
             }
         }
         let n = bodies.len() as u32;

@@ -17,11 +17,14 @@
 //! and shim/jolt_bodies.cpp (its own PhysicsSystem: bodies with mass and
 //! inertia provided, HingeConstraint, PointConstraint); a 3-D particle
 //! scene given to them runs as `forces` (a particle has no rotation to
-//! turn); bodies beside particles, springs or colliders are refused.
+//! turn); bodies beside particles or springs are refused. In a scene with
+//! planes or `contact.pairs` the bodies collide (issue 24: their shapes on
+//! the planes and each other, every contact setting in
+//! shim/jolt_bodies.cpp).
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
 mod bodies;
-use bodies::{gyro_method, Rigid, RigidOptions, RIGID_CAPS};
+use bodies::{gyro_method, Rigid, RigidOptions, JOINTED_CAPS, RIGID_CAPS};
 
 use stepbench_abi::*;
 
@@ -139,13 +142,13 @@ static METHODS: StaticMethods<4> = StaticMethods([
     },
     sb_method {
         name: c"gyro_off".as_ptr(),
-        description: c"rigid bodies: semi-implicit Euler, exp-map rotation (float), gyroscopic term off (Jolt's default); hinge/point constraints, velocity_steps=10 position_steps=2 baumgarte=0.2 substeps=1 (Jolt's defaults); damping 0, no speed caps, no sleeping".as_ptr(),
+        description: c"rigid bodies: semi-implicit Euler, exp-map rotation (float), gyroscopic term off (Jolt's default); hinge/point constraints, velocity_steps=10 position_steps=2 baumgarte=0.2 substeps=1 (Jolt's defaults); damping 0, no speed caps, no sleeping; contacts (planes as a 2 km x 2 m static box, body pairs): friction a cone per point, combine sqrt(mu1 mu2), restitution max(e1, e2) at every speed (mMinVelocityForRestitution 0; 1 m/s), mPenetrationSlop 1e-3 m (0.02), mSpeculativeContactDistance 1e-3 m (0.02), box convex radius 0 (0.05), no CCD, one thread".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
     sb_method {
         name: c"gyro_on".as_ptr(),
-        description: c"rigid bodies: as gyro_off with mApplyGyroscopicForce: an explicit gyroscopic step in the principal frame rescaled to keep |L|".as_ptr(),
+        description: c"rigid bodies: as gyro_off with mApplyGyroscopicForce: an explicit gyroscopic step in the principal frame rescaled to keep |L|; contacts as gyro_off".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
@@ -378,8 +381,9 @@ unsafe extern "C" fn create(
             if !bodies(s).is_empty() {
                 return Ok(World::Rigid(Rigid::new(s, &o)?));
             }
-            // a particle scene: the particles as in `forces` (no rotation to turn)
-            refuse_inexpressible("jolt", s, RIGID_CAPS, "sphere shape")?;
+            // a particle scene: the particles as in `forces` (no rotation
+            // to turn), without contacts (those are `forces`' own)
+            refuse_inexpressible("jolt", s, JOINTED_CAPS, "sphere shape")?;
         } else {
             refuse_inexpressible("jolt", s, CAPS, "sphere shape")?;
         }
