@@ -389,13 +389,16 @@ TEST(RigidJolt, ABoxSlidesDownTheSlopeAtGTimesSinMinusMuCos)
 // spin does not come from the slab's in-plane orientation (turned by 0,
 // +-45 deg and 0.3 rad: a 2.56-2.60), the box's convex radius (0 to 0.05
 // m: 2.54-2.60) or dt (1e-4: 2.603); more velocity steps make it larger
-// (40: omega . n = -1.0 rad/s). Why (as read in ContactConstraintManager.
-// cpp): each point's two tangent rows are solved with their own effective
-// masses and then scaled back into the cone, point after point; with the
-// tangents (n's perpendicular, GetNormalizedPerpendicular) at 45 degrees
-// to the box's edges the corners' impulses no longer cancel about the
-// normal, and a spinning box's corners slip sideways, so less of mu N
-// opposes the slide. Recorded as the engine's behaviour.
+// (40: omega . n = -1.0 rad/s). It comes from the tangent frame: the same
+// slope turned 90 degrees (n = (0, 0.866, -0.5), whose
+// GetNormalizedPerpendicular is the fall line) slides at 2.356285 m/s^2
+// with omega below 1e-5 (measured, PhysX 2.356292). Why (as read in
+// ContactConstraintManager.cpp): each point's two tangent rows are solved
+// with their own effective masses and then scaled back into the cone,
+// point after point; with the rows oblique to the slide (here at about 45
+// degrees) the corners' impulses no longer cancel about the normal, and a
+// spinning box's corners slip sideways, so less of mu N opposes the slide.
+// Recorded as the engine's behaviour.
 TEST(RigidJolt, TheTurnedSlopeSpinsTheBoxAndBendsItsPath)
 {
     Scene s("incline_slide_turned");
@@ -412,6 +415,19 @@ TEST(RigidJolt, TheTurnedSlopeSpinsTheBoxAndBendsItsPath)
         const double *w = contact::body(*run, run->r.sample_count - 1).omega;
         EXPECT_LT(w[0] * n[0] + w[1] * n[1] + w[2] * n[2], -0.05) << m;  // measured -0.144 / -0.609 rad/s
     }
+    // incline_slide turned 90 degrees about y: the tangent rows along and
+    // across the slide, the closed form again
+    sbtest::Parsed quarter(R"({"name": "incline_slide_quarter", "dim": 3, "gravity": [0, -9.81, 0],
+        "duration": 1.0, "samples": 201, "bodies": [{"mass": 1.0, "shape": {"type": "box",
+        "half_extents": [0.1, 0.05, 0.1]}, "x": [0.0, 0.04330127018922194, -0.025],
+        "q": [0.6830127018922193, -0.1830127018922193, 0.6830127018922193, -0.1830127018922193]}],
+        "colliders": [{"type": "plane", "normal": [0.0, 0.8660254037844387, -0.5], "offset": 0.0}],
+        "contact": {"restitution": 0.0, "friction": 0.3}})");
+    ASSERT_EQ(quarter.error, "");
+    const auto run = contact::run(quarter.s, "jolt", "gyro_off", 1e-3);
+    ASSERT_EQ(run->r.status, SB_RUN_OK) << run->r.detail;
+    EXPECT_NEAR(contact::acceleration(*run, 0.2, 1.0), a0, 1e-4 * a0);  // measured 2.356285 (-1e-6)
+    EXPECT_LT(contact::length(contact::body(*run, run->r.sample_count - 1).omega), 1e-3);  // measured 1.2e-5 rad/s
 }
 
 // mu 0.8 holds the box on the 30 degree slope for 10 s, straight and
