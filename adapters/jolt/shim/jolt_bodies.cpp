@@ -80,7 +80,7 @@ Vec3 normal_to(Vec3 axis) { return axis.GetNormalizedPerpendicular(); }
 }  // namespace
 
 struct sbj_rigid {
-    explicit sbj_rigid(uint max_bodies) : temp_allocator((4u << 20) + max_bodies * 16384u) {}
+    explicit sbj_rigid(uint max_bodies) : temp_allocator(contact_limit(max_bodies) * 1024u + (1u << 20) + max_bodies * 4096u) {}
     BroadPhaseLayers broad_phase_layers;
     ObjectVsBroadPhase object_vs_broad_phase;
     LayerPairs layer_pairs;
@@ -119,7 +119,8 @@ sbj_rigid *sbj_rigid_new(const sbj_rigid_settings *settings)
     try {
         ensure_runtime();
         auto *w = new sbj_rigid(settings->max_bodies);
-        w->system.Init(settings->max_bodies, 0, 1024, 1024, w->broad_phase_layers, w->object_vs_broad_phase,
+        const uint contacts = contact_limit(settings->max_bodies);
+        w->system.Init(settings->max_bodies, 0, contacts, contacts, w->broad_phase_layers, w->object_vs_broad_phase,
                        w->layer_pairs);
         w->system.SetGravity(vec3(settings->gravity));
         PhysicsSettings physics = w->system.GetPhysicsSettings();

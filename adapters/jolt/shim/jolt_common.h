@@ -10,6 +10,7 @@
 #include <Jolt/Physics/Collision/ObjectLayer.h>
 #include <Jolt/RegisterTypes.h>
 
+#include <algorithm>
 #include <utility>
 
 namespace sbj {
@@ -50,6 +51,13 @@ public:
                (a == kMovingPairs && b == kMovingPairs);
     }
 };
+
+// Jolt sizes its contact buffers (allocated from the temp allocator every
+// step) by the limits given to Init: 16 contacts and body pairs a body, at
+// least 1024, at most 65536; a step that needs more fails with Jolt's
+// error code rather than growing. A contact constraint takes < 1 KiB of
+// the temp allocator.
+inline uint contact_limit(uint max_bodies) { return std::clamp(16u * max_bodies, 1024u, 65536u); }
 
 // Jolt's allocator, factory and types: once a process, on the first world,
 // released when the module is unloaded. A function-local static: its

@@ -83,12 +83,6 @@ private:
 Vec3 vec3(const double a[3]) { return Vec3((float)a[0], (float)a[1], (float)a[2]); }
 RVec3 rvec3(const double a[3]) { return RVec3(a[0], a[1], a[2]); }
 
-// Jolt sizes its contact buffers (allocated from the temp allocator every
-// step) by the limits given to Init: 16 contacts and body pairs a body, at
-// least 1024, at most 65536; a step that needs more fails with Jolt's
-// error code rather than growing.
-uint contact_limit(uint max_bodies) { return std::clamp(16u * max_bodies, 1024u, 65536u); }
-
 }  // namespace
 
 struct sbj_world {

@@ -131,7 +131,7 @@ impl Rigid {
         let bodies = bodies(scene);
         let settings = sbj_rigid_settings {
             gravity: scene.gravity,
-            max_bodies: (bodies.len() + 16) as c_uint,
+            max_bodies: (bodies.len() + scene.collider_count + 16) as c_uint,
             collision_steps: o.substeps as c_uint,
             velocity_steps: o.velocity_steps as c_uint,
             position_steps: o.position_steps as c_uint,

@@ -21,8 +21,8 @@
 //! Contacts: each link carries its body's shape (contacts.rs), as a
 //! PxRigidDynamic would; PhysX filters a link's contacts with its parent
 //! and child. A free body is a one-link articulation: its contacts are
-//! solved through the articulation's response (measured within 5e-6 of the
-//! maximal method on the slope, tests/rigid/test_rigid_physx.cpp).
+//! solved through the articulation's response (the slide's acceleration
+//! within 5e-6 m/s^2 of the maximal method's, tests/rigid/test_rigid_physx.cpp).
 //!
 //! Gyroscopic term: always on, explicit: the articulation's bias force
 //! (DyFeatherstoneArticulation.cpp, computeZ) holds w x I w at the step's
