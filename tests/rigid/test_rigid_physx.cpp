@@ -382,9 +382,9 @@ TEST(RigidPhysx, ABoxSlidesDownTheSlopeAtGTimesSinMinusMuCos)
 // direction: the path stays on the fall line and the acceleration is the
 // cone's. Measured at dt 1e-3: 2.356264 / 2.356269 / 2.356287 m/s^2
 // (-9.8e-6 / -7.6e-6 / 0 relative), path angle 3.07e-3 / 3.03e-3 /
-// 1.85e-3 rad. At dt 1e-4 (gyro_off) the start, before the slip passes
-// 0.01 m/s, bends it more: 8.86e-2 rad and 2.338489 m/s^2 (-7.6e-3):
-// measured, asserted, not explained further here.
+// 1.85e-3 rad. At dt 1e-4 (gyro_off) the path bends more: 8.86e-2 rad,
+// and 2.338489 m/s^2 (-7.6e-3): measured and asserted, not explained (the
+// fallback rows act for the same 4 ms of the start at either step).
 TEST(RigidPhysx, TheTurnedSlopeKeepsTheFallLineAtDt1e3)
 {
     sbtest::Scene s("incline_slide_turned");
@@ -398,7 +398,7 @@ TEST(RigidPhysx, TheTurnedSlopeKeepsTheFallLineAtDt1e3)
     const auto fine = contact::run(s.s, "physx", "gyro_off", 1e-4);
     ASSERT_EQ(fine->r.status, SB_RUN_OK) << fine->r.detail;
     const double angle = contact::path_angle_from_fall_line(*fine, s.s, n, fine->r.sample_count - 1);
-    EXPECT_NEAR(angle, 8.86e-2, 2e-2);  // measured 8.86e-2 rad: the rows' clamp at the start
+    EXPECT_NEAR(angle, 8.86e-2, 2e-2);  // measured 8.86e-2 rad
     EXPECT_NEAR(contact::acceleration(*fine, 0.2, 1.0), 2.338489, 5e-3);  // measured 2.338489 m/s^2 (a0 - 7.6e-3 relative)
 }
 
