@@ -2,7 +2,10 @@
 // probe's rows of its methods (measured here: the issue's table has no
 // Rapier row), the gyroscopic setting judged by the flip, the read-back's
 // frames, the large pendulum against its closed form, the hinge chain's
-// drift and energy, the lifted angular-speed cap, and the refusals.
+// drift and energy, the lifted angular-speed cap, and the refusals; and
+// its contacts (issue 24) against the closed forms of contact_reference.c
+// and the harness's stands / falls, in 3-D and 2-D, at dt 1e-3 s.
+#include "contact_checks.h"
 #include "rigid_checks.h"
 
 #include <cstring>
@@ -383,6 +386,316 @@ TEST(RigidRapier, RefusesWhatItDoesNotMap)
         EXPECT_EQ(create_status(scene.s, "forces", {}, &why), SB_ERR_UNSUPPORTED);
         EXPECT_NE(why.find("rigid_bodies"), std::string::npos) << why;
     }
+}
+
+// ---- contacts (issue 24) ---------------------------------------------------
+
+namespace contact = sbtest::contact;
+
+constexpr double kG = 9.81;
+const double kSin30 = 0.5, kCos30 = std::sqrt(3.0) / 2;
+
+// The scene's run on rapier at 1 ms, or a failure.
+std::unique_ptr<sbtest::Run> contact_run(const sb_scene &s, const char *method = kImpulse, long long samples = -1,
+                                          const std::vector<sb_option> &options = {})
+{
+    auto r = contact::run(s, "rapier", method, 1e-3, samples, options);
+    EXPECT_EQ(r->r.status, SB_RUN_OK) << s.name << ": " << r->r.detail;
+    return r;
+}
+
+// Kinetic energy of the bodies at sample k (translation and rotation), J.
+double kinetic(const sbtest::Run &run, const sb_scene &s, size_t k)
+{
+    double e = 0;
+    for (size_t i = 0; i < s.body_count; ++i) {
+        const sb_body_state &b = contact::body(run, k, i);
+        e += 0.5 * s.bodies[i].mass * std::pow(contact::length(b.v), 2);
+    }
+    return e;
+}
+
+TEST(RigidRapier, ItsRigidMethodsClaimPlanesBodyContactsFrictionAndRestitutionButNoOtherCollider)
+{
+    const sb_engine &e = sbtest::engine("rapier");
+    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+    for (uint32_t i = 0; i < e.method_count; ++i) {
+        const std::string name = e.methods[i].name;
+        if (name != kImpulse && name != kImpulseOff && name != kMultibody)
+            continue;
+        EXPECT_EQ(e.methods[i].capabilities & contacts, contacts) << name;
+        EXPECT_EQ(e.methods[i].capabilities & (SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER), 0u) << name;
+    }
+}
+
+TEST(RigidRapier, ABoxSlidesDownTheSlopeTenPercentFastWithCoulombConesAndAtTheClosedFormWithTheSimplifiedModel)
+{
+    // a = g (sin 30 - 0.3 cos 30) = 2.3562872 m/s^2, from the speed between
+    // 0.5 s and 1 s. 2-D (one tangent a point): measured 2.3562872, the
+    // closed form to 1e-8, the path 8.6e-5 rad off the fall line and the
+    // position error 4.8e-4 m. 3-D with the method's FrictionModel::Coulomb
+    // (a cone at each of the face's 4 points): measured 2.6071854, 10.6 %
+    // fast (as if mu were 0.270), the box yawing off the fall line by
+    // 0.0694 rad and 0.154 m off at 1 s; neither more substeps (16: 2.600)
+    // nor PGS iterations (4: 2.606) nor friction in the biased pass
+    // (stabilization_iterations=0: 2.6109, the path then straight, 6.6e-5
+    // rad) bring it back: the per-point cones hold 10 % short. Rapier's
+    // default, Simplified (one cone at the manifold's centre and a twist
+    // row), gives the closed form: measured 2.3562747 (-5.3e-6), path
+    // 7.4e-5 rad, error 4.4e-4 m.
+    const double a = kG * (kSin30 - 0.3 * kCos30);
+    {
+        sbtest::Scene s("incline_slide_2d");
+        auto r = contact_run(s.s);
+        EXPECT_NEAR(contact::acceleration(*r, 0.5, 1.0), a, 1e-6 * a);  // 1e-8 measured: the error is the sampling's round-off
+        EXPECT_LT(contact::path_angle_from_fall_line(*r, s.s, s.s.colliders[0].normal, r->r.sample_count - 1), 2e-4);  // 8.6e-5 measured
+        EXPECT_NEAR(r->r.max_pos, 4.817e-4, 1e-5);  // the 3 digits measured
+    }
+    sbtest::Scene s("incline_slide");
+    auto coulomb = contact_run(s.s);
+    EXPECT_NEAR(contact::acceleration(*coulomb, 0.5, 1.0), 2.6071854, 1e-6);  // the 8 digits measured (deterministic)
+    EXPECT_NEAR(contact::acceleration(*coulomb, 0.5, 1.0) / a - 1, 0.1065, 1e-3);
+    EXPECT_NEAR(contact::path_angle_from_fall_line(*coulomb, s.s, s.s.colliders[0].normal, coulomb->r.sample_count - 1), 0.0694, 1e-3);
+    auto simplified = contact_run(s.s, kImpulse, -1, {{"friction_model", "simplified"}});
+    EXPECT_NEAR(contact::acceleration(*simplified, 0.5, 1.0), a, 1e-5 * a);  // -5.3e-6 measured
+    EXPECT_LT(contact::path_angle_from_fall_line(*simplified, s.s, s.s.colliders[0].normal, simplified->r.sample_count - 1), 2e-4);
+    EXPECT_LT(simplified->r.max_pos, 5e-4);  // 4.41e-4 measured
+}
+
+TEST(RigidRapier, TheSlopeTurnedFortyFiveDegreesSlidesLikeTheStraightOne)
+{
+    // No pyramid: turning the slope 45 degrees about y changes neither
+    // model's slide. Coulomb cones: measured 2.6088058 (the straight slope's
+    // 2.6071854 to 6e-4; the yaw now 0.0272 rad off the fall line);
+    // Simplified: 2.3562736 and 7.35e-5 rad, the straight slope's figures to
+    // 1e-6 (a pyramid clamped along world axes would slow this slide and bend
+    // it towards an axis).
+    const double a = kG * (kSin30 - 0.3 * kCos30);
+    sbtest::Scene s("incline_slide_turned");
+    auto coulomb = contact_run(s.s);
+    EXPECT_NEAR(contact::acceleration(*coulomb, 0.5, 1.0), 2.6088058, 1e-6);  // the 8 digits measured
+    EXPECT_NEAR(contact::path_angle_from_fall_line(*coulomb, s.s, s.s.colliders[0].normal, coulomb->r.sample_count - 1), 0.0272, 1e-3);
+    auto simplified = contact_run(s.s, kImpulse, -1, {{"friction_model", "simplified"}});
+    EXPECT_NEAR(contact::acceleration(*simplified, 0.5, 1.0), a, 1e-5 * a);  // -5.7e-6 measured
+    EXPECT_LT(contact::path_angle_from_fall_line(*simplified, s.s, s.s.colliders[0].normal, simplified->r.sample_count - 1), 2e-4);  // 7.35e-5
+}
+
+TEST(RigidRapier, FrictionHoldsTheBoxOnTheSlopeForTenSeconds)
+{
+    // mu 0.8 > tan 30: the box must stay. Measured after 10 s: 3-D creep
+    // 1.35e-5 m at 1.1e-15 m/s (it settles in its first steps, then holds);
+    // 2-D 6.89e-4 m at 1.04e-6 m/s (a slow creep of the soft contact).
+    struct Row {
+        const char *scene;
+        double distance, speed;
+    } rows[] = {{"incline_stick", 2e-5, 1e-12}, {"incline_stick_2d", 1e-3, 2e-6}};
+    for (const Row &row : rows) {
+        sbtest::Scene s(row.scene);
+        auto r = contact_run(s.s);
+        const sb_creep c = contact::creep(*r, s.s.colliders[0].normal);
+        EXPECT_LT(c.distance, row.distance) << row.scene;  // 1.35e-5 / 6.89e-4 m measured
+        EXPECT_LT(c.speed, row.speed) << row.scene;        // 1.1e-15 / 1.04e-6 m/s measured
+    }
+}
+
+TEST(RigidRapier, ASphereRollsDownTheSlopeAtFiveSeventhsGSinTheta)
+{
+    // a = (5/7) g sin 30 = 3.5035714 m/s^2 from the speed between 1 s and
+    // 2 s: measured 3.5023920 (3-D) and 3.5023923 (2-D), -3.4e-4: the
+    // contact point slips at up to 5.0e-3 m/s (the friction row sits in the
+    // relax pass, after the soft normal push). Position error 2.35e-2 m
+    // (3-D) and 2.08e-2 m (2-D), mostly the axis tips' turn.
+    const double a = 5.0 / 7.0 * kG * kSin30;
+    for (const char *sc : {"rolling_sphere", "rolling_sphere_2d"}) {
+        sbtest::Scene s(sc);
+        auto r = contact_run(s.s);
+        EXPECT_NEAR(contact::acceleration(*r, 1.0, 2.0), a, 5e-4 * a) << sc;  // -3.4e-4 measured
+        double worst = 0;
+        for (size_t k = 0; k < r->r.sample_count; ++k)
+            worst = std::fmax(worst, contact::slip(contact::body(*r, k), s.s.colliders[0].normal, 0.1));
+        EXPECT_LT(worst, 6e-3) << sc;             // 4.97e-3 m/s measured
+        EXPECT_LT(r->r.max_pos, 2.5e-2) << sc;   // 2.35e-2 / 2.08e-2 m measured
+    }
+}
+
+TEST(RigidRapier, ASlidingBallStopsSlippingAtTStarAndRollsOnAtFiveSeventhsV0)
+{
+    // v0 = 2 m/s, mu 0.2: t* = 2 v0 / (7 mu g) = 0.29125 s, then 5/7 v0 =
+    // 1.4285714 m/s. Measured (1001 samples, 3-D and 2-D alike): the slip
+    // first below 1e-3 m/s at 0.292 s (the closed form's step), never below
+    // 1e-4 (it ends at 5.1e-4 m/s: the rolling ball creeps), the speed at
+    // 1 s 1.4283227 (-1.7e-4). 3-D error against the closed form 3.17e-3 m.
+    // (2-D: the harness's reference turns the disc with inertia[0], half
+    // its moment, in the sliding phase, so its 2.0 m error is not asserted.)
+    const double v0 = 2.0, tstar = 2 * v0 / (7 * 0.2 * kG);
+    for (const char *sc : {"sliding_to_rolling", "sliding_to_rolling_2d"}) {
+        sbtest::Scene s(sc);
+        auto r = contact_run(s.s, kImpulse, 1001);
+        const double *n = s.s.colliders[0].normal;
+        EXPECT_NEAR(contact::slip_stop_time(*r, n, 0.1, 1e-3), tstar, 1.5e-3) << sc;  // 0.292 measured: +0.75 ms
+        EXPECT_TRUE(std::isnan(contact::slip_stop_time(*r, n, 0.1, 1e-4))) << sc;   // the residual slip 5.1e-4 m/s
+        EXPECT_NEAR(contact::length(contact::body(*r, r->r.sample_count - 1).v), 5.0 / 7.0 * v0, 5e-4) << sc;  // -2.5e-4 m/s measured
+    }
+    sbtest::Scene s("sliding_to_rolling");
+    auto r = contact_run(s.s, kImpulse, 1001);
+    EXPECT_LT(r->r.max_pos, 3.5e-3);  // 3.17e-3 m measured
+}
+
+TEST(RigidRapier, NewtonsCradleMovesEveryBallOfTheRowAndLosesNearlyHalfItsEnergy)
+{
+    // e = 1, the striker at 1 m/s: the binary sequence gives (0, 0, 0, 0, 1).
+    // Rapier solves the row's four contacts at once (soft contacts, 4
+    // substeps, then one restitution pass driving each point that bore an
+    // impulse to minus its approach speed): every ball moves, the striker
+    // bounces back. Measured at 0.5 s: 3-D (-0.125000, -0.091082, 0.308914,
+    // 0.405417, 0.501751), 2-D (-0.125000, -0.086991, 0.341692, 0.365890,
+    // 0.504409) m/s; momentum kept (1 kg m/s to 1e-6), kinetic energy 0.268
+    // J of 0.5 (2-D 0.264).
+    struct Row {
+        const char *scene;
+        double v[5], energy;
+    } rows[] = {{"newtons_cradle", {-0.125000, -0.091082, 0.308914, 0.405417, 0.501751}, 0.2677},
+                {"newtons_cradle_2d", {-0.125000, -0.086991, 0.341692, 0.365890, 0.504409}, 0.2641}};
+    for (const Row &row : rows) {
+        sbtest::Scene s(row.scene);
+        auto r = contact_run(s.s);
+        const std::vector<double> v = contact::outgoing_velocities(*r);
+        double p = 0;
+        for (size_t i = 0; i < 5; ++i) {
+            EXPECT_NEAR(v[i], row.v[i], 2e-6) << row.scene << " ball " << i;  // the 6 digits measured
+            p += v[i];
+        }
+        EXPECT_NEAR(p, 1.0, 1e-5) << row.scene;
+        EXPECT_NEAR(kinetic(*r, s.s, r->r.sample_count - 1), row.energy, 1e-3) << row.scene;
+    }
+}
+
+TEST(RigidRapier, TheTenBoxStackStandsIn2D)
+{
+    // box_stack_2d, 10 s at 1 ms: it stands, the top box 3.19e-2 m down
+    // (ten soft contacts settling under the load above them).
+    sbtest::Scene s("box_stack_2d");
+    auto r = contact_run(s.s);
+    const sb_stand_judgement j = contact::stand(*r, s.s);
+    EXPECT_EQ(j.stands, 1);
+    EXPECT_NEAR(j.drift, 3.19e-2, 1e-3);  // the 3 digits measured
+}
+
+TEST(RigidRapier, TheTenBoxStackFallsIn3DAtRapiersContactSoftnessAndStandsStiffer)
+{
+    // box_stack, 10 s at 1 ms: it falls at Rapier's contact softness
+    // between bodies, 30 Hz and damping ratio 10 (the top box 2.63 m away;
+    // so too at dt 4e-3 and 5e-4, and with the Simplified model, 2.68 m),
+    // and stands with contact_frequency=100 (drift 2.93e-3 m) or with 4
+    // stabilization iterations (4.6e-2 m).
+    sbtest::Scene s("box_stack");
+    auto soft = contact_run(s.s);
+    const sb_stand_judgement falls = contact::stand(*soft, s.s);
+    EXPECT_EQ(falls.stands, 0);
+    EXPECT_GT(falls.drift, 1.0);  // 2.63 m measured: toppled
+    auto stiff = contact_run(s.s, kImpulse, -1, {{"contact_frequency", "100"}});
+    const sb_stand_judgement stands = contact::stand(*stiff, s.s);
+    EXPECT_EQ(stands.stands, 1);
+    EXPECT_NEAR(stands.drift, 2.93e-3, 1e-4);  // the 3 digits measured
+}
+
+TEST(RigidRapier, TheHarmonicStacksStandScaledDownAndFallScaledUpByTwentyAndFivePercent)
+{
+    // Measured drifts (m), 3-D / 2-D: stands_20 1.09e-2 / 1.29e-2, stands_5
+    // 1.34e-2 / 1.55e-2 (under the 0.1 m half height: they stand), falls_20
+    // 0.275 / 0.274, falls_5 0.279 / 0.281 (the top block gone). The 5 %
+    // pair is right on both sides in both dimensions.
+    for (const char *dim : {"", "_2d"})
+        for (const char *sc : {"harmonic_stack_stands_20", "harmonic_stack_stands_5", "harmonic_stack_falls_20",
+                               "harmonic_stack_falls_5"}) {
+            const std::string name = std::string(sc) + dim;
+            sbtest::Scene s(name);
+            auto r = contact_run(s.s);
+            const sb_stand_judgement j = contact::stand(*r, s.s);
+            const bool should_stand = std::string(sc).find("stands") != std::string::npos;
+            EXPECT_EQ(j.stands, should_stand ? 1 : 0) << name << ": drift " << j.drift;
+            if (should_stand)
+                EXPECT_LT(j.drift, 2e-2) << name;  // 1.55e-2 m at most measured
+            else
+                EXPECT_GT(j.drift, 0.25) << name;  // 0.274 m at least measured
+        }
+}
+
+TEST(RigidRapier, MultibodyMethodsFreeBodiesCollideAsTheImpulseMethods)
+{
+    // A contact scene has no joints: the multibody method's bodies are the
+    // impulse method's, every figure the same.
+    for (const char *sc : {"incline_slide", "newtons_cradle", "rolling_sphere_2d"}) {
+        sbtest::Scene s(sc);
+        auto a = contact_run(s.s), b = contact_run(s.s, kMultibody);
+        const size_t last = a->r.sample_count - 1;
+        for (size_t i = 0; i < s.s.body_count; ++i)
+            for (int d = 0; d < 3; ++d) {
+                EXPECT_EQ(contact::body(*a, last, i).x[d], contact::body(*b, last, i).x[d]) << sc;
+                EXPECT_EQ(contact::body(*a, last, i).v[d], contact::body(*b, last, i).v[d]) << sc;
+            }
+    }
+}
+
+TEST(RigidRapier, AJointedRodStopsOnAFloorInBothJointMethods)
+{
+    // pendulum_large (a 1 m capsule rod, radius 0.05 m, from 170 degrees
+    // about a hinge at the origin) over a floor at y = -0.8 (e = 0): the
+    // capsule's lowest point, its far end-cap centre (0.95 m out: 1.9 times
+    // the centre of mass) less the radius, would swing down to y = -1; the
+    // floor stops it. Measured lowest point over 2 s: -0.80007 m (impulse
+    // joints), -0.80036 (multibody: a link's contact, Rapier's generic
+    // constraint).
+    sbtest::Scene scene("pendulum_large");
+    sb_collider floor{};
+    floor.type = SB_COLLIDER_PLANE;
+    floor.normal[1] = 1.0;
+    floor.offset = -0.8;
+    scene.s.colliders = &floor;
+    scene.s.collider_count = 1;
+    for (const char *m : {kImpulse, kMultibody}) {
+        sbtest::Run r(scene.s, m, 1e-3, 2.0, 2001, "rapier");
+        ASSERT_EQ(r.r.status, SB_RUN_OK) << m << ": " << r.r.detail;
+        double lowest = 0;
+        for (size_t k = 0; k < r.r.sample_count; ++k)
+            lowest = std::fmin(lowest, 1.9 * contact::body(r, k).x[1] - 0.05);
+        EXPECT_GT(lowest, -0.801) << m;  // the floor holds it to 0.4 mm (free it would reach -1)
+        EXPECT_LT(lowest, -0.7999) << m; // and it got there
+    }
+    scene.s.colliders = nullptr;
+    scene.s.collider_count = 0;
+}
+
+TEST(RigidRapier, RefusesSphereAndBoxCollidersBesideBodiesAndTheFrictionModelIn2D)
+{
+    std::string why;
+    sbtest::Scene scene("rolling_sphere");
+    sb_collider ball{};
+    ball.type = SB_COLLIDER_SPHERE;
+    ball.radius = 1.0;
+    sb_collider *saved = scene.s.colliders;
+    scene.s.colliders = &ball;
+    EXPECT_EQ(create_status(scene.s, kImpulse, {}, &why), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(why, "method impulse_joints_gyro_explicit cannot express colliders[0]: a sphere collider (rapier's rigid bodies meet planes only)");
+    ball.type = SB_COLLIDER_BOX;
+    EXPECT_EQ(create_status(scene.s, kMultibody, {}, &why), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(why, "method multibody cannot express colliders[0]: a box collider (rapier's rigid bodies meet planes only)");
+    scene.s.colliders = saved;
+    // the host refuses it by the methods' capabilities before create
+    ball.type = SB_COLLIDER_SPHERE;
+    scene.s.colliders = &ball;
+    {
+        sbtest::Run r(scene.s, kImpulse, 1e-3, 0, -1, "rapier");
+        EXPECT_EQ(r.r.status, SB_RUN_SKIPPED);
+        EXPECT_STREQ(r.r.detail, "engine rapier, method impulse_joints_gyro_explicit cannot express: sphere_collider");
+    }
+    scene.s.colliders = saved;
+    // the friction model is a 3-D choice
+    sbtest::Scene flat("rolling_sphere_2d");
+    EXPECT_EQ(create_status(flat.s, kImpulse, {{"friction_model", "coulomb"}}, &why), SB_ERR_INVALID);
+    EXPECT_NE(why.find("unknown option \"friction_model\""), std::string::npos) << why;
+    EXPECT_EQ(create_status(scene.s, kImpulse, {{"friction_model", "pyramid"}}, &why), SB_ERR_INVALID);
+    EXPECT_NE(why.find("coulomb or simplified"), std::string::npos) << why;
 }
 
 }  // namespace

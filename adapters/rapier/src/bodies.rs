@@ -1,10 +1,10 @@
 //! Rigid bodies and joints (ABI 1.3) as Rapier bodies, in 2-D and 3-D.
 //!
-//! Each scene body is a dynamic RigidBody without a collider at the body
-//! frame's pose (its origin is the centre of mass: local com 0), its mass
-//! and principal moments given as `additional_mass_properties` (with no
-//! collider nothing adds to them; no colliders also means no contacts
-//! between bodies), never asleep, no damping, and `allow_fast_rotation` on,
+//! Each scene body is a dynamic RigidBody at the body frame's pose (its
+//! origin is the centre of mass: local com 0), its mass and principal
+//! moments given as `additional_mass_properties` (its collider, if any, has
+//! density 0, so nothing adds to them), never asleep, no damping, and
+//! `allow_fast_rotation` on,
 //! which lifts Rapier's cap of pi/4 rad of rotation a step (worker.rs,
 //! MAX_ROTATION, applied to every body without that flag). The world is one
 //! fixed body at the identity. A joint becomes a GenericJoint whose frame
@@ -26,8 +26,37 @@
 //!   damping Rapier gives every angular dof (0.1) is set to 0. Bodies
 //!   without a joint are free bodies as in `impulse_joints_gyro_explicit`.
 //!
+//! Contacts (issue 24), in every method: a body's shape is a collider at
+//! its centre (ball, cuboid, capsule_y: the scene's capsule is along the
+//! body's y axis), a plane collider a fixed body's HalfSpace (the exact
+//! half-space, not a big box) at normal * offset. Bodies meet the planes
+//! always and each other only with `contact.pairs` (collision groups);
+//! jointed bodies never meet each other (`contacts_enabled(false)`). Every
+//! collider has the scene's mu and e with the Average rule on both
+//! (CoefficientCombineRule, Rapier's default, set): equal on both sides,
+//! the pair gets the scene's. What the solver does with them (0.36.1's
+//! sources): friction per contact point, the impulse in the tangent plane
+//! capped to mu times the normal impulse (a cone: `simd_cap_magnitude`),
+//! with `FrictionModel::Coulomb` set (the default, Simplified, is one
+//! friction row per manifold plus a twist row; 2-D has no choice: one
+//! tangent a point); friction solved in the unbiased (relax) pass only
+//! (`friction_in_bias_pass` false, the default). Restitution has no
+//! velocity threshold: a new contact point (no impulse the step before)
+//! bounces when e > 0, a lasting one only when e >= 1, and the bounce is
+//! applied once after the substeps (`apply_restitution`). Penetration is
+//! recovered by soft contacts (TGS-soft, per substep): natural frequency
+//! 30 Hz and damping ratio 10 between dynamic bodies, 60 Hz and 10 against
+//! a fixed one, the push-out capped at 3 m/s (`max_corrective_velocity`),
+//! with no dead zone (0.36.1's `allowed_linear_error`, 5 mm, is only the
+//! CCD standoff); speculative contacts from 0.02 m apart
+//! (`prediction_distance`, solved rigidly while apart); contact skin 0;
+//! warm start 1; contact recycling off (the default, on, keeps a pair's
+//! points and lever arms frozen until it has moved 0.05 m); CCD off
+//! (`max_ccd_substeps` 0: no automatic CCD either). Each of these is set
+//! explicitly in `contact_parameters`; the softness is a method option.
+//!
 //! The shared code is `rigid_world!`, expanded in `d2` and `d3` beside each
-//! dimension's frames (pose, angular velocity, mass, joint axes).
+//! dimension's frames (pose, angular velocity, mass, joint axes, shapes).
 use stepbench_abi::*;
 
 /// What a rigid-body method sets, beside the scene.
@@ -47,6 +76,16 @@ pub struct Settings {
     pub joint_frequency: f64,
     /// Impulse joints' softness: damping ratio (default 1).
     pub joint_damping_ratio: f64,
+    /// Contacts between dynamic bodies: natural frequency, Hz (default 30).
+    pub contact_frequency: f64,
+    /// Contacts with a fixed body (the planes): natural frequency, Hz (default 60).
+    pub static_contact_frequency: f64,
+    /// Contacts' damping ratio, both kinds (default 10).
+    pub contact_damping_ratio: f64,
+    /// 3-D: `FrictionModel::Coulomb` (true: a friction cone at every contact
+    /// point, set) or Rapier's default `Simplified` (false: one friction
+    /// constraint per manifold and a twist constraint).
+    pub coulomb_friction: bool,
 }
 
 impl Settings {
@@ -60,28 +99,46 @@ impl Settings {
             stabilization_iterations: 1,
             joint_frequency: 1.0e6,
             joint_damping_ratio: 1.0,
+            contact_frequency: 30.0,
+            static_contact_frequency: 60.0,
+            contact_damping_ratio: 10.0,
+            coulomb_friction: true,
         }
     }
 
     /// The options a rigid-body method takes, over its defaults; SB_ERR_INVALID
-    /// naming a bad one. The joint softness applies to impulse joints only.
+    /// naming a bad one. The joint softness applies to impulse joints only;
+    /// `friction_model` (coulomb or simplified) to 3-D scenes only.
     ///
     /// # Safety
     /// `opts` points to `count` options (or count is 0).
-    pub unsafe fn parse(mut self, opts: *const sb_option, count: usize) -> Result<Settings, (sb_status, String)> {
-        let known: &[&str] = if self.multibody {
-            &["substeps", "pgs_iterations", "stabilization_iterations"]
-        } else {
-            &["substeps", "pgs_iterations", "stabilization_iterations", "joint_frequency", "joint_damping_ratio"]
-        };
+    pub unsafe fn parse(mut self, opts: *const sb_option, count: usize, dim: i32) -> Result<Settings, (sb_status, String)> {
+        let mut known = vec!["substeps", "pgs_iterations", "stabilization_iterations"];
+        if !self.multibody {
+            known.extend(["joint_frequency", "joint_damping_ratio"]);
+        }
+        known.extend(["contact_frequency", "static_contact_frequency", "contact_damping_ratio"]);
+        if dim == 3 {
+            known.push("friction_model");
+        }
         let bad = |e: String| (SB_ERR_INVALID, format!("rapier: {e}"));
-        for (name, value) in known_options("rapier", opts, count, known)? {
+        for (name, value) in known_options("rapier", opts, count, &known)? {
             match name {
                 "substeps" => self.substeps = substeps_value(value)?,
                 "pgs_iterations" => self.pgs_iterations = option_count(name, value, 1, 1000).map_err(bad)?,
                 "stabilization_iterations" => self.stabilization_iterations = option_count(name, value, 0, 1000).map_err(bad)?,
                 "joint_frequency" => self.joint_frequency = option_number(name, value, 1e-6, 1e12).map_err(bad)?,
-                _ => self.joint_damping_ratio = option_number(name, value, 0.0, 1e6).map_err(bad)?,
+                "joint_damping_ratio" => self.joint_damping_ratio = option_number(name, value, 0.0, 1e6).map_err(bad)?,
+                "contact_frequency" => self.contact_frequency = option_number(name, value, 1e-6, 1e12).map_err(bad)?,
+                "static_contact_frequency" => self.static_contact_frequency = option_number(name, value, 1e-6, 1e12).map_err(bad)?,
+                "contact_damping_ratio" => self.contact_damping_ratio = option_number(name, value, 0.0, 1e6).map_err(bad)?,
+                _ => {
+                    self.coulomb_friction = match value {
+                        "coulomb" => true,
+                        "simplified" => false,
+                        _ => return Err(bad(format!("friction_model must be coulomb or simplified, not \"{value}\""))),
+                    }
+                }
             }
         }
         Ok(self)
@@ -126,15 +183,25 @@ fn tree(joints: &[sb_joint], n: usize) -> Result<Vec<Edge>, String> {
 }
 
 /// Refuses what the rigid-body methods do not map and what is malformed:
-/// a mix with particles, springs or colliders, a joint naming a missing
-/// body or one body twice.
+/// a mix with particles or springs, a collider other than a plane, a joint
+/// naming a missing body or one body twice.
 ///
 /// # Safety
 /// As for [`bodies`].
-pub unsafe fn check_scene(s: &sb_scene) -> Result<(), (sb_status, String)> {
+pub unsafe fn check_scene(s: &sb_scene, method: &str) -> Result<(), (sb_status, String)> {
     let n = bodies(s).len();
-    if s.particle_count > 0 || s.spring_count > 0 || s.collider_count > 0 || s.contact.pairs != 0 {
-        return Err((SB_ERR_UNSUPPORTED, "rapier: rigid bodies beside particles, springs or colliders are not mapped".into()));
+    if s.particle_count > 0 || s.spring_count > 0 {
+        return Err((SB_ERR_UNSUPPORTED, "rapier: rigid bodies beside particles or springs are not mapped".into()));
+    }
+    if let Some(k) = colliders(s).iter().position(|c| c.type_ != SB_COLLIDER_PLANE) {
+        let kind = if colliders(s)[k].type_ == SB_COLLIDER_SPHERE { "sphere" } else { "box" };
+        let why = format!("method {method} cannot express colliders[{k}]: a {kind} collider (rapier's rigid bodies meet planes only)");
+        return Err((SB_ERR_UNSUPPORTED, why));
+    }
+    for (i, b) in bodies(s).iter().enumerate() {
+        if !matches!(b.shape.type_, SB_SHAPE_NONE | SB_SHAPE_SPHERE | SB_SHAPE_BOX | SB_SHAPE_CAPSULE) {
+            return Err((SB_ERR_INVALID, format!("rapier: body {i} has an unknown shape type {}", b.shape.type_)));
+        }
     }
     for (k, j) in joints(s).iter().enumerate() {
         let missing = |i: u32| i != SB_WORLD && i as usize >= n;
@@ -157,12 +224,64 @@ pub unsafe fn check_scene(s: &sb_scene) -> Result<(), (sb_status, String)> {
 
 /// The code both dimensions share; each gives `rapier`, `to_vector`,
 /// `pose`, `read_pose`, `angvel`, `read_angvel`, `mass_properties`,
-/// `gyroscopic`, `joint_rotation`, `joint_axes` and `joint_dofs`.
+/// `gyroscopic`, `joint_rotation`, `joint_axes`, `joint_dofs`, `shape`
+/// and `friction_model`.
 macro_rules! rigid_world {
     () => {
         use super::{check_scene, tree, Edge, Settings};
         use rapier::prelude::*;
         use stepbench_abi::*;
+
+        /// The contact parameters of every rigid-body method, each set
+        /// explicitly (Rapier 0.36.1's default in the comment where it differs).
+        fn contact_parameters(p: &mut IntegrationParameters, set: &Settings) {
+            p.contact_softness = SpringCoefficients::new(set.contact_frequency, set.contact_damping_ratio);
+            p.static_contact_softness = SpringCoefficients::new(set.static_contact_frequency, set.contact_damping_ratio);
+            p.normalized_max_corrective_velocity = 3.0; // m/s, the push-out cap
+            p.normalized_prediction_distance = 0.02; // m: speculative contacts
+            p.normalized_allowed_linear_error = 0.005; // m: CCD standoff only (no dead zone in 0.36.1)
+            p.length_unit = 1.0;
+            p.warmstart_coefficient = 1.0;
+            p.friction_in_bias_pass = false;
+            p.contact_recycling = false; // default true: points and lever arms frozen until 0.05 m of motion
+            p.max_ccd_substeps = 0; // no CCD, the automatic one included
+            friction_model(p, set.coulomb_friction); // Coulomb (default Simplified)
+        }
+
+        /// The scene's mu and e with the Average rule (Rapier's default, set):
+        /// equal on both sides, the pair gets the scene's.
+        fn surface(collider: ColliderBuilder, contact: &sb_contact_params) -> ColliderBuilder {
+            collider
+                .friction(contact.friction)
+                .restitution(contact.restitution)
+                .friction_combine_rule(CoefficientCombineRule::Average)
+                .restitution_combine_rule(CoefficientCombineRule::Average)
+                .contact_skin(0.0)
+        }
+
+        /// Each body's shape as a density-0 collider at its centre (bodies
+        /// meet each other only with `contact.pairs`) and each plane as a
+        /// fixed body's half-space.
+        ///
+        /// # Safety
+        /// As for `Bodies::new`.
+        unsafe fn add_contacts(world: &mut PhysicsWorld, handles: &[RigidBodyHandle], s: &sb_scene) {
+            let others = if s.contact.pairs != 0 { Group::GROUP_1 | Group::GROUP_2 } else { Group::GROUP_2 };
+            let moving = InteractionGroups::new(Group::GROUP_1, others, InteractionTestMode::And);
+            let fixed = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+            for (b, h) in bodies(s).iter().zip(handles) {
+                if let Some(c) = shape(&b.shape) {
+                    let c = surface(c, &s.contact).density(0.0).collision_groups(moving);
+                    world.insert_collider(c, Some(*h));
+                }
+            }
+            for c in colliders(s) {
+                let at: Vec<f64> = c.normal.iter().map(|n| n * c.offset).collect();
+                let plane = ColliderBuilder::new(SharedShape::halfspace(to_vector(&c.normal)));
+                let body = RigidBodyBuilder::fixed().translation(to_vector(&at));
+                world.insert(body, surface(plane, &s.contact).collision_groups(fixed));
+            }
+        }
 
         /// A scene of rigid bodies and joints as one Rapier world.
         pub struct Bodies {
@@ -173,9 +292,9 @@ macro_rules! rigid_world {
         impl Bodies {
             /// # Safety
             /// `scene` is a scene the host passed to `create`.
-            pub unsafe fn new(scene: *const sb_scene, set: Settings) -> Result<Bodies, (sb_status, String)> {
+            pub unsafe fn new(scene: *const sb_scene, method: &str, set: Settings) -> Result<Bodies, (sb_status, String)> {
                 let s = &*scene;
-                check_scene(s)?;
+                check_scene(s, method)?;
                 let mut world = PhysicsWorld::default();
                 world.gravity = to_vector(&s.gravity);
                 let p = &mut world.integration_parameters;
@@ -183,7 +302,7 @@ macro_rules! rigid_world {
                 p.num_internal_pgs_iterations = set.pgs_iterations;
                 p.num_internal_stabilization_iterations = set.stabilization_iterations;
                 p.normalized_max_linear_velocity = 1e30; // the default caps speeds at 400 m/s
-                p.max_ccd_substeps = 0; // no CCD (no colliders anyway)
+                contact_parameters(p, &set);
                 let handles: Vec<RigidBodyHandle> = bodies(s)
                     .iter()
                     .map(|b| {
@@ -199,6 +318,9 @@ macro_rules! rigid_world {
                         world.insert_body(gyroscopic(body, set.gyroscopic))
                     })
                     .collect();
+                if s.collider_count > 0 || s.contact.pairs != 0 {
+                    add_contacts(&mut world, &handles, s);
+                }
                 let ground = world.insert_body(RigidBodyBuilder::fixed());
                 let js = joints(s);
                 let edges = if set.multibody {
@@ -312,7 +434,7 @@ macro_rules! rigid_world {
 pub mod d2 {
     use rapier2d_f64 as rapier;
     use rapier::math::{AngVector, Pose, Rotation, Vector};
-    use rapier::prelude::{JointAxesMask, MassProperties, RigidBodyBuilder};
+    use rapier::prelude::{ColliderBuilder, JointAxesMask, MassProperties, RigidBodyBuilder};
     const DIM: usize = 2;
     fn to_vector(a: &[f64]) -> Vector {
         Vector::new(a[0], a[1])
@@ -347,6 +469,18 @@ pub mod d2 {
     fn joint_dofs(_j: &stepbench_abi::sb_joint, rel: [f64; 3]) -> Vec<f64> {
         vec![rel[2]]
     }
+    /// A body's shape in its plane (a box's x and y half sides).
+    fn shape(sh: &stepbench_abi::sb_shape) -> Option<ColliderBuilder> {
+        use stepbench_abi::{SB_SHAPE_BOX, SB_SHAPE_CAPSULE, SB_SHAPE_SPHERE};
+        match sh.type_ {
+            SB_SHAPE_SPHERE => Some(ColliderBuilder::ball(sh.radius)),
+            SB_SHAPE_BOX => Some(ColliderBuilder::cuboid(sh.half_extents[0], sh.half_extents[1])),
+            SB_SHAPE_CAPSULE => Some(ColliderBuilder::capsule_y(sh.half_length, sh.radius)),
+            _ => None,
+        }
+    }
+    /// 2-D has one tangent a contact point: no friction model to choose.
+    fn friction_model(_p: &mut rapier::prelude::IntegrationParameters, _coulomb: bool) {}
     rigid_world!();
 }
 
@@ -354,8 +488,8 @@ pub mod d2 {
 pub mod d3 {
     use rapier3d_f64 as rapier;
     use rapier::math::{AngVector, Pose, Rotation, Vector};
-    use rapier::prelude::{JointAxesMask, MassProperties, RigidBodyBuilder};
-    use stepbench_abi::{sb_body, sb_joint, SB_JOINT_HINGE};
+    use rapier::prelude::{ColliderBuilder, FrictionModel, IntegrationParameters, JointAxesMask, MassProperties, RigidBodyBuilder};
+    use stepbench_abi::{sb_body, sb_joint, sb_shape, SB_JOINT_HINGE, SB_SHAPE_BOX, SB_SHAPE_CAPSULE, SB_SHAPE_SPHERE};
     const DIM: usize = 3;
     fn to_vector(a: &[f64]) -> Vector {
         Vector::new(a[0], a[1], a[2])
@@ -402,6 +536,18 @@ pub mod d3 {
         }
         let a = to_vector(&j.axis).normalize();
         vec![a.x * rel[0] + a.y * rel[1] + a.z * rel[2]]
+    }
+    /// A body's shape: ball, cuboid of its half sides, capsule along its y axis.
+    fn shape(sh: &sb_shape) -> Option<ColliderBuilder> {
+        match sh.type_ {
+            SB_SHAPE_SPHERE => Some(ColliderBuilder::ball(sh.radius)),
+            SB_SHAPE_BOX => Some(ColliderBuilder::cuboid(sh.half_extents[0], sh.half_extents[1], sh.half_extents[2])),
+            SB_SHAPE_CAPSULE => Some(ColliderBuilder::capsule_y(sh.half_length, sh.radius)),
+            _ => None,
+        }
+    }
+    fn friction_model(p: &mut IntegrationParameters, coulomb: bool) {
+        p.friction_model = if coulomb { FrictionModel::Coulomb } else { FrictionModel::Simplified };
     }
     rigid_world!();
 }

@@ -96,6 +96,10 @@ const CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAPS_RIGID_BODY_ENGINE;
 /// The rigid-body methods' capabilities (without the dimensions).
 const RIGID_CAPS: u64 = SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
 
+/// What the rigid-body methods collide (issue 24): bodies against planes and
+/// each other, with friction and restitution (bodies.rs).
+const BODY_CONTACT_CAPS: u64 = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+
 const PAIR_CAPS: u64 = SB_CAP_DIM2 | SB_CAP_DIM3 | SB_CAP_PAIR_QUERY;
 
 static PAIR_METHODS: StaticMethods<3> = StaticMethods([
@@ -157,21 +161,21 @@ static METHODS: StaticMethods<5> = StaticMethods([
     },
     sb_method {
         name: c"impulse_joints_gyro_explicit".as_ptr(),
-        description: c"rigid bodies, joints as ImpulseJoints (maximal coordinates, soft: joint_frequency=1e6 Hz, joint_damping_ratio=1); TGS-soft symplectic Euler, linearised quaternion step, substeps=4 (pgs_iterations=1, stabilization_iterations=1); gyroscopic term explicit per substep with |L| rescaled (Rapier's default); no damping, no sleep, pi/4 a step cap lifted; free particles as in forces".as_ptr(),
+        description: c"rigid bodies, joints as ImpulseJoints (maximal coordinates, soft: joint_frequency=1e6 Hz, joint_damping_ratio=1); TGS-soft symplectic Euler, linearised quaternion step, substeps=4 (pgs_iterations=1, stabilization_iterations=1); gyroscopic term explicit per substep with |L| rescaled (Rapier's default); no damping, no sleep, pi/4 a step cap lifted; contacts: shapes as ball, cuboid, capsule_y colliders (density 0), planes as HalfSpaces, friction_model=coulomb (a cone at each point; Rapier's default Simplified: one row a manifold and a twist), Average combine of equal mu and e, restitution without a velocity threshold (new contacts bounce, lasting ones only at e >= 1), soft contacts contact_frequency=30 Hz, static_contact_frequency=60 Hz, contact_damping_ratio=10, push-out capped at 3 m/s, no slop dead zone, prediction distance 0.02 m, contact skin 0, friction in the relax pass only, contact recycling off (default on), CCD off; free particles as in forces".as_ptr(),
         order: 1,
-        capabilities: SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS,
+        capabilities: SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS | BODY_CONTACT_CAPS,
     },
     sb_method {
         name: c"impulse_joints_gyro_off".as_ptr(),
-        description: c"impulse_joints_gyro_explicit with the gyroscopic term off per body (w held between joint impulses; 3-D only)".as_ptr(),
+        description: c"impulse_joints_gyro_explicit with the gyroscopic term off per body (w held between joint impulses; 3-D only); contacts as impulse_joints_gyro_explicit".as_ptr(),
         order: 1,
-        capabilities: SB_CAP_DIM3 | RIGID_CAPS,
+        capabilities: SB_CAP_DIM3 | RIGID_CAPS | BODY_CONTACT_CAPS,
     },
     sb_method {
         name: c"multibody".as_ptr(),
-        description: c"rigid bodies, joints as a MultibodyJointSet (reduced coordinates, tree walked from the world, joint damping 0.1 set to 0); links' gyroscopic term always on (bias force, linearised in the augmented mass); free bodies as impulse_joints_gyro_explicit; substeps=4; free particles as in forces".as_ptr(),
+        description: c"rigid bodies, joints as a MultibodyJointSet (reduced coordinates, tree walked from the world, joint damping 0.1 set to 0); links' gyroscopic term always on (bias force, linearised in the augmented mass); free bodies as impulse_joints_gyro_explicit; substeps=4; contacts as impulse_joints_gyro_explicit (a link's contacts are Rapier's generic constraints, always a Coulomb cone); free particles as in forces".as_ptr(),
         order: 1,
-        capabilities: SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS,
+        capabilities: SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS | BODY_CONTACT_CAPS,
     },
 ]);
 
@@ -196,19 +200,19 @@ unsafe extern "C" fn create(
             _ => None,
         };
         if let Some(set) = rigid {
-            let set = set.parse(options, option_count)?;
+            let set = set.parse(options, option_count, s.dim)?;
             if bodies(s).is_empty() {
                 // Free particles only (the method claims nothing else of a
                 // particle scene): as in `forces`, with the method's substeps.
-                refuse_inexpressible("rapier", s, SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS, "ball collider")?;
+                refuse_inexpressible("rapier", s, SB_CAP_DIM2 | SB_CAP_DIM3 | RIGID_CAPS | BODY_CONTACT_CAPS, "ball collider")?;
                 return Ok(match s.dim {
                     2 => World::D2(d2::World::new(scene, false, set.substeps)),
                     _ => World::D3(d3::World::new(scene, false, set.substeps)),
                 });
             }
             return Ok(match s.dim {
-                2 => World::Bodies2(bodies::d2::Bodies::new(scene, set)?),
-                _ => World::Bodies3(bodies::d3::Bodies::new(scene, set)?),
+                2 => World::Bodies2(bodies::d2::Bodies::new(scene, text(method), set)?),
+                _ => World::Bodies3(bodies::d3::Bodies::new(scene, text(method), set)?),
             });
         }
         let native = native_springs_method_of("rapier", method)?;
@@ -238,7 +242,7 @@ plugin_entry!(EngineParts {
     name: c"rapier".as_ptr(),
     version: static_c_str!(rapier3d_f64::VERSION),
     precision: SB_PRECISION_DOUBLE,
-    capabilities: CAPS | RIGID_CAPS,
+    capabilities: CAPS | RIGID_CAPS | BODY_CONTACT_CAPS,
     methods: &METHODS.0,
     create,
     step: step_instance::<World>,
