@@ -1,7 +1,10 @@
 // box2d3's rigid bodies and joints through its adapter (issue 23): method
 // revolute_joint (soft b2RevoluteJoint, 4 substeps, float). The planar scenes only: in 2-D rotation is a scalar
 // and the gyroscopic term vanishes, so the spinning (3-D) scenes are
-// refused by dimension.
+// refused by dimension. And its contacts (issue 24): the 2-D contact
+// scenes against the closed forms of contact_reference.c and the
+// harness's stands / falls, at dt 1e-3 s.
+#include "contact_checks.h"
 #include "planar_checks.h"
 
 namespace {
@@ -133,6 +136,200 @@ TEST(RigidBox2d3, AngularSpeedCap)
     ASSERT_EQ(run.status, SB_OK) << run.error;
     // the cap (pi/4) / dt = 785 rad/s is lifted (allowFastRotation): 2000 kept, to float
     EXPECT_NEAR(run.end[0].omega[2], 2000.0, 1e-3);
+}
+
+// ---- contacts (issue 24) ---------------------------------------------------
+
+namespace contact = sbtest::contact;
+
+constexpr double kG = 9.81;
+
+// The scene's run on box2d3 at 1 ms (4 substeps), or a failure.
+std::unique_ptr<sbtest::Run> contact_run(const sb_scene &s, long long samples = -1, const std::vector<sb_option> &options = {})
+{
+    auto r = contact::run(s, kEngine, kMethod, 1e-3, samples, options);
+    EXPECT_EQ(r->r.status, SB_RUN_OK) << s.name << ": " << r->r.detail;
+    return r;
+}
+
+TEST(RigidBox2d3, ItsRigidMethodClaimsPlanesBodyContactsFrictionAndRestitutionButNoOtherCollider)
+{
+    const sb_engine &e = sbtest::engine(kEngine);
+    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+    for (uint32_t i = 0; i < e.method_count; ++i)
+        if (std::string(e.methods[i].name) == kMethod) {
+            EXPECT_EQ(e.methods[i].capabilities & contacts, contacts);
+            EXPECT_EQ(e.methods[i].capabilities & (SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER), 0u);
+        }
+}
+
+TEST(RigidBox2d3, ABoxSlidesDownTheSlopeAtGTimesSinMinusMuCos)
+{
+    // a = g (sin 30 - 0.3 cos 30) = 2.3562872 m/s^2 from the speed between
+    // 0.5 s and 1 s: measured 2.3562332 (-2.3e-5: float), the path 1.24e-4
+    // rad off the fall line, the position error 3.7e-4 m.
+    const double a = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2);
+    sbtest::Scene s("incline_slide_2d");
+    auto r = contact_run(s.s);
+    EXPECT_NEAR(contact::acceleration(*r, 0.5, 1.0), a, 1e-4 * a);  // -2.3e-5 measured (float speeds)
+    EXPECT_LT(contact::path_angle_from_fall_line(*r, s.s, s.s.colliders[0].normal, r->r.sample_count - 1), 3e-4);  // 1.24e-4
+    EXPECT_LT(r->r.max_pos, 5e-4);  // 3.7e-4 m measured
+}
+
+TEST(RigidBox2d3, FrictionHoldsTheBoxOnTheSlopeForTenSeconds)
+{
+    // mu 0.8 > tan 30: measured after 10 s a creep of 4.07e-5 m, the box's
+    // speed 3.85e-5 m/s (float round-off of a body at rest on a slope).
+    sbtest::Scene s("incline_stick_2d");
+    auto r = contact_run(s.s);
+    const sb_creep c = contact::creep(*r, s.s.colliders[0].normal);
+    EXPECT_LT(c.distance, 1e-4);  // 4.07e-5 m measured
+    EXPECT_LT(c.speed, 1e-4);     // 3.85e-5 m/s measured
+}
+
+TEST(RigidBox2d3, ADiscRollsDownTheSlopeAtFiveSeventhsGSinTheta)
+{
+    // I = (2/5) m r^2: a = (5/7) g sin 30 = 3.5035714 m/s^2 from the speed
+    // between 1 s and 2 s: measured 3.5011860 (-6.8e-4); the contact point
+    // slips at up to 7.7e-3 m/s; the position error 2.03e-2 m.
+    const double a = 5.0 / 7.0 * kG * 0.5;
+    sbtest::Scene s("rolling_sphere_2d");
+    auto r = contact_run(s.s);
+    EXPECT_NEAR(contact::acceleration(*r, 1.0, 2.0), a, 1e-3 * a);  // -6.8e-4 measured
+    double worst = 0;
+    for (size_t k = 0; k < r->r.sample_count; ++k)
+        worst = std::fmax(worst, contact::slip(contact::body(*r, k), s.s.colliders[0].normal, 0.1));
+    EXPECT_LT(worst, 1e-2);           // 7.7e-3 m/s measured
+    EXPECT_LT(r->r.max_pos, 2.5e-2);  // 2.03e-2 m measured
+}
+
+TEST(RigidBox2d3, ASlidingDiscStopsSlippingAtTStarAndRollsOnAtFiveSeventhsV0)
+{
+    // v0 = 2 m/s, mu 0.2: t* = 2 v0 / (7 mu g) = 0.29125 s, then 5/7 v0 =
+    // 1.4285714 m/s. Measured (1001 samples): the slip first below 1e-3 m/s
+    // at 0.292 s, never below 1e-4 (5.5e-4 m/s at 1 s), the speed at 1 s
+    // 1.4281315 (-3.1e-4). (The harness's 2-D reference turns the disc
+    // with inertia[0], half its moment, while it slides: its 2.0 m error is
+    // not asserted.)
+    const double v0 = 2.0, tstar = 2 * v0 / (7 * 0.2 * kG);
+    sbtest::Scene s("sliding_to_rolling_2d");
+    auto r = contact_run(s.s, 1001);
+    const double *n = s.s.colliders[0].normal;
+    EXPECT_NEAR(contact::slip_stop_time(*r, n, 0.1, 1e-3), tstar, 1.5e-3);  // 0.292 measured: +0.75 ms
+    EXPECT_TRUE(std::isnan(contact::slip_stop_time(*r, n, 0.1, 1e-4)));   // the residual slip 5.5e-4 m/s
+    EXPECT_NEAR(contact::length(contact::body(*r, r->r.sample_count - 1).v), 5.0 / 7.0 * v0, 1e-3);  // -4.4e-4 m/s measured
+}
+
+TEST(RigidBox2d3, NewtonsCradleMovesTheRowInPairsAndKeepsTwoFifthsOfTheEnergy)
+{
+    // e = 1 (restitutionThreshold 0), the striker at 1 m/s: the binary
+    // sequence gives (0, 0, 0, 0, 1). Box2D solves the row's contacts at
+    // once (soft, 4 substeps, then its restitution pass on every point that
+    // bore an impulse): measured at 0.5 s (-0.125000, 0.157600, 0.157600,
+    // 0.404900, 0.404900) m/s, balls 2 and 3, 4 and 5 leaving together;
+    // momentum kept (1 kg m/s), kinetic energy 0.197 J of 0.5.
+    sbtest::Scene s("newtons_cradle_2d");
+    auto r = contact_run(s.s);
+    const std::vector<double> v = contact::outgoing_velocities(*r);
+    const double expected[5] = {-0.125000, 0.157600, 0.157600, 0.404900, 0.404900};
+    double p = 0, e = 0;
+    for (size_t i = 0; i < 5; ++i) {
+        EXPECT_NEAR(v[i], expected[i], 2e-6) << "ball " << i;  // the 6 digits measured (float: 1e-7)
+        p += v[i];
+        e += 0.5 * v[i] * v[i];
+    }
+    EXPECT_NEAR(p, 1.0, 1e-5);
+    EXPECT_NEAR(e, 0.1966, 1e-3);
+}
+
+TEST(RigidBox2d3, TheTenBoxStackFallsAtBox2dsContactHertzAndStandsStiffer)
+{
+    // box_stack_2d, 10 s at 1 ms: it falls at Box2D's contactHertz 30
+    // (damping ratio 10; the top box 2.64 m away; so too at dt 5e-3 and
+    // 2.5e-3 and with 8 substeps) and stands with contact_hertz=60 (drift
+    // 7.98e-3 m; 1.99e-3 at 120).
+    sbtest::Scene s("box_stack_2d");
+    auto soft = contact_run(s.s);
+    const sb_stand_judgement falls = contact::stand(*soft, s.s);
+    EXPECT_EQ(falls.stands, 0);
+    EXPECT_GT(falls.drift, 1.0);  // 2.64 m measured: toppled
+    auto stiff = contact_run(s.s, -1, {{"contact_hertz", "60"}});
+    const sb_stand_judgement stands = contact::stand(*stiff, s.s);
+    EXPECT_EQ(stands.stands, 1);
+    EXPECT_NEAR(stands.drift, 7.98e-3, 2e-4);  // the 3 digits measured
+}
+
+TEST(RigidBox2d3, TheHarmonicStacksStandScaledDownAndFallScaledUpByTwentyAndFivePercent)
+{
+    // Measured drifts (m): stands_20 1.19e-2, stands_5 1.44e-2 (under the
+    // 0.1 m half height: they stand), falls_20 0.274, falls_5 0.282 (the top
+    // block gone). The 5 % pair is right on both sides.
+    for (const char *sc : {"harmonic_stack_stands_20_2d", "harmonic_stack_stands_5_2d", "harmonic_stack_falls_20_2d",
+                           "harmonic_stack_falls_5_2d"}) {
+        sbtest::Scene s(sc);
+        auto r = contact_run(s.s);
+        const sb_stand_judgement j = contact::stand(*r, s.s);
+        const bool should_stand = std::string(sc).find("stands") != std::string::npos;
+        EXPECT_EQ(j.stands, should_stand ? 1 : 0) << sc << ": drift " << j.drift;
+        if (should_stand)
+            EXPECT_LT(j.drift, 2e-2) << sc;  // 1.44e-2 m at most measured
+        else
+            EXPECT_GT(j.drift, 0.25) << sc;  // 0.274 m at least measured
+    }
+}
+
+TEST(RigidBox2d3, AHingedRodStopsOnAFloor)
+{
+    // pendulum_large_2d (a 1 m capsule rod, radius 0.05 m, from 170 degrees
+    // about a hinge at the origin) over a floor at y = -0.8 (e = 0): the
+    // capsule's lowest point, its far end-cap centre (0.95 m out: 1.9 times
+    // the centre of mass) less the radius, would swing down to y = -1; the
+    // floor stops it. Measured lowest point over 2 s: -0.80019 m (float,
+    // 4 substeps, soft contact).
+    sbtest::Scene scene("pendulum_large_2d");
+    sb_collider floor{};
+    floor.type = SB_COLLIDER_PLANE;
+    floor.normal[1] = 1.0;
+    floor.offset = -0.8;
+    scene.s.colliders = &floor;
+    scene.s.collider_count = 1;
+    {
+        sbtest::Run r(scene.s, kMethod, 1e-3, 2.0, 2001, kEngine);
+        EXPECT_EQ(r.r.status, SB_RUN_OK) << r.r.detail;
+        double lowest = 0;
+        for (size_t k = 0; k < r.r.sample_count; ++k)
+            lowest = std::fmin(lowest, 1.9 * contact::body(r, k).x[1] - 0.05);
+        EXPECT_GT(lowest, -0.801);   // the floor holds it to 0.2 mm (free it would reach -1)
+        EXPECT_LT(lowest, -0.7999);  // and it got there
+    }
+    scene.s.colliders = nullptr;
+    scene.s.collider_count = 0;
+}
+
+TEST(RigidBox2d3, RefusesSphereAndBoxCollidersBesideBodies)
+{
+    const sb_engine &e = sbtest::engine(kEngine);
+    char err[512] = "";
+    sb_instance *inst = nullptr;
+    sbtest::Scene scene("rolling_sphere_2d");
+    sb_collider ball{};
+    ball.type = SB_COLLIDER_SPHERE;
+    ball.radius = 1.0;
+    sb_collider *saved = scene.s.colliders;
+    scene.s.colliders = &ball;
+    EXPECT_EQ(e.create(&scene.s, kMethod, nullptr, 0, &inst, err, sizeof err), SB_ERR_UNSUPPORTED);
+    EXPECT_EQ(inst, nullptr);
+    EXPECT_STREQ(err, "method revolute_joint cannot express colliders[0]: a sphere collider (box2d3's rigid bodies meet planes only)");
+    ball.type = SB_COLLIDER_BOX;
+    EXPECT_EQ(e.create(&scene.s, kMethod, nullptr, 0, &inst, err, sizeof err), SB_ERR_UNSUPPORTED);
+    EXPECT_STREQ(err, "method revolute_joint cannot express colliders[0]: a box collider (box2d3's rigid bodies meet planes only)");
+    ball.type = SB_COLLIDER_SPHERE;
+    {  // the host refuses it by the method's capabilities before create
+        sbtest::Run r(scene.s, kMethod, 1e-3, 0, -1, kEngine);
+        EXPECT_EQ(r.r.status, SB_RUN_SKIPPED);
+        EXPECT_STREQ(r.r.detail, "engine box2d3, method revolute_joint cannot express: sphere_collider");
+    }
+    scene.s.colliders = saved;
 }
 
 }  // namespace

@@ -19,8 +19,9 @@
 //! so m_eff (2 pi hertz)^2 = k and 2 m_eff zeta omega = c: the same spring.
 //!
 //! Rigid bodies: `revolute_joint` maps the scene's bodies and hinges
-//! (bodies.rs has the mapping); on a scene of particles alone it is the
-//! `forces` mapping (no springs, pins or contacts), with its 4 substeps.
+//! (bodies.rs has the mapping), with their contacts against planes and
+//! each other (issue 24); on a scene of particles alone it is the `forces`
+//! mapping (no springs or pins), with its 4 substeps.
 use std::ffi::{c_char, c_int};
 use std::sync::atomic::{AtomicPtr, Ordering};
 use std::sync::OnceLock;
@@ -91,8 +92,15 @@ unsafe fn add_contacts(world: b2WorldId, bodies: &[b2BodyId], s: &sb_scene) {
     }
 }
 
-/// What `revolute_joint` claims: planar bodies and hinges.
-const RIGID_CAPS: u64 = SB_CAP_DIM2 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS;
+/// What `revolute_joint` claims: planar bodies and hinges, and their
+/// contacts with planes and each other, with friction and restitution.
+const RIGID_CAPS: u64 = SB_CAP_DIM2
+    | SB_CAP_RIGID_BODIES
+    | SB_CAP_HINGE_JOINTS
+    | SB_CAP_PLANE
+    | SB_CAP_SPHERE_CONTACTS
+    | SB_CAP_FRICTION
+    | SB_CAP_RESTITUTION;
 
 static METHODS: StaticMethods<3> = StaticMethods([
     sb_method {
@@ -109,7 +117,7 @@ static METHODS: StaticMethods<3> = StaticMethods([
     },
     sb_method {
         name: c"revolute_joint".as_ptr(),
-        description: c"bodies as b2Body (mass data at the centre), hinges as soft b2RevoluteJoint (joint_hertz=60, joint_damping_ratio=2, substeps=4); float, sleep off, damping 0, speed caps lifted".as_ptr(),
+        description: c"bodies as b2Body (mass data at the centre), hinges as soft b2RevoluteJoint (joint_hertz=60, joint_damping_ratio=2, substeps=4); float, sleep off, damping 0, speed caps lifted; contacts: circle, box (radius 0), capsule shapes, planes as static 2 km segments, friction one tangent a point (geometric-mean combine), restitution max combine with restitutionThreshold 0 (default 1 m/s), soft contacts contact_hertz=30 (60 against static bodies), contact_damping_ratio=10, contact_speed=3 m/s, speculative distance 0.02 m, no slop dead zone, contact softening off, contact recycling off (default on), continuous off, 1 worker".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
