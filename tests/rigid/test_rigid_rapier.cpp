@@ -439,9 +439,16 @@ TEST(RigidRapier, ABoxSlidesDownTheSlopeTenPercentFastWithCoulombConesAndAtTheCl
     // 0.0694 rad and 0.154 m off at 1 s; neither more substeps (16: 2.600)
     // nor PGS iterations (4: 2.606) nor friction in the biased pass
     // (stabilization_iterations=0: 2.6109, the path then straight, 6.6e-5
-    // rad) bring it back: the per-point cones hold 10 % short. Rapier's
-    // default, Simplified (one cone at the manifold's centre and a twist
-    // row), gives the closed form: measured 2.3562747 (-5.3e-6), path
+    // rad) bring it back: the per-point cones hold 10 % short. The likely
+    // cause, read in contact_with_coulomb_friction.rs: each point's friction
+    // is the exact 2x2 tangent solve (its K coupled by the lever arm, so not
+    // isotropic) cut back to mu lambda_n radially (`simd_cap_magnitude`),
+    // not along the slip: every corner's full-magnitude impulse leans off
+    // the slip direction, the sideways parts cancel between corners (and
+    // turn the box) and the part against the slip is short. In 2-D (one
+    // tangent) and in the Simplified model (one cone at the manifold's
+    // centre and a twist row: Rapier's default) that cannot happen; the
+    // latter gives the closed form: measured 2.3562747 (-5.3e-6), path
     // 7.4e-5 rad, error 4.4e-4 m.
     const double a = kG * (kSin30 - 0.3 * kCos30);
     {

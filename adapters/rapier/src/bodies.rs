@@ -38,8 +38,11 @@
 //! sources): friction per contact point, the impulse in the tangent plane
 //! capped to mu times the normal impulse (a cone: `simd_cap_magnitude`),
 //! with `FrictionModel::Coulomb` set (the default, Simplified, is one
-//! friction row per manifold plus a twist row; 2-D has no choice: one
-//! tangent a point); friction solved in the unbiased (relax) pass only
+//! friction row per manifold plus a twist row, option
+//! `friction_model=simplified`; 2-D has no choice: one tangent a point;
+//! measured, a 3-D box slides 10.6 % fast on Coulomb cones and at the
+//! closed form on Simplified: test_rigid_rapier.cpp says why); friction
+//! solved in the unbiased (relax) pass only
 //! (`friction_in_bias_pass` false, the default). Restitution has no
 //! velocity threshold: a new contact point (no impulse the step before)
 //! bounces when e > 0, a lasting one only when e >= 1, and the bounce is
