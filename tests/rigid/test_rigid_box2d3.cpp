@@ -166,58 +166,78 @@ TEST(RigidBox2d3, ItsRigidMethodClaimsPlanesBodyContactsFrictionAndRestitutionBu
 TEST(RigidBox2d3, ABoxSlidesDownTheSlopeAtGTimesSinMinusMuCos)
 {
     // a = g (sin 30 - 0.3 cos 30) = 2.3562872 m/s^2 from the speed between
-    // 0.5 s and 1 s: measured 2.3562332 (-2.3e-5: float), the path 1.24e-4
-    // rad off the fall line, the position error 3.7e-4 m.
+    // 0.5 s and 1 s: measured 2.3563039 (+7.1e-6: float), the path 1.22e-4
+    // rad off the fall line, the position error 4.0e-4 m.
     const double a = kG * (0.5 - 0.3 * std::sqrt(3.0) / 2);
     sbtest::Scene s("incline_slide_2d");
     auto r = contact_run(s.s);
-    EXPECT_NEAR(contact::acceleration(*r, 0.5, 1.0), a, 1e-4 * a);  // -2.3e-5 measured (float speeds)
-    EXPECT_LT(contact::path_angle_from_fall_line(*r, s.s, s.s.colliders[0].normal, r->r.sample_count - 1), 3e-4);  // 1.24e-4
-    EXPECT_LT(r->r.max_pos, 5e-4);  // 3.7e-4 m measured
+    EXPECT_NEAR(contact::acceleration(*r, 0.5, 1.0), a, 1e-4 * a);  // +7.1e-6 measured (float speeds)
+    EXPECT_LT(contact::path_angle_from_fall_line(*r, s.s, s.s.colliders[0].normal, r->r.sample_count - 1), 3e-4);  // 1.22e-4
+    EXPECT_LT(r->r.max_pos, 5e-4);  // 4.0e-4 m measured
 }
 
 TEST(RigidBox2d3, FrictionHoldsTheBoxOnTheSlopeForTenSeconds)
 {
-    // mu 0.8 > tan 30: measured after 10 s a creep of 4.07e-5 m, the box's
-    // speed 3.85e-5 m/s (float round-off of a body at rest on a slope).
+    // mu 0.8 > tan 30: measured after 10 s a creep of 3.59e-5 m, the box's
+    // speed 1.9e-7 m/s.
     sbtest::Scene s("incline_stick_2d");
     auto r = contact_run(s.s);
     const sb_creep c = contact::creep(*r, s.s.colliders[0].normal);
-    EXPECT_LT(c.distance, 1e-4);  // 4.07e-5 m measured
-    EXPECT_LT(c.speed, 1e-4);     // 3.85e-5 m/s measured
+    EXPECT_LT(c.distance, 1e-4);  // 3.59e-5 m measured
+    EXPECT_LT(c.speed, 1e-6);     // 1.9e-7 m/s measured
 }
 
-TEST(RigidBox2d3, ADiscRollsDownTheSlopeAtFiveSeventhsGSinTheta)
+TEST(RigidBox2d3, ADiscRollsDownTheSlopeAtFiveSeventhsGSinThetaBetterWithoutContactRecycling)
 {
     // I = (2/5) m r^2: a = (5/7) g sin 30 = 3.5035714 m/s^2 from the speed
-    // between 1 s and 2 s: measured 3.5011860 (-6.8e-4); the contact point
-    // slips at up to 7.7e-3 m/s; the position error 2.03e-2 m.
+    // between 1 s and 2 s. With Box2D's contact recycling (anchors kept
+    // until the pair has moved 0.05 m: the disc's contact point turns away
+    // from under it, half a radian at most) measured 3.4957493 (-2.2e-3),
+    // the contact point slipping at up to 6.0e-2 m/s, the position error
+    // 5.27e-2 m; recomputed every step (contact_recycling=0) 3.5011860
+    // (-6.8e-4), 7.7e-3 m/s, 2.03e-2 m.
     const double a = 5.0 / 7.0 * kG * 0.5;
     sbtest::Scene s("rolling_sphere_2d");
-    auto r = contact_run(s.s);
-    EXPECT_NEAR(contact::acceleration(*r, 1.0, 2.0), a, 1e-3 * a);  // -6.8e-4 measured
-    double worst = 0;
-    for (size_t k = 0; k < r->r.sample_count; ++k)
-        worst = std::fmax(worst, contact::slip(contact::body(*r, k), s.s.colliders[0].normal, 0.1));
-    EXPECT_LT(worst, 1e-2);           // 7.7e-3 m/s measured
-    EXPECT_LT(r->r.max_pos, 2.5e-2);  // 2.03e-2 m measured
+    struct Row {
+        const char *recycling;
+        double a, slip, error;
+    } rows[] = {{"1", 3.4957493, 6.5e-2, 5.5e-2}, {"0", 3.5011860, 1e-2, 2.5e-2}};
+    for (const Row &row : rows) {
+        auto r = contact_run(s.s, -1, {{"contact_recycling", row.recycling}});
+        EXPECT_NEAR(contact::acceleration(*r, 1.0, 2.0), row.a, 1e-5 * a) << row.recycling;  // float: the 6 digits measured
+        double worst = 0;
+        for (size_t k = 0; k < r->r.sample_count; ++k)
+            worst = std::fmax(worst, contact::slip(contact::body(*r, k), s.s.colliders[0].normal, 0.1));
+        EXPECT_LT(worst, row.slip) << row.recycling;        // 6.0e-2 / 7.7e-3 m/s measured
+        EXPECT_LT(r->r.max_pos, row.error) << row.recycling;  // 5.27e-2 / 2.03e-2 m measured
+    }
 }
 
 TEST(RigidBox2d3, ASlidingDiscStopsSlippingAtTStarAndRollsOnAtFiveSeventhsV0)
 {
     // v0 = 2 m/s, mu 0.2: t* = 2 v0 / (7 mu g) = 0.29125 s, then 5/7 v0 =
     // 1.4285714 m/s. Measured (1001 samples): the slip first below 1e-3 m/s
-    // at 0.292 s, never below 1e-4 (5.5e-4 m/s at 1 s), the speed at 1 s
-    // 1.4281315 (-3.1e-4). (The harness's 2-D reference turns the disc
-    // with inertia[0], half its moment, while it slides: its 2.0 m error is
-    // not asserted.)
+    // at 0.292 s either way, never below 1e-4; at 1 s, with contact
+    // recycling, the disc slips again at 2.1e-2 m/s and moves at 1.4253583
+    // (-3.2e-3), without it 5.5e-4 m/s and 1.4281315 (-4.4e-4). (The
+    // harness's 2-D reference turns the disc with inertia[0], half its
+    // moment, while it slides: its 2.0 m error is not asserted.)
     const double v0 = 2.0, tstar = 2 * v0 / (7 * 0.2 * kG);
     sbtest::Scene s("sliding_to_rolling_2d");
-    auto r = contact_run(s.s, 1001);
     const double *n = s.s.colliders[0].normal;
-    EXPECT_NEAR(contact::slip_stop_time(*r, n, 0.1, 1e-3), tstar, 1.5e-3);  // 0.292 measured: +0.75 ms
-    EXPECT_TRUE(std::isnan(contact::slip_stop_time(*r, n, 0.1, 1e-4)));   // the residual slip 5.5e-4 m/s
-    EXPECT_NEAR(contact::length(contact::body(*r, r->r.sample_count - 1).v), 5.0 / 7.0 * v0, 1e-3);  // -4.4e-4 m/s measured
+    struct Row {
+        const char *recycling;
+        double speed, slip;
+    } rows[] = {{"1", 1.4253583, 2.136e-2}, {"0", 1.4281315, 5.54e-4}};
+    for (const Row &row : rows) {
+        auto r = contact_run(s.s, 1001, {{"contact_recycling", row.recycling}});
+        const sb_body_state &end = contact::body(*r, r->r.sample_count - 1);
+        EXPECT_NEAR(contact::slip_stop_time(*r, n, 0.1, 1e-3), tstar, 1.5e-3) << row.recycling;  // 0.292: +0.75 ms
+        EXPECT_TRUE(std::isnan(contact::slip_stop_time(*r, n, 0.1, 1e-4))) << row.recycling;
+        EXPECT_NEAR(contact::length(end.v), row.speed, 1e-5) << row.recycling;           // float: the 6 digits measured
+        EXPECT_NEAR(contact::slip(end, n, 0.1), row.slip, 0.05 * row.slip) << row.recycling;  // the 2 digits measured
+        EXPECT_NEAR(contact::length(end.v), 5.0 / 7.0 * v0, 4e-3) << row.recycling;      // the closed form to 3.2e-3
+    }
 }
 
 TEST(RigidBox2d3, NewtonsCradleMovesTheRowInPairsAndKeepsTwoFifthsOfTheEnergy)
@@ -242,28 +262,31 @@ TEST(RigidBox2d3, NewtonsCradleMovesTheRowInPairsAndKeepsTwoFifthsOfTheEnergy)
     EXPECT_NEAR(e, 0.1966, 1e-3);
 }
 
-TEST(RigidBox2d3, TheTenBoxStackFallsAtBox2dsContactHertzAndStandsStiffer)
+TEST(RigidBox2d3, TheTenBoxStackStandsAndFallsWithoutContactRecycling)
 {
-    // box_stack_2d, 10 s at 1 ms: it falls at Box2D's contactHertz 30
-    // (damping ratio 10; the top box 2.64 m away; so too at dt 5e-3 and
-    // 2.5e-3 and with 8 substeps) and stands with contact_hertz=60 (drift
-    // 7.98e-3 m; 1.99e-3 at 120).
+    // box_stack_2d, 10 s at 1 ms: with Box2D's contact recycling it stands,
+    // the top box 3.19e-2 m down; recomputed every step
+    // (contact_recycling=0) the soft contacts (contactHertz 30 between the
+    // boxes) let it topple, the top box 2.64 m away (so too at dt 5e-3 and
+    // 2.5e-3 and with 8 substeps; it stands again with contact_hertz=60,
+    // 7.98e-3 m).
     sbtest::Scene s("box_stack_2d");
-    auto soft = contact_run(s.s);
-    const sb_stand_judgement falls = contact::stand(*soft, s.s);
+    auto kept = contact_run(s.s);
+    const sb_stand_judgement stands = contact::stand(*kept, s.s);
+    EXPECT_EQ(stands.stands, 1);
+    EXPECT_NEAR(stands.drift, 3.19e-2, 5e-4);  // the 3 digits measured
+    auto fresh = contact_run(s.s, -1, {{"contact_recycling", "0"}});
+    const sb_stand_judgement falls = contact::stand(*fresh, s.s);
     EXPECT_EQ(falls.stands, 0);
     EXPECT_GT(falls.drift, 1.0);  // 2.64 m measured: toppled
-    auto stiff = contact_run(s.s, -1, {{"contact_hertz", "60"}});
-    const sb_stand_judgement stands = contact::stand(*stiff, s.s);
-    EXPECT_EQ(stands.stands, 1);
-    EXPECT_NEAR(stands.drift, 7.98e-3, 2e-4);  // the 3 digits measured
 }
 
 TEST(RigidBox2d3, TheHarmonicStacksStandScaledDownAndFallScaledUpByTwentyAndFivePercent)
 {
     // Measured drifts (m): stands_20 1.19e-2, stands_5 1.44e-2 (under the
-    // 0.1 m half height: they stand), falls_20 0.274, falls_5 0.282 (the top
-    // block gone). The 5 % pair is right on both sides.
+    // 0.1 m half height: they stand), falls_20 0.269, falls_5 0.263 (the top
+    // block gone). The 5 % pair is right on both sides (with contact
+    // recycling off too).
     for (const char *sc : {"harmonic_stack_stands_20_2d", "harmonic_stack_stands_5_2d", "harmonic_stack_falls_20_2d",
                            "harmonic_stack_falls_5_2d"}) {
         sbtest::Scene s(sc);
@@ -274,7 +297,7 @@ TEST(RigidBox2d3, TheHarmonicStacksStandScaledDownAndFallScaledUpByTwentyAndFive
         if (should_stand)
             EXPECT_LT(j.drift, 2e-2) << sc;  // 1.44e-2 m at most measured
         else
-            EXPECT_GT(j.drift, 0.25) << sc;  // 0.274 m at least measured
+            EXPECT_GT(j.drift, 0.25) << sc;  // 0.263 m at least measured
     }
 }
 
@@ -284,7 +307,7 @@ TEST(RigidBox2d3, AHingedRodStopsOnAFloor)
     // about a hinge at the origin) over a floor at y = -0.8 (e = 0): the
     // capsule's lowest point, its far end-cap centre (0.95 m out: 1.9 times
     // the centre of mass) less the radius, would swing down to y = -1; the
-    // floor stops it. Measured lowest point over 2 s: -0.80019 m (float,
+    // floor stops it. Measured lowest point over 2 s: -0.80021 m (float,
     // 4 substeps, soft contact).
     sbtest::Scene scene("pendulum_large_2d");
     sb_collider floor{};

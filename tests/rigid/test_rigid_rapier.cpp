@@ -588,30 +588,33 @@ TEST(RigidRapier, TheTenBoxStackStandsIn2D)
     EXPECT_NEAR(j.drift, 3.19e-2, 1e-3);  // the 3 digits measured
 }
 
-TEST(RigidRapier, TheTenBoxStackFallsIn3DAtRapiersContactSoftnessAndStandsStiffer)
+TEST(RigidRapier, TheTenBoxStackStandsIn3DAndFallsWithoutContactRecycling)
 {
-    // box_stack, 10 s at 1 ms: it falls at Rapier's contact softness
-    // between bodies, 30 Hz and damping ratio 10 (the top box 2.63 m away;
-    // so too at dt 4e-3 and 5e-4, and with the Simplified model, 2.68 m),
-    // and stands with contact_frequency=100 (drift 2.93e-3 m) or with 4
-    // stabilization iterations (4.6e-2 m).
+    // box_stack, 10 s at 1 ms: with Rapier's contact recycling (a pair that
+    // moved less than 0.05 m keeps its points and lever arms) it stands,
+    // the top box 2.55e-2 m down; recomputed every step
+    // (contact_recycling=0) the soft 30 Hz contacts between the boxes let
+    // it topple (the top box 2.63 m away; so too at dt 4e-3 and 5e-4 and
+    // with the Simplified model; it stands again with contact_frequency=100,
+    // 2.93e-3 m, or 4 stabilization iterations, 4.6e-2 m).
     sbtest::Scene s("box_stack");
-    auto soft = contact_run(s.s);
-    const sb_stand_judgement falls = contact::stand(*soft, s.s);
+    auto kept = contact_run(s.s);
+    const sb_stand_judgement stands = contact::stand(*kept, s.s);
+    EXPECT_EQ(stands.stands, 1);
+    EXPECT_NEAR(stands.drift, 2.55e-2, 5e-4);  // the 3 digits measured
+    auto fresh = contact_run(s.s, kImpulse, -1, {{"contact_recycling", "0"}});
+    const sb_stand_judgement falls = contact::stand(*fresh, s.s);
     EXPECT_EQ(falls.stands, 0);
     EXPECT_GT(falls.drift, 1.0);  // 2.63 m measured: toppled
-    auto stiff = contact_run(s.s, kImpulse, -1, {{"contact_frequency", "100"}});
-    const sb_stand_judgement stands = contact::stand(*stiff, s.s);
-    EXPECT_EQ(stands.stands, 1);
-    EXPECT_NEAR(stands.drift, 2.93e-3, 1e-4);  // the 3 digits measured
 }
 
 TEST(RigidRapier, TheHarmonicStacksStandScaledDownAndFallScaledUpByTwentyAndFivePercent)
 {
-    // Measured drifts (m), 3-D / 2-D: stands_20 1.09e-2 / 1.29e-2, stands_5
+    // Measured drifts (m), 3-D / 2-D: stands_20 1.08e-2 / 1.28e-2, stands_5
     // 1.34e-2 / 1.55e-2 (under the 0.1 m half height: they stand), falls_20
-    // 0.275 / 0.274, falls_5 0.279 / 0.281 (the top block gone). The 5 %
-    // pair is right on both sides in both dimensions.
+    // 0.271 / 0.268, falls_5 0.267 / 0.263 (the top block gone). The 5 %
+    // pair is right on both sides in both dimensions (with contact
+    // recycling off too).
     for (const char *dim : {"", "_2d"})
         for (const char *sc : {"harmonic_stack_stands_20", "harmonic_stack_stands_5", "harmonic_stack_falls_20",
                                "harmonic_stack_falls_5"}) {
@@ -624,7 +627,7 @@ TEST(RigidRapier, TheHarmonicStacksStandScaledDownAndFallScaledUpByTwentyAndFive
             if (should_stand)
                 EXPECT_LT(j.drift, 2e-2) << name;  // 1.55e-2 m at most measured
             else
-                EXPECT_GT(j.drift, 0.25) << name;  // 0.274 m at least measured
+                EXPECT_GT(j.drift, 0.25) << name;  // 0.263 m at least measured
         }
 }
 

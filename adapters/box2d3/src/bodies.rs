@@ -46,8 +46,11 @@
 //!   defaults set);
 //!   speculative contacts from 4 linear slops (0.02 m, B2_SPECULATIVE_DISTANCE)
 //!   with no slop dead zone in the solver; contact softening off; contact
-//!   recycling off on every body (the default, on, keeps a manifold's anchors
-//!   until the pair has moved 10 slops, 0.05 m); continuous collision off.
+//!   recycling on for every body (Box2D's default: a manifold's anchors are
+//!   kept until the pair has moved 10 slops, 0.05 m; option
+//!   `contact_recycling=0` recomputes them every step: a rolling disc then
+//!   keeps its contact point under it, and the ten-box stack falls at
+//!   30 Hz); continuous collision off.
 //!
 //! Each substep is Box2D's soft step: velocities from gravity, joint
 //! impulses with the soft position feedback (warm-started), positions
@@ -67,6 +70,8 @@ pub struct JointOptions {
     pub contact_damping_ratio: f32,
     /// b2WorldDef.contactSpeed: the push-out cap, m/s (default 3).
     pub contact_speed: f32,
+    /// b2BodyDef.enableContactRecycling on every body (default true).
+    pub contact_recycling: bool,
 }
 
 /// `revolute_joint`'s options, or SB_ERR_INVALID naming the bad one.
@@ -74,8 +79,8 @@ pub struct JointOptions {
 /// # Safety
 /// As for [`stepbench_abi::options`].
 pub unsafe fn joint_options(opts: *const sb_option, count: usize) -> Result<JointOptions, (sb_status, String)> {
-    let mut o = JointOptions { substeps: 4, hertz: 60.0, damping_ratio: 2.0, contact_hertz: 30.0, contact_damping_ratio: 10.0, contact_speed: 3.0 };
-    let known = ["substeps", "joint_hertz", "joint_damping_ratio", "contact_hertz", "contact_damping_ratio", "contact_speed"];
+    let mut o = JointOptions { substeps: 4, hertz: 60.0, damping_ratio: 2.0, contact_hertz: 30.0, contact_damping_ratio: 10.0, contact_speed: 3.0, contact_recycling: true };
+    let known = ["substeps", "joint_hertz", "joint_damping_ratio", "contact_hertz", "contact_damping_ratio", "contact_speed", "contact_recycling"];
     let bad = |e: String| (SB_ERR_INVALID, e);
     for (name, value) in known_options("box2d3", opts, count, &known)? {
         match name {
@@ -84,6 +89,7 @@ pub unsafe fn joint_options(opts: *const sb_option, count: usize) -> Result<Join
             "joint_damping_ratio" => o.damping_ratio = option_number(name, value, 0.0, 1e9).map_err(bad)? as f32,
             "contact_hertz" => o.contact_hertz = option_number(name, value, 1e-3, 1e9).map_err(bad)? as f32,
             "contact_damping_ratio" => o.contact_damping_ratio = option_number(name, value, 0.0, 1e9).map_err(bad)? as f32,
+            "contact_recycling" => o.contact_recycling = option_count(name, value, 0, 1).map_err(bad)? == 1,
             _ => o.contact_speed = option_number(name, value, 0.0, 1e30).map_err(bad)? as f32,
         }
     }
@@ -253,7 +259,7 @@ pub unsafe fn build(s: &sb_scene, o: &JointOptions) -> (b2WorldId, Vec<b2BodyId>
         body.angularDamping = 0.0;
         body.enableSleep = false;
         body.allowFastRotation = true; // else |w| is capped at (pi/4) / dt
-        body.enableContactRecycling = false; // else a manifold's anchors are kept until 0.05 m of motion
+        body.enableContactRecycling = o.contact_recycling; // Box2D's default true: anchors kept until 0.05 m of motion
         body.isBullet = false;
         let id = b2CreateBody(world, &body);
         if contacts {

@@ -53,10 +53,12 @@
 //! with no dead zone (0.36.1's `allowed_linear_error`, 5 mm, is only the
 //! CCD standoff); speculative contacts from 0.02 m apart
 //! (`prediction_distance`, solved rigidly while apart); contact skin 0;
-//! warm start 1; contact recycling off (the default, on, keeps a pair's
-//! points and lever arms frozen until it has moved 0.05 m); CCD off
-//! (`max_ccd_substeps` 0: no automatic CCD either). Each of these is set
-//! explicitly in `contact_parameters`; the softness is a method option.
+//! warm start 1; contact recycling on (Rapier's default: a pair's points
+//! and lever arms stay frozen until it has moved 0.05 m; option
+//! `contact_recycling=0` recomputes them every step, and then the 3-D
+//! ten-box stack falls at 30 Hz); CCD off (`max_ccd_substeps` 0: no
+//! automatic CCD either). Each of these is set explicitly in
+//! `contact_parameters`; the softness and recycling are method options.
 //!
 //! The shared code is `rigid_world!`, expanded in `d2` and `d3` beside each
 //! dimension's frames (pose, angular velocity, mass, joint axes, shapes).
@@ -89,6 +91,9 @@ pub struct Settings {
     /// point, set) or Rapier's default `Simplified` (false: one friction
     /// constraint per manifold and a twist constraint).
     pub coulomb_friction: bool,
+    /// `contact_recycling` (default true): a pair that moved less than
+    /// 0.05 m keeps its contact points and lever arms.
+    pub contact_recycling: bool,
 }
 
 impl Settings {
@@ -106,6 +111,7 @@ impl Settings {
             static_contact_frequency: 60.0,
             contact_damping_ratio: 10.0,
             coulomb_friction: true,
+            contact_recycling: true,
         }
     }
 
@@ -120,7 +126,7 @@ impl Settings {
         if !self.multibody {
             known.extend(["joint_frequency", "joint_damping_ratio"]);
         }
-        known.extend(["contact_frequency", "static_contact_frequency", "contact_damping_ratio"]);
+        known.extend(["contact_frequency", "static_contact_frequency", "contact_damping_ratio", "contact_recycling"]);
         if dim == 3 {
             known.push("friction_model");
         }
@@ -135,6 +141,7 @@ impl Settings {
                 "contact_frequency" => self.contact_frequency = option_number(name, value, 1e-6, 1e12).map_err(bad)?,
                 "static_contact_frequency" => self.static_contact_frequency = option_number(name, value, 1e-6, 1e12).map_err(bad)?,
                 "contact_damping_ratio" => self.contact_damping_ratio = option_number(name, value, 0.0, 1e6).map_err(bad)?,
+                "contact_recycling" => self.contact_recycling = option_count(name, value, 0, 1).map_err(bad)? == 1,
                 _ => {
                     self.coulomb_friction = match value {
                         "coulomb" => true,
@@ -246,7 +253,8 @@ macro_rules! rigid_world {
             p.length_unit = 1.0;
             p.warmstart_coefficient = 1.0;
             p.friction_in_bias_pass = false;
-            p.contact_recycling = false; // default true: points and lever arms frozen until 0.05 m of motion
+            p.contact_recycling = set.contact_recycling; // Rapier's default true: points and lever arms frozen until 0.05 m of motion
+            p.normalized_contact_recycle_distance = 0.05; // m
             p.max_ccd_substeps = 0; // no CCD, the automatic one included
             friction_model(p, set.coulomb_friction); // Coulomb (default Simplified)
         }
