@@ -200,7 +200,7 @@ TEST_F(Cli, BadScenesAreRejectedWithTheirPath)
                     ": params.stiffness: unknown field; expected one of n, spacing, rest, k, damping, "
                     "mass, radius, stiff_link, stiff_k");
     expect_rejected(R"({"duration": 1, "generator": "rope"})",
-                    ": generator: expected one of \"chain\", \"cloth\", \"sphere_cloud\", got \"rope\"");
+                    ": generator: expected one of \"chain\", \"cloth\", \"sphere_cloud\", \"pyramid\", \"box_rain\", got \"rope\"");
     expect_rejected(R"({"duration": 1, "generator": "chain", )" + kParticle + "}",
                     ": particles: not allowed with a generator (the generator makes them)");
 }

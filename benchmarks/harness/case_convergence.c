@@ -28,11 +28,7 @@ static void run_convergence(const sb_case_context *cx)
     sb_json_key(j, "theoretical_order");
     sb_json_integer(j, m ? m->order : 0);
     sb_sweep_write_json(j, &sw);
-    sb_json_key(j, "wall_ns");
-    sb_json_array(j);
-    for (size_t k = 0; k < sw.count; ++k)
-        sb_json_number(j, sw.wall_ns[k]);
-    sb_json_end_array(j);
+    sb_sweep_write_wall_ns(j, &sw);
 }
 
 const sb_case_kind sb_case_kind_convergence = {

@@ -32,11 +32,7 @@ static void run_self_convergence(const sb_case_context *cx)
     sb_json_key(j, "horizon");
     sb_json_number(j, c->horizon > 0.0 ? c->horizon : cx->scene->duration);
     sb_sweep_write_json(j, &sw); /* max_pos[k]: the distance from dt[k]'s run to dt[k]/2's */
-    sb_json_key(j, "wall_ns");
-    sb_json_array(j);
-    for (size_t k = 0; k < sw.count; ++k)
-        sb_json_number(j, sw.wall_ns[k]);
-    sb_json_end_array(j);
+    sb_sweep_write_wall_ns(j, &sw);
 }
 
 const sb_case_kind sb_case_kind_self_convergence = {

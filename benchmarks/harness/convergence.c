@@ -242,3 +242,12 @@ void sb_sweep_write_json(sb_json *j, const sb_sweep *sw)
         sb_json_number(j, sw->max_pos[k]);
     sb_json_end_array(j);
 }
+
+void sb_sweep_write_wall_ns(sb_json *j, const sb_sweep *sw)
+{
+    sb_json_key(j, "wall_ns");
+    sb_json_array(j);
+    for (size_t k = 0; k < sw->count; ++k)
+        sb_json_number(j, sw->wall_ns[k]);
+    sb_json_end_array(j);
+}

@@ -60,6 +60,9 @@ int sb_self_convergence_sweep(const sb_engine *engine, const char *method, const
 /// fit_first, fit_count, and the dt and max_pos arrays.
 void sb_sweep_write_json(sb_json *j, const sb_sweep *sweep);
 
+/// The sweep's "wall_ns" array: each level's stepping time (suite records).
+void sb_sweep_write_wall_ns(sb_json *j, const sb_sweep *sweep);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "pi.h"
+#include "splitmix.h"
 
 sb_chain_params sb_chain_params_default(void)
 {
@@ -163,19 +164,6 @@ int sb_generate_cloth(const sb_cloth_params *p, sb_scene *scene, char *err, size
     return 0;
 }
 
-/* splitmix64 (Steele, Lea, Flood 2014): a full-period 64-bit generator
- * whose output is the same on every machine. */
-static uint64_t splitmix64(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-/* Uniform in [0, 1): the top 53 bits, exactly representable. */
-static double uniform01(uint64_t *state) { return (double)(splitmix64(state) >> 11) * 0x1.0p-53; }
-
 /* Approximately standard normal: Irwin–Hall sum of 12 uniforms minus 6
  * (mean 0, variance 1, support [-6, 6]); no transcendental functions, so
  * the result does not depend on the machine's libm. */
@@ -183,7 +171,7 @@ static double normal01(uint64_t *state)
 {
     double s = 0.0;
     for (int i = 0; i < 12; ++i)
-        s += uniform01(state);
+        s += sb_uniform01(state);
     return s - 6.0;
 }
 
@@ -233,7 +221,7 @@ int sb_generate_cloud(const sb_cloud_params *p, sb_scene *scene, char *err, size
         }
         for (size_t c = 0; c < clusters; ++c)
             for (int d = 0; d < 3; ++d)
-                centres[3 * c + (size_t)d] = d < dim ? side * uniform01(&state) : 0.0;
+                centres[3 * c + (size_t)d] = d < dim ? side * sb_uniform01(&state) : 0.0;
         /* Each cluster's standard deviation: a tenth of the spacing the
          * clusters would have on a regular grid, so clusters are dense
          * (about 8x the uniform pair count in 2-D, 20x in 3-D). */
@@ -242,14 +230,14 @@ int sb_generate_cloud(const sb_cloud_params *p, sb_scene *scene, char *err, size
     for (size_t i = 0; i < n; ++i) {
         sb_particle *q = &scene->particles[i];
         if (centres) {
-            const size_t c = (size_t)(splitmix64(&state) % clusters);
+            const size_t c = (size_t)(sb_splitmix64(&state) % clusters);
             for (int d = 0; d < dim; ++d)
                 q->x[d] = centres[3 * c + (size_t)d] + spread * normal01(&state);
         } else {
             for (int d = 0; d < dim; ++d)
-                q->x[d] = side * uniform01(&state);
+                q->x[d] = side * sb_uniform01(&state);
         }
-        q->radius = p->radius * (1.0 + p->radius_spread * (2.0 * uniform01(&state) - 1.0));
+        q->radius = p->radius * (1.0 + p->radius_spread * (2.0 * sb_uniform01(&state) - 1.0));
         q->mass = p->mass;
     }
     free(centres);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "body_load.h"
+#include "../splitmix.h"
 
 sb_pyramid_params sb_pyramid_params_default(void)
 {
@@ -64,18 +65,10 @@ int sb_generate_pyramid(const sb_pyramid_params *p, sb_scene *s, char *err, size
     return 0;
 }
 
-static uint64_t splitmix64(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
 /* Uniform in [-1, 1). */
 static double uniform_signed(uint64_t *state)
 {
-    return 2.0 * ((double)(splitmix64(state) >> 11) * 0x1.0p-53) - 1.0;
+    return 2.0 * sb_uniform01(state) - 1.0;
 }
 
 int sb_generate_box_rain(const sb_box_rain_params *p, sb_scene *s, char *err, size_t err_size)
