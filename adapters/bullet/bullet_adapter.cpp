@@ -298,23 +298,9 @@ sb_status create(const sb_scene *scene, const char *method, const sb_option *opt
         inst->bodies.push_back(std::move(body));
     }
     for (size_t c = 0; c < scene->collider_count; ++c) {
-        const sb_collider &col = scene->colliders[c];
         btTransform where;
-        where.setIdentity();
-        if (col.type == SB_COLLIDER_PLANE) {
-            inst->shapes.push_back(std::make_unique<btStaticPlaneShape>(
-                btVector3(col.normal[0], col.normal[1], col.normal[2]), col.offset));
-        } else if (col.type == SB_COLLIDER_SPHERE) {
-            inst->shapes.push_back(std::make_unique<btSphereShape>(col.radius));
-            where.setOrigin(btVector3(col.center[0], col.center[1], col.center[2]));
-        } else {
-            const double hz = scene->dim == 2 ? 0.5 : 0.5 * (col.max[2] - col.min[2]);
-            inst->shapes.push_back(std::make_unique<btBoxShape>(
-                btVector3(0.5 * (col.max[0] - col.min[0]), 0.5 * (col.max[1] - col.min[1]), hz)));
-            where.setOrigin(btVector3(0.5 * (col.min[0] + col.max[0]), 0.5 * (col.min[1] + col.max[1]),
-                                      scene->dim == 2 ? 0.0 : 0.5 * (col.min[2] + col.max[2])));
-        }
-        btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, inst->shapes.back().get());
+        btRigidBody::btRigidBodyConstructionInfo info(
+            0.0, nullptr, sb_bullet::collider_shape(scene->colliders[c], scene->dim, &inst->shapes, &where));
         info.m_startWorldTransform = where;
         info.m_restitution = 1.0;  // times the particle's: the scene's value
         info.m_friction = 1.0;

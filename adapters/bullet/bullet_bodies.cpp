@@ -51,7 +51,8 @@ namespace {
     "iterations 10: Bullet's defaults); no damping, no sleeping; a step's turn |w| h saturates beyond pi/4 rad (hard-coded)"
 // Contact settings (issue 24), one line too.
 #define SB_BULLET_CONTACTS                                                                                         \
-    "; contacts: planes (btStaticPlaneShape) and body pairs of spheres, boxes (margin inside the box) and "         \
+    "; contacts: planes (btStaticPlaneShape), static spheres and boxes (btSphereShape, btBoxShape; bodies "       \
+    "outside them) and body pairs of spheres, boxes (margin inside the box) and "                                   \
     "capsules; every surface sqrt(mu), sqrt(e) (Bullet multiplies them; mu <= 10, its cap); one friction row per "   \
     "point along the slip (Bullet's default; option friction_directions=2 adds one across it); restitution "         \
     "velocity threshold 0 (Bullet's 0.2 m/s); penetration shallower than split_threshold -0.04 m by Baumgarte "     \
@@ -100,8 +101,9 @@ const sb_method kBodyMethods[kBodyMethodCount] = {
     {"multibody",
      "btMultiBody (Featherstone, reduced coordinates: exact joints), symplectic Euler, exp-map base and ball "
      "rotations; gyroscopic term explicit; damping 0 (its default 0.04), coordinate-speed cap 100 lifted, no "
-     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded); contacts: btMultiBodyLinkCollider shapes as "
-     "the btRigidBody methods', sqrt(mu), sqrt(e), restitution threshold 0 (0.2 m/s), two friction rows on "
+     "sleeping; a step's turn saturates beyond pi/4 rad (hard-coded); contacts: btMultiBodyLinkCollider shapes "
+     "and static colliders as the btRigidBody methods', sqrt(mu), sqrt(e), restitution threshold 0 (0.2 m/s), "
+     "two friction rows on "
      "btPlaneSpace1's fixed tangents (Bullet's one leaves the other free) scaled into mu j_n together (implicit "
      "cone friction, Bullet's), every overlap by Baumgarte erp2 0.2 (no split impulse), warm starting 0.85, "
      "plane contacts multipoint; a tree's bodies do not collide with each other",
@@ -290,6 +292,25 @@ bool identity_frame(const double f[4]) { return f[0] == 1.0 && f[1] == 0.0 && f[
 
 }  // namespace
 
+btCollisionShape *collider_shape(const sb_collider &col, int dim, std::vector<std::unique_ptr<btCollisionShape>> *owned,
+                                 btTransform *where)
+{
+    where->setIdentity();
+    if (col.type == SB_COLLIDER_PLANE) {
+        owned->push_back(std::make_unique<btStaticPlaneShape>(to_bt3(col.normal), col.offset));
+    } else if (col.type == SB_COLLIDER_SPHERE) {
+        owned->push_back(std::make_unique<btSphereShape>(col.radius));
+        where->setOrigin(to_bt3(col.center));
+    } else {
+        const double hz = dim == 2 ? 0.5 : 0.5 * (col.max[2] - col.min[2]);
+        owned->push_back(std::make_unique<btBoxShape>(
+            btVector3(0.5 * (col.max[0] - col.min[0]), 0.5 * (col.max[1] - col.min[1]), hz)));
+        where->setOrigin(btVector3(0.5 * (col.min[0] + col.max[0]), 0.5 * (col.min[1] + col.max[1]),
+                                   dim == 2 ? 0.0 : 0.5 * (col.min[2] + col.max[2])));
+    }
+    return owned->back().get();
+}
+
 btCollisionShape *collision_shape(const sb_body &b, std::vector<std::unique_ptr<btCollisionShape>> *owned)
 {
     const sb_shape &s = b.shape;
@@ -390,9 +411,10 @@ public:
             bodies_.push_back(std::move(body));
         }
         for (size_t c = 0; c < scene_->collider_count; ++c) {
-            const sb_collider &col = scene_->colliders[c];  // planes only: the caps refuse the others
-            shapes_.push_back(std::make_unique<btStaticPlaneShape>(to_bt3(col.normal), col.offset));
-            btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shapes_.back().get());
+            btTransform where;
+            btRigidBody::btRigidBodyConstructionInfo ci(
+                0.0, nullptr, collider_shape(scene_->colliders[c], scene_->dim, &shapes_, &where));
+            ci.m_startWorldTransform = where;
             ci.m_friction = friction;
             ci.m_restitution = restitution;
             auto plane = std::make_unique<btRigidBody>(ci);
@@ -490,6 +512,13 @@ sb_status create_body_world(const sb_scene *scene, const char *method, const sb_
                       scene->contact.friction);
         return SB_ERR_UNSUPPORTED;
     }
+    for (size_t c = 0; c < scene->collider_count; ++c)
+        if (scene->colliders[c].type == SB_COLLIDER_SPHERE && scene->colliders[c].inside) {
+            std::snprintf(err, err_size,
+                          "method %s cannot express colliders[%zu]: bodies inside a sphere (Bullet's sphere is solid)",
+                          method, c);
+            return SB_ERR_UNSUPPORTED;
+        }
     if (std::strcmp(method, "multibody") == 0)
         return create_multibody_world(scene, out, err, err_size);
     const GyroMethod *g = find_gyro(method);

@@ -32,7 +32,8 @@ constexpr uint64_t kBodyCaps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_
 /// the scene's planes and, when the scene asks, with each other, with
 /// Coulomb friction and restitution (btMultiBody through
 /// btMultiBodyLinkCollider and its own contact rows).
-constexpr uint64_t kContactCaps = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+constexpr uint64_t kContactCaps = SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS |
+                                   SB_CAP_FRICTION | SB_CAP_RESTITUTION;
 
 /// The body methods, in descriptor order (appended after the particle methods).
 constexpr size_t kBodyMethodCount = 5;
@@ -94,12 +95,20 @@ btQuaternion principal_rotation(const sb_body &body);
 sb_body_state to_body_state(const sb_body &body, const btVector3 &x, const btQuaternion &q_principal,
                             const btVector3 &v, const btVector3 &omega);
 
-/// Contact scenes: the collision groups of bodies and of the static planes.
+/// Contact scenes: the collision groups of bodies and of the static colliders.
 constexpr int kGroupBody = 1, kGroupStatic = 2;
 
 /// Body b's collision shape in Bullet's (principal) frame, owned by
 /// `owned`, or nullptr when it has none (bullet_bodies.cpp has the mapping).
 btCollisionShape *collision_shape(const sb_body &b, std::vector<std::unique_ptr<btCollisionShape>> *owned);
+
+/// A scene collider's static shape, owned by `owned`, and where it stands
+/// (`where`): a plane btStaticPlaneShape(n, offset), a sphere btSphereShape
+/// at its centre (solid: bodies and particles meet it from outside), a box
+/// btBoxShape of its half sides at its centre (2-D: 0.5 m deep in z). The
+/// particle and both body worlds build their colliders with it.
+btCollisionShape *collider_shape(const sb_collider &collider, int dim,
+                                 std::vector<std::unique_ptr<btCollisionShape>> *owned, btTransform *where);
 
 /// The contact settings both worlds share (bullet_bodies.cpp): restitution
 /// threshold 0, split impulse below `split_threshold` (m, <= 0), Bullet's

@@ -190,9 +190,10 @@ public:
         for (Tree &t : trees_)
             build_tree(t);
         for (size_t c = 0; c < scene_->collider_count; ++c) {
-            const sb_collider &col = scene_->colliders[c];  // planes only: the caps refuse the others
-            shapes_.push_back(std::make_unique<btStaticPlaneShape>(to_bt3(col.normal), col.offset));
-            btRigidBody::btRigidBodyConstructionInfo ci(0.0, nullptr, shapes_.back().get());
+            btTransform where;
+            btRigidBody::btRigidBodyConstructionInfo ci(
+                0.0, nullptr, collider_shape(scene_->colliders[c], scene_->dim, &shapes_, &where));
+            ci.m_startWorldTransform = where;
             ci.m_friction = friction_;
             ci.m_restitution = restitution_;
             auto plane = std::make_unique<btRigidBody>(ci);

@@ -35,8 +35,9 @@
  *     z, turned onto the body's y by dGeomSetOffsetRotation R_x(-90 deg));
  *     a body with no shape has no geom. A plane collider n.x = offset,
  *     solid where n.x < offset, is dCreatePlane(n, offset): ODE's plane
- *     a x + b y + c z = d is solid on the same side (depth d - n.p). Bodies
- *     collide with the planes, and with each other only when the scene sets
+ *     a x + b y + c z = d is solid on the same side (depth d - n.p); a
+ *     sphere or box collider a static dSphere or dBox (no body) at its
+ *     centre, met from outside. Bodies collide with the colliders, and with each other only when the scene sets
  *     contact.pairs (category bits); two bodies a joint connects do not
  *     collide (the usual ODE near callback: a hinge's links overlap at the
  *     anchor by construction). Each step dSpaceCollide calls the near
@@ -87,10 +88,10 @@ struct ode_bodies {
     dJointGroupID contacts; /* this step's contact joints */
 };
 
-/* geom categories: bodies collide with the planes, and with each other
+/* geom categories: bodies collide with the static colliders, and with each other
  * only when the scene asks for contact pairs */
 #define CATEGORY_BODY 1u
-#define CATEGORY_PLANE 2u
+#define CATEGORY_STATIC 2u
 enum { MAX_CONTACTS = 8 }; /* a pair's contact points: dBox-dBox gives up to 8 */
 
 static const char *const kBodyMethods[ODE_BODY_METHOD_COUNT] = {"gyro_implicit", "gyro_off", "quick_gyro_implicit"};
@@ -199,12 +200,22 @@ static void add_geoms(ode_bodies *b, const sb_scene *scene)
             dGeomSetOffsetRotation(g, R);
         }
         dGeomSetCategoryBits(g, CATEGORY_BODY);
-        dGeomSetCollideBits(g, CATEGORY_PLANE | (scene->contact.pairs ? CATEGORY_BODY : 0u));
+        dGeomSetCollideBits(g, CATEGORY_STATIC | (scene->contact.pairs ? CATEGORY_BODY : 0u));
     }
     for (size_t c = 0; c < scene->collider_count; ++c) {
-        const sb_collider *col = &scene->colliders[c]; /* a plane: create refused the rest */
-        dGeomID g = dCreatePlane(b->space, col->normal[0], col->normal[1], col->normal[2], col->offset);
-        dGeomSetCategoryBits(g, CATEGORY_PLANE);
+        const sb_collider *col = &scene->colliders[c]; /* a sphere is met from outside: create refused inside */
+        dGeomID g;
+        if (col->type == SB_COLLIDER_PLANE) {
+            g = dCreatePlane(b->space, col->normal[0], col->normal[1], col->normal[2], col->offset);
+        } else if (col->type == SB_COLLIDER_SPHERE) {
+            g = dCreateSphere(b->space, col->radius); /* no body: static where it is put */
+            dGeomSetPosition(g, col->center[0], col->center[1], col->center[2]);
+        } else {
+            g = dCreateBox(b->space, col->max[0] - col->min[0], col->max[1] - col->min[1], col->max[2] - col->min[2]);
+            dGeomSetPosition(g, 0.5 * (col->min[0] + col->max[0]), 0.5 * (col->min[1] + col->max[1]),
+                             0.5 * (col->min[2] + col->max[2]));
+        }
+        dGeomSetCategoryBits(g, CATEGORY_STATIC);
         dGeomSetCollideBits(g, CATEGORY_BODY);
     }
 }
@@ -249,11 +260,9 @@ sb_status ode_bodies_create(const sb_scene *scene, const char *method, const ode
         return SB_ERR_UNSUPPORTED;
     }
     for (size_t c = 0; c < scene->collider_count; ++c)
-        if (scene->colliders[c].type != SB_COLLIDER_PLANE) {
-            snprintf(err, err_size,
-                     "method %s cannot express colliders[%zu]: a %s collider (its bodies collide with planes and "
-                     "each other; static spheres and boxes are not mapped)",
-                     method, c, scene->colliders[c].type == SB_COLLIDER_SPHERE ? "sphere" : "box");
+        if (scene->colliders[c].type == SB_COLLIDER_SPHERE && scene->colliders[c].inside) {
+            snprintf(err, err_size, "method %s cannot express colliders[%zu]: bodies inside a sphere (ODE's dSphere "
+                     "is solid)", method, c);
             return SB_ERR_UNSUPPORTED;
         }
     const size_t n = scene->body_count;

@@ -15,7 +15,7 @@
 /// restitution.
 #define ODE_BODY_CAPS                                                                                         \
     (SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS | SB_CAP_PLANE |               \
-     SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION)
+     SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION)
 
 /// How the rigid-body methods' contacts are made, the same for all three:
 /// the description strings below carry it.

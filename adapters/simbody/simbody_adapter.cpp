@@ -41,6 +41,7 @@
 // message. Every entry point catches C++ exceptions at the extern "C" edge.
 #include <Simbody.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -92,7 +93,22 @@ const sb_method kMethods[] = {
 };
 constexpr size_t kMethodCount = sizeof kMethods / sizeof kMethods[0];
 
-void copy_error(char *err, size_t size, const std::string &text) { std::snprintf(err, size, "%s", text.c_str()); }
+// The message in err, on one line: SimTK's exceptions span several ("SimTK
+// Exception thrown at X:\n  Integrator step failed ... because:\n..."), so
+// every run of white space becomes one space.
+void copy_error(char *err, size_t size, const std::string &text)
+{
+    std::string line;
+    for (const char c : text) {
+        const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
+        if (space && (line.empty() || line.back() == ' '))
+            continue;
+        line += space ? ' ' : c;
+    }
+    while (!line.empty() && line.back() == ' ')
+        line.pop_back();
+    std::snprintf(err, size, "%s", line.c_str());
+}
 
 }  // namespace
 

@@ -203,10 +203,13 @@ static int all_finite(const double *a, size_t n)
 /* The contact capabilities bodies have too (plugin_host.c's
  * sb_method_steps_particles): a method that steps particles and rigid
  * bodies may claim them for its bodies alone. */
-#define BODY_CONTACT_CAPS (SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION | SB_CAP_FRICTION)
+#define BODY_CONTACT_CAPS                                                                                      \
+    (SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS | SB_CAP_RESTITUTION |     \
+     SB_CAP_FRICTION)
 
 /* The body probe of such a capability: two balls (r 0.1 m, 1 kg) dropped
- * sliding onto the plane y = 0 (friction 0.3 or restitution 0.5 when the
+ * sliding onto the plane y = 0, or the top of the particle probes' sphere or
+ * box collider (friction 0.3 or restitution 0.5 when the
  * capability is theirs), or, for sphere contacts, meeting head on at
  * 0.2 m/s without gravity, 2 cm apart (slow enough for a stiff compliant
  * contact at 1 ms steps): within the probe's 0.2 s both land or meet. */
@@ -226,7 +229,15 @@ static int body_probe_scene(int dim, unsigned cap, sb_scene *scene)
             "\"bodies\": [{\"mass\": 1, \"shape\": {\"type\": \"sphere\", \"radius\": 0.1}, \"x\": %s, \"v\": %s}, "
             "{\"mass\": 1, \"shape\": {\"type\": \"sphere\", \"radius\": 0.1}, \"x\": %s, \"v\": %s}]",
         probe_name(cap), dim, dim, g, xa, va, xb, vb);
-    if (!pairs)
+    char c[96], lo[96], hi[96];
+    vector(c, sizeof c, dim, 0, -10, 0);
+    vector(lo, sizeof lo, dim, -5, -1, -5);
+    vector(hi, sizeof hi, dim, 5, 0, 5);
+    if (bit == SB_CAP_SPHERE_COLLIDER) /* the particle probes' colliders: their tops at y = 0 */
+        put(&t, ", \"colliders\": [{\"type\": \"sphere\", \"center\": %s, \"radius\": 10}]", c);
+    else if (bit == SB_CAP_BOX_COLLIDER)
+        put(&t, ", \"colliders\": [{\"type\": \"box\", \"min\": %s, \"max\": %s}]", lo, hi);
+    else if (!pairs)
         put(&t, ", \"colliders\": [{\"type\": \"plane\", \"normal\": %s, \"offset\": 0}]", n);
     put(&t, ", \"contact\": {\"restitution\": %g, \"friction\": %g, \"pairs\": %s}}",
         bit & SB_CAP_RESTITUTION ? 0.5 : 0.0, bit & SB_CAP_FRICTION ? 0.3 : 0.0, pairs ? "true" : "false");

@@ -149,10 +149,10 @@ const sb_loaded_engine *sb_host_find(const sb_host *host, const char *name)
 
 int sb_method_steps_particles(const sb_method *m)
 {
-    /* planes, sphere contacts, restitution and friction are bodies' too
-     * (the core's sequential_impulses claims them on spheres alone) */
-    const uint64_t particle_features = SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED |
-                                       SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER;
+    /* colliders, sphere contacts, restitution and friction are bodies' too
+     * (the core's sequential_impulses claims planes on spheres alone;
+     * Bullet's body methods static spheres and boxes) */
+    const uint64_t particle_features = SB_CAP_SPRINGS | SB_CAP_SPRING_DAMPING | SB_CAP_DRAG | SB_CAP_PINNED;
     return !(m->capabilities & SB_CAP_RIGID_BODIES) || (m->capabilities & particle_features) != 0;
 }
 

@@ -83,7 +83,8 @@ TEST(RigidBullet, BodyMethodsClaimRigidBodiesAndJointsIn3DOnly)
     ASSERT_NE(e.read_bodies, nullptr);
     const uint64_t body = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS;
     // issue 24: every body method collides with planes and each other
-    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+    const uint64_t contacts = SB_CAP_PLANE | SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS |
+                              SB_CAP_FRICTION | SB_CAP_RESTITUTION;
     for (const char *name : kBodyMethods) {
         const sb_method *m = find_method(name);
         ASSERT_NE(m, nullptr) << name;
@@ -823,14 +824,28 @@ TEST(RigidBulletContacts, WhatBulletCannotExpressIsRefusedWithItsReason)
                            " cannot express friction 12: Bullet caps the combined friction at 10");
     }
     sbtest::Scene rolling("rolling_sphere");
-    // sphere and box colliders are not in the body methods' caps
-    sbtest::Parsed bowl(R"({"name": "ball_on_ball", "duration": 1, "samples": 0,
-      "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 1.1, 0]}],
-      "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})");
+    // static spheres and boxes are solid: a ball rests on their tops (the sphere's at y = 1, the box's
+    // at 0), and bodies inside a sphere are refused
+    for (const char *collider : {R"({"type": "sphere", "center": [0, 0, 0], "radius": 1})",
+                                 R"({"type": "box", "min": [-1, -1, -1], "max": [1, 1, 1]})"}) {
+        sbtest::Parsed on(std::string(R"({"name": "ball_on_collider", "duration": 1, "samples": 11,
+          "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 1.1, 0]}],
+          "colliders": [)") + collider + R"(], "contact": {"restitution": 0, "friction": 0.5}})");
+        ASSERT_EQ(on.error, "");
+        for (const char *method : kBodyMethods) {
+            sbtest::Run r(on.s, method, 1e-3, 0.0, -1, "bullet");
+            ASSERT_EQ(r.r.status, SB_RUN_OK) << method << ": " << r.r.detail;
+            EXPECT_NEAR(r.r.bodies[(r.r.sample_count - 1) * r.r.body_count].x[1], 1.1, 1e-3) << method << collider;
+        }
+    }
+    sbtest::Parsed bowl(R"({"name": "ball_in_bowl", "duration": 1, "samples": 0,
+      "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0, 0]}],
+      "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "inside": true}]})");
     ASSERT_EQ(bowl.error, "");
     for (const char *method : kBodyMethods) {
         EXPECT_EQ(create_status(bowl.s, method, {}, &err), SB_ERR_UNSUPPORTED) << method;
-        EXPECT_EQ(err, std::string("engine bullet, method ") + method + " cannot express: sphere_collider");
+        EXPECT_EQ(err, std::string("method ") + method +
+                           " cannot express colliders[0]: bodies inside a sphere (Bullet's sphere is solid)");
     }
     // the contact options' values
     EXPECT_EQ(create_status(rolling.s, "gyro_off", {{"friction_directions", "3"}}, &err), SB_ERR_INVALID);
@@ -953,4 +968,20 @@ TEST(RigidBulletContacts, MultibodyHarmonicStacksFallAndStandAsTheyShould)
         else
             EXPECT_GT(j.drift, 0.2) << c.scene;
     }
+}
+
+// The extreme suite's fast box (100 m/s) into a 5 cm wall, a static box
+// collider, without CCD: at 1/60 s a step moves it 1.7 m, so no step finds
+// it in the wall and it passes (measured x = 9 m at 0.1 s, the free flight
+// from -1); at 1e-4 s it stops against the wall at x = -0.1 (measured
+// -0.10000000001, 1.2e-10 m/s).
+TEST(RigidBullet, AFastBoxTunnelsThroughAThinWallAtAGameStepAndStopsAtASmallOne)
+{
+    sbtest::Scene s("extreme_thin_wall");
+    sbtest::Run coarse(s.s, "gyro_implicit_body", 1.0 / 60, 0.0, 2, "bullet");
+    sbtest::Run fine(s.s, "gyro_implicit_body", 1e-4, 0.0, 2, "bullet");
+    ASSERT_EQ(coarse.r.status, SB_RUN_OK) << coarse.r.detail;
+    ASSERT_EQ(fine.r.status, SB_RUN_OK) << fine.r.detail;
+    EXPECT_NEAR(coarse.r.bodies[1].x[0], 9.0, 1e-9);
+    EXPECT_NEAR(fine.r.bodies[1].x[0], -0.1, 1e-6);
 }

@@ -63,7 +63,8 @@ TEST(RigidOde, MethodsNameTheirGyroscopicSettingAndClaimBodiesAndJoints)
     ASSERT_NE(e.read_bodies, nullptr);
     // issue 24 added the contacts: planes, body pairs, friction, restitution
     const uint64_t caps = SB_CAP_DIM3 | SB_CAP_RIGID_BODIES | SB_CAP_HINGE_JOINTS | SB_CAP_BALL_JOINTS | SB_CAP_PLANE |
-                          SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION | SB_CAP_RESTITUTION;
+                          SB_CAP_SPHERE_COLLIDER | SB_CAP_BOX_COLLIDER | SB_CAP_SPHERE_CONTACTS | SB_CAP_FRICTION |
+                          SB_CAP_RESTITUTION;
     int found = 0;
     for (uint32_t i = 0; i < e.method_count; ++i) {
         const sb_method &m = e.methods[i];
@@ -736,17 +737,29 @@ TEST(RigidOde, CapsuleStandsOnItsEndAlongTheBodysY)
     }
 }
 
-TEST(RigidOde, ContactsRefuseWhatTheBodyMethodsDoNotMap)
+TEST(RigidOde, ABallRestsOnAStaticBoxOrSphereAndInsideASphereIsRefused)
 {
     sb_status st;
-    // a box collider beside bodies: ODE has dBox, but the body methods map
-    // planes alone, and say so
-    sbtest::Parsed boxed(R"({"duration": 1, "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1},
-        "x": [0, 1, 0]}], "colliders": [{"type": "box", "min": [-1, -1, -1], "max": [1, 0, 1]}]})");
-    ASSERT_EQ(boxed.error, "");
-    EXPECT_EQ(refusal(boxed.s, "gyro_implicit", &st),
-              "method gyro_implicit cannot express colliders[0]: a box collider (its bodies collide with planes and "
-              "each other; static spheres and boxes are not mapped)");
+    // static colliders are geoms without a body: a ball dropped onto the top of a box (y = 0) or of a
+    // sphere (radius 1 at the origin) rests there, r above it
+    for (const char *collider : {R"({"type": "box", "min": [-1, -1, -1], "max": [1, 0, 1]})",
+                                 R"({"type": "sphere", "center": [0, -1, 0], "radius": 1})"}) {
+        sbtest::Parsed p(std::string(R"({"duration": 1, "samples": 11, "bodies": [{"mass": 1,
+            "shape": {"type": "sphere", "radius": 0.1}, "x": [0, 0.2, 0]}], "colliders": [)") + collider +
+                         R"(], "contact": {"restitution": 0, "friction": 0.5}})");
+        ASSERT_EQ(p.error, "");
+        for (const char *m : kMethods) {
+            auto r = sbtest::contact::run(p.s, "ode", m, kDt);
+            ASSERT_EQ(r->r.status, SB_RUN_OK) << m << ": " << r->r.detail;
+            EXPECT_NEAR(body(*r, r->r.sample_count - 1).x[1], 0.1, 1e-3) << m << " on " << collider;
+        }
+    }
+    // inside a sphere: ODE's dSphere is solid
+    sbtest::Parsed bowl(R"({"duration": 1, "bodies": [{"mass": 1, "shape": {"type": "sphere", "radius": 0.1},
+        "x": [0, 0, 0]}], "colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "inside": true}]})");
+    ASSERT_EQ(bowl.error, "");
+    EXPECT_EQ(refusal(bowl.s, "gyro_implicit", &st),
+              "method gyro_implicit cannot express colliders[0]: bodies inside a sphere (ODE's dSphere is solid)");
     EXPECT_EQ(st, SB_ERR_UNSUPPORTED);
     // a particle scene with contacts: the body methods' contact caps are the
     // bodies' (forces and dball collide particles, with mu a force limit)
