@@ -570,3 +570,28 @@ TEST(RigidPhysx, RefusesColliderKindsAndParticlesBesideContactBodies)
     EXPECT_EQ(create_status(mixed, "gyro_off", {}, &why), SB_ERR_UNSUPPORTED);
     EXPECT_EQ(why, "physx: bodies beside particles or springs (1 particles, 0 springs): the rigid-body methods simulate bodies, joints and their contacts alone");
 }
+
+// threads=2 (a dispatcher of two workers) steps the same world: the pyramid of 55 boxes
+// ends bit for bit where one thread leaves it (the solver's islands and
+// their order do not depend on the threads), and threads outside 1..64 are
+// refused.
+TEST(RigidPhysx, TwoThreadsStepThePyramidBitForBitAsOne)
+{
+    Scene s("pyramid_10");
+    s.s.duration = 1.0;
+    sbtest::Run one(s.s, "gyro_off", 1.0 / 60, 0.0, 2, "physx", {{"threads", "1"}});
+    sbtest::Run two(s.s, "gyro_off", 1.0 / 60, 0.0, 2, "physx", {{"threads", "2"}});
+    ASSERT_EQ(one.r.status, SB_RUN_OK) << one.r.detail;
+    ASSERT_EQ(two.r.status, SB_RUN_OK) << two.r.detail;
+    ASSERT_EQ(one.r.body_count, 55u);
+    for (size_t i = 0; i < one.r.body_count; ++i) {
+        const sb_body_state &a = one.r.bodies[one.r.body_count + i], &b = two.r.bodies[two.r.body_count + i];
+        for (int d = 0; d < 3; ++d) {
+            EXPECT_EQ(a.x[d], b.x[d]) << i;
+            EXPECT_EQ(a.v[d], b.v[d]) << i;
+        }
+    }
+    sbtest::Run none(s.s, "gyro_off", 1.0 / 60, 0.0, 2, "physx", {{"threads", "0"}});
+    EXPECT_EQ(none.r.status, SB_RUN_FAILED);
+    EXPECT_STREQ(none.r.detail, "create failed: option threads: expected an integer in [1, 64], got \"0\"");
+}

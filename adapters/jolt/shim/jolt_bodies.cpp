@@ -29,7 +29,8 @@
 // mMinVelocityForRestitution 0 [1 m/s], mPenetrationSlop 1e-3 m [0.02 m],
 // mSpeculativeContactDistance 1e-3 m [0.02 m], mBaumgarte as the option
 // [0.2], mAllowSleeping false [true], no CCD (EMotionQuality::Discrete, the
-// default), one thread (JobSystemSingleThreaded).
+// default), one thread (JobSystemSingleThreaded; option threads=N: a
+// JobSystemThreadPool of N - 1 workers beside the caller).
 //
 // One step, Update(h, N): each of the N collision steps of h/N does
 //   v += (h/N) g;  w_b' = rescale(w_b - (h/N) I^-1 (w_b x I w_b))  [gyroscopic on]
@@ -45,6 +46,7 @@
 #include <Jolt/Jolt.h>
 
 #include <Jolt/Core/JobSystemSingleThreaded.h>
+#include <Jolt/Core/JobSystemThreadPool.h>
 #include <Jolt/Core/TempAllocator.h>
 #include <Jolt/Physics/Body/BodyCreationSettings.h>
 #include <Jolt/Physics/Body/BodyLock.h>
@@ -60,6 +62,7 @@
 #include <cfloat>
 #include <cmath>
 #include <new>
+#include <memory>
 #include <vector>
 
 using namespace JPH;
@@ -85,7 +88,7 @@ struct sbj_rigid {
     ObjectVsBroadPhase object_vs_broad_phase;
     LayerPairs layer_pairs;
     TempAllocatorImpl temp_allocator;  // constraints, islands and (contact scenes) pairs and manifolds
-    JobSystemSingleThreaded jobs{cMaxPhysicsJobs};
+    std::unique_ptr<JobSystem> jobs;  // single-threaded, or a pool (settings' threads)
     PhysicsSystem system;
     std::vector<BodyID> bodies, statics;
     std::vector<Ref<Constraint>> joints;
@@ -119,6 +122,11 @@ sbj_rigid *sbj_rigid_new(const sbj_rigid_settings *settings)
     try {
         ensure_runtime();
         auto *w = new sbj_rigid(settings->max_bodies);
+        if (settings->threads > 1)
+            w->jobs = std::make_unique<JobSystemThreadPool>(cMaxPhysicsJobs, cMaxPhysicsBarriers,
+                                                            (int)settings->threads - 1);
+        else
+            w->jobs = std::make_unique<JobSystemSingleThreaded>(cMaxPhysicsJobs);
         const uint contacts = contact_limit(settings->max_bodies);
         w->system.Init(settings->max_bodies, 0, contacts, contacts, w->broad_phase_layers, w->object_vs_broad_phase,
                        w->layer_pairs);
@@ -268,7 +276,7 @@ int sbj_rigid_add_plane(sbj_rigid *w, const double normal[3], double offset)
 
 int sbj_rigid_step(sbj_rigid *w, double h, int *error)
 {
-    const EPhysicsUpdateError e = w->system.Update((float)h, w->collision_steps, &w->temp_allocator, &w->jobs);
+    const EPhysicsUpdateError e = w->system.Update((float)h, w->collision_steps, &w->temp_allocator, w->jobs.get());
     *error = (int)e;
     return e == EPhysicsUpdateError::None ? 0 : -1;
 }

@@ -29,6 +29,10 @@ typedef struct sbj_rigid_settings {
     int pairs;                 /* bodies touch each other (contact.pairs) */
     double friction;           /* mu */
     double restitution;        /* e */
+    /* Threads that step the world: 1, JobSystemSingleThreaded (the
+     * caller's); n > 1, a JobSystemThreadPool of n - 1 workers beside the
+     * caller, which runs jobs too. */
+    unsigned threads;
 } sbj_rigid_settings;
 
 /* A rigid body as the scene gives it. */

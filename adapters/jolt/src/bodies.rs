@@ -12,7 +12,8 @@
 //! Options: `substeps=N` (Jolt's collision steps per Update, default 1),
 //! `velocity_steps=N` (PhysicsSettings::mNumVelocitySteps, Jolt's default
 //! 10), `position_steps=N` (mNumPositionSteps, default 2), `baumgarte=B`
-//! (mBaumgarte, default 0.2).
+//! (mBaumgarte, default 0.2), `threads=N` (1, the default: the caller's
+//! thread alone; N > 1: a JobSystemThreadPool of N - 1 workers beside it).
 use std::ffi::{c_char, c_int, c_uint};
 
 use stepbench_abi::*;
@@ -34,6 +35,7 @@ struct sbj_rigid_settings {
     pairs: c_int,
     friction: f64,
     restitution: f64,
+    threads: c_uint,
 }
 
 #[repr(C)]
@@ -79,10 +81,11 @@ pub struct RigidOptions {
     pub velocity_steps: usize,
     pub position_steps: usize,
     pub baumgarte: f64,
+    pub threads: usize,
 }
 
 /// The option names the rigid-body methods know.
-pub const RIGID_OPTIONS: [&str; 4] = ["substeps", "velocity_steps", "position_steps", "baumgarte"];
+pub const RIGID_OPTIONS: [&str; 5] = ["substeps", "velocity_steps", "position_steps", "baumgarte", "threads"];
 
 impl RigidOptions {
     /// The options given to method gyro_off/gyro_on, or the one-line reason.
@@ -90,13 +93,14 @@ impl RigidOptions {
     /// # Safety
     /// `opts` points to `count` options (or count is 0).
     pub unsafe fn parse(gyroscopic: bool, opts: *const sb_option, count: usize) -> Result<RigidOptions, (sb_status, String)> {
-        let mut o = RigidOptions { gyroscopic, substeps: 1, velocity_steps: 10, position_steps: 2, baumgarte: 0.2 };
+        let mut o = RigidOptions { gyroscopic, substeps: 1, velocity_steps: 10, position_steps: 2, baumgarte: 0.2, threads: 1 };
         let invalid = |e: String| (SB_ERR_INVALID, format!("jolt: {e}"));
         for (name, value) in known_options("jolt", opts, count, &RIGID_OPTIONS)? {
             match name {
                 "substeps" => o.substeps = substeps_value(value)?,
                 "velocity_steps" => o.velocity_steps = option_count(name, value, 1, 1000).map_err(invalid)?,
                 "position_steps" => o.position_steps = option_count(name, value, 0, 1000).map_err(invalid)?,
+                "threads" => o.threads = option_count(name, value, 1, 64).map_err(invalid)?,
                 _ => o.baumgarte = option_number(name, value, 0.0, 1.0).map_err(invalid)?,
             }
         }
@@ -140,6 +144,7 @@ impl Rigid {
             pairs: (scene.contact.pairs != 0) as c_int,
             friction: scene.contact.friction,
             restitution: scene.contact.restitution,
+            threads: o.threads as c_uint,
         };
         let world = sbj_rigid_new(&settings);
         if world.is_null() {

@@ -142,7 +142,7 @@ static METHODS: StaticMethods<4> = StaticMethods([
     },
     sb_method {
         name: c"gyro_off".as_ptr(),
-        description: c"rigid bodies: semi-implicit Euler, exp-map rotation (float), gyroscopic term off (Jolt's default); hinge/point constraints, velocity_steps=10 position_steps=2 baumgarte=0.2 substeps=1 (Jolt's defaults); damping 0, no speed caps, no sleeping; contacts (planes as a 2 km x 2 m static box, body pairs): friction a cone per point, combine sqrt(mu1 mu2), restitution max(e1, e2) at every speed (mMinVelocityForRestitution 0; 1 m/s), mPenetrationSlop 1e-3 m (0.02), mSpeculativeContactDistance 1e-3 m (0.02), box convex radius 0 (0.05), no CCD, one thread".as_ptr(),
+        description: c"rigid bodies: semi-implicit Euler, exp-map rotation (float), gyroscopic term off (Jolt's default); hinge/point constraints, velocity_steps=10 position_steps=2 baumgarte=0.2 substeps=1 (Jolt's defaults); damping 0, no speed caps, no sleeping; contacts (planes as a 2 km x 2 m static box, body pairs): friction a cone per point, combine sqrt(mu1 mu2), restitution max(e1, e2) at every speed (mMinVelocityForRestitution 0; 1 m/s), mPenetrationSlop 1e-3 m (0.02), mSpeculativeContactDistance 1e-3 m (0.02), box convex radius 0 (0.05), no CCD, one thread (threads=N: a pool of N - 1 workers beside it)".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },

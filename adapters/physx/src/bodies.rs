@@ -45,6 +45,10 @@ pub struct RigidSettings {
     pub solver: PxSolverType,
     pub position_iterations: u32,
     pub velocity_iterations: u32,
+    /// Threads that run the scene's tasks: 1, the caller's (the SDK's
+    /// dispatcher has no workers); n > 1, a dispatcher of n workers of the
+    /// scene's own (the caller waits in fetchResults).
+    pub threads: u32,
 }
 
 /// A speed no scene reaches: PhysX's caps lifted (its square is still a float).
@@ -138,6 +142,8 @@ pub struct Rigid {
     pub statics: Vec<*mut PxRigidActor>,
     pub material: *mut PxMaterial,
     pub scene_ptr: *const sb_scene,
+    /// threads > 1: the scene's own dispatcher (null: the SDK's).
+    pub dispatcher: *mut PxDefaultCpuDispatcher,
 }
 
 /// Refuses what the rigid-body methods do not simulate beside bodies:
@@ -173,7 +179,12 @@ impl Rigid {
             let s = &*scene;
             let mut desc = PxSceneDesc_new(PxPhysics_getTolerancesScale(sdk.physics));
             desc.gravity = px_vec(s.gravity);
-            desc.cpuDispatcher = sdk.dispatcher as *mut PxCpuDispatcher;
+            let dispatcher = if settings.threads > 1 {
+                phys_PxDefaultCpuDispatcherCreate(settings.threads, null_mut(), PxDefaultCpuDispatcherWaitForWorkMode::WaitForWork, 0)
+            } else {
+                null_mut()
+            };
+            desc.cpuDispatcher = (if dispatcher.is_null() { sdk.dispatcher } else { dispatcher }) as *mut PxCpuDispatcher;
             desc.filterShader = get_default_simulation_filter_shader();
             desc.solverType = settings.solver;
             let contacts = crate::contacts::has_contacts(s);
@@ -182,6 +193,9 @@ impl Rigid {
             }
             let px_scene = PxPhysics_createScene_mut(sdk.physics, &desc);
             if px_scene.is_null() {
+                if !dispatcher.is_null() {
+                    PxDefaultCpuDispatcher_release_mut(dispatcher);
+                }
                 return Err(format!("physx: createScene failed: {}", take_error().unwrap_or_default()));
             }
             let mut world = Rigid {
@@ -193,6 +207,7 @@ impl Rigid {
                 statics: Vec::new(),
                 material: null_mut(),
                 scene_ptr: scene,
+                dispatcher,
             };
             let made = if contacts {
                 crate::contacts::material(sdk.physics, s).and_then(|m| {
@@ -323,6 +338,9 @@ impl Drop for Rigid {
                 PxRigidActor_release_mut(actor);
             }
             PxScene_release_mut(self.scene);
+            if !self.dispatcher.is_null() {
+                PxDefaultCpuDispatcher_release_mut(self.dispatcher); // after the scene that used it
+            }
             if !self.material.is_null() {
                 PxRefCounted_release_mut(self.material as *mut PxRefCounted);
             }

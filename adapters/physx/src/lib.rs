@@ -44,26 +44,26 @@ static METHODS: StaticMethods<5> = StaticMethods([
     },
     sb_method {
         name: c"gyro_off".as_ptr(),
-        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, gyroscopic term off (PhysX's default); no damping, caps, sleep; solver=pgs|tgs (pgs), substeps=N position iterations (4), velocity_iterations=N (1); contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
+        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, gyroscopic term off (PhysX's default); no damping, caps, sleep; solver=pgs|tgs (pgs), substeps=N position iterations (4), velocity_iterations=N (1), threads=N (1: the caller's thread; N > 1: a dispatcher of N workers); contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
     sb_method {
         name: c"gyro_on".as_ptr(),
-        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, eENABLE_GYROSCOPIC_FORCES on: explicit gyroscopic step on body-frame L rescaled to keep |L|; no damping, caps, sleep; solver, substeps, velocity_iterations as gyro_off; contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
+        description: c"PxRigidDynamic + revolute/spherical joints (maximal), semi-implicit Euler with exp-map rotation, float, eENABLE_GYROSCOPIC_FORCES on: explicit gyroscopic step on body-frame L rescaled to keep |L|; no damping, caps, sleep; solver, substeps, velocity_iterations, threads as gyro_off; contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
     sb_method {
         name: c"articulation".as_ptr(),
-        description: c"PxArticulationReducedCoordinate (reduced coordinates, Featherstone; trees found from the world, free root for a free body), gyroscopic term always on (explicit, in the bias force); no damping, joint friction, caps, sleep; solver, substeps, velocity_iterations as gyro_off; contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
+        description: c"PxArticulationReducedCoordinate (reduced coordinates, Featherstone; trees found from the world, free root for a free body), gyroscopic term always on (explicit, in the bias force); no damping, joint friction, caps, sleep; solver, substeps, velocity_iterations, threads as gyro_off; contacts (planes, body pairs): patch friction (2 anchors, each row clamped to mu N apart, improved patch friction), average combine, restitution threshold 1e-6 m/s (2 m/s), contact offset 1e-3 m (0.02), rest offset 0, max depenetration velocity 1e18, CCD off; capsules turned from x to y, planes posed from n".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
 ]);
 
 const OPTIONS: [&str; 3] = ["solver", "substeps", "contact_offset"];
-const RIGID_OPTIONS: [&str; 3] = ["solver", "substeps", "velocity_iterations"];
+const RIGID_OPTIONS: [&str; 4] = ["solver", "substeps", "velocity_iterations", "threads"];
 
 /// The solver option's value.
 fn solver(value: &str) -> Result<PxSolverType, (sb_status, String)> {
@@ -83,11 +83,13 @@ unsafe fn rigid_settings(name: &str, options: *const sb_option, count: usize) ->
         solver: PxSolverType::Pgs,
         position_iterations: 4,
         velocity_iterations: 1,
+        threads: 1,
     };
     for (option, value) in known_options("physx", options, count, &RIGID_OPTIONS)? {
         match option {
             "solver" => settings.solver = solver(value)?,
             "substeps" => settings.position_iterations = substeps_value(value)?.min(255) as u32,
+            "threads" => settings.threads = option_count(option, value, 1, 64).map_err(|e| (SB_ERR_INVALID, e))? as u32,
             _ => {
                 settings.velocity_iterations =
                     option_count(option, value, 1, 255).map_err(|e| (SB_ERR_INVALID, e))? as u32
