@@ -1,6 +1,6 @@
 /* What the harness judges on bodies in contact, from the states an engine
- * reads back: whether a stack stands, and how far a body held by friction
- * has crept. */
+ * reads back: whether a stack stands, how far a body held by friction has
+ * crept, how a lone body slid, and what is left moving at the end. */
 #ifndef STEPBENCH_CONTACT_MEASURES_H
 #define STEPBENCH_CONTACT_MEASURES_H
 
@@ -13,9 +13,8 @@ double sb_body_size(const sb_body *body);
 /* Whether the scene's bodies still stand where they started: every body's
  * centre within its size (above) of its start. A box that tips over or
  * slides off the one below moves by at least that much; contact slop that
- * lets a stack settle (Box2D's 5 mm a contact, ten deep) does not.
- * `drift` (may be NULL): the largest displacement of any body, m, and
- * `which` (may be NULL) that body's index. */
+ * lets a stack settle (Box2D's 5 mm a contact, ten deep) does not; a
+ * NaN position falls. With the largest displacement and whose it is. */
 typedef struct sb_stand_judgement {
     int stands;     /* 1: every body within its size of its start */
     double drift;   /* the largest centre displacement, m */
