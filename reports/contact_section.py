@@ -151,8 +151,8 @@ def render_cost(r, contact, label, plt, fit_slope):
     r.para("The stepping loop's median time per step on the pyramids (10 to 100 boxes at the base, 55 to 5050 "
            "bodies) at one dt, against the number of bodies, and the exponent of a least-squares fit of log cost "
            "against log n. Engines with worker threads run on one unless the label says `threads=2` (PhysX: "
-           "a dispatcher of two workers; Jolt: a pool of one worker beside the caller; Box2D v3 stays at its one "
-           "worker).")
+           "a dispatcher of two workers; Jolt: a pool of one worker beside the caller; Box2D v3: its own "
+           "scheduler with two workers).")
     series = {}
     for c in piles:
         if not c["scene"].startswith("pyramid"):

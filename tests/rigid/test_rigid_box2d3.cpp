@@ -356,3 +356,28 @@ TEST(RigidBox2d3, RefusesSphereAndBoxCollidersBesideBodies)
 }
 
 }  // namespace
+
+// threads=2 (Box2D's own scheduler, two workers) steps the same world: the
+// 55-box pyramid ends bit for bit where one thread leaves it (Box2D v3's
+// solver is deterministic across worker counts by design), and threads
+// outside 1..64 are refused.
+TEST(RigidBox2d3, TwoThreadsStepThePyramidBitForBitAsOne)
+{
+    sbtest::Scene s("pyramid_10_2d");
+    s.s.duration = 1.0;
+    sbtest::Run one(s.s, "revolute_joint", 1.0 / 60, 0.0, 2, "box2d3", {{"threads", "1"}});
+    sbtest::Run two(s.s, "revolute_joint", 1.0 / 60, 0.0, 2, "box2d3", {{"threads", "2"}});
+    ASSERT_EQ(one.r.status, SB_RUN_OK) << one.r.detail;
+    ASSERT_EQ(two.r.status, SB_RUN_OK) << two.r.detail;
+    ASSERT_EQ(one.r.body_count, 55u);
+    for (size_t i = 0; i < one.r.body_count; ++i) {
+        const sb_body_state &a = one.r.bodies[one.r.body_count + i], &b = two.r.bodies[two.r.body_count + i];
+        for (int d = 0; d < 3; ++d) {
+            EXPECT_EQ(a.x[d], b.x[d]) << i;
+            EXPECT_EQ(a.v[d], b.v[d]) << i;
+        }
+    }
+    sbtest::Run none(s.s, "revolute_joint", 1.0 / 60, 0.0, 2, "box2d3", {{"threads", "65"}});
+    EXPECT_EQ(none.r.status, SB_RUN_FAILED);
+    EXPECT_STREQ(none.r.detail, "create failed: option threads: expected an integer in [1, 64], got \"65\"");
+}

@@ -50,7 +50,8 @@
 //!   kept until the pair has moved 10 slops, 0.05 m; option
 //!   `contact_recycling=0` recomputes them every step: a rolling disc then
 //!   keeps its contact point under it, and the ten-box stack falls at
-//!   30 Hz); continuous collision off.
+//!   30 Hz); continuous collision off; `threads=N` workers of Box2D's own
+//!   scheduler (1, the default: the caller's thread alone).
 //!
 //! Each substep is Box2D's soft step: velocities from gravity, joint
 //! impulses with the soft position feedback (warm-started), positions
@@ -72,6 +73,9 @@ pub struct JointOptions {
     pub contact_speed: f32,
     /// b2BodyDef.enableContactRecycling on every body (default true).
     pub contact_recycling: bool,
+    /// b2WorldDef.workerCount: 1, the caller's thread; n > 1, Box2D's own
+    /// scheduler with n workers (no task callbacks given: physics_world.c).
+    pub threads: i32,
 }
 
 /// `revolute_joint`'s options, or SB_ERR_INVALID naming the bad one.
@@ -79,8 +83,8 @@ pub struct JointOptions {
 /// # Safety
 /// As for [`stepbench_abi::options`].
 pub unsafe fn joint_options(opts: *const sb_option, count: usize) -> Result<JointOptions, (sb_status, String)> {
-    let mut o = JointOptions { substeps: 4, hertz: 60.0, damping_ratio: 2.0, contact_hertz: 30.0, contact_damping_ratio: 10.0, contact_speed: 3.0, contact_recycling: true };
-    let known = ["substeps", "joint_hertz", "joint_damping_ratio", "contact_hertz", "contact_damping_ratio", "contact_speed", "contact_recycling"];
+    let mut o = JointOptions { substeps: 4, hertz: 60.0, damping_ratio: 2.0, contact_hertz: 30.0, contact_damping_ratio: 10.0, contact_speed: 3.0, contact_recycling: true, threads: 1 };
+    let known = ["substeps", "joint_hertz", "joint_damping_ratio", "contact_hertz", "contact_damping_ratio", "contact_speed", "contact_recycling", "threads"];
     let bad = |e: String| (SB_ERR_INVALID, e);
     for (name, value) in known_options("box2d3", opts, count, &known)? {
         match name {
@@ -90,6 +94,7 @@ pub unsafe fn joint_options(opts: *const sb_option, count: usize) -> Result<Join
             "contact_hertz" => o.contact_hertz = option_number(name, value, 1e-3, 1e9).map_err(bad)? as f32,
             "contact_damping_ratio" => o.contact_damping_ratio = option_number(name, value, 0.0, 1e9).map_err(bad)? as f32,
             "contact_recycling" => o.contact_recycling = option_count(name, value, 0, 1).map_err(bad)? == 1,
+            "threads" => o.threads = option_count(name, value, 1, 64).map_err(bad)? as i32,
             _ => o.contact_speed = option_number(name, value, 0.0, 1e30).map_err(bad)? as f32,
         }
     }
@@ -235,7 +240,7 @@ pub unsafe fn build(s: &sb_scene, o: &JointOptions) -> (b2WorldId, Vec<b2BodyId>
     def.enableSleep = false;
     def.enableContinuous = false;
     def.maximumLinearSpeed = 1e30; // the default caps speeds at 400 m/s
-    def.workerCount = 1;
+    def.workerCount = o.threads; // > 1: Box2D's built-in scheduler
     def.restitutionThreshold = 0.0; // the default bounces only above 1 m/s
     def.contactHertz = o.contact_hertz;
     def.contactDampingRatio = o.contact_damping_ratio;

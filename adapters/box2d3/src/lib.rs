@@ -117,7 +117,7 @@ static METHODS: StaticMethods<3> = StaticMethods([
     },
     sb_method {
         name: c"revolute_joint".as_ptr(),
-        description: c"bodies as b2Body (mass data at the centre), hinges as soft b2RevoluteJoint (joint_hertz=60, joint_damping_ratio=2, substeps=4); float, sleep off, damping 0, speed caps lifted; contacts: circle, box (radius 0), capsule shapes, planes as static 2 km segments, friction one tangent a point (geometric-mean combine), restitution max combine with restitutionThreshold 0 (default 1 m/s), soft contacts contact_hertz=30 (60 against static bodies), contact_damping_ratio=10, contact_speed=3 m/s, speculative distance 0.02 m, no slop dead zone, contact softening off, contact_recycling=1 (Box2D's default: anchors kept until 0.05 m of motion), continuous off, 1 worker".as_ptr(),
+        description: c"bodies as b2Body (mass data at the centre), hinges as soft b2RevoluteJoint (joint_hertz=60, joint_damping_ratio=2, substeps=4); float, sleep off, damping 0, speed caps lifted; contacts: circle, box (radius 0), capsule shapes, planes as static 2 km segments, friction one tangent a point (geometric-mean combine), restitution max combine with restitutionThreshold 0 (default 1 m/s), soft contacts contact_hertz=30 (60 against static bodies), contact_damping_ratio=10, contact_speed=3 m/s, speculative distance 0.02 m, no slop dead zone, contact softening off, contact_recycling=1 (Box2D's default: anchors kept until 0.05 m of motion), continuous off, threads=1 (N: Box2D's scheduler with N workers)".as_ptr(),
         order: 1,
         capabilities: RIGID_CAPS,
     },
